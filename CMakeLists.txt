@@ -1,0 +1,63 @@
+cmake_minimum_required(VERSION 3.18)
+# C is enabled because Debian's VTK 9.1 asks for MPI::MPI_C.
+project(hemodpd VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(HEMODPD_NATIVE "Optimise for this machine's processor (-march=native)" ON)
+option(HEMODPD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+add_compile_options(-Wall -Wextra -fno-math-errno)
+if(HEMODPD_NATIVE)
+  add_compile_options(-march=native)
+endif()
+if(HEMODPD_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# ---- dependencies (Debian packages, listed in scripts/deps)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML RenderingCore
+             RenderingOpenGL2 ChartsCore ViewsContext2D IOImage)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LUA REQUIRED IMPORTED_TARGET lua5.4-c++)
+pkg_check_modules(EDIT REQUIRED IMPORTED_TARGET libedit)
+find_path(DOCTEST_INCLUDE_DIR doctest/doctest.h REQUIRED)
+
+# ---- the physics core: no Lua, VTK or HDF5 below core/ except core/io and core/render
+file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS
+     core/base/*.cpp core/system/*.cpp core/forces/*.cpp core/analysis/*.cpp)
+add_library(hemodpd_core STATIC ${CORE_SOURCES})
+target_include_directories(hemodpd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hemodpd_core PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen)
+
+# ---- output: its own target, the one that links HDF5 and VTK
+file(GLOB_RECURSE IO_SOURCES CONFIGURE_DEPENDS core/io/*.cpp)
+add_library(hemodpd_io STATIC ${IO_SOURCES})
+target_link_libraries(hemodpd_io PUBLIC hemodpd_core)
+target_link_libraries(hemodpd_io PRIVATE ${VTK_LIBRARIES} HDF5::HDF5)
+target_compile_definitions(hemodpd_io PRIVATE HEMODPD_VERSION="${PROJECT_VERSION}")
+
+# ---- Lua bindings and the executable
+file(GLOB BINDING_SOURCES CONFIGURE_DEPENDS bindings/wrap_*.cpp bindings/module.cpp
+     bindings/lua_helpers.cpp)
+add_library(hemodpd_lua STATIC ${BINDING_SOURCES})
+target_link_libraries(hemodpd_lua PUBLIC hemodpd_core hemodpd_io PkgConfig::LUA)
+target_compile_definitions(hemodpd_lua PRIVATE HEMODPD_VERSION="${PROJECT_VERSION}")
+
+add_executable(hemodpd bindings/main.cpp bindings/repl.cpp)
+target_link_libraries(hemodpd PRIVATE hemodpd_lua PkgConfig::EDIT)
+target_compile_definitions(hemodpd PRIVATE HEMODPD_VERSION="${PROJECT_VERSION}")
+vtk_module_autoinit(TARGETS hemodpd MODULES ${VTK_LIBRARIES})
+
+# ---- tests and benchmarks
+enable_testing()
+add_subdirectory(tests)

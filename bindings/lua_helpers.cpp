@@ -1,0 +1,160 @@
+#include "bindings/lua_helpers.hpp"
+
+#include <cmath>
+
+namespace hemo::lua {
+
+void setFunctions(lua_State* L, const Function* list, const std::string& prefix) {
+  for (; list->name; ++list) {
+    lua_pushstring(L, (prefix + list->name).c_str());
+    lua_pushcclosure(L, list->fn, 1);
+    lua_setfield(L, -2, list->name);
+  }
+}
+
+namespace {
+const char* typeOf(lua_State* L, int i) { return luaL_typename(L, i); }
+}  // namespace
+
+Params toParams(lua_State* L, int index, const std::string& context,
+                const std::vector<std::string>& skip) {
+  index = lua_absindex(L, index);
+  if (!lua_istable(L, index))
+    fail("expected a table of keyword arguments, got ", typeOf(L, index));
+  Params params(context);
+  lua_pushnil(L);
+  while (lua_next(L, index)) {
+    if (lua_type(L, -2) != LUA_TSTRING) {
+      lua_pop(L, 2);
+      fail("keyword table has a non-string key (use name = value)");
+    }
+    std::string key = lua_tostring(L, -2);
+    bool skipped = false;
+    for (const auto& s : skip) skipped |= (s == key);
+    if (skipped) {
+      params.accept(key);
+    } else if (lua_type(L, -1) == LUA_TNUMBER) {
+      params.set(key, lua_tonumber(L, -1));
+    } else if (lua_type(L, -1) == LUA_TBOOLEAN) {
+      params.set(key, static_cast<bool>(lua_toboolean(L, -1)));
+    } else if (lua_type(L, -1) == LUA_TSTRING) {
+      params.set(key, std::string(lua_tostring(L, -1)));
+    } else if (lua_istable(L, -1)) {
+      lua_Integer n = luaL_len(L, -1);
+      std::vector<double> numbers;
+      std::vector<bool> flags;
+      for (lua_Integer k = 1; k <= n; ++k) {
+        int t = lua_rawgeti(L, -1, k);
+        if (t == LUA_TNUMBER) numbers.push_back(lua_tonumber(L, -1));
+        else if (t == LUA_TBOOLEAN) flags.push_back(lua_toboolean(L, -1));
+        else {
+          lua_pop(L, 3);
+          fail(context, ": key '", key, "' must be a list of numbers or booleans");
+        }
+        lua_pop(L, 1);
+      }
+      if (!numbers.empty() && !flags.empty()) {
+        lua_pop(L, 2);
+        fail(context, ": key '", key, "' mixes numbers and booleans");
+      }
+      if (!flags.empty()) params.set(key, flags);
+      else params.set(key, numbers);
+    } else {
+      std::string type = typeOf(L, -1);
+      lua_pop(L, 2);
+      fail(context, ": key '", key, "' has an unsupported value of type ", type);
+    }
+    lua_pop(L, 1);
+  }
+  return params;
+}
+
+std::vector<double> toPoints(lua_State* L, int index, const char* what) {
+  index = lua_absindex(L, index);
+  if (!lua_istable(L, index)) fail(what, " must be a table of {x, y, z}, got ", typeOf(L, index));
+  lua_Integer n = luaL_len(L, index);
+  std::vector<double> out;
+  out.reserve(3 * n);
+  for (lua_Integer i = 1; i <= n; ++i) {
+    lua_rawgeti(L, index, i);
+    if (!lua_istable(L, -1)) {
+      lua_pop(L, 1);
+      fail(what, "[", i, "] must be a table {x, y, z}");
+    }
+    for (int a = 1; a <= 3; ++a) {
+      lua_rawgeti(L, -1, a);
+      int isNumber = 0;
+      double v = lua_tonumberx(L, -1, &isNumber);
+      lua_pop(L, 1);
+      if (!isNumber) {
+        lua_pop(L, 1);
+        fail(what, "[", i, "][", a, "] must be a number");
+      }
+      out.push_back(v);
+    }
+    lua_pop(L, 1);
+  }
+  return out;
+}
+
+void pushPoints(lua_State* L, const std::vector<double>& xyz) {
+  const size_t n = xyz.size() / 3;
+  lua_createtable(L, static_cast<int>(n), 0);
+  for (size_t i = 0; i < n; ++i) {
+    lua_createtable(L, 3, 0);
+    for (int a = 0; a < 3; ++a) {
+      lua_pushnumber(L, xyz[3 * i + a]);
+      lua_rawseti(L, -2, a + 1);
+    }
+    lua_rawseti(L, -2, static_cast<lua_Integer>(i + 1));
+  }
+}
+
+long long checkInteger(lua_State* L, int index, const char* what) {
+  int isNumber = 0;
+  double v = lua_tonumberx(L, index, &isNumber);
+  if (!isNumber || lua_type(L, index) != LUA_TNUMBER)
+    fail(what, " must be an integer, got ", typeOf(L, index));
+  if (!std::isfinite(v) || v != std::floor(v)) fail(what, " must be an integer, got ", v);
+  return static_cast<long long>(v);
+}
+
+double checkNumber(lua_State* L, int index, const char* what) {
+  if (lua_type(L, index) != LUA_TNUMBER) fail(what, " must be a number, got ", typeOf(L, index));
+  return lua_tonumber(L, index);
+}
+
+std::string checkString(lua_State* L, int index, const char* what) {
+  if (lua_type(L, index) != LUA_TSTRING) fail(what, " must be a string, got ", typeOf(L, index));
+  return lua_tostring(L, index);
+}
+
+std::atomic<bool>& interruptFlag() {
+  static std::atomic<bool> flag{false};
+  return flag;
+}
+
+lua_State*& activeState() {
+  static lua_State* state = nullptr;
+  return state;
+}
+
+void protectedCall(lua_State* L, int nargs, int nresults, const char* what) {
+  int base = lua_gettop(L) - nargs;  // the function's index
+  lua_pushcfunction(L, [](lua_State* S) -> int {
+    const char* msg = lua_tostring(S, 1);
+    if (!msg) msg = luaL_tolstring(S, 1, nullptr);
+    luaL_traceback(S, S, msg, 1);
+    return 1;
+  });
+  lua_insert(L, base);
+  int status = lua_pcall(L, nargs, nresults, base);
+  lua_remove(L, base);
+  if (status != LUA_OK) {
+    std::string msg = lua_tostring(L, -1) ? lua_tostring(L, -1) : "(error object is not a string)";
+    lua_pop(L, 1);
+    throw Error(message(what, ": ", msg));
+  }
+}
+
+}  // namespace hemo::lua

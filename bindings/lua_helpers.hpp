@@ -1,0 +1,138 @@
+#pragma once
+// The one helper header of the Lua bindings: userdata of shared_ptr<T> with a metatable per
+// type, the exception boundary, and conversions between Lua tables and core types.
+#include <lua.hpp>
+
+#include <atomic>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/base/error.hpp"
+#include "core/base/params.hpp"
+
+namespace hemo::lua {
+
+// Each bound type names its metatable: template <> const char* typeName<T>() { ... }
+template <typename T>
+const char* typeName();
+
+// Pushes a new userdata holding p, with T's metatable.
+template <typename T>
+void push(lua_State* L, std::shared_ptr<T> p) {
+  void* block = lua_newuserdatauv(L, sizeof(std::shared_ptr<T>), 0);
+  new (block) std::shared_ptr<T>(std::move(p));
+  luaL_setmetatable(L, typeName<T>());
+}
+
+// The shared_ptr in argument i, or a Lua error naming the expected type.
+template <typename T>
+std::shared_ptr<T>& check(lua_State* L, int i) {
+  void* block = luaL_testudata(L, i, typeName<T>());
+  if (!block) {
+    std::string expected = typeName<T>();
+    expected = expected.substr(expected.find('.') + 1);
+    fail("argument #", i, " must be a ", expected, ", got ", luaL_typename(L, i));
+  }
+  auto& p = *static_cast<std::shared_ptr<T>*>(block);
+  if (!p) fail("argument #", i, " is a released object");
+  return p;
+}
+
+template <typename T>
+bool is(lua_State* L, int i) {
+  return luaL_testudata(L, i, typeName<T>()) != nullptr;
+}
+
+// Exception boundary: runs F, turns a C++ exception into a Lua error prefixed with the script
+// position and the function's name (upvalue 1). The Lua error is raised outside the catch
+// block, so C++ destructors have run and Lua's own error objects pass through untouched.
+template <int (*F)(lua_State*)>
+int wrap(lua_State* L) {
+  {
+    std::string what;
+    try {
+      return F(L);
+    } catch (const std::exception& e) {
+      what = e.what();
+    }
+    const char* name = lua_tostring(L, lua_upvalueindex(1));
+    std::string fname = name ? name : "hemodpd";
+    // drop a repeated short name ("fill: ..." inside "Simulation:fill")
+    std::string shortName = fname.substr(fname.find_last_of(".:") + 1);
+    if (what.rfind(shortName + ": ", 0) == 0) what = what.substr(shortName.size() + 2);
+    luaL_where(L, 1);
+    lua_pushfstring(L, "%s: %s", fname.c_str(), what.c_str());
+    lua_concat(L, 2);
+  }
+  return lua_error(L);
+}
+
+struct Function {
+  const char* name;
+  lua_CFunction fn;
+};
+
+// Sets each function of list (ending with {nullptr, nullptr}) into the table at the top of the
+// stack, as a closure carrying "<prefix><name>" for error messages.
+void setFunctions(lua_State* L, const Function* list, const std::string& prefix);
+
+// Creates T's metatable with __gc, __tostring (given), and __index looking first in the
+// methods, then in the optional property getter (which pushes a value or returns 0).
+template <typename T>
+void defineType(lua_State* L, const Function* methods, lua_CFunction toString,
+                lua_CFunction property, const std::string& prefix) {
+  luaL_newmetatable(L, typeName<T>());
+  lua_pushcfunction(L, [](lua_State* S) -> int {
+    auto* p = static_cast<std::shared_ptr<T>*>(luaL_testudata(S, 1, typeName<T>()));
+    if (p) p->~shared_ptr<T>();
+    return 0;
+  });
+  lua_setfield(L, -2, "__gc");
+  lua_pushcfunction(L, toString);
+  lua_setfield(L, -2, "__tostring");
+  lua_newtable(L);
+  setFunctions(L, methods, prefix);
+  if (property) {
+    lua_pushcfunction(L, property);
+    lua_pushcclosure(
+        L,
+        [](lua_State* S) -> int {
+          lua_pushvalue(S, 2);
+          lua_rawget(S, lua_upvalueindex(1));
+          if (!lua_isnil(S, -1)) return 1;
+          lua_pop(S, 1);
+          lua_pushvalue(S, lua_upvalueindex(2));
+          lua_pushvalue(S, 1);
+          lua_pushvalue(S, 2);
+          lua_call(S, 2, 1);
+          return 1;
+        },
+        2);
+  }
+  lua_setfield(L, -2, "__index");
+  lua_pop(L, 1);
+}
+
+// A keyword table as Params; keys in `skip` are left for the caller. Non-table -> error.
+Params toParams(lua_State* L, int index, const std::string& context,
+                const std::vector<std::string>& skip = {});
+// A table of {x, y, z} tables as 3N numbers.
+std::vector<double> toPoints(lua_State* L, int index, const char* what);
+// 3N numbers as a table of {x, y, z} tables.
+void pushPoints(lua_State* L, const std::vector<double>& xyz);
+// An integer argument, with a clear error for non-integers.
+long long checkInteger(lua_State* L, int index, const char* what);
+double checkNumber(lua_State* L, int index, const char* what);
+std::string checkString(lua_State* L, int index, const char* what);
+
+// Set by the executable's SIGINT handler; a running sim:run stops at the next step.
+std::atomic<bool>& interruptFlag();
+// The lua_State running the present sim:run, so callbacks run on the caller's thread.
+lua_State*& activeState();
+
+// Calls the function at stack index `fn` (with nargs arguments above it) under a traceback
+// handler; on error throws hemo::Error with the message and traceback.
+void protectedCall(lua_State* L, int nargs, int nresults, const char* what);
+
+}  // namespace hemo::lua

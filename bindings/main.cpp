@@ -1,0 +1,159 @@
+// hemodpd: runs an experiment script, a chunk given with -e, or the interactive REPL.
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "bindings/interpreter.hpp"
+#include "bindings/lua_helpers.hpp"
+#include "bindings/module.hpp"
+
+namespace hemo::app {
+
+namespace {
+lua_State* signalState = nullptr;
+
+void stopHook(lua_State* L, lua_Debug*) {
+  lua_sethook(L, nullptr, 0, 0);
+  luaL_error(L, "interrupted!");
+}
+
+// Ctrl-C: a running sim:run stops at the next step; Lua code stops at the next instruction.
+void onInterrupt(int) {
+  std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C ends the program
+  hemo::lua::interruptFlag() = true;
+  if (signalState) lua_sethook(signalState, stopHook, LUA_MASKCALL | LUA_MASKRET | LUA_MASKCOUNT, 1);
+}
+
+int traceback(lua_State* L) {
+  const char* msg = lua_tostring(L, 1);
+  if (!msg) {
+    if (luaL_callmeta(L, 1, "__tostring") && lua_type(L, -1) == LUA_TSTRING) return 1;
+    msg = lua_pushfstring(L, "(error object is a %s value)", luaL_typename(L, 1));
+  }
+  luaL_traceback(L, L, msg, 1);
+  return 1;
+}
+
+void usage(const char* program) {
+  std::printf(
+      "usage: %s [options] [script.lua [args...]]\n"
+      "  -e code   run the chunk 'code'\n"
+      "  -i        enter the interactive REPL after running the script\n"
+      "  -v        print the versions of hemodpd and its libraries\n"
+      "  -h        this help\n"
+      "With no script, starts the interactive REPL (statements and expressions, one per line).\n",
+      program);
+}
+}  // namespace
+
+int protectedRun(lua_State* L, int nargs, int nresults) {
+  int base = lua_gettop(L) - nargs;
+  lua_pushcfunction(L, traceback);
+  lua_insert(L, base);
+  hemo::lua::interruptFlag() = false;
+  signalState = L;
+  std::signal(SIGINT, onInterrupt);
+  int status = lua_pcall(L, nargs, nresults, base);
+  std::signal(SIGINT, SIG_DFL);
+  lua_sethook(L, nullptr, 0, 0);
+  hemo::lua::interruptFlag() = false;
+  lua_remove(L, base);
+  return status;
+}
+
+void reportError(lua_State* L) {
+  const char* msg = lua_tostring(L, -1);
+  std::fprintf(stderr, "hemodpd: %s\n", msg ? msg : "(error object is not a string)");
+  std::fflush(stderr);
+  lua_pop(L, 1);
+}
+
+}  // namespace hemo::app
+
+int main(int argc, char** argv) {
+  using namespace hemo::app;
+  std::vector<std::string> chunks;
+  bool interactive = false, version = false;
+  int script = 0;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--") == 0) {
+      if (i + 1 < argc) script = i + 1;
+      break;
+    } else if (std::strcmp(argv[i], "-e") == 0) {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "hemodpd: '-e' needs an argument\n");
+        return 1;
+      }
+      chunks.push_back(argv[++i]);
+    } else if (std::strcmp(argv[i], "-i") == 0) {
+      interactive = true;
+    } else if (std::strcmp(argv[i], "-v") == 0 || std::strcmp(argv[i], "--version") == 0) {
+      version = true;
+    } else if (std::strcmp(argv[i], "-h") == 0 || std::strcmp(argv[i], "--help") == 0) {
+      usage(argv[0]);
+      return 0;
+    } else if (argv[i][0] == '-' && argv[i][1] != '\0') {
+      std::fprintf(stderr, "hemodpd: unknown option '%s'\n", argv[i]);
+      usage(argv[0]);
+      return 1;
+    } else {
+      script = i;
+      break;
+    }
+  }
+
+  lua_State* L = luaL_newstate();
+  if (!L) {
+    std::fprintf(stderr, "hemodpd: cannot create a Lua state (out of memory)\n");
+    return 1;
+  }
+  luaL_openlibs(L);
+  luaL_getsubtable(L, LUA_REGISTRYINDEX, LUA_PRELOAD_TABLE);
+  lua_pushcfunction(L, luaopen_hemodpd);
+  lua_setfield(L, -2, "hemodpd");
+  lua_pop(L, 1);
+
+  // arg as in the standalone lua: arg[0] the script, arg[1..] its arguments
+  lua_createtable(L, argc, 1);
+  int first = script ? script : argc;
+  for (int i = 0; i < argc; ++i) {
+    lua_pushstring(L, argv[i]);
+    lua_rawseti(L, -2, i - first);
+  }
+  lua_setglobal(L, "arg");
+
+  int status = LUA_OK;
+  if (version) {
+    luaL_dostring(L, "print(require('hemodpd').versions())");
+  }
+  for (const auto& chunk : chunks) {
+    status = luaL_loadbuffer(L, chunk.data(), chunk.size(), "=(command line)");
+    if (status == LUA_OK) status = protectedRun(L, 0, 0);
+    if (status != LUA_OK) {
+      reportError(L);
+      lua_close(L);
+      return 1;
+    }
+  }
+  if (script) {
+    const char* path = std::strcmp(argv[script], "-") == 0 ? nullptr : argv[script];
+    status = luaL_loadfile(L, path);
+    if (status == LUA_OK) {
+      int nargs = argc - script - 1;
+      for (int i = script + 1; i < argc; ++i) lua_pushstring(L, argv[i]);
+      status = protectedRun(L, nargs, 0);
+    }
+    if (status != LUA_OK) {
+      reportError(L);
+      if (!interactive) {
+        lua_close(L);
+        return 1;
+      }
+    }
+  }
+  if (interactive || (!script && chunks.empty() && !version)) runRepl(L);
+  lua_close(L);
+  return status == LUA_OK ? 0 : 1;
+}

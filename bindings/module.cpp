@@ -1,0 +1,18 @@
+// The hemodpd Lua module: one table with the constructors and functions of every area.
+#include "bindings/module.hpp"
+
+#include "bindings/lua_helpers.hpp"
+
+namespace hemo::lua {
+void openSimulation(lua_State* L);
+void openIo(lua_State* L);
+}  // namespace hemo::lua
+
+extern "C" int luaopen_hemodpd(lua_State* L) {
+  lua_newtable(L);
+  hemo::lua::openSimulation(L);
+  hemo::lua::openIo(L);
+  lua_pushstring(L, HEMODPD_VERSION);
+  lua_setfield(L, -2, "version");
+  return 1;
+}

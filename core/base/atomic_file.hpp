@@ -1,0 +1,27 @@
+#pragma once
+// Writes a file under a temporary name in the same folder and renames it into place, so a
+// reader never sees half a file and a failed write never destroys the previous one.
+#include <fstream>
+#include <string>
+
+namespace hemo {
+
+class AtomicFile {
+ public:
+  explicit AtomicFile(std::string path);  // creates missing parent folders
+  ~AtomicFile();                          // removes the temporary file unless committed
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  std::ofstream& stream() { return out_; }
+  const std::string& temporaryPath() const { return tmp_; }
+  // Flushes, checks for write errors and renames over the final path.
+  void commit();
+
+ private:
+  std::string path_, tmp_;
+  std::ofstream out_;
+  bool committed_ = false;
+};
+
+}  // namespace hemo

@@ -1,0 +1,37 @@
+#pragma once
+// Counter-based random numbers: a value is a pure function of its key (seed, step, ids), so it
+// is the same whatever the thread count or particle order, and a restart continues exactly.
+#include <cstdint>
+
+namespace hemo {
+
+// 64-bit finaliser (xor-shift-multiply, as in SplitMix64): a bijection with full avalanche.
+inline uint64_t mix64(uint64_t x) {
+  x ^= x >> 30;
+  x *= 0xbf58476d1ce4e5b9ULL;
+  x ^= x >> 27;
+  x *= 0x94d049bb133111ebULL;
+  x ^= x >> 31;
+  return x;
+}
+
+// One key per (seed, step, stream); computed once per step, outside the pair loop.
+inline uint64_t stepKey(uint64_t seed, uint64_t step, uint64_t stream = 0) {
+  return mix64(mix64(seed + 0x9e3779b97f4a7c15ULL * (stream + 1)) ^ (step * 0xd1b54a32d192ed03ULL));
+}
+
+// The pair random variable xi_ij of eq. (16): symmetric in (i, j), zero mean, unit variance
+// (uniform on [-sqrt 3, sqrt 3]).
+inline double pairNoise(uint64_t key, uint32_t idA, uint32_t idB) {
+  uint64_t lo = idA < idB ? idA : idB, hi = idA < idB ? idB : idA;
+  uint64_t h = mix64(key ^ (((hi << 32) | lo) * 0x9e3779b97f4a7c15ULL));
+  // top 53 bits as a signed integer in [-2^52, 2^52), scaled to unit variance
+  return static_cast<double>(static_cast<int64_t>(h) >> 11) * (1.7320508075688772 / 4503599627370496.0);
+}
+
+// A uniform number in [0, 1) from a key.
+inline double uniform01(uint64_t key) {
+  return static_cast<double>(mix64(key) >> 11) * (1.0 / 9007199254740992.0);
+}
+
+}  // namespace hemo

@@ -1,0 +1,66 @@
+#pragma once
+// DPD pair interaction of the seed's appendix, eq. (16)-(19):
+//   F^C = a_ij (1 - r/rc) e_ij,  F^D = -gamma w^D (v_ij . e_ij) e_ij,
+//   F^R = sigma w^R xi_ij / sqrt(dt) e_ij,  w^R = (1 - r/rc)^k,  w^D = (w^R)^2,
+//   sigma^2 = 2 gamma kBT.
+// One coefficient set per species pair, held in a dense table indexed by the pair.
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "core/base/params.hpp"
+#include "core/forces/force.hpp"
+
+namespace hemo::forces {
+
+struct DpdCoefficients {
+  enum class Weight { Linear, Sqrt, QuarterRoot, Power };
+  bool active = false;
+  double a = 0, gamma = 0, kBT = 0, rc = 1, k = 1;
+  double sigma = 0, inverseRc = 1, rc2 = 0;  // rc2 = 0: inactive pair, never within range
+  Weight weight = Weight::Linear;
+
+  // Reads a, gamma, kBT, rc, k from a keyword table and checks them.
+  static DpdCoefficients fromParams(Params& params);
+  static DpdCoefficients make(double a, double gamma, double kBT, double rc, double k);
+
+  // w^R at s = 1 - r/rc (eq. 19)
+  double weightR(double s) const {
+    switch (weight) {
+      case Weight::Linear: return s;
+      case Weight::Sqrt: return std::sqrt(s);
+      case Weight::QuarterRoot: return std::sqrt(std::sqrt(s));
+      default: return std::pow(s, k);
+    }
+  }
+
+  // Magnitude along e_ij of the pair force on i (eq. 16-18), for r < rc; adds U^C to energy.
+  // vDotE = (v_i - v_j) . e_ij, xi the pair's noise, noiseScale = 1/sqrt(dt).
+  double force(double r, double vDotE, double xi, double noiseScale, double& energy) const {
+    const double s = 1 - r * inverseRc;
+    const double wR = weightR(s);
+    energy += 0.5 * a * rc * s * s;
+    return a * s - gamma * wR * wR * vDotE + sigma * wR * xi * noiseScale;
+  }
+};
+
+class DpdForce : public Force {
+ public:
+  explicit DpdForce(int speciesCount = 0) { resize(speciesCount); }
+  std::string name() const override { return "dpd"; }
+  double cutoff() const override;
+  void compute(ForceContext& ctx) override;
+
+  void resize(int speciesCount);
+  void set(int speciesA, int speciesB, const DpdCoefficients& c);
+  const DpdCoefficients& get(int speciesA, int speciesB) const {
+    return table_[speciesA * species_ + speciesB];
+  }
+
+ private:
+  int species_ = 0;
+  std::vector<DpdCoefficients> table_;
+  std::vector<double> slabEnergy_, slabVirial_;
+};
+
+}  // namespace hemo::forces

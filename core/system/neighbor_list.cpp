@@ -1,0 +1,179 @@
+#include "core/system/neighbor_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/base/error.hpp"
+
+namespace hemo::system {
+
+namespace {
+// The distinct neighbour offsets along one axis of n cells (no cell visited twice).
+std::vector<int> axisOffsets(int n, bool periodic) {
+  if (n == 1) return {0};
+  if (n == 2 && periodic) return {0, 1};
+  return {-1, 0, 1};
+}
+}  // namespace
+
+void NeighborList::build(const Box& box, Particles& p, double cutoff, double skin, int threads) {
+  const char* axisName = "xyz";
+  if (!(cutoff > 0)) fail("neighbour list: cutoff must be positive, got ", cutoff);
+  if (skin < 0) fail("neighbour list: skin must not be negative, got ", skin);
+  for (int a = 0; a < 3; ++a)
+    if (box.periodic(a) && box.length(a) < 2 * cutoff)
+      fail("box length ", box.length(a), " along ", axisName[a],
+           " is shorter than twice the interaction cutoff ", cutoff,
+           " on a periodic axis: make the box at least ", 2 * cutoff, " long there");
+  cutoff_ = cutoff;
+  skin_ = skin;
+  const double reach = cutoff + skin, reach2 = reach * reach;
+  threshold2_ = 0.25 * skin * skin * (1 - 1e-4);
+  const size_t n = p.size();
+
+  // wrap into the box (the integrator lets positions drift out between builds)
+  for (size_t i = 0; i < n; ++i)
+    for (int a = 0; a < 3; ++a) box.wrap(a, p.pos[3 * i + a], p.image[3 * i + a]);
+
+  // cells of at least `reach` per axis; the slab axis is the one with the most cells
+  std::array<double, 3> inverseCell;
+  for (int a = 0; a < 3; ++a) {
+    cells_[a] = std::max(1, static_cast<int>(std::floor(box.length(a) / reach)));
+    inverseCell[a] = cells_[a] / box.length(a);
+  }
+  int axisA = 2;
+  for (int a : {1, 0})
+    if (cells_[a] > cells_[axisA]) axisA = a;
+  const int axisB = (axisA + 1) % 3, axisC = (axisA + 2) % 3;
+  const int nA = cells_[axisA], nB = cells_[axisB], nC = cells_[axisC];
+  const size_t cellCount = size_t(nA) * nB * nC;
+  auto cellCoord = [&](size_t i, int a) {
+    int c = static_cast<int>(p.pos[3 * i + a] * inverseCell[a]);
+    return std::clamp(c, 0, cells_[a] - 1);
+  };
+
+  // counting sort by cell (stable, so the order is a pure function of the previous one)
+  std::vector<uint32_t> cellOf(n);
+  cellStart_.assign(cellCount + 1, 0);
+  for (size_t i = 0; i < n; ++i) {
+    size_t c = (size_t(cellCoord(i, axisA)) * nB + cellCoord(i, axisB)) * nC + cellCoord(i, axisC);
+    cellOf[i] = static_cast<uint32_t>(c);
+    ++cellStart_[c + 1];
+  }
+  for (size_t c = 0; c < cellCount; ++c) cellStart_[c + 1] += cellStart_[c];
+  order_.resize(n);
+  {
+    std::vector<uint32_t> fill(cellStart_.begin(), cellStart_.end() - 1);
+    for (size_t i = 0; i < n; ++i) order_[fill[cellOf[i]]++] = static_cast<uint32_t>(i);
+  }
+  std::vector<uint32_t>().swap(cellOf);
+  p.permute(order_);
+
+  // slabs: one plane each, an even count (the last takes two planes when nA is odd)
+  const int slabCount = (nA == 1) ? 1 : (nA % 2 == 0 ? nA : nA - 1);
+  std::vector<int> slabOfPlane(nA);
+  for (int plane = 0; plane < nA; ++plane) slabOfPlane[plane] = std::min(plane, slabCount - 1);
+  slabs_.resize(slabCount);
+  for (int s = 0; s < slabCount; ++s) {
+    int firstPlane = s, endPlane = (s == slabCount - 1) ? nA : s + 1;
+    slabs_[s].begin = cellStart_[size_t(firstPlane) * nB * nC];
+    slabs_[s].end = cellStart_[size_t(endPlane) * nB * nC];
+  }
+
+  const std::vector<int> offA = axisOffsets(nA, box.periodic(axisA));
+  const std::vector<int> offB = axisOffsets(nB, box.periodic(axisB));
+  const std::vector<int> offC = axisOffsets(nC, box.periodic(axisC));
+  const double expectedPairs = double(n) * n / box.volume() * 4.18879 * reach2 * reach / 2;
+
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+  for (int s = 0; s < slabCount; ++s) {
+    Slab& slab = slabs_[s];
+    slab.rowStart.assign(slab.end - slab.begin + 1, 0);
+    slab.neighbors.clear();
+    slab.neighbors.reserve(static_cast<size_t>(expectedPairs / slabCount * 1.1) + 16);
+    int firstPlane = s, endPlane = (s == slabCount - 1) ? nA : s + 1;
+    for (int pa = firstPlane; pa < endPlane; ++pa)
+      for (int pb = 0; pb < nB; ++pb)
+        for (int pc = 0; pc < nC; ++pc) {
+          const size_t c = (size_t(pa) * nB + pb) * nC + pc;
+          // the distinct neighbour cells of c, with the slab each lies in
+          size_t nbCell[27];
+          int nbSlab[27], nbCount = 0;
+          for (int da : offA) {
+            int qa = pa + da;
+            if (qa < 0 || qa >= nA) {
+              if (!box.periodic(axisA)) continue;
+              qa = (qa + nA) % nA;
+            }
+            for (int db : offB) {
+              int qb = pb + db;
+              if (qb < 0 || qb >= nB) {
+                if (!box.periodic(axisB)) continue;
+                qb = (qb + nB) % nB;
+              }
+              for (int dc : offC) {
+                int qc = pc + dc;
+                if (qc < 0 || qc >= nC) {
+                  if (!box.periodic(axisC)) continue;
+                  qc = (qc + nC) % nC;
+                }
+                nbCell[nbCount] = (size_t(qa) * nB + qb) * nC + qc;
+                nbSlab[nbCount++] = slabOfPlane[qa];
+              }
+            }
+          }
+          for (uint32_t i = cellStart_[c]; i < cellStart_[c + 1]; ++i) {
+            const double xi = p.pos[3 * i], yi = p.pos[3 * i + 1], zi = p.pos[3 * i + 2];
+            for (int q = 0; q < nbCount; ++q) {
+              // ownership: same slab -> lower index; else the slab just below (mod wrap)
+              const int sj = nbSlab[q];
+              bool sameSlab = sj == s;
+              if (!sameSlab) {
+                bool owner = slabCount == 2 ? (s == 0) : (sj == (s + 1) % slabCount);
+                if (!owner) continue;
+              }
+              const uint32_t jBegin = sameSlab ? std::max(cellStart_[nbCell[q]], i + 1)
+                                               : cellStart_[nbCell[q]];
+              for (uint32_t j = jBegin; j < cellStart_[nbCell[q] + 1]; ++j) {
+                double dx = box.minimumImage(0, p.pos[3 * j] - xi);
+                double dy = box.minimumImage(1, p.pos[3 * j + 1] - yi);
+                double dz = box.minimumImage(2, p.pos[3 * j + 2] - zi);
+                if (dx * dx + dy * dy + dz * dz < reach2) slab.neighbors.push_back(j);
+              }
+            }
+            slab.rowStart[i - slab.begin + 1] = static_cast<uint32_t>(slab.neighbors.size());
+          }
+        }
+  }
+
+  reference_.resize(3 * n);
+  for (size_t k = 0; k < 3 * n; ++k) reference_[k] = static_cast<float>(p.pos[k]);
+  built_ = true;
+  ++builds_;
+}
+
+bool NeighborList::needsRebuild(const Particles& p) const {
+  if (!built_ || reference_.size() != p.pos.size()) return true;
+  for (size_t i = 0; i < p.size(); ++i) {
+    double dx = p.pos[3 * i] - reference_[3 * i], dy = p.pos[3 * i + 1] - reference_[3 * i + 1],
+           dz = p.pos[3 * i + 2] - reference_[3 * i + 2];
+    if (dx * dx + dy * dy + dz * dz > threshold2_) return true;
+  }
+  return false;
+}
+
+size_t NeighborList::pairCount() const {
+  size_t total = 0;
+  for (const Slab& s : slabs_) total += s.neighbors.size();
+  return total;
+}
+
+size_t NeighborList::memoryBytes() const {
+  size_t bytes = reference_.capacity() * sizeof(float) + cellStart_.capacity() * 4 +
+                 order_.capacity() * 4;
+  for (const Slab& s : slabs_) bytes += (s.rowStart.capacity() + s.neighbors.capacity()) * 4;
+  return bytes;
+}
+
+}  // namespace hemo::system
+

@@ -1,0 +1,67 @@
+#pragma once
+// Cell-list neighbour search with a Verlet skin. At each build the particles are re-sorted by
+// cell (locality), and every pair closer than cutoff + skin is stored once (a half list).
+//
+// Pairs are grouped in slabs of cell planes along the axis with the most cells. A pair is
+// stored with the slab of its lower plane (mod the periodic wrap), so a slab's pairs touch only
+// its own particles and those of the next slab. Processing even slabs, then odd slabs, lets
+// threads add forces without atomics or private buffers, and since the slabs depend only on
+// the box, the summation order (and so the trajectory) is the same for any thread count.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "core/system/box.hpp"
+#include "core/system/particles.hpp"
+
+namespace hemo::system {
+
+class NeighborList {
+ public:
+  struct Slab {
+    uint32_t begin = 0, end = 0;     // particle index range
+    std::vector<uint32_t> rowStart;  // (end - begin + 1) offsets into neighbors
+    std::vector<uint32_t> neighbors;
+  };
+
+  // Wraps positions into the box, re-sorts particles by cell and builds the list. Throws if a
+  // periodic axis is shorter than twice the cutoff (the nearest image would not be unique).
+  void build(const Box& box, Particles& particles, double cutoff, double skin, int threads);
+
+  // True when some particle moved more than skin/2 since the last build (or never built).
+  bool needsRebuild(const Particles& particles) const;
+  // Squared displacement beyond which a rebuild is due (used by the integrator's own check).
+  double rebuildThreshold2() const { return threshold2_; }
+  const std::vector<float>& reference() const { return reference_; }
+
+  bool built() const { return built_; }
+  void invalidate() { built_ = false; }
+  double cutoff() const { return cutoff_; }
+  double skin() const { return skin_; }
+  const std::vector<Slab>& slabs() const { return slabs_; }
+  size_t pairCount() const;
+  long long buildCount() const { return builds_; }
+  const std::array<int, 3>& cellsPerAxis() const { return cells_; }
+  size_t memoryBytes() const;
+
+  // Calls f(i, j) for every stored pair, sequentially (for tests and analysis).
+  template <typename F>
+  void forEachPair(F&& f) const {
+    for (const Slab& s : slabs_)
+      for (uint32_t i = s.begin; i < s.end; ++i)
+        for (uint32_t k = s.rowStart[i - s.begin]; k < s.rowStart[i - s.begin + 1]; ++k)
+          f(i, s.neighbors[k]);
+  }
+
+ private:
+  double cutoff_ = 0, skin_ = 0, threshold2_ = 0;
+  bool built_ = false;
+  long long builds_ = 0;
+  std::array<int, 3> cells_{1, 1, 1};
+  std::vector<Slab> slabs_;
+  std::vector<float> reference_;  // 3N positions at the last build
+  std::vector<uint32_t> cellStart_;
+  std::vector<uint32_t> order_;
+};
+
+}  // namespace hemo::system

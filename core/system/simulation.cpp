@@ -1,0 +1,464 @@
+#include "core/system/simulation.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "core/base/error.hpp"
+#include "core/base/rng.hpp"
+
+namespace hemo::system {
+
+Stage stageFromName(const std::string& name) {
+  if (name == "before_forces") return Stage::BeforeForces;
+  if (name == "after_forces") return Stage::AfterForces;
+  if (name == "end_of_step") return Stage::EndOfStep;
+  fail("unknown stage '", name, "' (stages: before_forces, after_forces, end_of_step)");
+}
+
+const char* stageName(Stage s) {
+  switch (s) {
+    case Stage::BeforeForces: return "before_forces";
+    case Stage::AfterForces: return "after_forces";
+    default: return "end_of_step";
+  }
+}
+
+Simulation::Simulation(Params p) {
+  if (p.context().empty()) p.setContext("Simulation");
+  std::vector<double> L = p.numbers("box", 3);
+  std::vector<bool> periodic = p.booleans("periodic", 3, {true, true, true});
+  box_ = Box({L[0], L[1], L[2]}, {periodic[0], periodic[1], periodic[2]});
+  dt_ = p.number("dt", 0.01);
+  if (!(dt_ > 0) || !std::isfinite(dt_)) fail("Simulation: dt must be a positive number, got ", dt_);
+  long long seed = p.integer("seed", 1);
+  if (seed < 0) fail("Simulation: seed must not be negative, got ", seed);
+  seed_ = static_cast<uint64_t>(seed);
+  long long threads = p.integer("threads", omp_get_max_threads());
+  if (threads < 1 || threads > 1024) fail("Simulation: threads must be between 1 and 1024, got ", threads);
+  threads_ = static_cast<int>(threads);
+  lambda_ = p.number("lambda", 0.5);
+  if (!(lambda_ >= 0 && lambda_ <= 1)) fail("Simulation: lambda must be in [0, 1], got ", lambda_);
+  skin_ = p.number("skin", 0.3);
+  if (!(skin_ >= 0) || !std::isfinite(skin_)) fail("Simulation: skin must be >= 0, got ", skin_);
+  maxDisplacement_ = p.number("max_displacement", 0.5);
+  if (!(maxDisplacement_ > 0)) fail("Simulation: max_displacement must be > 0, got ", maxDisplacement_);
+  p.checkAllUsed();
+}
+
+// ---------------------------------------------------------------- set-up
+
+int Simulation::addSpecies(const std::string& name, double mass) {
+  if (name.empty()) fail("add_species: name must not be empty");
+  if (findSpecies(name) >= 0) fail("add_species: a species named '", name, "' exists already");
+  if (!(mass > 0) || !std::isfinite(mass)) fail("add_species: mass must be > 0, got ", mass);
+  if (species_.size() >= 255) fail("add_species: at most 255 species");
+  species_.push_back({name, mass});
+  bodyForce_.push_back({0, 0, 0});
+  if (dpd_) dpd_->resize(speciesCount());
+  return speciesCount() - 1;
+}
+
+int Simulation::findSpecies(const std::string& name) const {
+  for (size_t s = 0; s < species_.size(); ++s)
+    if (species_[s].name == name) return static_cast<int>(s);
+  return -1;
+}
+
+void Simulation::checkSpecies(int s, const char* what) const {
+  if (s < -1 || s >= speciesCount()) fail(what, ": no species with index ", s);
+}
+
+void Simulation::fill(int s, Params p) {
+  if (p.context().empty()) p.setContext("fill");
+  checkSpecies(s, "fill");
+  if (s < 0) fail("fill: a species is required");
+  // read every key first, so that a misspelt one is the error reported
+  bool hasDensity = p.has("density"), hasCount = p.has("count");
+  double density = p.number("density", 0.0);
+  long long n = p.integer("count", 0);
+  double kBT = p.has("kBT") ? p.number("kBT") : -1;
+  p.accept("kBT");
+  p.checkAllUsed();
+  if (hasDensity == hasCount) fail("fill: give exactly one of 'density' or 'count'");
+  if (hasDensity) {
+    if (!(density >= 0) || !std::isfinite(density)) fail("fill: density must be >= 0, got ", density);
+    n = std::llround(density * box_.volume());
+  }
+  if (n < 0) fail("fill: count must not be negative, got ", n);
+  if (!p.has("kBT")) fail("fill: missing required key 'kBT'");
+  if (!(kBT >= 0) || !std::isfinite(kBT)) fail("fill: kBT must be >= 0, got ", kBT);
+  if (n + double(particles_.size()) > 4.0e9) fail("fill: too many particles (", n, ")");
+
+  std::mt19937_64 gen(mix64(seed_ ^ mix64(0x5eedULL + uint64_t(++fills_))));
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  std::normal_distribution<double> normal(0.0, std::sqrt(kBT / species_[s].mass));
+  std::vector<double> x(3 * n), v(3 * n);
+  double mean[3] = {0, 0, 0};
+  for (long long i = 0; i < n; ++i)
+    for (int a = 0; a < 3; ++a) {
+      x[3 * i + a] = uniform(gen) * box_.length(a);
+      v[3 * i + a] = normal(gen);
+      mean[a] += v[3 * i + a];
+    }
+  if (n > 1)
+    for (long long i = 0; i < n; ++i)
+      for (int a = 0; a < 3; ++a) v[3 * i + a] -= mean[a] / n;
+  addParticles(s, x, v);
+}
+
+void Simulation::addParticles(int s, const std::vector<double>& x, const std::vector<double>& v) {
+  checkSpecies(s, "add_particles");
+  if (x.size() % 3 || v.size() != x.size())
+    fail("add_particles: need 3 position and 3 velocity values per particle");
+  const size_t n = x.size() / 3, first = particles_.size();
+  for (size_t i = 0; i < n; ++i)
+    for (int a = 0; a < 3; ++a) {
+      if (!std::isfinite(x[3 * i + a]) || !std::isfinite(v[3 * i + a]))
+        fail("add_particles: particle ", i + 1, " has a non-finite position or velocity");
+      if (!box_.periodic(a) && (x[3 * i + a] < 0 || x[3 * i + a] > box_.length(a)))
+        fail("add_particles: particle ", i + 1, " lies outside the box along the bounded axis ",
+             "xyz"[a]);
+    }
+  particles_.resize(first + n);
+  for (size_t i = 0; i < n; ++i) {
+    size_t k = first + i;
+    for (int a = 0; a < 3; ++a) {
+      particles_.pos[3 * k + a] = x[3 * i + a];
+      particles_.vel[3 * k + a] = v[3 * i + a];
+      particles_.force[3 * k + a] = 0;
+      particles_.image[3 * k + a] = 0;
+      box_.wrap(a, particles_.pos[3 * k + a], particles_.image[3 * k + a]);
+    }
+    particles_.species[k] = static_cast<uint8_t>(s);
+    particles_.id[k] = nextId_++;
+  }
+  particles_.reindex();
+  invalidate();
+}
+
+forces::DpdForce& Simulation::dpd() {
+  if (!dpd_) {
+    auto f = std::make_unique<forces::DpdForce>(speciesCount());
+    dpd_ = f.get();
+    forces_.push_back(std::move(f));
+  }
+  invalidate();
+  return *dpd_;
+}
+
+void Simulation::addForce(std::unique_ptr<forces::Force> force) {
+  forces_.push_back(std::move(force));
+  invalidate();
+}
+
+void Simulation::setBodyForce(int s, std::array<double, 3> f) {
+  checkSpecies(s, "body_force");
+  for (double c : f)
+    if (!std::isfinite(c)) fail("body_force: components must be finite numbers");
+  bodyForce_[s] = f;
+  invalidate();
+}
+
+std::array<double, 3> Simulation::bodyForce(int s) const {
+  checkSpecies(s, "body_force");
+  return bodyForce_[s];
+}
+
+// ---------------------------------------------------------------- hooks
+
+int Simulation::addHook(Stage stage, long every, Hook hook) {
+  if (every < 1) fail("every: the period must be a positive number of steps, got ", every);
+  hooks_.push_back({nextHookId_, stage, every, std::move(hook)});
+  return nextHookId_++;
+}
+
+bool Simulation::removeHook(int id) {
+  for (auto& h : hooks_)
+    if (h.id == id && !h.removed) {
+      h.removed = true;
+      if (!inHooks_)
+        hooks_.erase(std::remove_if(hooks_.begin(), hooks_.end(), [](auto& e) { return e.removed; }),
+                     hooks_.end());
+      return true;
+    }
+  return false;
+}
+
+void Simulation::runHooks(Stage stage) {
+  if (hooks_.empty()) return;
+  struct Guard {
+    Simulation& s;
+    bool previous;
+    ~Guard() {
+      s.inHooks_ = previous;
+      if (!previous)
+        s.hooks_.erase(std::remove_if(s.hooks_.begin(), s.hooks_.end(),
+                                      [](auto& e) { return e.removed; }),
+                       s.hooks_.end());
+    }
+  } guard{*this, inHooks_};
+  inHooks_ = true;
+  const size_t n = hooks_.size();  // hooks added during this pass wait for the next one
+  for (size_t k = 0; k < n; ++k) {
+    if (hooks_[k].removed || hooks_[k].stage != stage || step_ % hooks_[k].every != 0) continue;
+    Hook hook = hooks_[k].hook;  // a copy: the hook may add hooks and reallocate the list
+    hook(*this);
+  }
+}
+
+// ---------------------------------------------------------------- running
+
+double Simulation::pairCutoff() const {
+  double rc = 0;
+  for (const auto& f : forces_) rc = std::max(rc, f->cutoff());
+  return rc;
+}
+
+void Simulation::invalidate() {
+  forcesValid_ = false;
+  neighbors_.invalidate();
+}
+
+void Simulation::rebuildNeighbors() {
+  double rc = pairCutoff();
+  if (rc > 0) neighbors_.build(box_, particles_, rc, skin_, threads_);
+}
+
+void Simulation::computeForces(uint64_t noiseStep) {
+  const size_t n = particles_.size();
+  double* f = particles_.force.data();
+  const uint8_t* sp = particles_.species.data();
+  const auto* body = bodyForce_.data();
+#pragma omp parallel for schedule(static) num_threads(threads_)
+  for (size_t i = 0; i < n; ++i) {
+    f[3 * i] = body[sp[i]][0];
+    f[3 * i + 1] = body[sp[i]][1];
+    f[3 * i + 2] = body[sp[i]][2];
+  }
+  forces::ForceContext ctx{box_, particles_, neighbors_, stepKey(seed_, noiseStep), dt_, threads_};
+  for (auto& force : forces_) force->compute(ctx);
+  energy_ = ctx.energy;
+  virial_ = ctx.virial;
+  forcesValid_ = true;
+}
+
+void Simulation::prepare() {
+  if (!neighbors_.built()) rebuildNeighbors();
+  if (!forcesValid_) computeForces(static_cast<uint64_t>(step_));
+}
+
+void Simulation::run(long steps, const RunControl& control) {
+  if (steps < 0) fail("run: the number of steps must not be negative, got ", steps);
+  const size_t n = particles_.size();
+  std::vector<double> inverseMass(species_.size());
+  for (size_t s = 0; s < species_.size(); ++s) inverseMass[s] = 1 / species_[s].mass;
+  const bool modified = lambda_ != 0.5;
+  if (modified) particles_.velHalf.resize(3 * n);
+  const double h = 0.5 * dt_, ldt = lambda_ * dt_, dt = dt_;
+  const double limit2 = maxDisplacement_ * maxDisplacement_ / (dt_ * dt_);
+
+  for (long done = 0; done < steps; ++done) {
+    if (control.interrupt && control.interrupt->load())
+      throw Interrupted(message("run interrupted at step ", step_, " (", done, " of ", steps,
+                                " steps done); the simulation is intact"));
+    prepare();
+    double* x = particles_.pos.data();
+    double* v = particles_.vel.data();
+    double* vh = modified ? particles_.velHalf.data() : v;
+    const double* f = particles_.force.data();
+    const uint8_t* sp = particles_.species.data();
+    const float* ref = neighbors_.reference().data();
+    const bool check = neighbors_.built() && neighbors_.reference().size() == 3 * n;
+    const double threshold2 = neighbors_.rebuildThreshold2();
+    int rebuild = 0;
+
+    // modified velocity-Verlet (Groot & Warren): half kick, drift, predicted velocity
+#pragma omp parallel for schedule(static) reduction(| : rebuild) num_threads(threads_)
+    for (size_t i = 0; i < n; ++i) {
+      const double im = inverseMass[sp[i]];
+      double d2 = 0;
+      for (int a = 0; a < 3; ++a) {
+        const size_t k = 3 * i + a;
+        const double vOld = v[k];
+        vh[k] = vOld + h * f[k] * im;
+        if (modified) v[k] = vOld + ldt * f[k] * im;
+        x[k] += dt * vh[k];
+        if (check) {
+          const double d = x[k] - ref[k];
+          d2 += d * d;
+        }
+      }
+      if (d2 > threshold2) rebuild = 1;
+    }
+    if (rebuild || !check) neighbors_.invalidate();
+
+    runHooks(Stage::BeforeForces);
+    if (!neighbors_.built()) rebuildNeighbors();
+    computeForces(static_cast<uint64_t>(step_ + 1));
+    runHooks(Stage::AfterForces);
+
+    // final half kick, and a watch for blow-ups
+    f = particles_.force.data();
+    x = particles_.pos.data();
+    v = particles_.vel.data();
+    vh = modified ? particles_.velHalf.data() : v;
+    sp = particles_.species.data();
+    size_t bad = n;
+#pragma omp parallel for schedule(static) reduction(min : bad) num_threads(threads_)
+    for (size_t i = 0; i < n; ++i) {
+      const double im = inverseMass[sp[i]];
+      double v2 = 0;
+      for (int a = 0; a < 3; ++a) {
+        const size_t k = 3 * i + a;
+        v[k] = vh[k] + h * f[k] * im;
+        v2 += v[k] * v[k];
+      }
+      if (!(v2 <= limit2) || !std::isfinite(x[3 * i] + x[3 * i + 1] + x[3 * i + 2])) bad = std::min(bad, i);
+    }
+    ++step_;
+    time_ += dt_;
+    if (bad < n) {
+      // name the worst particle: a non-finite one first, else the fastest
+      double worst = -1;
+      for (size_t i = 0; i < n; ++i) {
+        const double* vi = &v[3 * i];
+        double v2 = vi[0] * vi[0] + vi[1] * vi[1] + vi[2] * vi[2];
+        bool finite = std::isfinite(v2 + x[3 * i] + x[3 * i + 1] + x[3 * i + 2]);
+        double score = finite ? v2 : HUGE_VAL;
+        if (score > worst) {
+          worst = score;
+          bad = i;
+        }
+      }
+      const double* vb = &v[3 * bad];
+      double speed = std::sqrt(vb[0] * vb[0] + vb[1] * vb[1] + vb[2] * vb[2]);
+      const char* what = std::isfinite(speed) ? "a runaway velocity" : "a non-finite velocity or position";
+      fail("run stopped at step ", step_, ": particle ", particles_.id[bad], " (species '",
+           species_[particles_.species[bad]].name, "') has ", what, ", |v| = ", speed,
+           ", so |v| dt = ", speed * dt_, " exceeds max_displacement = ", maxDisplacement_,
+           "; reduce dt or check the forces");
+    }
+    runHooks(Stage::EndOfStep);
+    if (control.progress && control.progressEvery > 0 &&
+        ((done + 1) % control.progressEvery == 0 || done + 1 == steps))
+      control.progress(done + 1, steps);
+  }
+}
+
+// ---------------------------------------------------------------- state
+
+size_t Simulation::count(int s) const {
+  checkSpecies(s, "count");
+  if (s < 0) return particles_.size();
+  return static_cast<size_t>(std::count(particles_.species.begin(), particles_.species.end(), s));
+}
+
+std::vector<uint32_t> Simulation::indicesById(int s) const {
+  checkSpecies(s, "positions");
+  std::vector<uint32_t> out;
+  out.reserve(s < 0 ? particles_.size() : count(s));
+  for (uint32_t k : particles_.indexOfId)
+    if (k != UINT32_MAX && (s < 0 || particles_.species[k] == s)) out.push_back(k);
+  return out;
+}
+
+std::vector<double> Simulation::positions(int s, bool unwrapped) const {
+  std::vector<uint32_t> idx = indicesById(s);
+  std::vector<double> out(3 * idx.size());
+  for (size_t i = 0; i < idx.size(); ++i)
+    for (int a = 0; a < 3; ++a) {
+      double x = particles_.pos[3 * size_t(idx[i]) + a];
+      int image = particles_.image[3 * size_t(idx[i]) + a];
+      if (unwrapped) {
+        x += image * box_.length(a);
+      } else {
+        box_.wrap(a, x, image);
+      }
+      out[3 * i + a] = x;
+    }
+  return out;
+}
+
+std::vector<double> Simulation::velocities(int s) const {
+  std::vector<uint32_t> idx = indicesById(s);
+  std::vector<double> out(3 * idx.size());
+  for (size_t i = 0; i < idx.size(); ++i)
+    for (int a = 0; a < 3; ++a) out[3 * i + a] = particles_.vel[3 * size_t(idx[i]) + a];
+  return out;
+}
+
+std::vector<uint32_t> Simulation::ids(int s) const {
+  std::vector<uint32_t> idx = indicesById(s), out(idx.size());
+  for (size_t i = 0; i < idx.size(); ++i) out[i] = particles_.id[idx[i]];
+  return out;
+}
+
+void Simulation::setPositions(int s, const std::vector<double>& xyz) {
+  std::vector<uint32_t> idx = indicesById(s);
+  if (xyz.size() != 3 * idx.size())
+    fail("set_positions: expected ", idx.size(), " positions, got ", xyz.size() / 3);
+  for (size_t i = 0; i < idx.size(); ++i)
+    for (int a = 0; a < 3; ++a) {
+      double x = xyz[3 * i + a];
+      if (!std::isfinite(x)) fail("set_positions: position ", i + 1, " is not finite");
+      if (!box_.periodic(a) && (x < 0 || x > box_.length(a)))
+        fail("set_positions: position ", i + 1, " lies outside the box along the bounded axis ", "xyz"[a]);
+      particles_.pos[3 * size_t(idx[i]) + a] = x;
+      particles_.image[3 * size_t(idx[i]) + a] = 0;
+      box_.wrap(a, particles_.pos[3 * size_t(idx[i]) + a], particles_.image[3 * size_t(idx[i]) + a]);
+    }
+  invalidate();
+}
+
+void Simulation::setVelocities(int s, const std::vector<double>& xyz) {
+  std::vector<uint32_t> idx = indicesById(s);
+  if (xyz.size() != 3 * idx.size())
+    fail("set_velocities: expected ", idx.size(), " velocities, got ", xyz.size() / 3);
+  for (size_t i = 0; i < idx.size(); ++i)
+    for (int a = 0; a < 3; ++a) {
+      if (!std::isfinite(xyz[3 * i + a])) fail("set_velocities: velocity ", i + 1, " is not finite");
+      particles_.vel[3 * size_t(idx[i]) + a] = xyz[3 * i + a];
+    }
+  invalidate();
+}
+
+// ---------------------------------------------------------------- observables
+
+double Simulation::kineticEnergy(int s) const {
+  checkSpecies(s, "kinetic_energy");
+  double e = 0;
+  for (size_t i = 0; i < particles_.size(); ++i) {
+    if (s >= 0 && particles_.species[i] != s) continue;
+    const double* v = &particles_.vel[3 * i];
+    e += 0.5 * species_[particles_.species[i]].mass * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  }
+  return e;
+}
+
+double Simulation::temperature(int s) const {
+  size_t n = count(s);
+  if (n == 0) return 0;
+  bool allPeriodic = box_.periodic(0) && box_.periodic(1) && box_.periodic(2);
+  double dof = (s < 0 && allPeriodic && n > 1) ? 3.0 * n - 3 : 3.0 * n;
+  return 2 * kineticEnergy(s) / dof;
+}
+
+double Simulation::pressure() const {
+  return (2 * kineticEnergy() + virial_) / (3 * box_.volume());
+}
+
+std::array<double, 3> Simulation::momentum(int s) const {
+  checkSpecies(s, "momentum");
+  std::array<double, 3> p{0, 0, 0};
+  for (size_t i = 0; i < particles_.size(); ++i) {
+    if (s >= 0 && particles_.species[i] != s) continue;
+    double m = species_[particles_.species[i]].mass;
+    for (int a = 0; a < 3; ++a) p[a] += m * particles_.vel[3 * i + a];
+  }
+  return p;
+}
+
+}  // namespace hemo::system

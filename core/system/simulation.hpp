@@ -1,0 +1,138 @@
+#pragma once
+// The simulation: box, species, particles, forces, the integrator and the run loop with its
+// named stages. Everything that happens during a run plugs into a stage with a period.
+#include <array>
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/base/params.hpp"
+#include "core/forces/force.hpp"
+#include "core/forces/pair/dpd.hpp"
+#include "core/system/box.hpp"
+#include "core/system/neighbor_list.hpp"
+#include "core/system/particles.hpp"
+
+namespace hemo::system {
+
+// The stages of one step, in the order they run.
+enum class Stage { BeforeForces, AfterForces, EndOfStep };
+Stage stageFromName(const std::string& name);
+const char* stageName(Stage s);
+
+class Simulation {
+ public:
+  using Hook = std::function<void(Simulation&)>;
+
+  // Keys: box, periodic, dt, seed, threads, lambda, skin, max_displacement.
+  explicit Simulation(Params params);
+
+  // --- set-up
+  int addSpecies(const std::string& name, double mass);
+  int speciesCount() const { return static_cast<int>(species_.size()); }
+  const Species& species(int s) const { return species_.at(s); }
+  int findSpecies(const std::string& name) const;  // -1 if none
+  // Random positions in the box, Maxwell velocities at kBT (net momentum of the new particles
+  // removed). Keys: density or count, kBT.
+  void fill(int species, Params params);
+  // Appends particles with given positions and velocities (3 values each).
+  void addParticles(int species, const std::vector<double>& positions,
+                    const std::vector<double>& velocities);
+  forces::DpdForce& dpd();
+  void addForce(std::unique_ptr<forces::Force> force);
+  void setBodyForce(int species, std::array<double, 3> f);
+  std::array<double, 3> bodyForce(int species) const;
+
+  // --- hooks
+  int addHook(Stage stage, long every, Hook hook);
+  bool removeHook(int id);
+
+  // --- running
+  struct RunControl {
+    const std::atomic<bool>* interrupt = nullptr;   // stop at the next step when set
+    std::function<void(long done, long total)> progress;  // called every progressEvery steps
+    long progressEvery = 0;
+  };
+  void run(long steps, const RunControl& control);
+  void run(long steps) { run(steps, RunControl{}); }
+  // Makes forces (and the neighbour list) current for the present state; run() does it too.
+  void prepare();
+  // Marks the state changed by hand: forces and neighbour list are recomputed before the next
+  // step.
+  void invalidate();
+
+  // --- state
+  long step() const { return step_; }
+  double time() const { return time_; }
+  double dt() const { return dt_; }
+  uint64_t seed() const { return seed_; }
+  int threads() const { return threads_; }
+  double lambda() const { return lambda_; }
+  double skin() const { return skin_; }
+  const Box& box() const { return box_; }
+  Particles& particles() { return particles_; }
+  const Particles& particles() const { return particles_; }
+  const NeighborList& neighborList() const { return neighbors_; }
+  size_t count() const { return particles_.size(); }
+  size_t count(int species) const;
+
+  // Positions (wrapped), unwrapped positions and velocities of a species (or all, -1),
+  // ordered by particle id, 3 values per particle.
+  std::vector<double> positions(int species, bool unwrapped = false) const;
+  std::vector<double> velocities(int species) const;
+  std::vector<uint32_t> ids(int species) const;
+  void setPositions(int species, const std::vector<double>& xyz);
+  void setVelocities(int species, const std::vector<double>& xyz);
+
+  // --- observables
+  double kineticEnergy(int species = -1) const;
+  // Kinetic temperature: sum m v^2 / dof, dof = 3N - 3 for all particles with every axis
+  // periodic (momentum conserved), 3N otherwise or per species.
+  double temperature(int species = -1) const;
+  // Virial pressure (sum m v^2 + sum_pairs r_ij . F_ij) / (3V), all pair forces included.
+  double pressure() const;
+  std::array<double, 3> momentum(int species = -1) const;
+  double potentialEnergy() const { return energy_; }
+  double virial() const { return virial_; }
+
+ private:
+  struct HookEntry {
+    int id;
+    Stage stage;
+    long every;
+    Hook hook;
+    bool removed = false;
+  };
+  void runHooks(Stage stage);
+  void computeForces(uint64_t noiseStep);
+  void rebuildNeighbors();
+  double pairCutoff() const;
+  void checkSpecies(int s, const char* what) const;
+  std::vector<uint32_t> indicesById(int species) const;
+
+  Box box_;
+  double dt_ = 0.01, lambda_ = 0.5, skin_ = 0.3, maxDisplacement_ = 0.5;
+  uint64_t seed_ = 1;
+  int threads_ = 1;
+  long step_ = 0;
+  double time_ = 0;
+  long fills_ = 0;
+  uint32_t nextId_ = 0;
+
+  std::vector<Species> species_;
+  std::vector<std::array<double, 3>> bodyForce_;
+  Particles particles_;
+  NeighborList neighbors_;
+  forces::DpdForce* dpd_ = nullptr;
+  std::vector<std::unique_ptr<forces::Force>> forces_;
+  bool forcesValid_ = false;
+  double energy_ = 0, virial_ = 0;
+
+  std::vector<HookEntry> hooks_;
+  int nextHookId_ = 1;
+  bool inHooks_ = false;
+};
+
+}  // namespace hemo::system

@@ -1,0 +1,36 @@
+# C++ unit tests (doctest): one ctest entry per source file, so ctest -j runs them side by side.
+file(GLOB CORE_TEST_SOURCES CONFIGURE_DEPENDS core/test_*.cpp)
+add_executable(core_tests doctest_main.cpp ${CORE_TEST_SOURCES})
+target_include_directories(core_tests PRIVATE ${DOCTEST_INCLUDE_DIR})
+target_link_libraries(core_tests PRIVATE hemodpd_core hemodpd_io)
+foreach(src ${CORE_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_test(NAME core.${name} COMMAND core_tests --source-file=*${name}.cpp --no-version)
+endforeach()
+
+# Short physics checks against reference numbers.
+file(GLOB VALIDATION_SOURCES CONFIGURE_DEPENDS validation/test_*.cpp)
+add_executable(validation_tests doctest_main.cpp ${VALIDATION_SOURCES})
+target_include_directories(validation_tests PRIVATE ${DOCTEST_INCLUDE_DIR})
+target_link_libraries(validation_tests PRIVATE hemodpd_core)
+foreach(src ${VALIDATION_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_test(NAME validation.${name} COMMAND validation_tests --source-file=*${name}.cpp --no-version)
+endforeach()
+
+# Lua tests: each script runs in the executable and fails by raising an error.
+file(GLOB LUA_TESTS CONFIGURE_DEPENDS bindings/test_*.lua)
+foreach(script ${LUA_TESTS})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME bindings.${name} COMMAND hemodpd ${script}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endforeach()
+# The REPL answers a piped session.
+add_test(NAME bindings.repl_piped
+         COMMAND ${CMAKE_COMMAND} -DHEMODPD=$<TARGET_FILE:hemodpd>
+                 -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/bindings/repl_session.txt
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/bindings/check_repl.cmake)
+
+# Benchmarks print figures; they are not tests and ctest does not run them.
+add_executable(bench_dpd benchmarks/bench_dpd.cpp)
+target_link_libraries(bench_dpd PRIVATE hemodpd_core)

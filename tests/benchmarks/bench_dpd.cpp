@@ -1,0 +1,107 @@
+// Benchmark: particle-steps per second of the Groot-Warren fluid (rho = 3, a = 25,
+// gamma = 4.5, kBT = 1, rc = 1, dt = 0.01, k = 1), the system of ../shared/tools/lammps-baseline,
+// and peak memory per particle. Each configuration runs in its own child process so that its
+// peak resident memory is its own.
+//
+//   bench_dpd                      # 32k and 256k particles, 1 and 2 threads, 1e6 memory
+//   bench_dpd N THREADS [STEPS] [REPEATS]
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "core/system/simulation.hpp"
+
+using hemo::Params;
+using hemo::system::Simulation;
+
+namespace {
+
+double residentMiB() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line))
+    if (line.rfind("VmRSS:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
+  return 0;
+}
+
+double peakMiB() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss / 1024.0;
+}
+
+void runOne(long n, int threads, long steps, int repeats) {
+  const double before = residentMiB();
+  const double L = std::cbrt(n / 3.0);
+  Params p;
+  p.set("box", std::vector<double>{L, L, L});
+  p.set("dt", 0.01);
+  p.set("seed", 7.0);
+  p.set("threads", double(threads));
+  Simulation sim(p);
+  int w = sim.addSpecies("water", 1);
+  Params fill;
+  fill.set("count", double(n));
+  fill.set("kBT", 1.0);
+  sim.fill(w, fill);
+  sim.dpd().set(w, w, hemo::forces::DpdCoefficients::make(25, 4.5, 1, 1, 1));
+  sim.run(200);  // warm-up: the random start relaxes, the list settles
+  std::vector<double> rates;
+  long builds0 = sim.neighborList().buildCount();
+  for (int r = 0; r < repeats; ++r) {
+    auto t0 = std::chrono::steady_clock::now();
+    sim.run(steps);
+    double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    rates.push_back(double(n) * steps / s);
+  }
+  std::sort(rates.begin(), rates.end());
+  double median = rates[rates.size() / 2];
+  double perStep = double(sim.neighborList().buildCount() - builds0) / (double(steps) * repeats);
+  std::printf(
+      "hemodpd particles: %ld threads: %d particle-steps/s: %.4g (median of %d x %ld steps, "
+      "min %.4g max %.4g)  ms/step: %.3f  list builds/step: %.3f  T: %.4f  P: %.3f  "
+      "peak bytes/particle: %.0f (%.0f above start)\n",
+      n, threads, median, repeats, steps, rates.front(), rates.back(), 1e3 * n / median,
+      perStep, sim.temperature(), sim.pressure(), peakMiB() * 1048576.0 / n,
+      (peakMiB() - before) * 1048576.0 / n);
+  std::fflush(stdout);
+}
+
+// Runs the configuration in a child process (for a clean peak-memory figure).
+void runChild(long n, int threads, long steps, int repeats) {
+  std::fflush(stdout);
+  pid_t pid = fork();
+  if (pid == 0) {
+    runOne(n, threads, steps, repeats);
+    std::fflush(stdout);
+    _exit(0);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc >= 3) {
+    long n = std::atol(argv[1]);
+    int threads = std::atoi(argv[2]);
+    long steps = argc > 3 ? std::atol(argv[3]) : 1000;
+    int repeats = argc > 4 ? std::atoi(argv[4]) : 3;
+    runChild(n, threads, steps, repeats);
+    return 0;
+  }
+  for (long n : {32000L, 256000L})
+    for (int threads : {1, 2}) runChild(n, threads, n > 100000 ? 200 : 1000, 3);
+  runChild(1000000, 2, 50, 1);
+  return 0;
+}

@@ -1,0 +1,78 @@
+-- The contract API of the foundation: build, fill, interact, call back, run, observe.
+local hd = require "hemodpd"
+
+local sim = hd.Simulation{ box = {8, 8, 8}, periodic = {true, true, true},
+                           dt = 0.01, seed = 7, threads = 2 }
+local water = sim:add_species{ name = "water", mass = 1 }
+sim:fill{ species = water, density = 3, kBT = 1 }
+sim:add_interaction("dpd", water, water, { a = 25, gamma = 4.5, kBT = 1, rc = 1, k = 1 })
+assert(sim:count() == 1536 and sim:count(water) == 1536, "count")
+assert(tostring(water):find("water"), "species tostring")
+assert(water.name == "water" and water.mass == 1, "species fields")
+assert(sim:species("water") == water, "species lookup")
+
+local seen = {}
+local h = sim:every(100, function(s)
+  seen[#seen + 1] = s.step
+  assert(s:temperature() > 0.5 and s:pressure() > 10)
+end)
+sim:run(300)
+assert(#seen == 3 and seen[1] == 100 and seen[3] == 300, "every: " .. table.concat(seen, ","))
+assert(sim.step == 300, "step")
+assert(math.abs(sim.time - 3.0) < 1e-9, "time")
+assert(h:remove() == true, "remove")
+sim:run(100)
+assert(#seen == 3, "a removed callback is not called")
+
+local px, py, pz = sim:momentum()
+assert(math.abs(px) < 1e-9 and math.abs(py) < 1e-9 and math.abs(pz) < 1e-9, "momentum")
+
+-- positions and velocities by id, written back unchanged
+local x, v = sim:positions(water), sim:velocities(water)
+assert(#x == 1536 and #x[1] == 3, "positions shape")
+for _, p in ipairs(x) do
+  for a = 1, 3 do assert(p[a] >= 0 and p[a] < 8, "wrapped") end
+end
+local ids = sim:ids(water)
+assert(ids[1] == 0 and ids[#ids] == 1535, "ordered by id")
+sim:set_positions(water, x)
+sim:set_velocities(water, v)
+local x2 = sim:positions(water)
+assert(x2[17][2] == x[17][2], "round trip")
+
+-- a particle moved by hand moves
+x[1] = {1.5, 2.5, 3.5}
+sim:set_positions(water, x)
+local x3 = sim:positions(water)
+assert(x3[1][1] == 1.5 and x3[1][3] == 3.5, "set_positions")
+
+-- observables
+local T = sim:temperature()
+assert(T > 0.9 and T < 1.1, "temperature " .. T)
+assert(sim:kinetic_energy() > 0 and sim:potential_energy() > 0)
+local g = sim:rdf{ a = water, rmax = 3, bins = 30 }
+assert(#g.r == 30 and #g.g == 30)
+assert(g.g[1] < 0.5 and math.abs(g.g[30] - 1) < 0.1, "rdf shape")
+local msd = sim:track_msd(water)
+sim:run(50)
+assert(msd:value() > 0 and math.abs(msd:elapsed() - 0.5) < 1e-9, "msd")
+
+-- body force per species and a second species
+local oil = sim:add_species{ name = "oil", mass = 2 }
+sim:add_particles(oil, {{1, 1, 1}, {2, 2, 2}}, {{0, 0, 0}, {0, 0, 0}})
+sim:add_interaction("dpd", water, oil, { a = 40, gamma = 4.5, kBT = 1 })
+sim:add_interaction("dpd", oil, oil, { a = 25, gamma = 4.5, kBT = 1 })
+sim:set_body_force(oil, {0.5, 0, 0})
+local fx, fy, fz = sim:body_force(oil)
+assert(fx == 0.5 and fy == 0 and fz == 0)
+sim:run(10)
+assert(sim:count(oil) == 2 and sim:count() == 1538)
+
+-- CSV output through a temporary file
+hd.write_csv("out_test_api/table.csv", {"r", "g"}, {{0.5, 1.25}, {1.0, 0.75}})
+local f = assert(io.open("out_test_api/table.csv"))
+local text = f:read("a")
+f:close()
+assert(text == "r,g\n0.5,1.25\n1,0.75\n", "csv: " .. text)
+assert(hd.versions():find("HDF5") and hd.versions():find("VTK"), "versions")
+print("api ok")

@@ -1,0 +1,85 @@
+-- Every misuse raises a Lua error whose message names the function and the problem.
+local hd = require "hemodpd"
+
+local function expect(pattern, f, ...)
+  local ok, err = pcall(f, ...)
+  assert(not ok, "expected an error matching '" .. pattern .. "', got none")
+  err = tostring(err)
+  assert(err:find(pattern, 1, true), "expected '" .. pattern .. "' in: " .. err)
+end
+
+local sim = hd.Simulation{ box = {6, 6, 6}, threads = 1 }
+local water = sim:add_species{ name = "water" }
+sim:fill{ species = water, count = 100, kBT = 1 }
+local other = hd.Simulation{ box = {6, 6, 6}, threads = 1 }
+local foreign = other:add_species{ name = "water" }
+
+local cases = {
+  { "Simulation: expected a table", function() return hd.Simulation(5) end },
+  { "missing required key 'box'", function() return hd.Simulation{} end },
+  { "unknown key 'sede' (accepted:", function() return hd.Simulation{ box = {5, 5, 5}, sede = 1 } end },
+  { "key 'box' must be a list of 3 numbers", function() return hd.Simulation{ box = {5, 5} } end },
+  { "box length along y must be a positive", function() return hd.Simulation{ box = {5, -5, 5} } end },
+  { "dt must be a positive", function() return hd.Simulation{ box = {5, 5, 5}, dt = -1 } end },
+  { "threads must be between", function() return hd.Simulation{ box = {5, 5, 5}, threads = 0 } end },
+  { "key 'seed' must be an integer", function() return hd.Simulation{ box = {5, 5, 5}, seed = 1.5 } end },
+  { "key 'dt' must be a number", function() return hd.Simulation{ box = {5, 5, 5}, dt = "x" } end },
+  { "Simulation:add_species: missing required key 'name'", function() return sim:add_species{} end },
+  { "exists already", function() return sim:add_species{ name = "water" } end },
+  { "mass must be > 0", function() return sim:add_species{ name = "x", mass = -1 } end },
+  { "Simulation:fill: unknown key 'densty'", function() sim:fill{ species = water, densty = 3, kBT = 1 } end },
+  { "give exactly one of 'density' or 'count'", function() sim:fill{ species = water, kBT = 1 } end },
+  { "count must not be negative", function() sim:fill{ species = water, count = -5, kBT = 1 } end },
+  { "missing required key 'kBT'", function() sim:fill{ species = water, count = 5 } end },
+  { "missing required key 'species'", function() sim:fill{ count = 5, kBT = 1 } end },
+  { "belongs to another simulation", function() sim:fill{ species = foreign, count = 5, kBT = 1 } end },
+  { "no species named 'air'", function() sim:count("air") end },
+  { "must be a species", function() sim:count(42) end },
+  { "unknown interaction 'lj' (known: dpd)", function() sim:add_interaction("lj", water, water, {}) end },
+  { "dpd: missing required key 'gamma'", function() sim:add_interaction("dpd", water, water, { a = 25, kBT = 1 }) end },
+  { "unknown key 'gama'", function() sim:add_interaction("dpd", water, water, { a = 25, gama = 4.5, gamma = 4.5, kBT = 1 }) end },
+  { "gamma must be >= 0", function() sim:add_interaction("dpd", water, water, { a = 25, gamma = -4.5, kBT = 1 }) end },
+  { "Simulation:run: the number of steps must not be negative", function() sim:run(-10) end },
+  { "must be an integer", function() sim:run(2.5) end },
+  { "must be an integer, got string", function() sim:run("ten") end },
+  { "unknown key 'progres'", function() sim:run(1, { progres = true }) end },
+  { "Simulation:every: the period must be a positive", function() sim:every(0, function() end) end },
+  { "argument #3 must be a function", function() sim:every(10, 5) end },
+  { "unknown stage 'before_force'", function() sim:every(10, function() end, "before_force") end },
+  { "expected 100 positions, got 2", function() sim:set_positions(water, {{1, 1, 1}, {2, 2, 2}}) end },
+  { "positions[1] must be a table", function() sim:set_positions(water, {5}) end },
+  { "positions[2][3] must be a number", function() sim:add_particles(water, {{1, 1, 1}, {1, 1, "z"}}) end },
+  { "must be a Simulation", function() sim.run(water, 5) end },
+  { "rdf: rmax 4 exceeds half the box length", function() sim:rdf{ rmax = 4 } end },
+  { "missing required key 'rmax'", function() sim:rdf{} end },
+  { "the force must be a table of 3 numbers", function() sim:set_body_force(water, {1, 2}) end },
+  { "write_csv: row 1 has 1 cells, the header has 2", function() hd.write_csv("out_misuse/x.csv", {"a", "b"}, {{1}}) end },
+}
+for _, case in ipairs(cases) do expect(case[1], case[2]) end
+
+-- the failed calls left the simulation usable and unchanged
+assert(sim:count() == 100)
+sim:add_interaction("dpd", water, water, { a = 25, gamma = 4.5, kBT = 1 })
+sim:run(5)
+
+-- a periodic box too small for the cutoff is reported when the run starts
+local tiny = hd.Simulation{ box = {1.5, 5, 5}, threads = 1 }
+local t = tiny:add_species{ name = "t" }
+tiny:fill{ species = t, count = 10, kBT = 1 }
+tiny:add_interaction("dpd", t, t, { a = 25, gamma = 4.5, kBT = 1 })
+expect("shorter than twice the interaction cutoff", function() tiny:run(1) end)
+
+-- an error inside a callback ends run with the callback's file:line
+local h = sim:every(2, function(s)
+  if s.step >= 10 then error("callback gave up") end
+end)
+local ok, err = pcall(sim.run, sim, 100)
+assert(not ok)
+assert(err:find("test_misuse.lua:%d+: callback gave up"), "callback position: " .. err)
+assert(sim.step == 10, "the run stopped at the failing step, got " .. sim.step)
+h:remove()
+-- a misuse inside a callback names the callback's line too
+sim:every(1, function(s) s:fill{ species = water, count = 1 } end)
+ok, err = pcall(sim.run, sim, 3)
+assert(not ok and err:find("test_misuse.lua:%d+: Simulation:fill: missing required key 'kBT'"), err)
+print(#cases .. " misuse cases ok")

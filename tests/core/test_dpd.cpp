@@ -1,0 +1,107 @@
+// DPD pair force (eq. 16-19) against hand-computed values, antisymmetry and the noise.
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "core/base/error.hpp"
+#include "core/base/rng.hpp"
+#include "core/system/simulation.hpp"
+
+using hemo::forces::DpdCoefficients;
+using hemo::system::Simulation;
+
+TEST_CASE("pair force magnitude by hand, k = 1 and k = 0.25") {
+  // a = 25, gamma = 4.5, kBT = 1, rc = 1 -> sigma = 3; r = 0.5, v.e = 1, xi = 0.7, dt = 0.01
+  double energy = 0;
+  auto c1 = DpdCoefficients::make(25, 4.5, 1, 1, 1);
+  CHECK(c1.sigma * c1.sigma == doctest::Approx(2 * 4.5 * 1));
+  // 25*0.5 - 4.5*0.25*1 + 3*0.5*0.7/0.1 = 12.5 - 1.125 + 10.5
+  CHECK(c1.force(0.5, 1.0, 0.7, 10.0, energy) == doctest::Approx(21.875));
+  CHECK(energy == doctest::Approx(0.5 * 25 * 1 * 0.25));  // U = a rc (1 - r/rc)^2 / 2
+
+  auto c4 = DpdCoefficients::make(25, 4.5, 1, 1, 0.25);
+  const double wR = std::pow(0.5, 0.25);
+  CHECK(c4.force(0.5, 1.0, 0.7, 10.0, energy) ==
+        doctest::Approx(12.5 - 4.5 * wR * wR + 3 * wR * 0.7 * 10));
+
+  // rc = 1.5, a = 4, gamma = 30, kBT = 0.0945 (the blood model's solvent), generic exponent
+  auto cb = DpdCoefficients::make(4, 30, 0.0945, 1.5, 0.3);
+  const double s = 1 - 0.9 / 1.5, w = std::pow(s, 0.3);
+  CHECK(cb.force(0.9, -0.2, -1.1, 1 / std::sqrt(0.005), energy) ==
+        doctest::Approx(4 * s + 30 * w * w * 0.2 - std::sqrt(2 * 30 * 0.0945) * w * 1.1 / std::sqrt(0.005)));
+}
+
+TEST_CASE("bad coefficients are rejected with the name of the parameter") {
+  CHECK_THROWS_WITH_AS(DpdCoefficients::make(25, -1, 1, 1, 1), doctest::Contains("gamma"), hemo::Error);
+  CHECK_THROWS_WITH_AS(DpdCoefficients::make(25, 4.5, 1, 0, 1), doctest::Contains("rc"), hemo::Error);
+  CHECK_THROWS_WITH_AS(DpdCoefficients::make(25, 4.5, 1, 1, 0), doctest::Contains("k"), hemo::Error);
+  hemo::Params p("dpd");
+  p.set("a", 25.0);
+  p.set("gamma", 4.5);
+  p.set("kBT", 1.0);
+  p.set("gama", 4.5);
+  CHECK_THROWS_WITH_AS(DpdCoefficients::fromParams(p), doctest::Contains("'gama'"), hemo::Error);
+}
+
+namespace {
+Simulation twoParticles(double a, double gamma, double kBT, double k) {
+  hemo::Params p;
+  p.set("box", std::vector<double>{5, 5, 5});
+  p.set("dt", 0.01);
+  p.set("seed", 11.0);
+  p.set("threads", 1.0);
+  Simulation sim(p);
+  int w = sim.addSpecies("w", 1);
+  // particle 0 near the upper x edge, particle 1 across the periodic boundary
+  sim.addParticles(w, {4.8, 1.0, 1.0, 0.2, 1.3, 0.8}, {0.3, -0.1, 0.2, -0.4, 0.5, 0.1});
+  sim.dpd().set(w, w, DpdCoefficients::make(a, gamma, kBT, 1, k));
+  sim.prepare();
+  return sim;
+}
+}  // namespace
+
+TEST_CASE("two particles across a periodic boundary: force by hand, equal and opposite") {
+  for (double k : {1.0, 0.25}) {
+    Simulation sim = twoParticles(25, 4.5, 1, k);
+    const auto& p = sim.particles();
+    size_t i = p.indexOfId[0], j = p.indexOfId[1];
+    // r_ij = r_i - r_j with the minimum image: (4.8 - 5.2, 1.0 - 1.3, 1.0 - 0.8)
+    const double d[3] = {-0.4, -0.3, 0.2};
+    const double dv[3] = {0.7, -0.6, 0.1};
+    const double r = std::sqrt(0.16 + 0.09 + 0.04);
+    const double e[3] = {d[0] / r, d[1] / r, d[2] / r};
+    const double vDotE = dv[0] * e[0] + dv[1] * e[1] + dv[2] * e[2];
+    const double xi = hemo::pairNoise(hemo::stepKey(11, 0), 0, 1);
+    const double wR = std::pow(1 - r, k);
+    const double f = 25 * (1 - r) - 4.5 * wR * wR * vDotE + 3 * wR * xi / std::sqrt(0.01);
+    for (int a = 0; a < 3; ++a) {
+      CHECK(p.force[3 * i + a] == doctest::Approx(f * e[a]).epsilon(1e-12));
+      CHECK(p.force[3 * j + a] == doctest::Approx(-f * e[a]).epsilon(1e-12));
+    }
+    CHECK(sim.virial() == doctest::Approx(f * r));
+    CHECK(sim.potentialEnergy() == doctest::Approx(0.5 * 25 * (1 - r) * (1 - r)));
+  }
+}
+
+TEST_CASE("pair noise: symmetric, a pure function of its key, zero mean and unit variance") {
+  const uint64_t key = hemo::stepKey(7, 123);
+  CHECK(hemo::pairNoise(key, 3, 9) == hemo::pairNoise(key, 9, 3));
+  CHECK(hemo::pairNoise(key, 3, 9) == hemo::pairNoise(hemo::stepKey(7, 123), 3, 9));
+  CHECK(hemo::pairNoise(key, 3, 9) != hemo::pairNoise(hemo::stepKey(7, 124), 3, 9));
+  CHECK(hemo::pairNoise(key, 3, 9) != hemo::pairNoise(hemo::stepKey(8, 123), 3, 9));
+  // statistics over pairs and steps; n = 2e6 gives a standard error of 7e-4 on the mean
+  double sum = 0, sum2 = 0, lag = 0, previous = 0, maxAbs = 0;
+  const int n = 2000000;
+  for (int k = 0; k < n; ++k) {
+    double x = hemo::pairNoise(hemo::stepKey(7, k / 1000), k % 1000, 1000 + k % 997);
+    sum += x;
+    sum2 += x * x;
+    lag += x * previous;
+    previous = x;
+    maxAbs = std::max(maxAbs, std::abs(x));
+  }
+  CHECK(std::abs(sum / n) < 5 * 7.1e-4);
+  CHECK(sum2 / n == doctest::Approx(1.0).epsilon(0.005));  // var of x^2 is 0.8: s.e. 6e-4
+  CHECK(std::abs(lag / n) < 5 * 7.1e-4);
+  CHECK(maxAbs <= std::sqrt(3.0));
+}

@@ -1,0 +1,125 @@
+// The cell-list neighbour search against an O(N^2) brute force.
+#include <doctest/doctest.h>
+
+#include <random>
+#include <set>
+
+#include "core/base/error.hpp"
+#include "core/system/neighbor_list.hpp"
+
+using hemo::system::Box;
+using hemo::system::NeighborList;
+using hemo::system::Particles;
+
+namespace {
+
+Particles randomParticles(const Box& box, size_t n, unsigned seed) {
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  Particles p;
+  p.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    for (int a = 0; a < 3; ++a) {
+      // some particles slightly outside on periodic axes, as between rebuilds
+      double x = u(gen) * box.length(a);
+      if (box.periodic(a) && i % 17 == 0) x += (u(gen) - 0.5) * 0.4;
+      p.pos[3 * i + a] = x;
+    }
+    p.id[i] = static_cast<uint32_t>(i);
+  }
+  p.reindex();
+  return p;
+}
+
+// pairs of ids closer than reach, by the minimum image
+std::set<std::pair<uint32_t, uint32_t>> bruteForce(const Box& box, const Particles& p, double reach) {
+  std::set<std::pair<uint32_t, uint32_t>> pairs;
+  for (size_t i = 0; i < p.size(); ++i)
+    for (size_t j = i + 1; j < p.size(); ++j) {
+      double r2 = 0;
+      for (int a = 0; a < 3; ++a) {
+        double d = box.minimumImage(a, p.pos[3 * i + a] - p.pos[3 * j + a]);
+        r2 += d * d;
+      }
+      if (r2 < reach * reach) pairs.insert({std::min(p.id[i], p.id[j]), std::max(p.id[i], p.id[j])});
+    }
+  return pairs;
+}
+
+void compare(const Box& box, size_t n, double cutoff, double skin, int threads, unsigned seed) {
+  Particles p = randomParticles(box, n, seed);
+  NeighborList list;
+  list.build(box, p, cutoff, skin, threads);
+  auto expected = bruteForce(box, p, cutoff + skin);
+  std::set<std::pair<uint32_t, uint32_t>> found;
+  size_t stored = 0;
+  list.forEachPair([&](uint32_t i, uint32_t j) {
+    found.insert({std::min(p.id[i], p.id[j]), std::max(p.id[i], p.id[j])});
+    ++stored;
+  });
+  CHECK(stored == found.size());  // no pair twice
+  CHECK(found == expected);
+  // slab ownership: a pair lies within one slab or between a slab and the next
+  const auto& slabs = list.slabs();
+  auto slabOf = [&](uint32_t i) {
+    for (size_t s = 0; s < slabs.size(); ++s)
+      if (i >= slabs[s].begin && i < slabs[s].end) return static_cast<int>(s);
+    return -1;
+  };
+  const int S = static_cast<int>(slabs.size());
+  for (int s = 0; s < S; ++s)
+    for (uint32_t i = slabs[s].begin; i < slabs[s].end; ++i)
+      for (uint32_t k = slabs[s].rowStart[i - slabs[s].begin]; k < slabs[s].rowStart[i - slabs[s].begin + 1]; ++k) {
+        int sj = slabOf(slabs[s].neighbors[k]);
+        CHECK((sj == s || sj == (s + 1) % S || S <= 2));
+      }
+}
+
+}  // namespace
+
+TEST_CASE("random configurations, periodic box") {
+  compare(Box({8, 9, 10}, {true, true, true}), 2000, 1.0, 0.3, 1, 1);
+  compare(Box({8, 9, 10}, {true, true, true}), 2000, 1.0, 0.3, 2, 2);
+  compare(Box({12, 6, 7.3}, {true, true, true}), 2500, 1.0, 0.0, 2, 3);
+  compare(Box({9, 9, 9}, {true, true, true}), 2000, 1.5, 0.2, 2, 4);
+}
+
+TEST_CASE("bounded and mixed axes") {
+  compare(Box({8, 9, 10}, {false, false, false}), 2000, 1.0, 0.3, 2, 5);
+  compare(Box({8, 9, 10}, {true, false, true}), 2000, 1.0, 0.3, 2, 6);
+  compare(Box({8, 9, 10}, {false, true, false}), 2000, 1.0, 0.3, 1, 7);
+}
+
+TEST_CASE("small boxes: one and two cells wide, odd plane counts") {
+  compare(Box({2.2, 2.1, 2.5}, {true, true, true}), 60, 1.0, 0.3, 2, 8);   // one cell per axis
+  compare(Box({2.7, 3.0, 2.9}, {true, true, true}), 80, 1.0, 0.3, 2, 9);   // two cells
+  compare(Box({4.0, 2.0, 3.9}, {true, true, true}), 120, 1.0, 0.3, 2, 10);  // three cells
+  compare(Box({1.5, 6.6, 1.2}, {false, true, false}), 50, 1.0, 0.3, 1, 11);
+  compare(Box({7.0, 7.0, 7.0}, {true, true, true}), 1000, 1.0, 0.3, 2, 12);  // 5 planes
+  compare(Box({20, 3, 3}, {true, true, true}), 600, 1.0, 0.3, 2, 13);        // long thin
+}
+
+TEST_CASE("a periodic axis shorter than twice the cutoff is rejected") {
+  Box box({1.5, 8, 8}, {true, true, true});
+  Particles p = randomParticles(box, 20, 1);
+  NeighborList list;
+  CHECK_THROWS_WITH_AS(list.build(box, p, 1.0, 0.3, 1), doctest::Contains("along x"), hemo::Error);
+}
+
+TEST_CASE("re-sorting keeps ids and the id -> index table consistent") {
+  Box box({6, 6, 6}, {true, true, true});
+  Particles p = randomParticles(box, 500, 3);
+  std::vector<double> before(p.pos);
+  NeighborList list;
+  list.build(box, p, 1.0, 0.3, 1);
+  for (size_t k = 0; k < p.size(); ++k) {
+    CHECK(p.indexOfId[p.id[k]] == k);
+    for (int a = 0; a < 3; ++a) {
+      // positions wrapped into the box; unwrapped = pos + image L equals the original
+      double unwrapped = p.pos[3 * k + a] + p.image[3 * k + a] * 6.0;
+      CHECK(unwrapped == doctest::Approx(before[3 * p.id[k] + a]));
+      CHECK(p.pos[3 * k + a] >= 0);
+      CHECK(p.pos[3 * k + a] < 6);
+    }
+  }
+}

@@ -1,0 +1,161 @@
+// The run loop: momentum conservation, reproducibility, stages and blow-up detection.
+#include <doctest/doctest.h>
+
+#include <atomic>
+#include <cmath>
+
+#include "core/base/error.hpp"
+#include "core/system/simulation.hpp"
+
+using hemo::Params;
+using hemo::forces::DpdCoefficients;
+using hemo::system::Simulation;
+using hemo::system::Stage;
+
+namespace {
+Simulation grootWarren(double L, int threads, long long seed, double lambda = 0.5) {
+  Params p;
+  p.set("box", std::vector<double>{L, L, L});
+  p.set("dt", 0.01);
+  p.set("seed", double(seed));
+  p.set("threads", double(threads));
+  p.set("lambda", lambda);
+  Simulation sim(p);
+  int w = sim.addSpecies("water", 1);
+  Params fill;
+  fill.set("density", 3.0);
+  fill.set("kBT", 1.0);
+  sim.fill(w, fill);
+  sim.dpd().set(w, w, DpdCoefficients::make(25, 4.5, 1, 1, 1));
+  return sim;
+}
+}  // namespace
+
+TEST_CASE("total momentum is conserved to round-off") {
+  Simulation sim = grootWarren(8, 2, 3);
+  auto p0 = sim.momentum();
+  for (double c : p0) CHECK(std::abs(c) < 1e-10);
+  sim.run(300);
+  auto p1 = sim.momentum();
+  // 1536 particles with |p| ~ 1 each: round-off of a sum of forces is ~1e-12 per step
+  for (int a = 0; a < 3; ++a) CHECK(std::abs(p1[a] - p0[a]) < 1e-9);
+  CHECK(sim.step() == 300);
+  CHECK(sim.time() == doctest::Approx(3.0));
+}
+
+TEST_CASE("the same seed gives a bitwise identical trajectory, for 1 and 2 threads alike") {
+  Simulation a = grootWarren(7, 2, 5), b = grootWarren(7, 2, 5), c = grootWarren(7, 1, 5);
+  a.run(200);
+  b.run(200);
+  c.run(200);
+  CHECK(a.positions(-1) == b.positions(-1));
+  CHECK(a.velocities(-1) == b.velocities(-1));
+  // the slab order of the force sums depends on the box only, not on the thread count
+  CHECK(a.positions(-1) == c.positions(-1));
+  CHECK(a.velocities(-1) == c.velocities(-1));
+  Simulation d = grootWarren(7, 2, 6);
+  d.run(200);
+  CHECK(a.positions(-1) != d.positions(-1));
+}
+
+TEST_CASE("a run in pieces equals one run") {
+  Simulation a = grootWarren(6, 2, 9), b = grootWarren(6, 2, 9);
+  a.run(100);
+  b.run(40);
+  b.run(60);
+  CHECK(a.positions(-1) == b.positions(-1));
+}
+
+TEST_CASE("hooks run at their stage and period, and can remove themselves") {
+  Simulation sim = grootWarren(5, 1, 1);
+  std::vector<long> seen;
+  int calls = 0;
+  sim.addHook(Stage::EndOfStep, 10, [&](Simulation& s) { seen.push_back(s.step()); });
+  int id = 0;
+  id = sim.addHook(Stage::BeforeForces, 1, [&](Simulation& s) {
+    if (++calls == 3) s.removeHook(id);
+  });
+  sim.run(35);
+  CHECK(seen == std::vector<long>{10, 20, 30});
+  CHECK(calls == 3);
+  CHECK_THROWS_WITH_AS(sim.addHook(Stage::EndOfStep, 0, [](Simulation&) {}),
+                       doctest::Contains("positive"), hemo::Error);
+}
+
+TEST_CASE("an exception in a hook ends the run at that step") {
+  Simulation sim = grootWarren(5, 1, 1);
+  sim.addHook(Stage::EndOfStep, 5, [](Simulation& s) {
+    if (s.step() == 15) throw hemo::Error("stop here");
+  });
+  CHECK_THROWS_WITH_AS(sim.run(100), "stop here", hemo::Error);
+  CHECK(sim.step() == 15);
+  sim.run(5);  // the simulation is still usable
+  CHECK(sim.step() == 20);
+}
+
+TEST_CASE("an interrupt stops the run with the simulation intact") {
+  Simulation sim = grootWarren(5, 1, 1);
+  std::atomic<bool> stop{false};
+  sim.addHook(Stage::EndOfStep, 1, [&](Simulation& s) {
+    if (s.step() == 7) stop = true;
+  });
+  Simulation::RunControl control;
+  control.interrupt = &stop;
+  CHECK_THROWS_AS(sim.run(50, control), hemo::Interrupted);
+  CHECK(sim.step() == 7);
+}
+
+TEST_CASE("a blow-up names the step, the particle and its species") {
+  Simulation sim = grootWarren(5, 1, 1);
+  sim.run(2);
+  auto v = sim.velocities(-1);
+  v[3 * 42] = 1e6;  // particle id 42
+  sim.setVelocities(-1, v);
+  CHECK_THROWS_WITH_AS(sim.run(10),
+                       doctest::Contains("step 3: particle 42 (species 'water') has a runaway"),
+                       hemo::Error);
+}
+
+TEST_CASE("modified velocity-Verlet with lambda = 0.65 runs and conserves momentum") {
+  Simulation sim = grootWarren(6, 2, 2, 0.65);
+  sim.run(200);
+  auto p = sim.momentum();
+  for (double c : p) CHECK(std::abs(c) < 1e-9);
+  CHECK(sim.temperature() == doctest::Approx(1.0).epsilon(0.1));
+}
+
+TEST_CASE("a constant body force accelerates the centre of mass as F t / m") {
+  Params p;
+  p.set("box", std::vector<double>{6, 6, 6});
+  p.set("threads", 1.0);
+  Simulation sim(p);
+  int w = sim.addSpecies("w", 2.0);
+  Params fill;
+  fill.set("count", 300.0);
+  fill.set("kBT", 1.0);
+  sim.fill(w, fill);
+  sim.dpd().set(w, w, DpdCoefficients::make(25, 4.5, 1, 1, 1));
+  sim.setBodyForce(w, {0.1, 0, -0.05});
+  sim.run(100);
+  auto m = sim.momentum();
+  // total momentum grows by N F t exactly (pair forces cancel)
+  CHECK(m[0] == doctest::Approx(300 * 0.1 * 1.0).epsilon(1e-9));
+  CHECK(m[2] == doctest::Approx(-300 * 0.05 * 1.0).epsilon(1e-9));
+}
+
+TEST_CASE("set-up errors are clear") {
+  Params bad;
+  bad.set("box", std::vector<double>{5, -1, 5});
+  CHECK_THROWS_WITH_AS(Simulation{bad}, doctest::Contains("along y must be a positive"), hemo::Error);
+  Params ok;
+  ok.set("box", std::vector<double>{5, 5, 5});
+  Simulation sim(ok);
+  CHECK_THROWS_WITH_AS(sim.addSpecies("w", -1), doctest::Contains("mass"), hemo::Error);
+  int w = sim.addSpecies("w", 1);
+  CHECK_THROWS_WITH_AS(sim.addSpecies("w", 1), doctest::Contains("exists"), hemo::Error);
+  Params f;
+  f.set("count", -3.0);
+  f.set("kBT", 1.0);
+  CHECK_THROWS_WITH_AS(sim.fill(w, f), doctest::Contains("count must not be negative"), hemo::Error);
+  CHECK_THROWS_WITH_AS(sim.run(-1), doctest::Contains("must not be negative"), hemo::Error);
+}

@@ -32,6 +32,7 @@ void NeighborList::build(const Box& box, Particles& p, double cutoff, double ski
   const size_t n = p.size();
 
   // wrap into the box (the integrator lets positions drift out between builds)
+#pragma omp parallel for schedule(static) num_threads(threads)
   for (size_t i = 0; i < n; ++i)
     for (int a = 0; a < 3; ++a) box.wrap(a, p.pos[3 * i + a], p.image[3 * i + a]);
 
@@ -55,11 +56,11 @@ void NeighborList::build(const Box& box, Particles& p, double cutoff, double ski
   // counting sort by cell (stable, so the order is a pure function of the previous one)
   std::vector<uint32_t> cellOf(n);
   cellStart_.assign(cellCount + 1, 0);
-  for (size_t i = 0; i < n; ++i) {
-    size_t c = (size_t(cellCoord(i, axisA)) * nB + cellCoord(i, axisB)) * nC + cellCoord(i, axisC);
-    cellOf[i] = static_cast<uint32_t>(c);
-    ++cellStart_[c + 1];
-  }
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (size_t i = 0; i < n; ++i)
+    cellOf[i] = static_cast<uint32_t>(
+        (size_t(cellCoord(i, axisA)) * nB + cellCoord(i, axisB)) * nC + cellCoord(i, axisC));
+  for (size_t i = 0; i < n; ++i) ++cellStart_[size_t(cellOf[i]) + 1];
   for (size_t c = 0; c < cellCount; ++c) cellStart_[c + 1] += cellStart_[c];
   order_.resize(n);
   {
@@ -67,7 +68,7 @@ void NeighborList::build(const Box& box, Particles& p, double cutoff, double ski
     for (size_t i = 0; i < n; ++i) order_[fill[cellOf[i]]++] = static_cast<uint32_t>(i);
   }
   std::vector<uint32_t>().swap(cellOf);
-  p.permute(order_);
+  p.permute(order_, threads);
 
   // slabs: one plane each, an even count (the last takes two planes when nA is odd)
   const int slabCount = (nA == 1) ? 1 : (nA % 2 == 0 ? nA : nA - 1);
@@ -85,65 +86,111 @@ void NeighborList::build(const Box& box, Particles& p, double cutoff, double ski
   const std::vector<int> offC = axisOffsets(nC, box.periodic(axisC));
   const double expectedPairs = double(n) * n / box.volume() * 4.18879 * reach2 * reach / 2;
 
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+  // an axis with fewer than 3 cells on a periodic axis reaches a cell both directly and
+  // through the wrap: pairs there always take the minimum image
+  const bool smallA = box.periodic(axisA) && nA < 3, smallB = box.periodic(axisB) && nB < 3,
+             smallC = box.periodic(axisC) && nC < 3;
+  const bool smallBox = smallA || smallB || smallC;
+  std::array<double, 3> length = box.lengths();
+  maxRow_ = 0;
+
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads) reduction(max : maxRow_)
   for (int s = 0; s < slabCount; ++s) {
     Slab& slab = slabs_[s];
     slab.rowStart.assign(slab.end - slab.begin + 1, 0);
-    slab.neighbors.clear();
-    slab.neighbors.reserve(static_cast<size_t>(expectedPairs / slabCount * 1.1) + 16);
+    size_t used = 0;
     int firstPlane = s, endPlane = (s == slabCount - 1) ? nA : s + 1;
+    slab.neighbors.reserve(static_cast<size_t>(expectedPairs * (endPlane - firstPlane) / nA * 1.1) + 64);
     for (int pa = firstPlane; pa < endPlane; ++pa)
       for (int pb = 0; pb < nB; ++pb)
         for (int pc = 0; pc < nC; ++pc) {
           const size_t c = (size_t(pa) * nB + pb) * nC + pc;
-          // the distinct neighbour cells of c, with the slab each lies in
+          // the distinct neighbour cells of c that this slab owns pairs with, each with the
+          // periodic shift of its image and whether its pairs need the minimum image
           size_t nbCell[27];
-          int nbSlab[27], nbCount = 0;
+          bool nbSame[27];
+          uint32_t nbFlag[27];
+          double nbShift[27][3];
+          int nbCount = 0;
           for (int da : offA) {
-            int qa = pa + da;
+            int qa = pa + da, wa = 0;
             if (qa < 0 || qa >= nA) {
               if (!box.periodic(axisA)) continue;
-              qa = (qa + nA) % nA;
+              wa = qa < 0 ? -1 : 1;
+              qa -= wa * nA;
             }
+            const int sj = slabOfPlane[qa];
+            const bool same = sj == s;
+            if (!same && !(slabCount == 2 ? s == 0 : sj == (s + 1) % slabCount)) continue;
             for (int db : offB) {
-              int qb = pb + db;
+              int qb = pb + db, wb = 0;
               if (qb < 0 || qb >= nB) {
                 if (!box.periodic(axisB)) continue;
-                qb = (qb + nB) % nB;
+                wb = qb < 0 ? -1 : 1;
+                qb -= wb * nB;
               }
               for (int dc : offC) {
-                int qc = pc + dc;
+                int qc = pc + dc, wc = 0;
                 if (qc < 0 || qc >= nC) {
                   if (!box.periodic(axisC)) continue;
-                  qc = (qc + nC) % nC;
+                  wc = qc < 0 ? -1 : 1;
+                  qc -= wc * nC;
                 }
                 nbCell[nbCount] = (size_t(qa) * nB + qb) * nC + qc;
-                nbSlab[nbCount++] = slabOfPlane[qa];
+                nbSame[nbCount] = same;
+                const bool wrapped = wa || wb || wc || smallA || smallB || smallC;
+                nbFlag[nbCount] = wrapped ? kMinimumImage : 0;
+                double shift[3] = {0, 0, 0};
+                shift[axisA] = wa * length[axisA];
+                shift[axisB] = wb * length[axisB];
+                shift[axisC] = wc * length[axisC];
+                for (int a = 0; a < 3; ++a) nbShift[nbCount][a] = shift[a];
+                ++nbCount;
               }
             }
           }
           for (uint32_t i = cellStart_[c]; i < cellStart_[c + 1]; ++i) {
             const double xi = p.pos[3 * i], yi = p.pos[3 * i + 1], zi = p.pos[3 * i + 2];
+            const size_t rowBegin = used;
             for (int q = 0; q < nbCount; ++q) {
-              // ownership: same slab -> lower index; else the slab just below (mod wrap)
-              const int sj = nbSlab[q];
-              bool sameSlab = sj == s;
-              if (!sameSlab) {
-                bool owner = slabCount == 2 ? (s == 0) : (sj == (s + 1) % slabCount);
-                if (!owner) continue;
+              const uint32_t jBegin = nbSame[q] ? std::max(cellStart_[nbCell[q]], i + 1)
+                                                : cellStart_[nbCell[q]];
+              const uint32_t jEnd = cellStart_[nbCell[q] + 1];
+              if (jBegin >= jEnd) continue;
+              if (slab.neighbors.size() < used + (jEnd - jBegin)) {
+                // use the reserved capacity first, then grow by a quarter (memory per particle)
+                size_t need = used + (jEnd - jBegin) + 64;
+                if (need > slab.neighbors.capacity())
+                  slab.neighbors.reserve(std::max(need, slab.neighbors.capacity() * 5 / 4));
+                slab.neighbors.resize(slab.neighbors.capacity());
               }
-              const uint32_t jBegin = sameSlab ? std::max(cellStart_[nbCell[q]], i + 1)
-                                               : cellStart_[nbCell[q]];
-              for (uint32_t j = jBegin; j < cellStart_[nbCell[q] + 1]; ++j) {
-                double dx = box.minimumImage(0, p.pos[3 * j] - xi);
-                double dy = box.minimumImage(1, p.pos[3 * j + 1] - yi);
-                double dz = box.minimumImage(2, p.pos[3 * j + 2] - zi);
-                if (dx * dx + dy * dy + dz * dz < reach2) slab.neighbors.push_back(j);
+              uint32_t* out = slab.neighbors.data();
+              const double sx = nbShift[q][0] - xi, sy = nbShift[q][1] - yi, sz = nbShift[q][2] - zi;
+              const uint32_t flag = nbFlag[q];
+              if (smallBox) {
+                // one cell stands for several images: take the nearest
+                for (uint32_t j = jBegin; j < jEnd; ++j) {
+                  const double dx = box.minimumImage(0, p.pos[3 * j] - xi),
+                               dy = box.minimumImage(1, p.pos[3 * j + 1] - yi),
+                               dz = box.minimumImage(2, p.pos[3 * j + 2] - zi);
+                  out[used] = j | flag;
+                  used += (dx * dx + dy * dy + dz * dz < reach2);
+                }
+                continue;
+              }
+              // positions are wrapped here, so the image is the cell's shift: no rounding
+              for (uint32_t j = jBegin; j < jEnd; ++j) {
+                const double dx = p.pos[3 * j] + sx, dy = p.pos[3 * j + 1] + sy,
+                             dz = p.pos[3 * j + 2] + sz;
+                out[used] = j | flag;
+                used += (dx * dx + dy * dy + dz * dz < reach2);
               }
             }
-            slab.rowStart[i - slab.begin + 1] = static_cast<uint32_t>(slab.neighbors.size());
+            slab.rowStart[i - slab.begin + 1] = static_cast<uint32_t>(used);
+            maxRow_ = std::max(maxRow_, static_cast<uint32_t>(used - rowBegin));
           }
         }
+    slab.neighbors.resize(used);
   }
 
   reference_.resize(3 * n);

@@ -18,6 +18,11 @@ namespace hemo::system {
 
 class NeighborList {
  public:
+  // Entries are particle indices; this bit marks a pair found through a periodic wrap (or in a
+  // box too small to tell images apart), which needs the minimum image in force loops.
+  static constexpr uint32_t kMinimumImage = 0x80000000u;
+  static constexpr uint32_t kIndexMask = 0x7fffffffu;
+
   struct Slab {
     uint32_t begin = 0, end = 0;     // particle index range
     std::vector<uint32_t> rowStart;  // (end - begin + 1) offsets into neighbors
@@ -42,6 +47,8 @@ class NeighborList {
   size_t pairCount() const;
   long long buildCount() const { return builds_; }
   const std::array<int, 3>& cellsPerAxis() const { return cells_; }
+  // The longest row of the list (for scratch buffers in force loops).
+  uint32_t maxRow() const { return maxRow_; }
   size_t memoryBytes() const;
 
   // Calls f(i, j) for every stored pair, sequentially (for tests and analysis).
@@ -50,13 +57,14 @@ class NeighborList {
     for (const Slab& s : slabs_)
       for (uint32_t i = s.begin; i < s.end; ++i)
         for (uint32_t k = s.rowStart[i - s.begin]; k < s.rowStart[i - s.begin + 1]; ++k)
-          f(i, s.neighbors[k]);
+          f(i, s.neighbors[k] & kIndexMask);
   }
 
  private:
   double cutoff_ = 0, skin_ = 0, threshold2_ = 0;
   bool built_ = false;
   long long builds_ = 0;
+  uint32_t maxRow_ = 0;
   std::array<int, 3> cells_{1, 1, 1};
   std::vector<Slab> slabs_;
   std::vector<float> reference_;  // 3N positions at the last build

@@ -43,15 +43,22 @@ void permuteInPlace(std::vector<T>& a, const std::vector<uint32_t>& order,
 
 }  // namespace
 
-void Particles::permute(const std::vector<uint32_t>& order) {
-  std::vector<bool> done(order.size());
-  permuteInPlace<double, 3>(pos, order, done);
-  permuteInPlace<double, 3>(vel, order, done);
-  permuteInPlace<double, 3>(force, order, done);
-  if (!velHalf.empty()) permuteInPlace<double, 3>(velHalf, order, done);
-  permuteInPlace<int32_t, 3>(image, order, done);
-  permuteInPlace<uint8_t, 1>(species, order, done);
-  permuteInPlace<uint32_t, 1>(id, order, done);
+void Particles::permute(const std::vector<uint32_t>& order, int threads) {
+  // the arrays are independent: permute them side by side, each with its own marks
+  const int arrays = velHalf.empty() ? 6 : 7;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+  for (int a = 0; a < arrays; ++a) {
+    std::vector<bool> done(order.size());
+    switch (a) {
+      case 0: permuteInPlace<double, 3>(pos, order, done); break;
+      case 1: permuteInPlace<double, 3>(vel, order, done); break;
+      case 2: permuteInPlace<double, 3>(force, order, done); break;
+      case 3: permuteInPlace<int32_t, 3>(image, order, done); break;
+      case 4: permuteInPlace<uint8_t, 1>(species, order, done); break;
+      case 5: permuteInPlace<uint32_t, 1>(id, order, done); break;
+      default: permuteInPlace<double, 3>(velHalf, order, done); break;
+    }
+  }
   reindex();
 }
 

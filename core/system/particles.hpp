@@ -18,7 +18,7 @@ class Particles {
   size_t size() const { return id.size(); }
   void resize(size_t n);
   // Reorders every per-particle array: new index k takes old index order[k].
-  void permute(const std::vector<uint32_t>& order);
+  void permute(const std::vector<uint32_t>& order, int threads = 1);
   // Rebuilds the id -> index table after a reorder or an insertion.
   void reindex();
 

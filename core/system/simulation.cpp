@@ -90,7 +90,7 @@ void Simulation::fill(int s, Params p) {
   if (n < 0) fail("fill: count must not be negative, got ", n);
   if (!p.has("kBT")) fail("fill: missing required key 'kBT'");
   if (!(kBT >= 0) || !std::isfinite(kBT)) fail("fill: kBT must be >= 0, got ", kBT);
-  if (n + double(particles_.size()) > 4.0e9) fail("fill: too many particles (", n, ")");
+  if (n + double(particles_.size()) > 2.0e9) fail("fill: too many particles (", n, "), at most 2e9");
 
   std::mt19937_64 gen(mix64(seed_ ^ mix64(0x5eedULL + uint64_t(++fills_))));
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
@@ -114,6 +114,7 @@ void Simulation::addParticles(int s, const std::vector<double>& x, const std::ve
   if (x.size() % 3 || v.size() != x.size())
     fail("add_particles: need 3 position and 3 velocity values per particle");
   const size_t n = x.size() / 3, first = particles_.size();
+  if (double(n) + first > 2.0e9) fail("add_particles: at most 2e9 particles");
   for (size_t i = 0; i < n; ++i)
     for (int a = 0; a < 3; ++a) {
       if (!std::isfinite(x[3 * i + a]) || !std::isfinite(v[3 * i + a]))

@@ -4,7 +4,7 @@
 // peak resident memory is its own.
 //
 //   bench_dpd                      # 32k and 256k particles, 1 and 2 threads, 1e6 memory
-//   bench_dpd N THREADS [STEPS] [REPEATS]
+//   bench_dpd N THREADS [STEPS] [REPEATS] [SKIN]
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -39,7 +39,7 @@ double peakMiB() {
   return usage.ru_maxrss / 1024.0;
 }
 
-void runOne(long n, int threads, long steps, int repeats) {
+void runOne(long n, int threads, long steps, int repeats, double skin) {
   const double before = residentMiB();
   const double L = std::cbrt(n / 3.0);
   Params p;
@@ -47,6 +47,7 @@ void runOne(long n, int threads, long steps, int repeats) {
   p.set("dt", 0.01);
   p.set("seed", 7.0);
   p.set("threads", double(threads));
+  p.set("skin", skin);
   Simulation sim(p);
   int w = sim.addSpecies("water", 1);
   Params fill;
@@ -69,19 +70,19 @@ void runOne(long n, int threads, long steps, int repeats) {
   std::printf(
       "hemodpd particles: %ld threads: %d particle-steps/s: %.4g (median of %d x %ld steps, "
       "min %.4g max %.4g)  ms/step: %.3f  list builds/step: %.3f  T: %.4f  P: %.3f  "
-      "peak bytes/particle: %.0f (%.0f above start)\n",
+      "peak bytes/particle: %.0f (%.0f above start)  skin: %.2f\n",
       n, threads, median, repeats, steps, rates.front(), rates.back(), 1e3 * n / median,
       perStep, sim.temperature(), sim.pressure(), peakMiB() * 1048576.0 / n,
-      (peakMiB() - before) * 1048576.0 / n);
+      (peakMiB() - before) * 1048576.0 / n, skin);
   std::fflush(stdout);
 }
 
 // Runs the configuration in a child process (for a clean peak-memory figure).
-void runChild(long n, int threads, long steps, int repeats) {
+void runChild(long n, int threads, long steps, int repeats, double skin = 0.3) {
   std::fflush(stdout);
   pid_t pid = fork();
   if (pid == 0) {
-    runOne(n, threads, steps, repeats);
+    runOne(n, threads, steps, repeats, skin);
     std::fflush(stdout);
     _exit(0);
   }
@@ -97,7 +98,8 @@ int main(int argc, char** argv) {
     int threads = std::atoi(argv[2]);
     long steps = argc > 3 ? std::atol(argv[3]) : 1000;
     int repeats = argc > 4 ? std::atoi(argv[4]) : 3;
-    runChild(n, threads, steps, repeats);
+    double skin = argc > 5 ? std::atof(argv[5]) : 0.3;
+    runChild(n, threads, steps, repeats, skin);
     return 0;
   }
   for (long n : {32000L, 256000L})

@@ -70,7 +70,7 @@ void compare(const Box& box, size_t n, double cutoff, double skin, int threads, 
   for (int s = 0; s < S; ++s)
     for (uint32_t i = slabs[s].begin; i < slabs[s].end; ++i)
       for (uint32_t k = slabs[s].rowStart[i - slabs[s].begin]; k < slabs[s].rowStart[i - slabs[s].begin + 1]; ++k) {
-        int sj = slabOf(slabs[s].neighbors[k]);
+        int sj = slabOf(slabs[s].neighbors[k] & NeighborList::kIndexMask);
         CHECK((sj == s || sj == (s + 1) % S || S <= 2));
       }
 }

@@ -64,6 +64,7 @@ double DpdForce::cutoff() const {
 }
 
 void DpdForce::compute(ForceContext& ctx) {
+  if (!ctx.neighbors.built() || cutoff() == 0) return;
   const auto& slabs = ctx.neighbors.slabs();
   const int slabCount = static_cast<int>(slabs.size());
   slabEnergy_.assign(slabCount, 0);
@@ -81,49 +82,74 @@ void DpdForce::compute(ForceContext& ctx) {
   const double Lx = box.length(0), Ly = box.length(1), Lz = box.length(2);
   const double ix = box.inversePeriod(0), iy = box.inversePeriod(1), iz = box.inversePeriod(2);
 
+  const uint32_t maxRow = ctx.neighbors.maxRow();
+  constexpr uint32_t kFlag = system::NeighborList::kMinimumImage;
+  constexpr uint32_t kMask = system::NeighborList::kIndexMask;
+
   // even slabs, then odd slabs: a slab writes only into itself and the next one
 #pragma omp parallel num_threads(ctx.threads)
-  for (int phase = 0; phase < 2; ++phase) {
+  {
+    // per-thread scratch: the row's pairs within their cutoff
+    std::vector<uint32_t> near(maxRow + 1);
+    std::vector<double> nearD(4 * (maxRow + 1));
+    for (int phase = 0; phase < 2; ++phase) {
 #pragma omp for schedule(dynamic, 1)
-    for (int s = phase; s < slabCount; s += 2) {
-      const system::NeighborList::Slab& slab = slabs[s];
-      double energy = 0, virial = 0;
-      for (uint32_t i = slab.begin; i < slab.end; ++i) {
-        const uint32_t kBegin = slab.rowStart[i - slab.begin], kEnd = slab.rowStart[i - slab.begin + 1];
-        const double xi = pos[3 * i], yi = pos[3 * i + 1], zi = pos[3 * i + 2];
-        const double vxi = vel[3 * i], vyi = vel[3 * i + 1], vzi = vel[3 * i + 2];
-        const DpdCoefficients* row = table + species[i] * ns;
-        const uint32_t idi = id[i];
-        double fxi = 0, fyi = 0, fzi = 0;
-        for (uint32_t k = kBegin; k < kEnd; ++k) {
-          const uint32_t j = slab.neighbors[k];
-          const DpdCoefficients& c = row[species[j]];
-          double dx = xi - pos[3 * j], dy = yi - pos[3 * j + 1], dz = zi - pos[3 * j + 2];
-          dx -= Lx * std::rint(dx * ix);
-          dy -= Ly * std::rint(dy * iy);
-          dz -= Lz * std::rint(dz * iz);
-          const double r2 = dx * dx + dy * dy + dz * dz;
-          if (r2 >= c.rc2) continue;
-          const double r = std::sqrt(r2), inverseR = 1 / r;
-          const double vDotE = ((vxi - vel[3 * j]) * dx + (vyi - vel[3 * j + 1]) * dy +
-                                (vzi - vel[3 * j + 2]) * dz) * inverseR;
-          const double xiNoise = pairNoise(key, idi, id[j]);
-          const double f = c.force(r, vDotE, xiNoise, noiseScale, energy);
-          virial += f * r;
-          const double fx = f * dx * inverseR, fy = f * dy * inverseR, fz = f * dz * inverseR;
-          fxi += fx;
-          fyi += fy;
-          fzi += fz;
-          force[3 * j] -= fx;
-          force[3 * j + 1] -= fy;
-          force[3 * j + 2] -= fz;
+      for (int s = phase; s < slabCount; s += 2) {
+        const system::NeighborList::Slab& slab = slabs[s];
+        double energy = 0, virial = 0;
+        for (uint32_t i = slab.begin; i < slab.end; ++i) {
+          const uint32_t kBegin = slab.rowStart[i - slab.begin];
+          const uint32_t kEnd = slab.rowStart[i - slab.begin + 1];
+          const double xi = pos[3 * i], yi = pos[3 * i + 1], zi = pos[3 * i + 2];
+          const DpdCoefficients* row = table + species[i] * ns;
+          // pass 1: distances, keeping the pairs inside the cutoff (branch-free compaction)
+          uint32_t m = 0;
+          for (uint32_t k = kBegin; k < kEnd; ++k) {
+            const uint32_t entry = slab.neighbors[k], j = entry & kMask;
+            double dx = xi - pos[3 * j], dy = yi - pos[3 * j + 1], dz = zi - pos[3 * j + 2];
+            if (entry & kFlag) {
+              dx -= Lx * std::rint(dx * ix);
+              dy -= Ly * std::rint(dy * iy);
+              dz -= Lz * std::rint(dz * iz);
+            }
+            const double r2 = dx * dx + dy * dy + dz * dz;
+            near[m] = j;
+            nearD[4 * m] = dx;
+            nearD[4 * m + 1] = dy;
+            nearD[4 * m + 2] = dz;
+            nearD[4 * m + 3] = r2;
+            m += (r2 < row[species[j]].rc2);
+          }
+          // pass 2: the forces of eq. (16)-(19) on the pairs in range
+          const double vxi = vel[3 * i], vyi = vel[3 * i + 1], vzi = vel[3 * i + 2];
+          const uint32_t idi = id[i];
+          double fxi = 0, fyi = 0, fzi = 0;
+          for (uint32_t q = 0; q < m; ++q) {
+            const uint32_t j = near[q];
+            const DpdCoefficients& c = row[species[j]];
+            const double dx = nearD[4 * q], dy = nearD[4 * q + 1], dz = nearD[4 * q + 2];
+            const double r = std::sqrt(nearD[4 * q + 3]), inverseR = 1 / r;
+            const double vDotE = ((vxi - vel[3 * j]) * dx + (vyi - vel[3 * j + 1]) * dy +
+                                  (vzi - vel[3 * j + 2]) * dz) * inverseR;
+            const double xiNoise = pairNoise(key, idi, id[j]);
+            const double f = c.force(r, vDotE, xiNoise, noiseScale, energy);
+            virial += f * r;
+            const double fr = f * inverseR;
+            const double fx = fr * dx, fy = fr * dy, fz = fr * dz;
+            fxi += fx;
+            fyi += fy;
+            fzi += fz;
+            force[3 * j] -= fx;
+            force[3 * j + 1] -= fy;
+            force[3 * j + 2] -= fz;
+          }
+          force[3 * i] += fxi;
+          force[3 * i + 1] += fyi;
+          force[3 * i + 2] += fzi;
         }
-        force[3 * i] += fxi;
-        force[3 * i + 1] += fyi;
-        force[3 * i + 2] += fzi;
+        slabEnergy_[s] = energy;
+        slabVirial_[s] = virial;
       }
-      slabEnergy_[s] = energy;
-      slabVirial_[s] = virial;
     }
   }
   for (int s = 0; s < slabCount; ++s) {

@@ -245,6 +245,13 @@ int run(lua_State* L) {
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   auto last = start;
+  bool lineOpen = false;  // a progress line without its newline yet
+  struct CloseLine {
+    bool& open;
+    ~CloseLine() {
+      if (open) std::fprintf(stderr, "\n");
+    }
+  } closeLine{lineOpen};
   if (progress) {
     control.progressEvery = 1;
     control.progress = [&](long done, long total) {
@@ -257,12 +264,19 @@ int run(lua_State* L) {
       std::fprintf(stderr, "\r[%-*s] %ld/%ld steps  %.0f steps/s  %.0f s left ", width,
                    std::string(filled, '#').c_str(), done, total, rate,
                    rate > 0 ? (total - done) / rate : 0.0);
-      if (done == total) std::fprintf(stderr, "\n");
+      lineOpen = done != total;
+      if (!lineOpen) std::fprintf(stderr, "\n");
       std::fflush(stderr);
     };
   }
   ActiveStateGuard guard(L);
-  sim.run(steps, control);
+  try {
+    sim.run(steps, control);
+  } catch (const Interrupted&) {
+    // the run stopped cleanly: drop the Ctrl-C hook so that the message stays ours
+    lua_sethook(L, nullptr, 0, 0);
+    throw;
+  }
   return 0;
 }
 

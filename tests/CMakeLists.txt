@@ -31,6 +31,13 @@ add_test(NAME bindings.repl_piped
                  -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/bindings/repl_session.txt
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/bindings/check_repl.cmake)
 
+# The command line.
+add_test(NAME bindings.command_line
+         COMMAND ${CMAKE_COMMAND} -DHEMODPD=$<TARGET_FILE:hemodpd>
+                 -DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/bindings/args_script.lua
+                 -DSTDIN=${CMAKE_CURRENT_SOURCE_DIR}/bindings/repl_session.txt
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/bindings/check_cli.cmake)
+
 # Benchmarks print figures; they are not tests and ctest does not run them.
 add_executable(bench_dpd benchmarks/bench_dpd.cpp)
 target_link_libraries(bench_dpd PRIVATE hemodpd_core)

@@ -41,7 +41,7 @@ Simulation::Simulation(Params p) {
   threads_ = static_cast<int>(threads);
   lambda_ = p.number("lambda", 0.5);
   if (!(lambda_ >= 0 && lambda_ <= 1)) fail("Simulation: lambda must be in [0, 1], got ", lambda_);
-  skin_ = p.number("skin", 0.3);
+  skin_ = p.number("skin", 0.35);
   if (!(skin_ >= 0) || !std::isfinite(skin_)) fail("Simulation: skin must be >= 0, got ", skin_);
   maxDisplacement_ = p.number("max_displacement", 0.5);
   if (!(maxDisplacement_ > 0)) fail("Simulation: max_displacement must be > 0, got ", maxDisplacement_);
@@ -228,16 +228,18 @@ void Simulation::rebuildNeighbors() {
   if (rc > 0) neighbors_.build(box_, particles_, rc, skin_, threads_);
 }
 
-void Simulation::computeForces(uint64_t noiseStep) {
+void Simulation::computeForces(uint64_t noiseStep, bool startFromBodyForce) {
   const size_t n = particles_.size();
   double* f = particles_.force.data();
   const uint8_t* sp = particles_.species.data();
   const auto* body = bodyForce_.data();
+  if (!startFromBodyForce) {
 #pragma omp parallel for schedule(static) num_threads(threads_)
-  for (size_t i = 0; i < n; ++i) {
-    f[3 * i] = body[sp[i]][0];
-    f[3 * i + 1] = body[sp[i]][1];
-    f[3 * i + 2] = body[sp[i]][2];
+    for (size_t i = 0; i < n; ++i) {
+      f[3 * i] = body[sp[i]][0];
+      f[3 * i + 1] = body[sp[i]][1];
+      f[3 * i + 2] = body[sp[i]][2];
+    }
   }
   forces::ForceContext ctx{box_, particles_, neighbors_, stepKey(seed_, noiseStep), dt_, threads_};
   for (auto& force : forces_) force->compute(ctx);
@@ -269,8 +271,9 @@ void Simulation::run(long steps, const RunControl& control) {
     double* x = particles_.pos.data();
     double* v = particles_.vel.data();
     double* vh = modified ? particles_.velHalf.data() : v;
-    const double* f = particles_.force.data();
+    double* f = particles_.force.data();
     const uint8_t* sp = particles_.species.data();
+    const auto* body = bodyForce_.data();
     const float* ref = neighbors_.reference().data();
     const bool check = neighbors_.built() && neighbors_.reference().size() == 3 * n;
     const double threshold2 = neighbors_.rebuildThreshold2();
@@ -287,6 +290,7 @@ void Simulation::run(long steps, const RunControl& control) {
         vh[k] = vOld + h * f[k] * im;
         if (modified) v[k] = vOld + ldt * f[k] * im;
         x[k] += dt * vh[k];
+        f[k] = body[sp[i]][a];  // the force of the next evaluation starts from the body force
         if (check) {
           const double d = x[k] - ref[k];
           d2 += d * d;
@@ -296,9 +300,10 @@ void Simulation::run(long steps, const RunControl& control) {
     }
     if (rebuild || !check) neighbors_.invalidate();
 
-    runHooks(Stage::BeforeForces);
+    runHooks(Stage::BeforeForces);  // a hook that changes the state invalidates the forces
+    const bool reset = forcesValid_;
     if (!neighbors_.built()) rebuildNeighbors();
-    computeForces(static_cast<uint64_t>(step_ + 1));
+    computeForces(static_cast<uint64_t>(step_ + 1), reset);
     runHooks(Stage::AfterForces);
 
     // final half kick, and a watch for blow-ups

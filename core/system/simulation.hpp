@@ -106,14 +106,15 @@ class Simulation {
     bool removed = false;
   };
   void runHooks(Stage stage);
-  void computeForces(uint64_t noiseStep);
+  // startFromBodyForce: the force array already holds the body forces (set by the drift)
+  void computeForces(uint64_t noiseStep, bool startFromBodyForce = false);
   void rebuildNeighbors();
   double pairCutoff() const;
   void checkSpecies(int s, const char* what) const;
   std::vector<uint32_t> indicesById(int species) const;
 
   Box box_;
-  double dt_ = 0.01, lambda_ = 0.5, skin_ = 0.3, maxDisplacement_ = 0.5;
+  double dt_ = 0.01, lambda_ = 0.5, skin_ = 0.35, maxDisplacement_ = 0.5;
   uint64_t seed_ = 1;
   int threads_ = 1;
   long step_ = 0;

@@ -78,7 +78,7 @@ void runOne(long n, int threads, long steps, int repeats, double skin) {
 }
 
 // Runs the configuration in a child process (for a clean peak-memory figure).
-void runChild(long n, int threads, long steps, int repeats, double skin = 0.3) {
+void runChild(long n, int threads, long steps, int repeats, double skin = 0.35) {
   std::fflush(stdout);
   pid_t pid = fork();
   if (pid == 0) {
@@ -98,7 +98,7 @@ int main(int argc, char** argv) {
     int threads = std::atoi(argv[2]);
     long steps = argc > 3 ? std::atol(argv[3]) : 1000;
     int repeats = argc > 4 ? std::atoi(argv[4]) : 3;
-    double skin = argc > 5 ? std::atof(argv[5]) : 0.3;
+    double skin = argc > 5 ? std::atof(argv[5]) : 0.35;
     runChild(n, threads, steps, repeats, skin);
     return 0;
   }

@@ -44,7 +44,7 @@ TEST_CASE("bad coefficients are rejected with the name of the parameter") {
 }
 
 namespace {
-Simulation twoParticles(double a, double gamma, double kBT, double k) {
+Simulation twoParticles(double a, double gamma, double kBT, double k, bool secondSpecies) {
   hemo::Params p;
   p.set("box", std::vector<double>{5, 5, 5});
   p.set("dt", 0.01);
@@ -52,6 +52,7 @@ Simulation twoParticles(double a, double gamma, double kBT, double k) {
   p.set("threads", 1.0);
   Simulation sim(p);
   int w = sim.addSpecies("w", 1);
+  if (secondSpecies) sim.addSpecies("unused", 1);  // takes the kernel's species-table path
   // particle 0 near the upper x edge, particle 1 across the periodic boundary
   sim.addParticles(w, {4.8, 1.0, 1.0, 0.2, 1.3, 0.8}, {0.3, -0.1, 0.2, -0.4, 0.5, 0.1});
   sim.dpd().set(w, w, DpdCoefficients::make(a, gamma, kBT, 1, k));
@@ -61,8 +62,8 @@ Simulation twoParticles(double a, double gamma, double kBT, double k) {
 }  // namespace
 
 TEST_CASE("two particles across a periodic boundary: force by hand, equal and opposite") {
-  for (double k : {1.0, 0.25}) {
-    Simulation sim = twoParticles(25, 4.5, 1, k);
+  for (auto [k, second] : {std::pair{1.0, false}, {0.25, false}, {0.7, false}, {1.0, true}, {0.25, true}}) {
+    Simulation sim = twoParticles(25, 4.5, 1, k, second);
     const auto& p = sim.particles();
     size_t i = p.indexOfId[0], j = p.indexOfId[1];
     // r_ij = r_i - r_j with the minimum image: (4.8 - 5.2, 1.0 - 1.3, 1.0 - 0.8)

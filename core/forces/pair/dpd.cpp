@@ -65,6 +65,20 @@ double DpdForce::cutoff() const {
 
 void DpdForce::compute(ForceContext& ctx) {
   if (!ctx.neighbors.built() || cutoff() == 0) return;
+  // one species (the plain fluid): coefficients in registers and the weight fixed at compile time
+  if (species_ == 1) {
+    switch (table_[0].weight) {
+      case DpdCoefficients::Weight::Linear: return kernel<0>(ctx);
+      case DpdCoefficients::Weight::Sqrt: return kernel<1>(ctx);
+      case DpdCoefficients::Weight::QuarterRoot: return kernel<2>(ctx);
+      default: return kernel<3>(ctx);
+    }
+  }
+  kernel<4>(ctx);
+}
+
+template <int Mode>
+void DpdForce::kernel(ForceContext& ctx) {
   const auto& slabs = ctx.neighbors.slabs();
   const int slabCount = static_cast<int>(slabs.size());
   slabEnergy_.assign(slabCount, 0);
@@ -78,6 +92,11 @@ void DpdForce::compute(ForceContext& ctx) {
   const uint64_t key = ctx.noiseKey;
   const double noiseScale = 1 / std::sqrt(ctx.dt);
   const DpdCoefficients* table = table_.data();
+  // Mode 0-3: every particle pair has the same coefficients, of weight kind Mode; 4: table
+  constexpr bool kUniform = Mode < 4;
+  constexpr auto kWeight = static_cast<DpdCoefficients::Weight>(Mode < 4 ? Mode : 0);
+  const DpdCoefficients uniform = table_[0];
+  const double uniformRc2 = uniform.rc2;
   const int ns = species_;
   const double Lx = box.length(0), Ly = box.length(1), Lz = box.length(2);
   const double ix = box.inversePeriod(0), iy = box.inversePeriod(1), iz = box.inversePeriod(2);
@@ -101,7 +120,7 @@ void DpdForce::compute(ForceContext& ctx) {
           const uint32_t kBegin = slab.rowStart[i - slab.begin];
           const uint32_t kEnd = slab.rowStart[i - slab.begin + 1];
           const double xi = pos[3 * i], yi = pos[3 * i + 1], zi = pos[3 * i + 2];
-          const DpdCoefficients* row = table + species[i] * ns;
+          const DpdCoefficients* row = kUniform ? table : table + species[i] * ns;
           // pass 1: distances, keeping the pairs inside the cutoff (branch-free compaction)
           uint32_t m = 0;
           for (uint32_t k = kBegin; k < kEnd; ++k) {
@@ -118,7 +137,7 @@ void DpdForce::compute(ForceContext& ctx) {
             nearD[4 * m + 1] = dy;
             nearD[4 * m + 2] = dz;
             nearD[4 * m + 3] = r2;
-            m += (r2 < row[species[j]].rc2);
+            m += (r2 < (kUniform ? uniformRc2 : row[species[j]].rc2));
           }
           // pass 2: the forces of eq. (16)-(19) on the pairs in range
           const double vxi = vel[3 * i], vyi = vel[3 * i + 1], vzi = vel[3 * i + 2];
@@ -126,13 +145,15 @@ void DpdForce::compute(ForceContext& ctx) {
           double fxi = 0, fyi = 0, fzi = 0;
           for (uint32_t q = 0; q < m; ++q) {
             const uint32_t j = near[q];
-            const DpdCoefficients& c = row[species[j]];
+            const DpdCoefficients& c = kUniform ? uniform : row[species[j]];
             const double dx = nearD[4 * q], dy = nearD[4 * q + 1], dz = nearD[4 * q + 2];
             const double r = std::sqrt(nearD[4 * q + 3]), inverseR = 1 / r;
             const double vDotE = ((vxi - vel[3 * j]) * dx + (vyi - vel[3 * j + 1]) * dy +
                                   (vzi - vel[3 * j + 2]) * dz) * inverseR;
             const double xiNoise = pairNoise(key, idi, id[j]);
-            const double f = c.force(r, vDotE, xiNoise, noiseScale, energy);
+            const double f =
+                kUniform ? c.forceFixed<kWeight>(r, vDotE, xiNoise, noiseScale, energy)
+                         : c.force(r, vDotE, xiNoise, noiseScale, energy);
             virial += f * r;
             const double fr = f * inverseR;
             const double fx = fr * dx, fy = fr * dy, fz = fr * dz;

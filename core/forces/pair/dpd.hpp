@@ -34,11 +34,27 @@ struct DpdCoefficients {
     }
   }
 
+  // w^R for a weight kind known at compile time
+  template <Weight W>
+  double weightFixed(double s) const {
+    if constexpr (W == Weight::Linear) return s;
+    else if constexpr (W == Weight::Sqrt) return std::sqrt(s);
+    else if constexpr (W == Weight::QuarterRoot) return std::sqrt(std::sqrt(s));
+    else return std::pow(s, k);
+  }
+
   // Magnitude along e_ij of the pair force on i (eq. 16-18), for r < rc; adds U^C to energy.
   // vDotE = (v_i - v_j) . e_ij, xi the pair's noise, noiseScale = 1/sqrt(dt).
   double force(double r, double vDotE, double xi, double noiseScale, double& energy) const {
     const double s = 1 - r * inverseRc;
     const double wR = weightR(s);
+    energy += 0.5 * a * rc * s * s;
+    return a * s - gamma * wR * wR * vDotE + sigma * wR * xi * noiseScale;
+  }
+  template <Weight W>
+  double forceFixed(double r, double vDotE, double xi, double noiseScale, double& energy) const {
+    const double s = 1 - r * inverseRc;
+    const double wR = weightFixed<W>(s);
     energy += 0.5 * a * rc * s * s;
     return a * s - gamma * wR * wR * vDotE + sigma * wR * xi * noiseScale;
   }
@@ -58,6 +74,9 @@ class DpdForce : public Force {
   }
 
  private:
+  template <int Mode>
+  void kernel(ForceContext& ctx);
+
   int species_ = 0;
   std::vector<DpdCoefficients> table_;
   std::vector<double> slabEnergy_, slabVirial_;

@@ -194,6 +194,7 @@ void NeighborList::build(const Box& box, Particles& p, double cutoff, double ski
   }
 
   reference_.resize(3 * n);
+#pragma omp parallel for schedule(static) num_threads(threads)
   for (size_t k = 0; k < 3 * n; ++k) reference_[k] = static_cast<float>(p.pos[k]);
   built_ = true;
   ++builds_;

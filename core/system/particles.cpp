@@ -59,13 +59,14 @@ void Particles::permute(const std::vector<uint32_t>& order, int threads) {
       default: permuteInPlace<double, 3>(velHalf, order, done); break;
     }
   }
-  reindex();
+  reindex(threads);
 }
 
-void Particles::reindex() {
+void Particles::reindex(int threads) {
   uint32_t maxId = 0;
   for (uint32_t i : id) maxId = std::max(maxId, i);
   indexOfId.assign(id.empty() ? 0 : size_t(maxId) + 1, UINT32_MAX);
+#pragma omp parallel for schedule(static) num_threads(threads)
   for (size_t k = 0; k < id.size(); ++k) indexOfId[id[k]] = static_cast<uint32_t>(k);
 }
 

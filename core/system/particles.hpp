@@ -20,7 +20,7 @@ class Particles {
   // Reorders every per-particle array: new index k takes old index order[k].
   void permute(const std::vector<uint32_t>& order, int threads = 1);
   // Rebuilds the id -> index table after a reorder or an insertion.
-  void reindex();
+  void reindex(int threads = 1);
 
   std::vector<double> pos;       // 3N: positions (wrapped at each neighbour-list rebuild)
   std::vector<double> vel;       // 3N

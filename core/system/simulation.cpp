@@ -50,7 +50,14 @@ Simulation::Simulation(Params p) {
 
 // ---------------------------------------------------------------- set-up
 
+void Simulation::checkNotMidStep(const char* what) const {
+  if (midStep_)
+    fail(what, ": not allowed in the middle of a step (a before_forces or after_forces ",
+         "callback); do it in an end_of_step callback or between runs");
+}
+
 int Simulation::addSpecies(const std::string& name, double mass) {
+  checkNotMidStep("add_species");
   if (name.empty()) fail("add_species: name must not be empty");
   if (findSpecies(name) >= 0) fail("add_species: a species named '", name, "' exists already");
   if (!(mass > 0) || !std::isfinite(mass)) fail("add_species: mass must be > 0, got ", mass);
@@ -111,6 +118,7 @@ void Simulation::fill(int s, Params p) {
 
 void Simulation::addParticles(int s, const std::vector<double>& x, const std::vector<double>& v) {
   checkSpecies(s, "add_particles");
+  checkNotMidStep("add_particles");
   if (x.size() % 3 || v.size() != x.size())
     fail("add_particles: need 3 position and 3 velocity values per particle");
   const size_t n = x.size() / 3, first = particles_.size();
@@ -255,18 +263,27 @@ void Simulation::prepare() {
 
 void Simulation::run(long steps, const RunControl& control) {
   if (steps < 0) fail("run: the number of steps must not be negative, got ", steps);
-  const size_t n = particles_.size();
-  std::vector<double> inverseMass(species_.size());
-  for (size_t s = 0; s < species_.size(); ++s) inverseMass[s] = 1 / species_[s].mass;
+  if (midStep_) fail("run: cannot start a run from inside a step (a before_forces or after_forces callback)");
   const bool modified = lambda_ != 0.5;
-  if (modified) particles_.velHalf.resize(3 * n);
   const double h = 0.5 * dt_, ldt = lambda_ * dt_, dt = dt_;
   const double limit2 = maxDisplacement_ * maxDisplacement_ / (dt_ * dt_);
+  std::vector<double> inverseMass;
+  struct MidStep {  // cleared however the step ends
+    bool& flag;
+    ~MidStep() { flag = false; }
+  } midStepGuard{midStep_};
 
   for (long done = 0; done < steps; ++done) {
     if (control.interrupt && control.interrupt->load())
       throw Interrupted(message("run interrupted at step ", step_, " (", done, " of ", steps,
                                 " steps done); the simulation is intact"));
+    // end_of_step callbacks may add species or particles: take the sizes afresh
+    const size_t n = particles_.size();
+    if (inverseMass.size() != species_.size()) {
+      inverseMass.resize(species_.size());
+      for (size_t s = 0; s < species_.size(); ++s) inverseMass[s] = 1 / species_[s].mass;
+    }
+    if (modified && particles_.velHalf.size() != 3 * n) particles_.velHalf.resize(3 * n);
     prepare();
     double* x = particles_.pos.data();
     double* v = particles_.vel.data();
@@ -299,6 +316,7 @@ void Simulation::run(long steps, const RunControl& control) {
       if (d2 > threshold2) rebuild = 1;
     }
     if (rebuild || !check) neighbors_.invalidate();
+    midStep_ = true;  // until the final kick, particles and species must not change
 
     runHooks(Stage::BeforeForces);  // a hook that changes the state invalidates the forces
     const bool reset = forcesValid_;
@@ -324,6 +342,7 @@ void Simulation::run(long steps, const RunControl& control) {
       }
       if (!(v2 <= limit2) || !std::isfinite(x[3 * i] + x[3 * i + 1] + x[3 * i + 2])) bad = std::min(bad, i);
     }
+    midStep_ = false;
     ++step_;
     time_ += dt_;
     if (bad < n) {

@@ -111,6 +111,7 @@ class Simulation {
   void rebuildNeighbors();
   double pairCutoff() const;
   void checkSpecies(int s, const char* what) const;
+  void checkNotMidStep(const char* what) const;
   std::vector<uint32_t> indicesById(int species) const;
 
   Box box_;
@@ -134,6 +135,7 @@ class Simulation {
   std::vector<HookEntry> hooks_;
   int nextHookId_ = 1;
   bool inHooks_ = false;
+  bool midStep_ = false;  // between the drift and the final kick
 };
 
 }  // namespace hemo::system

@@ -159,3 +159,20 @@ TEST_CASE("set-up errors are clear") {
   CHECK_THROWS_WITH_AS(sim.fill(w, f), doctest::Contains("count must not be negative"), hemo::Error);
   CHECK_THROWS_WITH_AS(sim.run(-1), doctest::Contains("must not be negative"), hemo::Error);
 }
+
+TEST_CASE("particles added by an end_of_step hook join the run; mid-step additions are refused") {
+  Simulation sim = grootWarren(5, 2, 3);
+  const size_t n0 = sim.count();
+  int extra = sim.addSpecies("tracer", 2.0);
+  sim.addHook(Stage::EndOfStep, 10, [&](Simulation& s) {
+    if (s.step() == 10) s.addParticles(extra, {1, 1, 1, 2, 2, 2}, {0.1, 0, 0, -0.1, 0, 0});
+  });
+  sim.run(30);
+  CHECK(sim.count() == n0 + 2);
+  CHECK(sim.count(extra) == 2);
+  auto x = sim.positions(extra);
+  CHECK(x[0] != doctest::Approx(1.0));  // it moved: it was integrated
+  sim.addHook(Stage::BeforeForces, 1, [&](Simulation& s) { s.addSpecies("late", 1); });
+  CHECK_THROWS_WITH_AS(sim.run(5), doctest::Contains("not allowed in the middle of a step"),
+                       hemo::Error);
+}

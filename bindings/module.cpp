@@ -6,12 +6,14 @@
 namespace hemo::lua {
 void openSimulation(lua_State* L);
 void openIo(lua_State* L);
+void openMesh(lua_State* L);
 }  // namespace hemo::lua
 
 extern "C" int luaopen_hemodpd(lua_State* L) {
   lua_newtable(L);
   hemo::lua::openSimulation(L);
   hemo::lua::openIo(L);
+  hemo::lua::openMesh(L);
   lua_pushstring(L, HEMODPD_VERSION);
   lua_setfield(L, -2, "version");
   return 1;

@@ -116,7 +116,7 @@ void Simulation::fill(int s, Params p) {
   addParticles(s, x, v);
 }
 
-void Simulation::addParticles(int s, const std::vector<double>& x, const std::vector<double>& v) {
+uint32_t Simulation::addParticles(int s, const std::vector<double>& x, const std::vector<double>& v) {
   checkSpecies(s, "add_particles");
   checkNotMidStep("add_particles");
   if (x.size() % 3 || v.size() != x.size())
@@ -146,6 +146,7 @@ void Simulation::addParticles(int s, const std::vector<double>& x, const std::ve
   }
   particles_.reindex();
   invalidate();
+  return nextId_ - static_cast<uint32_t>(n);
 }
 
 forces::DpdForce& Simulation::dpd() {

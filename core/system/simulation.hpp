@@ -37,9 +37,10 @@ class Simulation {
   // Random positions in the box, Maxwell velocities at kBT (net momentum of the new particles
   // removed). Keys: density or count, kBT.
   void fill(int species, Params params);
-  // Appends particles with given positions and velocities (3 values each).
-  void addParticles(int species, const std::vector<double>& positions,
-                    const std::vector<double>& velocities);
+  // Appends particles with given positions and velocities (3 values each); returns the id of
+  // the first (the others follow consecutively).
+  uint32_t addParticles(int species, const std::vector<double>& positions,
+                        const std::vector<double>& velocities);
   forces::DpdForce& dpd();
   void addForce(std::unique_ptr<forces::Force> force);
   void setBodyForce(int species, std::array<double, 3> f);

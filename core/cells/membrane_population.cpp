@@ -1,0 +1,80 @@
+#include "core/cells/membrane_population.hpp"
+
+#include <cmath>
+
+#include "core/base/error.hpp"
+#include "core/system/box.hpp"
+#include "core/system/particles.hpp"
+
+namespace hemo::cells {
+
+double dihedralAngle(const Vec3& c, const Vec3& a, const Vec3& b, const Vec3& d, Vec3* gradient) {
+  // torsion angle phi of the chain c-a-b-d (Blondel & Karplus); theta = phi - pi (flat: phi = pi)
+  const Vec3 F = c - a, G = a - b, H = d - b;
+  const Vec3 A = F.cross(G), B = H.cross(G);
+  const double A2 = A.squaredNorm(), B2 = B.squaredNorm(), g = G.norm();
+  const double phi = std::atan2(B.cross(A).dot(G) / g, A.dot(B));
+  double theta = phi - M_PI;
+  if (theta <= -M_PI) theta += 2 * M_PI;
+  if (gradient) {
+    const Vec3 dp1 = -(g / A2) * A;
+    const Vec3 dp4 = (g / B2) * B;
+    const double fg = F.dot(G) / (A2 * g), hg = H.dot(G) / (B2 * g);
+    const Vec3 dp2 = -dp1 + fg * A - hg * B;
+    const Vec3 dp3 = -dp4 - fg * A + hg * B;
+    gradient[0] = dp1;  // d theta = d phi
+    gradient[1] = dp2;
+    gradient[2] = dp3;
+    gradient[3] = dp4;
+  }
+  return theta;
+}
+
+MembranePopulation::MembranePopulation(std::string name, mesh::TriangleMesh reference, int species)
+    : name_(std::move(name)), mesh_(std::move(reference)), species_(species) {
+  const auto& x = mesh_.vertices();
+  for (const auto& e : mesh_.edges()) {
+    edgeLength0_.push_back((x[e.a] - x[e.b]).norm());
+    dihedral0_.push_back(dihedralAngle(x[e.oppositeLeft], x[e.a], x[e.b], x[e.oppositeRight], nullptr));
+  }
+  for (const auto& t : mesh_.triangles()) triangleArea0_.push_back(mesh::triangleArea(x[t[0]], x[t[1]], x[t[2]]));
+  area0_ = mesh_.area();
+  volume0_ = mesh_.volume();
+}
+
+void MembranePopulation::setTargets(double area, double volume) {
+  if (!(area > 0) || !(volume > 0)) fail("membrane targets: area and volume must be positive");
+  // local areas scale with the global target, so the two constraints agree
+  for (double& a : triangleArea0_) a *= area / area0_;
+  area0_ = area;
+  volume0_ = volume;
+}
+
+void MembranePopulation::gather(int cell, const system::Box& box, const system::Particles& p,
+                                std::vector<Vec3>& x, std::vector<Vec3>* v,
+                                std::vector<uint32_t>& indices) const {
+  const int nv = verticesPerCell();
+  x.resize(nv);
+  indices.resize(nv);
+  if (v) v->resize(nv);
+  const uint32_t first = firstId_[cell];
+  Vec3 origin;
+  for (int k = 0; k < nv; ++k) {
+    const uint32_t id = first + k;
+    if (id >= p.indexOfId.size() || p.indexOfId[id] == UINT32_MAX)
+      fail("membrane '", name_, "': vertex ", k, " of cell ", cell, " (particle ", id, ") is missing");
+    const uint32_t i = p.indexOfId[id];
+    indices[k] = i;
+    Vec3 xi(p.pos[3 * i], p.pos[3 * i + 1], p.pos[3 * i + 2]);
+    if (k == 0) {
+      origin = xi;
+      x[0] = xi;
+    } else {
+      for (int a = 0; a < 3; ++a) xi[a] = origin[a] + box.minimumImage(a, xi[a] - origin[a]);
+      x[k] = xi;
+    }
+    if (v) (*v)[k] = Vec3(p.vel[3 * i], p.vel[3 * i + 1], p.vel[3 * i + 2]);
+  }
+}
+
+}  // namespace hemo::cells

@@ -1,0 +1,57 @@
+#include "core/forces/membrane/area_volume_constraint.hpp"
+
+#include "core/base/error.hpp"
+
+namespace hemo::forces {
+
+AreaVolumeConstraint::AreaVolumeConstraint(std::shared_ptr<const cells::MembranePopulation> population,
+                                           double kd, double ka, double kv)
+    : MembraneForce(std::move(population)), kd_(kd), ka_(ka), kv_(kv) {
+  if (!(kd >= 0) || !(ka >= 0) || !(kv >= 0))
+    fail("area_volume_constraint: kd, ka and kv must be >= 0, got ", kd, ", ", ka, ", ", kv);
+}
+
+double AreaVolumeConstraint::cellForces(const std::vector<Vec3>& x, const std::vector<Vec3>&, int,
+                                        uint64_t, double, std::vector<Vec3>& f) const {
+  const auto& tris = population_->mesh().triangles();
+  const auto& A0 = population_->triangleArea0();
+  const double A0tot = population_->area0(), V0tot = population_->volume0();
+  // volumes relative to the centroid keep round-off small for cells far from the origin
+  Vec3 c = Vec3::Zero();
+  for (const auto& xi : x) c += xi;
+  c /= x.size();
+  double area = 0, volume = 0;
+  std::vector<double> triArea(tris.size());
+  std::vector<Vec3> normal(tris.size());
+  for (size_t t = 0; t < tris.size(); ++t) {
+    const Vec3 &a = x[tris[t][0]], &b = x[tris[t][1]], &cc = x[tris[t][2]];
+    const Vec3 n = (b - a).cross(cc - a);
+    triArea[t] = 0.5 * n.norm();
+    normal[t] = n / n.norm();
+    area += triArea[t];
+    volume += mesh::signedVolume(a - c, b - c, cc - c);
+  }
+  const double globalFactor = ka_ * (area - A0tot) / A0tot;     // dV/dA
+  const double volumeFactor = kv_ * (volume - V0tot) / V0tot;   // dV/dV
+  double e = ka_ * (area - A0tot) * (area - A0tot) / (2 * A0tot) +
+             kv_ * (volume - V0tot) * (volume - V0tot) / (2 * V0tot);
+  for (size_t t = 0; t < tris.size(); ++t) {
+    const int ia = tris[t][0], ib = tris[t][1], ic = tris[t][2];
+    const Vec3 &a = x[ia], &b = x[ib], &cc = x[ic];
+    e += kd_ * (triArea[t] - A0[t]) * (triArea[t] - A0[t]) / (2 * A0[t]);
+    const double areaFactor = kd_ * (triArea[t] - A0[t]) / A0[t] + globalFactor;
+    // dA/da = (b - c) x n / 2 and cyclic
+    const Vec3& n = normal[t];
+    f[ia] -= areaFactor * 0.5 * (b - cc).cross(n);
+    f[ib] -= areaFactor * 0.5 * (cc - a).cross(n);
+    f[ic] -= areaFactor * 0.5 * (a - b).cross(n);
+    // dV/da = (b x c) / 6 and cyclic, about the centroid
+    const Vec3 ra = a - c, rb = b - c, rc = cc - c;
+    f[ia] -= volumeFactor * rb.cross(rc) / 6;
+    f[ib] -= volumeFactor * rc.cross(ra) / 6;
+    f[ic] -= volumeFactor * ra.cross(rb) / 6;
+  }
+  return e;
+}
+
+}  // namespace hemo::forces

@@ -1,0 +1,22 @@
+#pragma once
+// Eq. (5): bending, V = sum over edges k_b [1 - cos(theta - theta0)], theta the angle between
+// the normals of the two triangles on the edge. theta0 is a constant (the spontaneous angle),
+// or, with `stress_free`, each edge's own angle in the reference shape.
+#include "core/forces/membrane/membrane_force.hpp"
+
+namespace hemo::forces {
+
+class KantorBending : public MembraneForce {
+ public:
+  KantorBending(std::shared_ptr<const cells::MembranePopulation> population, double kb,
+                double theta0, bool stressFree);
+  std::string name() const override { return "kantor_bending"; }
+  double cellForces(const std::vector<Vec3>& x, const std::vector<Vec3>& v, int cell,
+                    uint64_t noiseKey, double dt, std::vector<Vec3>& f) const override;
+
+ private:
+  double kb_;
+  std::vector<double> theta0_;
+};
+
+}  // namespace hemo::forces

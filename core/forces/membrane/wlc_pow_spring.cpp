@@ -1,0 +1,61 @@
+#include "core/forces/membrane/wlc_pow_spring.hpp"
+
+#include <cmath>
+
+#include "core/base/error.hpp"
+
+namespace hemo::forces {
+
+WlcPowSpring::Spring WlcPowSpring::springFor(double l0, const WlcPowParameters& q) {
+  const double x0 = q.x0, n = q.n;
+  // C: the WLC tension at l0 in units of kBT / p; kp = l0^n kBT C / p cancels it
+  const double C = 1 / (4 * (1 - x0) * (1 - x0)) - 0.25 + x0;
+  // eq. (7) with lm x0 = l0 and that kp: mu0 = sqrt(3) kBT / (4 p l0) [W + (n + 1) C]
+  const double W = x0 / (2 * std::pow(1 - x0, 3)) - 1 / (4 * (1 - x0) * (1 - x0)) + 0.25;
+  Spring s;
+  s.lm = l0 / x0;
+  s.p = std::sqrt(3.0) * q.kBT / (4 * q.mu0 * l0) * (W + (n + 1) * C);
+  s.kp = std::pow(l0, n) * q.kBT * C / s.p;
+  return s;
+}
+
+double WlcPowSpring::energy(const Spring& s, double l, const WlcPowParameters& q) {
+  const double x = l / s.lm;
+  return q.kBT * s.lm * (3 * x * x - 2 * x * x * x) / (4 * s.p * (1 - x)) +
+         s.kp / ((q.n - 1) * std::pow(l, q.n - 1));
+}
+
+double WlcPowSpring::tension(const Spring& s, double l, const WlcPowParameters& q) {
+  const double x = l / s.lm;
+  return q.kBT / s.p * (1 / (4 * (1 - x) * (1 - x)) - 0.25 + x) - s.kp / std::pow(l, q.n);
+}
+
+WlcPowSpring::WlcPowSpring(std::shared_ptr<const cells::MembranePopulation> population,
+                           WlcPowParameters params)
+    : MembraneForce(std::move(population)), params_(params) {
+  if (!(params_.kBT > 0)) fail("wlc_pow_spring: kBT must be positive, got ", params_.kBT);
+  if (!(params_.mu0 > 0)) fail("wlc_pow_spring: mu0 must be positive, got ", params_.mu0);
+  if (!(params_.x0 > 0 && params_.x0 < 1)) fail("wlc_pow_spring: x0 = l0/lm must be in (0, 1), got ", params_.x0);
+  if (!(params_.n > 1)) fail("wlc_pow_spring: the power n must be > 1, got ", params_.n);
+  for (double l0 : population_->edgeLength0()) springs_.push_back(springFor(l0, params_));
+}
+
+double WlcPowSpring::cellForces(const std::vector<Vec3>& x, const std::vector<Vec3>&, int cell,
+                                uint64_t, double, std::vector<Vec3>& f) const {
+  const auto& edges = population_->mesh().edges();
+  double e = 0;
+  for (size_t k = 0; k < edges.size(); ++k) {
+    const Vec3 d = x[edges[k].a] - x[edges[k].b];
+    const double l = d.norm();
+    if (l >= springs_[k].lm)
+      fail("wlc_pow_spring: edge ", edges[k].a, "-", edges[k].b, " of cell ", cell,
+           " is stretched to its maximum length (", l, " >= lm = ", springs_[k].lm, ")");
+    e += energy(springs_[k], l, params_);
+    const Vec3 force = -tension(springs_[k], l, params_) / l * d;  // on a
+    f[edges[k].a] += force;
+    f[edges[k].b] -= force;
+  }
+  return e;
+}
+
+}  // namespace hemo::forces

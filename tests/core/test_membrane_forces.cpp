@@ -1,0 +1,203 @@
+// Membrane forces of eq. (2)-(6): F = -grad U by finite differences on a perturbed cell, zero
+// net force and torque, the moduli of eq. (7) on a regular triangular network, and the
+// thermal balance of the viscous and random forces of eq. (3)-(4).
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <memory>
+#include <random>
+
+#include "core/base/error.hpp"
+#include "core/forces/membrane/area_volume_constraint.hpp"
+#include "core/forces/membrane/kantor_bending.hpp"
+#include "core/forces/membrane/membrane_viscosity.hpp"
+#include "core/forces/membrane/wlc_pow_spring.hpp"
+#include "core/mesh/generators.hpp"
+#include "core/system/simulation.hpp"
+
+using namespace hemo;
+using cells::MembranePopulation;
+using forces::MembraneForce;
+using mesh::Vec3;
+
+namespace {
+
+std::shared_ptr<MembranePopulation> population(int vertices = 150) {
+  auto m = mesh::biconcave(vertices, mesh::BiconcaveShape{}, 100);
+  auto pop = std::make_shared<MembranePopulation>("rbc", m, 0);
+  pop->setTargets(1.02 * m.area(), 0.97 * m.volume());  // so that every term is under load
+  return pop;
+}
+
+std::vector<Vec3> perturbed(const MembranePopulation& pop, double amplitude, unsigned seed) {
+  std::mt19937 gen(seed);
+  std::normal_distribution<double> noise(0, amplitude);
+  std::vector<Vec3> x = pop.mesh().vertices();
+  for (auto& xi : x) xi += Vec3(noise(gen), noise(gen), noise(gen)) + Vec3(3.0, -2.0, 1.0);
+  return x;
+}
+
+// max over components of |f + dU/dx| relative to the largest force
+void checkGradient(const MembraneForce& force, const std::vector<Vec3>& x0) {
+  std::vector<Vec3> f(x0.size(), Vec3::Zero()), none;
+  force.cellForces(x0, none, 0, 1, 0.01, f);
+  double fmax = 0;
+  for (const auto& fi : f) fmax = std::max(fmax, fi.cwiseAbs().maxCoeff());
+  REQUIRE(fmax > 0);
+  auto energy = [&](const std::vector<Vec3>& x) {
+    std::vector<Vec3> scratch(x.size(), Vec3::Zero());
+    return force.cellForces(x, none, 0, 1, 0.01, scratch);
+  };
+  const double h = 1e-6;
+  double worst = 0;
+  for (size_t k = 0; k < x0.size(); k += 7)
+    for (int a = 0; a < 3; ++a) {
+      std::vector<Vec3> xp = x0, xm = x0;
+      xp[k][a] += h;
+      xm[k][a] -= h;
+      double dU = (energy(xp) - energy(xm)) / (2 * h);
+      worst = std::max(worst, std::abs(f[k][a] + dU) / fmax);
+    }
+  MESSAGE(force.name(), ": max |F + dU/dx| / max |F| = ", worst);
+  CHECK(worst < 1e-6);
+  // net force and torque vanish
+  Vec3 net = Vec3::Zero(), torque = Vec3::Zero();
+  for (size_t k = 0; k < x0.size(); ++k) {
+    net += f[k];
+    torque += x0[k].cross(f[k]);
+  }
+  CHECK(net.norm() < 1e-9 * fmax * x0.size());
+  CHECK(torque.norm() < 1e-8 * fmax * x0.size());
+}
+
+}  // namespace
+
+TEST_CASE("every conservative membrane term: F = -grad U, no net force or torque") {
+  auto pop = population();
+  auto x = perturbed(*pop, 0.05, 3);
+  checkGradient(forces::WlcPowSpring(pop, {0.0945, 0.5, 1 / 2.2, 2}), x);
+  checkGradient(forces::KantorBending(pop, 2.0, 0.1, false), x);
+  checkGradient(forces::KantorBending(pop, 2.0, 0, true), x);
+  checkGradient(forces::AreaVolumeConstraint(pop, 100, 0, 0), x);
+  checkGradient(forces::AreaVolumeConstraint(pop, 0, 4900, 0), x);
+  checkGradient(forces::AreaVolumeConstraint(pop, 0, 0, 5000), x);
+}
+
+TEST_CASE("the stress-free reference shape is force-free for springs and bending") {
+  auto pop = population();
+  const auto& x = pop->mesh().vertices();
+  std::vector<Vec3> f(x.size(), Vec3::Zero()), none;
+  forces::WlcPowSpring springs(pop, {0.0945, 0.5, 1 / 2.2, 2});
+  springs.cellForces(x, none, 0, 1, 0.01, f);
+  forces::KantorBending bending(pop, 2.0, 0, true);
+  double e = bending.cellForces(x, none, 0, 1, 0.01, f);
+  for (const auto& fi : f) CHECK(fi.norm() < 1e-10);
+  CHECK(e == doctest::Approx(0).epsilon(1e-12));
+}
+
+TEST_CASE("dihedral angle: zero when flat, positive on a convex shape") {
+  Vec3 a(0, 0, 0), b(1, 0, 0), c(0.5, 1, 0), d(0.5, -1, 0);
+  // triangles (a, b, c) and (b, a, d): both normals +z when flat
+  CHECK(cells::dihedralAngle(c, a, b, d, nullptr) == doctest::Approx(0).epsilon(1e-12));
+  Vec3 cDown(0.5, 1, -0.5), dDown(0.5, -1, -0.5);  // a ridge along a-b: convex
+  double theta = cells::dihedralAngle(cDown, a, b, dDown, nullptr);
+  CHECK(theta == doctest::Approx(2 * std::atan(0.5)));
+  auto ball = mesh::icosphere(1, 1.0);
+  for (const auto& e : ball.edges()) {
+    const auto& v = ball.vertices();
+    CHECK(cells::dihedralAngle(v[e.oppositeLeft], v[e.a], v[e.b], v[e.oppositeRight], nullptr) > 0);
+  }
+}
+
+TEST_CASE("eq. (7): shear and area-compression moduli of a regular triangular network") {
+  // One vertex per unit cell: springs along e1, e2, e3 (length l0), area sqrt(3)/2 l0^2, two
+  // triangles. An affine deformation is exact for this lattice.
+  const double l0 = 0.5, kBT = 0.0945, mu0 = 0.3;
+  for (double x0 : {1 / 2.2, 0.3, 0.6})
+    for (double n : {2.0, 3.0}) {
+      forces::WlcPowParameters q{kBT, mu0, x0, n};
+      auto spring = forces::WlcPowSpring::springFor(l0, q);
+      const Vec3 e[3] = {{l0, 0, 0}, {0.5 * l0, std::sqrt(3.0) / 2 * l0, 0}, {-0.5 * l0, std::sqrt(3.0) / 2 * l0, 0}};
+      const double cellArea = std::sqrt(3.0) / 2 * l0 * l0;
+      CHECK(forces::WlcPowSpring::tension(spring, l0, q) == doctest::Approx(0).scale(1e-9));
+      auto springEnergy = [&](const Eigen::Matrix3d& F) {
+        double u = 0;
+        for (const auto& ek : e) u += forces::WlcPowSpring::energy(spring, (F * ek).norm(), q);
+        return u;
+      };
+      // simple shear x += g y: mu = (1/A) d2U/dg2
+      const double g = 1e-4;
+      auto shear = [&](double s) {
+        Eigen::Matrix3d F = Eigen::Matrix3d::Identity();
+        F(0, 1) = s;
+        return springEnergy(F);
+      };
+      double mu = (shear(g) - 2 * shear(0) + shear(-g)) / (g * g) / cellArea;
+      MESSAGE("x0 = ", x0, ", n = ", n, ": mu = ", mu, " (eq. 7: ", mu0, ")");
+      CHECK(mu == doctest::Approx(mu0).epsilon(0.03));
+      // isotropic dilation by (1 + s): area strain 2s; K = (1/A) d2U/d(area strain)^2,
+      // springs plus the local (kd) and global (ka) area terms of eq. (6)
+      const double kd = 100, ka = 4900;
+      auto dilate = [&](double s) {
+        Eigen::Matrix3d F = Eigen::Matrix3d::Identity() * (1 + s);
+        F(2, 2) = 1;
+        const double a = cellArea * (1 + s) * (1 + s);
+        const double triangle = 0.5 * cellArea;  // two triangles per cell
+        return springEnergy(F) + 2 * kd * (0.5 * a - triangle) * (0.5 * a - triangle) / (2 * triangle) +
+               ka * (a - cellArea) * (a - cellArea) / (2 * cellArea);
+      };
+      double d2 = (dilate(g) - 2 * dilate(0) + dilate(-g)) / (g * g);  // d2U/ds2 = 4 A K
+      double K = d2 / (4 * cellArea);
+      CHECK(K == doctest::Approx(2 * mu0 + ka + kd).epsilon(0.03));
+    }
+}
+
+TEST_CASE("membrane viscosity: equal and opposite pair forces, and kBT in equilibrium") {
+  // a cell alone, thermostatted only by its own viscous and random forces (eq. 3-4)
+  Params p;
+  p.set("box", std::vector<double>{30, 30, 30});
+  p.set("dt", 0.005);
+  p.set("threads", 2.0);
+  p.set("seed", 5.0);
+  system::Simulation sim(p);
+  int s = sim.addSpecies("membrane", 1.0);
+  auto m = mesh::biconcave(200, mesh::BiconcaveShape{}, 100);
+  auto pop = std::make_shared<MembranePopulation>("rbc", m, s);
+  std::vector<double> x, v;
+  for (const auto& xi : m.vertices()) {
+    x.insert(x.end(), {xi.x() + 15, xi.y() + 15, xi.z() + 15});
+    v.insert(v.end(), {0, 0, 0});
+  }
+  pop->addCell(sim.addParticles(s, x, v));
+  const double kBT = 0.1;
+  sim.addForce(std::make_unique<forces::WlcPowSpring>(pop, forces::WlcPowParameters{kBT, 2.0, 1 / 2.2, 2}));
+  sim.addForce(std::make_unique<forces::AreaVolumeConstraint>(pop, 50, 500, 500));
+  sim.addForce(std::make_unique<forces::MembraneViscosity>(pop, 6.0, 2.0, kBT));
+  sim.run(2000);
+  double sumT = 0;
+  const int samples = 400;
+  for (int k = 0; k < samples; ++k) {
+    sim.run(10);
+    sumT += sim.temperature();
+    auto mom = sim.momentum();
+    REQUIRE(std::abs(mom[0]) + std::abs(mom[1]) + std::abs(mom[2]) < 1e-9);
+  }
+  // 600 degrees of freedom: a sample has 6% noise, 400 samples correlated over ~10 steps
+  MESSAGE("membrane temperature ", sumT / samples, " for kBT = ", kBT);
+  CHECK(sumT / samples == doctest::Approx(kBT).epsilon(0.04));
+  // the shape held: area and volume near the reference
+  std::vector<Vec3> now;
+  auto xs = sim.positions(s);
+  for (size_t i = 0; i < xs.size() / 3; ++i) now.push_back(Vec3(xs[3 * i], xs[3 * i + 1], xs[3 * i + 2]));
+  auto cellNow = m.withVertices(now);
+  CHECK(cellNow.area() == doctest::Approx(m.area()).epsilon(0.02));
+  CHECK(cellNow.volume() == doctest::Approx(m.volume()).epsilon(0.02));
+}
+
+TEST_CASE("membrane parameters are checked") {
+  auto pop = population(60);
+  CHECK_THROWS_WITH_AS(forces::WlcPowSpring(pop, {0.1, -1, 0.45, 2}), doctest::Contains("mu0"), Error);
+  CHECK_THROWS_WITH_AS(forces::WlcPowSpring(pop, {0.1, 1, 1.5, 2}), doctest::Contains("x0"), Error);
+  CHECK_THROWS_WITH_AS(forces::MembraneViscosity(pop, 3, 0.5, 0.1), doctest::Contains("3 gammaC >= gammaT"), Error);
+  CHECK_THROWS_WITH_AS(forces::AreaVolumeConstraint(pop, -1, 0, 0), doctest::Contains("kd"), Error);
+}

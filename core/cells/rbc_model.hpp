@@ -1,0 +1,46 @@
+#pragma once
+// The red-cell parameter model of section 2.2: macroscopic properties in, every model
+// parameter out (eq. 7 and the relations after it), so that no script sets a spring by hand.
+#include <string>
+
+#include "core/base/units.hpp"
+#include "core/mesh/triangle_mesh.hpp"
+
+namespace hemo::cells {
+
+// Physical properties (SI) of a healthy cell, the seed's values by default.
+struct RbcProperties {
+  double temperatureK = 310;
+  double shearModulus = 6.3e-6;        // mu0, N/m
+  double bendingRigidity = 2.4e-19;    // k_c, J
+  double membraneViscosity = 0.022;    // eta_m, Pa s (converted as the seed gives it: E T / L^3)
+  double area = 135e-12;               // A0tot target, m^2 (0: the mesh's own)
+  double volume = 94e-18;              // V0tot target, m^3 (0: the mesh's own)
+  // model-unit coefficients of eq. (6) and the spring shape (published set)
+  double ka = 4900, kd = 100, kv = 5000;
+  double x0 = 1 / 2.2;  // l0 / lm, the convention of eq. (7)
+  double n = 2;         // power of the POW spring
+  double gammaCRatio = 1.0 / 3.0;  // gamma^C = gamma^T / 3
+};
+
+// Model parameters, all in model units.
+struct RbcParameters {
+  double kBT, mu0, kc, etaM;
+  double kb;               // k_b = 2 k_c / sqrt(3)
+  double gammaT, gammaC;   // eta_m = sqrt(3) (gamma^T + gamma^C / 4)
+  double ka, kd, kv, x0, n;
+  double area0, volume0;   // targets
+  double meanL0, meanLm, meanP, meanKp;  // spring constants at the mean edge length
+  double areaModulus;      // K = 2 mu0 + ka + kd
+  double youngModulus;     // Y = 4 K mu0 / (K + mu0)
+  double foppl;            // Foppl-von Karman number Y R0^2 / k_c, R0 = sqrt(A0tot / 4 pi)
+};
+
+// `mesh` is the cell in model units (its edges give the mean spring length).
+RbcParameters rbcParameters(const RbcProperties& props, const Units& units,
+                            const mesh::TriangleMesh& mesh);
+
+// Both unit systems, one parameter a line.
+std::string describe(const RbcParameters& p, const Units& units);
+
+}  // namespace hemo::cells

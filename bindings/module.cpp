@@ -7,6 +7,7 @@ namespace hemo::lua {
 void openSimulation(lua_State* L);
 void openIo(lua_State* L);
 void openMesh(lua_State* L);
+void openCells(lua_State* L);
 }  // namespace hemo::lua
 
 extern "C" int luaopen_hemodpd(lua_State* L) {
@@ -14,6 +15,7 @@ extern "C" int luaopen_hemodpd(lua_State* L) {
   hemo::lua::openSimulation(L);
   hemo::lua::openIo(L);
   hemo::lua::openMesh(L);
+  hemo::lua::openCells(L);
   lua_pushstring(L, HEMODPD_VERSION);
   lua_setfield(L, -2, "version");
   return 1;

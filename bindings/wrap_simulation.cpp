@@ -72,6 +72,14 @@ int speciesKey(lua_State* L, int t, const char* key, const Simulation& sim) {
   return s;
 }
 
+}  // namespace
+
+// for the other areas' bindings (wrap_cells.cpp)
+int speciesArgument(lua_State* L, int index, const Simulation& sim) { return speciesArg(L, index, sim); }
+lua_CFunction addCellsFunction();
+
+namespace {
+
 void pushSpecies(lua_State* L, const std::shared_ptr<Simulation>& sim, int index) {
   push(L, std::make_shared<SpeciesRef>(SpeciesRef{sim, index}));
 }
@@ -535,6 +543,7 @@ void openSimulation(lua_State* L) {
       {"rdf", wrap<rdf>},
       {"track_msd", wrap<trackMsd>},
       {"neighbor_stats", wrap<neighborStats>},
+      {"add_cells", addCellsFunction()},
       {nullptr, nullptr}};
   defineType<Simulation>(L, simulationMethods, wrap<simToString>, wrap<simPropertySafe>,
                          "Simulation:");

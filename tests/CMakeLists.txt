@@ -25,6 +25,14 @@ foreach(script ${LUA_TESTS})
   add_test(NAME bindings.${name} COMMAND hemodpd ${script}
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endforeach()
+# Physics checks written as Lua scripts (experiments in quick mode).
+file(GLOB LUA_VALIDATION CONFIGURE_DEPENDS validation/test_*.lua)
+foreach(script ${LUA_VALIDATION})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME validation.${name} COMMAND hemodpd ${script}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endforeach()
+
 # The REPL answers a piped session.
 add_test(NAME bindings.repl_piped
          COMMAND ${CMAKE_COMMAND} -DHEMODPD=$<TARGET_FILE:hemodpd>

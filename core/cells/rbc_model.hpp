@@ -14,8 +14,10 @@ struct RbcProperties {
   double shearModulus = 6.3e-6;        // mu0, N/m
   double bendingRigidity = 2.4e-19;    // k_c, J
   double membraneViscosity = 0.022;    // eta_m, Pa s (converted as the seed gives it: E T / L^3)
-  double area = 135e-12;               // A0tot target, m^2 (0: the mesh's own)
-  double volume = 94e-18;              // V0tot target, m^3 (0: the mesh's own)
+  // A0tot and V0tot targets in m^2 and m^3; 0 (the default) takes the mesh's own, so that the
+  // reference shape is stress-free (a triangulated eq. (1) is slightly below 135 um^2, 94 um^3)
+  double area = 0;
+  double volume = 0;
   // model-unit coefficients of eq. (6) and the spring shape (published set)
   double ka = 4900, kd = 100, kv = 5000;
   double x0 = 1 / 2.2;  // l0 / lm, the convention of eq. (7)

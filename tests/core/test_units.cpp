@@ -32,6 +32,9 @@ TEST_CASE("red-cell parameters follow the seed's relations") {
   Units u = Units::fromScales(7.82e-6, 7.82, 310, 0.0945, 1e-3);
   auto m = mesh::biconcave(500, mesh::BiconcaveShape{}, 100);  // model length = 1 um
   cells::RbcProperties props;
+  CHECK(cells::rbcParameters(props, u, m).area0 == doctest::Approx(m.area()));  // default: the mesh's
+  props.area = 135e-12;
+  props.volume = 94e-18;
   auto p = cells::rbcParameters(props, u, m);
   CHECK(p.kBT == doctest::Approx(0.0945));
   CHECK(p.mu0 == doctest::Approx(6.3e-6 * 1e-12 / u.energyScale()));

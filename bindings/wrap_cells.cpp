@@ -1,0 +1,451 @@
+// Lua bindings of cells: hd.Units, hd.rbc_parameters, sim:add_cells and the Cells object
+// (per-cell queries, vertex selections, constant forces on selections).
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <numeric>
+
+#include "bindings/lua_helpers.hpp"
+#include "core/analysis/cell_shape.hpp"
+#include "core/base/units.hpp"
+#include "core/cells/membrane_population.hpp"
+#include "core/cells/rbc_model.hpp"
+#include "core/forces/external/constant_force.hpp"
+#include "core/forces/membrane/area_volume_constraint.hpp"
+#include "core/forces/membrane/kantor_bending.hpp"
+#include "core/forces/membrane/membrane_viscosity.hpp"
+#include "core/forces/membrane/wlc_pow_spring.hpp"
+#include "core/system/simulation.hpp"
+
+namespace hemo::lua {
+
+using system::Simulation;
+
+struct CellsRef {
+  std::shared_ptr<Simulation> sim;
+  std::shared_ptr<cells::MembranePopulation> population;
+};
+struct ForceRef {
+  std::shared_ptr<Simulation> sim;
+  forces::ConstantForce* force;  // owned by the simulation
+};
+
+template <>
+const char* typeName<Units>() { return "hemodpd.Units"; }
+template <>
+const char* typeName<CellsRef>() { return "hemodpd.Cells"; }
+template <>
+const char* typeName<ForceRef>() { return "hemodpd.ConstantForce"; }
+// defined in wrap_mesh.cpp and wrap_simulation.cpp
+template <>
+const char* typeName<mesh::TriangleMesh>();
+template <>
+const char* typeName<Simulation>();
+int speciesArgument(lua_State* L, int index, const Simulation& sim);
+
+namespace {
+
+// ---------------------------------------------------------------- units
+
+// hd.Units{ length = m, energy = J, time = s } (SI per model unit), or
+// hd.Units{ length_um = 7.82, model_length = 7.82, temperature = 310, model_kBT = 0.0945, time = s }
+int newUnits(lua_State* L) {
+  Params p = toParams(L, 1, "Units");
+  if (p.has("model_kBT") || p.has("temperature")) {
+    double lengthUm = p.number("length_um", 1.0), modelLength = p.number("model_length", 1.0);
+    double T = p.number("temperature"), kBT = p.number("model_kBT");
+    double time = p.number("time", 1.0);
+    p.checkAllUsed();
+    push(L, std::make_shared<Units>(Units::fromScales(lengthUm * 1e-6, modelLength, T, kBT, time)));
+  } else {
+    double length = p.number("length"), energy = p.number("energy"), time = p.number("time", 1.0);
+    p.checkAllUsed();
+    push(L, std::make_shared<Units>(length, energy, time));
+  }
+  return 1;
+}
+
+int unitsToModel(lua_State* L) {
+  auto& u = check<Units>(L, 1);
+  lua_pushnumber(L, u->toModel(checkNumber(L, 2, "the value"), checkString(L, 3, "the unit")));
+  return 1;
+}
+
+int unitsToPhysical(lua_State* L) {
+  auto& u = check<Units>(L, 1);
+  lua_pushnumber(L, u->toPhysical(checkNumber(L, 2, "the value"), checkString(L, 3, "the unit")));
+  return 1;
+}
+
+int unitsToString(lua_State* L) {
+  auto& u = check<Units>(L, 1);
+  lua_pushstring(L, message("Units: 1 model length = ", u->lengthScale(), " m, 1 model energy = ",
+                            u->energyScale(), " J, 1 model time = ", u->timeScale(), " s").c_str());
+  return 1;
+}
+
+// ---------------------------------------------------------------- red-cell parameters
+
+void setField(lua_State* L, const char* name, double value) {
+  lua_pushnumber(L, value);
+  lua_setfield(L, -2, name);
+}
+
+// hd.rbc_parameters{ units = u, mesh = m, shear_modulus = 6.3e-6, ... } -> table (model units)
+int rbcParameters(lua_State* L) {
+  lua_getfield(L, 1, "units");
+  auto units = check<Units>(L, lua_gettop(L));
+  lua_pop(L, 1);
+  lua_getfield(L, 1, "mesh");
+  auto m = check<mesh::TriangleMesh>(L, lua_gettop(L));
+  lua_pop(L, 1);
+  Params p = toParams(L, 1, "rbc_parameters", {"units", "mesh"});
+  cells::RbcProperties q;
+  q.temperatureK = p.number("temperature", q.temperatureK);
+  q.shearModulus = p.number("shear_modulus", q.shearModulus);
+  q.bendingRigidity = p.number("bending_rigidity", q.bendingRigidity);
+  q.membraneViscosity = p.number("membrane_viscosity", q.membraneViscosity);
+  q.area = p.number("area", q.area);
+  q.volume = p.number("volume", q.volume);
+  q.ka = p.number("ka", q.ka);
+  q.kd = p.number("kd", q.kd);
+  q.kv = p.number("kv", q.kv);
+  q.x0 = p.number("x0", q.x0);
+  q.n = p.number("n", q.n);
+  p.checkAllUsed();
+  cells::RbcParameters r = cells::rbcParameters(q, *units, *m);
+  lua_createtable(L, 0, 24);
+  setField(L, "kBT", r.kBT);
+  setField(L, "mu0", r.mu0);
+  setField(L, "kc", r.kc);
+  setField(L, "kb", r.kb);
+  setField(L, "eta_m", r.etaM);
+  setField(L, "gamma_T", r.gammaT);
+  setField(L, "gamma_C", r.gammaC);
+  setField(L, "ka", r.ka);
+  setField(L, "kd", r.kd);
+  setField(L, "kv", r.kv);
+  setField(L, "x0", r.x0);
+  setField(L, "n", r.n);
+  setField(L, "area0", r.area0);
+  setField(L, "volume0", r.volume0);
+  setField(L, "l0", r.meanL0);
+  setField(L, "lm", r.meanLm);
+  setField(L, "p", r.meanP);
+  setField(L, "kp", r.meanKp);
+  setField(L, "K", r.areaModulus);
+  setField(L, "Y", r.youngModulus);
+  setField(L, "foppl", r.foppl);
+  lua_pushstring(L, cells::describe(r, *units).c_str());
+  lua_setfield(L, -2, "description");
+  return 1;
+}
+
+double numberField(lua_State* L, int t, const char* key) {
+  lua_getfield(L, t, key);
+  if (lua_type(L, -1) != LUA_TNUMBER) fail("parameters.", key, " must be a number (use hd.rbc_parameters)");
+  double v = lua_tonumber(L, -1);
+  lua_pop(L, 1);
+  return v;
+}
+
+// ---------------------------------------------------------------- cells
+
+Eigen::Matrix3d rotation(double ax, double ay, double az, double angle) {
+  Eigen::Vector3d axis(ax, ay, az);
+  if (axis.norm() == 0) fail("a rotation axis must not be zero");
+  return Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
+}
+
+// sim:add_cells{ name, mesh, species, centers, rotations, parameters, stress_free, theta0, forces }
+int addCells(lua_State* L) {
+  auto& sim = check<Simulation>(L, 1);
+  if (!lua_istable(L, 2)) fail("expected a table of keyword arguments");
+  lua_getfield(L, 2, "mesh");
+  auto m = check<mesh::TriangleMesh>(L, lua_gettop(L));
+  lua_pop(L, 1);
+  lua_getfield(L, 2, "species");
+  if (lua_isnil(L, -1)) fail("missing required key 'species'");
+  int species = speciesArgument(L, lua_gettop(L), *sim);
+  lua_pop(L, 1);
+  lua_getfield(L, 2, "centers");
+  std::vector<double> centers = toPoints(L, lua_gettop(L), "centers");
+  lua_pop(L, 1);
+  if (centers.empty()) fail("centers must list at least one cell centre");
+  std::vector<double> rotations;
+  lua_getfield(L, 2, "rotations");
+  if (!lua_isnil(L, -1)) {
+    int t = lua_gettop(L);
+    for (lua_Integer k = 1; k <= luaL_len(L, t); ++k) {
+      lua_rawgeti(L, t, k);
+      for (int a = 1; a <= 4; ++a) {
+        lua_rawgeti(L, -1, a);
+        if (lua_type(L, -1) != LUA_TNUMBER) fail("rotations[", k, "] must be {ax, ay, az, angle}");
+        rotations.push_back(lua_tonumber(L, -1));
+        lua_pop(L, 1);
+      }
+      lua_pop(L, 1);
+    }
+    if (rotations.size() / 4 != centers.size() / 3) fail("rotations and centers differ in count");
+  }
+  lua_pop(L, 1);
+  lua_getfield(L, 2, "parameters");
+  if (!lua_istable(L, -1)) fail("missing required key 'parameters' (a table from hd.rbc_parameters)");
+  const int pt = lua_gettop(L);
+  const double kBT = numberField(L, pt, "kBT"), mu0 = numberField(L, pt, "mu0");
+  const double x0 = numberField(L, pt, "x0"), n = numberField(L, pt, "n"), kb = numberField(L, pt, "kb");
+  const double ka = numberField(L, pt, "ka"), kd = numberField(L, pt, "kd"), kv = numberField(L, pt, "kv");
+  const double gammaT = numberField(L, pt, "gamma_T"), gammaC = numberField(L, pt, "gamma_C");
+  const double area0 = numberField(L, pt, "area0"), volume0 = numberField(L, pt, "volume0");
+  lua_pop(L, 1);
+  Params p = toParams(L, 2, "add_cells", {"mesh", "species", "centers", "rotations", "parameters"});
+  std::string name = p.string("name", "cells");
+  bool stressFree = p.boolean("stress_free", true);
+  double theta0 = p.number("theta0", 0.0);
+  std::string forceList = p.string("forces", "springs,bending,area_volume,viscosity");
+  p.checkAllUsed();
+
+  auto population = std::make_shared<cells::MembranePopulation>(name, *m, species);
+  population->setTargets(area0, volume0);
+  const auto& ref = m->vertices();
+  const mesh::Vec3 centroid = m->centroid();
+  for (size_t c = 0; c < centers.size() / 3; ++c) {
+    Eigen::Matrix3d R = rotations.empty() ? Eigen::Matrix3d::Identity()
+                                          : rotation(rotations[4 * c], rotations[4 * c + 1],
+                                                     rotations[4 * c + 2], rotations[4 * c + 3]);
+    const mesh::Vec3 at(centers[3 * c], centers[3 * c + 1], centers[3 * c + 2]);
+    std::vector<double> x, v(3 * ref.size(), 0.0);
+    for (const auto& r : ref) {
+      mesh::Vec3 y = at + R * (r - centroid);
+      x.insert(x.end(), {y.x(), y.y(), y.z()});
+    }
+    population->addCell(sim->addParticles(species, x, v));
+  }
+  auto has = [&](const char* term) { return forceList.find(term) != std::string::npos; };
+  std::string unknown = forceList;
+  for (const char* term : {"springs", "bending", "area_volume", "viscosity", ","}) {
+    for (size_t at; (at = unknown.find(term)) != std::string::npos;) unknown.erase(at, std::strlen(term));
+  }
+  if (unknown.find_first_not_of(' ') != std::string::npos)
+    fail("forces: unknown term in '", forceList, "' (terms: springs, bending, area_volume, viscosity)");
+  if (has("springs")) sim->addForce(std::make_unique<forces::WlcPowSpring>(population, forces::WlcPowParameters{kBT, mu0, x0, n}));
+  if (has("bending")) sim->addForce(std::make_unique<forces::KantorBending>(population, kb, theta0, stressFree));
+  if (has("area_volume")) sim->addForce(std::make_unique<forces::AreaVolumeConstraint>(population, kd, ka, kv));
+  if (has("viscosity")) sim->addForce(std::make_unique<forces::MembraneViscosity>(population, gammaT, gammaC, kBT));
+  push(L, std::make_shared<CellsRef>(CellsRef{sim, population}));
+  return 1;
+}
+
+CellsRef& cellsSelf(lua_State* L) { return *check<CellsRef>(L, 1); }
+
+int cellArg(lua_State* L, int index, const CellsRef& c) {
+  long long i = checkInteger(L, index, "the cell number");
+  if (i < 1 || i > c.population->cellCount())
+    fail("no cell ", i, " (there are ", c.population->cellCount(), ")");
+  return static_cast<int>(i - 1);
+}
+
+std::vector<mesh::Vec3> cellPositions(const CellsRef& c, int cell) {
+  std::vector<mesh::Vec3> x;
+  std::vector<uint32_t> index;
+  c.population->gather(cell, c.sim->box(), c.sim->particles(), x, nullptr, index);
+  return x;
+}
+
+int cellsCount(lua_State* L) {
+  lua_pushinteger(L, cellsSelf(L).population->cellCount());
+  return 1;
+}
+
+int cellsVertexCount(lua_State* L) {
+  lua_pushinteger(L, cellsSelf(L).population->verticesPerCell());
+  return 1;
+}
+
+int cellsCenter(lua_State* L) {
+  auto& c = cellsSelf(L);
+  auto x = cellPositions(c, cellArg(L, 2, c));
+  mesh::Vec3 s = mesh::Vec3::Zero();
+  for (const auto& xi : x) s += xi;
+  s /= x.size();
+  for (int a = 0; a < 3; ++a) lua_pushnumber(L, s[a]);
+  return 3;
+}
+
+int cellsArea(lua_State* L) {
+  auto& c = cellsSelf(L);
+  lua_pushnumber(L, c.population->mesh().withVertices(cellPositions(c, cellArg(L, 2, c))).area());
+  return 1;
+}
+
+int cellsVolume(lua_State* L) {
+  auto& c = cellsSelf(L);
+  lua_pushnumber(L, c.population->mesh().withVertices(cellPositions(c, cellArg(L, 2, c))).volume());
+  return 1;
+}
+
+int cellsVertices(lua_State* L) {
+  auto& c = cellsSelf(L);
+  auto x = cellPositions(c, cellArg(L, 2, c));
+  std::vector<double> xyz;
+  for (const auto& xi : x) xyz.insert(xyz.end(), {xi.x(), xi.y(), xi.z()});
+  pushPoints(L, xyz);
+  return 1;
+}
+
+int axisIndex(const std::string& axis) {
+  if (axis == "x") return 0;
+  if (axis == "y") return 1;
+  if (axis == "z") return 2;
+  fail("axis must be 'x', 'y' or 'z', got '", axis, "'");
+}
+
+std::vector<int> selectionArg(lua_State* L, int index, int nv, const char* what) {
+  if (!lua_istable(L, index)) fail(what, " must be a table of vertex numbers (from cells:select)");
+  std::vector<int> out;
+  for (lua_Integer k = 1; k <= luaL_len(L, index); ++k) {
+    lua_rawgeti(L, index, k);
+    long long v = checkInteger(L, -1, what);
+    lua_pop(L, 1);
+    if (v < 1 || v > nv) fail(what, ": vertex ", v, " out of range 1..", nv);
+    out.push_back(static_cast<int>(v - 1));
+  }
+  if (out.empty()) fail(what, " is empty");
+  return out;
+}
+
+void pushSelection(lua_State* L, const std::vector<int>& s) {
+  lua_createtable(L, static_cast<int>(s.size()), 0);
+  for (size_t k = 0; k < s.size(); ++k) {
+    lua_pushinteger(L, s[k] + 1);
+    lua_rawseti(L, -2, static_cast<lua_Integer>(k + 1));
+  }
+}
+
+// cells:select{ cell = 1, fraction = 0.02, axis = "x", side = "max" } -> vertex numbers
+int cellsSelect(lua_State* L) {
+  auto& c = cellsSelf(L);
+  Params p = toParams(L, 2, "select");
+  long long cell = p.integer("cell", 1);
+  double fraction = p.number("fraction", 0.02);
+  int axis = axisIndex(p.string("axis", "x"));
+  std::string side = p.string("side", "max");
+  p.checkAllUsed();
+  if (cell < 1 || cell > c.population->cellCount()) fail("no cell ", cell);
+  if (!(fraction > 0 && fraction <= 1)) fail("fraction must be in (0, 1], got ", fraction);
+  if (side != "max" && side != "min") fail("side must be 'max' or 'min', got '", side, "'");
+  auto x = cellPositions(c, static_cast<int>(cell - 1));
+  std::vector<int> order(x.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return side == "max" ? x[a][axis] > x[b][axis] : x[a][axis] < x[b][axis];
+  });
+  const size_t count = std::max<size_t>(1, static_cast<size_t>(std::lround(fraction * x.size())));
+  order.resize(count);
+  std::sort(order.begin(), order.end());
+  pushSelection(L, order);
+  return 1;
+}
+
+// cells:stretch_diameters(cell, plus, minus [, axis]) -> D_A, D_T (section 2.3)
+int cellsStretchDiameters(lua_State* L) {
+  auto& c = cellsSelf(L);
+  int cell = cellArg(L, 2, c);
+  const int nv = c.population->verticesPerCell();
+  auto plus = selectionArg(L, 3, nv, "plus"), minus = selectionArg(L, 4, nv, "minus");
+  int axis = lua_isnoneornil(L, 5) ? 0 : axisIndex(checkString(L, 5, "the axis"));
+  auto x = cellPositions(c, cell);
+  mesh::Vec3 n = mesh::Vec3::Zero();
+  n[axis] = 1;
+  lua_pushnumber(L, analysis::axialDiameter(x, plus, minus));
+  lua_pushnumber(L, analysis::transverseDiameter(x, n));
+  return 2;
+}
+
+// cells:gyration(cell) -> three eigenvalues of eq. (10), ascending
+int cellsGyration(lua_State* L) {
+  auto& c = cellsSelf(L);
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(analysis::gyrationTensor(cellPositions(c, cellArg(L, 2, c))));
+  for (int k = 0; k < 3; ++k) lua_pushnumber(L, solver.eigenvalues()[k]);
+  return 3;
+}
+
+std::array<double, 3> vectorArg(lua_State* L, int index, const char* what) {
+  if (!lua_istable(L, index)) fail(what, " must be a table {fx, fy, fz}");
+  std::array<double, 3> v{};
+  for (int a = 0; a < 3; ++a) {
+    lua_rawgeti(L, index, a + 1);
+    if (lua_type(L, -1) != LUA_TNUMBER) fail(what, " must be a table of 3 numbers");
+    v[a] = lua_tonumber(L, -1);
+    lua_pop(L, 1);
+  }
+  return v;
+}
+
+// cells:apply_force(cell, vertices, {fx, fy, fz}) -> a handle with :set{fx, fy, fz}
+int cellsApplyForceImpl(lua_State* L) {
+  auto& c = cellsSelf(L);
+  int cell = cellArg(L, 2, c);
+  auto sel = selectionArg(L, 3, c.population->verticesPerCell(), "vertices");
+  auto total = vectorArg(L, 4, "the force");
+  std::vector<uint32_t> ids;
+  for (int v : sel) ids.push_back(c.population->firstId(cell) + v);
+  auto force = std::make_unique<forces::ConstantForce>(ids, total);
+  forces::ConstantForce* raw = force.get();
+  c.sim->addForce(std::move(force));
+  push(L, std::make_shared<ForceRef>(ForceRef{c.sim, raw}));
+  return 1;
+}
+
+int forceSet(lua_State* L) {
+  auto& f = check<ForceRef>(L, 1);
+  f->force->setTotal(vectorArg(L, 2, "the force"));
+  f->sim->invalidate();
+  return 0;
+}
+
+int forceToString(lua_State* L) {
+  auto& f = check<ForceRef>(L, 1);
+  auto t = f->force->total();
+  lua_pushstring(L, message("ConstantForce on ", f->force->ids().size(), " particles: (", t[0], ", ",
+                            t[1], ", ", t[2], ")").c_str());
+  return 1;
+}
+
+int cellsToString(lua_State* L) {
+  auto& c = cellsSelf(L);
+  lua_pushstring(L, message("Cells '", c.population->name(), "': ", c.population->cellCount(), " of ",
+                            c.population->verticesPerCell(), " vertices").c_str());
+  return 1;
+}
+
+}  // namespace
+
+void openCells(lua_State* L) {
+  static const Function unitsMethods[] = {
+      {"to_model", wrap<unitsToModel>}, {"to_physical", wrap<unitsToPhysical>}, {nullptr, nullptr}};
+  defineType<Units>(L, unitsMethods, wrap<unitsToString>, nullptr, "Units:");
+  static const Function cellsMethods[] = {{"count", wrap<cellsCount>},
+                                          {"vertex_count", wrap<cellsVertexCount>},
+                                          {"center", wrap<cellsCenter>},
+                                          {"area", wrap<cellsArea>},
+                                          {"volume", wrap<cellsVolume>},
+                                          {"vertices", wrap<cellsVertices>},
+                                          {"select", wrap<cellsSelect>},
+                                          {"stretch_diameters", wrap<cellsStretchDiameters>},
+                                          {"gyration", wrap<cellsGyration>},
+                                          {"apply_force", wrap<cellsApplyForceImpl>},
+                                          {nullptr, nullptr}};
+  defineType<CellsRef>(L, cellsMethods, wrap<cellsToString>, nullptr, "Cells:");
+  static const Function forceMethods[] = {{"set", wrap<forceSet>}, {nullptr, nullptr}};
+  defineType<ForceRef>(L, forceMethods, wrap<forceToString>, nullptr, "ConstantForce:");
+  static const Function functions[] = {
+      {"Units", wrap<newUnits>}, {"rbc_parameters", wrap<rbcParameters>}, {nullptr, nullptr}};
+  setFunctions(L, functions, "hemodpd.");
+}
+
+// sim:add_cells lives with the other simulation methods' table
+lua_CFunction addCellsFunction() { return wrap<addCells>; }
+
+}  // namespace hemo::lua

@@ -1,0 +1,86 @@
+-- Optical-tweezers stretching of a red blood cell (section 2.3 of the chapter):
+-- forces from 0 to 200 pN on the eps = 0.02 fraction of vertices at each end, in opposite
+-- directions; after relaxing, the axial diameter D_A and the transverse diameter D_T are
+-- averaged and compared with the measurements of Mills et al. (2004).
+--
+--   hemodpd scripts/experiments/stretching.lua [output folder] [quick]
+--
+-- Writes diameters.csv to the output folder (default out/stretching) with the columns
+--   n_vertices,force_pN,axial_um,transverse_um            (the simulation)
+--   measured_axial_um,measured_axial_lo_um,measured_axial_hi_um,
+--   measured_transverse_um,measured_transverse_lo_um,measured_transverse_hi_um   (Mills 2004)
+--   inside_spread                                          (1 if both diameters lie in the spread)
+-- `quick` runs four forces with shorter relaxation.
+local hd = require "hemodpd"
+
+local out = arg and arg[1] or "out/stretching"
+local quick = arg and arg[2] == "quick"
+local here = debug.getinfo(1, "S").source:match("^@(.*/)") or "./"
+local measuredPath = here .. "../../share/reference/mills2004_optical_tweezers.csv"
+
+-- measured data: force_pN,transverse_um,axial_um,...
+local measured = {}
+for line in io.lines(measuredPath) do
+  if not line:match("^#") and not line:match("^force") then
+    local v = {}
+    for x in line:gmatch("[^,]+") do v[#v + 1] = tonumber(x) end
+    measured[#measured + 1] = { force = v[1], transverse = v[2], axial = v[3], transverse_lo = v[4],
+                                transverse_hi = v[5], axial_lo = v[6], axial_hi = v[7] }
+  end
+end
+
+-- units: 1 model length = 1 um, kBT = 0.0945 at 310 K, 1 model time = 10 ms
+local units = hd.Units{ length_um = 1, model_length = 1, temperature = 310, model_kBT = 0.0945, time = 1e-2 }
+
+local function stretch(vertices, forces)
+  local cell = hd.mesh.biconcave{ vertices = vertices, diameter = 7.82 }   -- model length = 1 um
+  local params = hd.rbc_parameters{ units = units, mesh = cell, shear_modulus = 6.3e-6,
+                                    bending_rigidity = 2.4e-19, membrane_viscosity = 0.022 }
+  if vertices == 500 then print(params.description) end
+  local rows = {}
+  for _, fpN in ipairs(forces) do
+    local sim = hd.Simulation{ box = {40, 40, 40}, dt = 0.002, seed = 11, threads = 1 }
+    local membrane = sim:add_species{ name = "membrane", mass = 1 }
+    local cells = sim:add_cells{ name = "rbc", mesh = cell, species = membrane,
+                                 centers = {{20, 20, 20}}, parameters = params }
+    local plus = cells:select{ cell = 1, fraction = 0.02, axis = "x", side = "max" }
+    local minus = cells:select{ cell = 1, fraction = 0.02, axis = "x", side = "min" }
+    local F = units:to_model(fpN * 1e-12, "N")
+    cells:apply_force(1, plus, {F, 0, 0})
+    cells:apply_force(1, minus, {-F, 0, 0})
+    local relax, sample = quick and 4000 or 8000, quick and 2000 or 4000
+    sim:run(relax)
+    local sumA, sumT, n = 0, 0, 0
+    sim:every(50, function()
+      local dA, dT = cells:stretch_diameters(1, plus, minus, "x")
+      sumA, sumT, n = sumA + dA, sumT + dT, n + 1
+    end)
+    sim:run(sample)
+    local dA, dT = sumA / n, sumT / n
+    print(string.format("N_v %5d  F %6.1f pN  D_A %6.3f um  D_T %6.3f um", vertices, fpN, dA, dT))
+    rows[#rows + 1] = { vertices, fpN, dA, dT }
+  end
+  return rows
+end
+
+local forces = {}
+for _, m in ipairs(measured) do forces[#forces + 1] = m.force end
+if quick then forces = { 0, 47.245, 108.949, 192.688 } end
+local all, inside, total = {}, 0, 0
+for _, nv in ipairs{500, 1000} do
+  for _, row in ipairs(stretch(nv, forces)) do
+    local m
+    for _, x in ipairs(measured) do if x.force == row[2] then m = x end end
+    local ok = row[3] >= m.axial_lo and row[3] <= m.axial_hi and
+               row[4] >= m.transverse_lo and row[4] <= m.transverse_hi
+    inside, total = inside + (ok and 1 or 0), total + 1
+    all[#all + 1] = { row[1], row[2], row[3], row[4], m.axial, m.axial_lo, m.axial_hi,
+                      m.transverse, m.transverse_lo, m.transverse_hi, ok and 1 or 0 }
+  end
+end
+hd.write_csv(out .. "/diameters.csv",
+  {"n_vertices", "force_pN", "axial_um", "transverse_um", "measured_axial_um", "measured_axial_lo_um",
+   "measured_axial_hi_um", "measured_transverse_um", "measured_transverse_lo_um",
+   "measured_transverse_hi_um", "inside_spread"}, all)
+print(string.format("%d of %d (N_v, force) points inside the measured spread", inside, total))
+print("written: " .. out .. "/diameters.csv")

@@ -1,0 +1,70 @@
+-- Cells: units, parameters from physical properties, populations, queries, selections, forces.
+local hd = require "hemodpd"
+
+local units = hd.Units{ length_um = 1, model_length = 1, temperature = 310, model_kBT = 0.0945, time = 1e-2 }
+assert(math.abs(units:to_model(310, "K") - 0.0945) < 1e-12)
+assert(math.abs(units:to_physical(units:to_model(47.2e-12, "N"), "pN") - 47.2) < 1e-9)
+local si = hd.Units{ length = 1e-6, energy = 1e-20, time = 1e-3 }
+assert(math.abs(si:to_model(1, "pN") - 100) < 1e-9)
+
+local cell = hd.mesh.biconcave{ vertices = 200, relax = 100 }
+local params = hd.rbc_parameters{ units = units, mesh = cell }
+assert(math.abs(params.kb - 2 * params.kc / math.sqrt(3)) < 1e-12)
+assert(math.abs(params.K - (2 * params.mu0 + params.ka + params.kd)) < 1e-9)
+assert(math.abs(params.area0 - cell:area()) < 1e-9, "targets default to the mesh's own")
+assert(params.description:find("Foppl"))
+
+local sim = hd.Simulation{ box = {40, 40, 40}, dt = 0.002, threads = 2, seed = 3 }
+local membrane = sim:add_species{ name = "membrane" }
+local cells = sim:add_cells{ name = "rbc", mesh = cell, species = membrane, parameters = params,
+                             centers = {{10, 20, 20}, {30, 20, 20}},
+                             rotations = {{1, 0, 0, 0}, {1, 0, 0, math.pi / 2}} }
+assert(cells:count() == 2 and cells:vertex_count() == 200 and sim:count() == 400)
+local cx, cy, cz = cells:center(2)
+assert(math.abs(cx - 30) < 1e-9 and math.abs(cy - 20) < 1e-9 and math.abs(cz - 20) < 1e-9)
+-- the second cell stands upright: its extent along z is the diameter
+local zmin, zmax = math.huge, -math.huge
+for _, v in ipairs(cells:vertices(2)) do zmin, zmax = math.min(zmin, v[3]), math.max(zmax, v[3]) end
+assert(math.abs(zmax - zmin - 7.82) < 0.1, "rotated cell extent " .. (zmax - zmin))
+local g1, g2, g3 = cells:gyration(1)
+assert(g1 < g2 and g2 <= g3 and g1 < 0.2 * g3, "a flat disc has one small eigenvalue")
+
+-- at rest the cell keeps its area and volume
+sim:run(500)
+assert(math.abs(cells:area(1) / cell:area() - 1) < 0.01, "area " .. cells:area(1))
+assert(math.abs(cells:volume(1) / cell:volume() - 1) < 0.01, "volume " .. cells:volume(1))
+
+-- stretching pulls the ends apart
+local plus = cells:select{ cell = 1, fraction = 0.02, axis = "x", side = "max" }
+local minus = cells:select{ cell = 1, fraction = 0.02, axis = "x", side = "min" }
+assert(#plus == 4 and #minus == 4)
+local dA0, dT0 = cells:stretch_diameters(1, plus, minus)
+local F = units:to_model(100e-12, "N")
+local pull = cells:apply_force(1, plus, {F, 0, 0})
+cells:apply_force(1, minus, {-F, 0, 0})
+sim:run(2000)
+local dA, dT = cells:stretch_diameters(1, plus, minus)
+assert(dA > dA0 + 3 and dT < dT0 - 1, string.format("stretched: %.2f %.2f from %.2f %.2f", dA, dT, dA0, dT0))
+pull:set{0, 0, 0}
+local px, py, pz = sim:momentum()
+assert(math.abs(px) < 1e-6 and math.abs(py) < 1e-6, "opposite forces keep the momentum")
+
+local function expect(pattern, f)
+  local ok, err = pcall(f)
+  assert(not ok, "expected an error for " .. pattern)
+  assert(tostring(err):find(pattern, 1, true), "expected '" .. pattern .. "' in: " .. tostring(err))
+end
+expect("unknown unit 'furlong'", function() units:to_model(1, "furlong") end)
+expect("Units: missing required key 'model_kBT'", function() hd.Units{ temperature = 300 } end)
+expect("must be a Units", function() hd.rbc_parameters{ units = 5, mesh = cell } end)
+expect("unknown key 'shear_modulos'", function() hd.rbc_parameters{ units = units, mesh = cell, shear_modulos = 1 } end)
+expect("shear modulus must be positive", function() hd.rbc_parameters{ units = units, mesh = cell, shear_modulus = -1 } end)
+expect("missing required key 'parameters'", function() sim:add_cells{ mesh = cell, species = membrane, centers = {{1, 1, 1}} } end)
+expect("centers must list at least one", function() sim:add_cells{ mesh = cell, species = membrane, centers = {}, parameters = params } end)
+expect("unknown term", function() sim:add_cells{ mesh = cell, species = membrane, centers = {{5, 5, 5}}, parameters = params, forces = "springs,glue" } end)
+expect("no cell 3", function() cells:center(3) end)
+expect("fraction must be in (0, 1]", function() cells:select{ fraction = 2 } end)
+expect("axis must be 'x', 'y' or 'z'", function() cells:select{ axis = "w" } end)
+expect("vertex 999 out of range", function() cells:apply_force(1, {999}, {1, 0, 0}) end)
+expect("the force must be a table of 3 numbers", function() cells:apply_force(1, plus, {1, 0}) end)
+print("cells ok")

@@ -49,3 +49,5 @@ add_test(NAME bindings.command_line
 # Benchmarks print figures; they are not tests and ctest does not run them.
 add_executable(bench_dpd benchmarks/bench_dpd.cpp)
 target_link_libraries(bench_dpd PRIVATE hemodpd_core)
+add_executable(bench_membrane benchmarks/bench_membrane.cpp)
+target_link_libraries(bench_membrane PRIVATE hemodpd_core)

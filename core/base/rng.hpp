@@ -29,6 +29,15 @@ inline double pairNoise(uint64_t key, uint32_t idA, uint32_t idB) {
   return static_cast<double>(static_cast<int64_t>(h) >> 11) * (1.7320508075688772 / 4503599627370496.0);
 }
 
+// Two independent unit-variance numbers (uniform, 32 bits each) from one hash of the pair.
+inline void pairNoise2(uint64_t key, uint32_t idA, uint32_t idB, double& first, double& second) {
+  uint64_t lo = idA < idB ? idA : idB, hi = idA < idB ? idB : idA;
+  uint64_t h = mix64(key ^ (((hi << 32) | lo) * 0x9e3779b97f4a7c15ULL));
+  constexpr double scale = 1.7320508075688772 / 2147483648.0;  // sqrt(3) / 2^31
+  first = static_cast<double>(static_cast<int32_t>(static_cast<uint32_t>(h >> 32))) * scale;
+  second = static_cast<double>(static_cast<int32_t>(static_cast<uint32_t>(h))) * scale;
+}
+
 // A uniform number in [0, 1) from a key.
 inline double uniform01(uint64_t key) {
   return static_cast<double>(mix64(key) >> 11) * (1.0 / 9007199254740992.0);

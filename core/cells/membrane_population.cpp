@@ -1,5 +1,6 @@
 #include "core/cells/membrane_population.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/base/error.hpp"
@@ -8,26 +9,30 @@
 
 namespace hemo::cells {
 
-double dihedralAngle(const Vec3& c, const Vec3& a, const Vec3& b, const Vec3& d, Vec3* gradient) {
+void dihedralCosSin(const Vec3& c, const Vec3& a, const Vec3& b, const Vec3& d, double& cosTheta,
+                    double& sinTheta, Vec3* gradient) {
   // torsion angle phi of the chain c-a-b-d (Blondel & Karplus); theta = phi - pi (flat: phi = pi)
   const Vec3 F = c - a, G = a - b, H = d - b;
   const Vec3 A = F.cross(G), B = H.cross(G);
   const double A2 = A.squaredNorm(), B2 = B.squaredNorm(), g = G.norm();
-  const double phi = std::atan2(B.cross(A).dot(G) / g, A.dot(B));
-  double theta = phi - M_PI;
-  if (theta <= -M_PI) theta += 2 * M_PI;
+  const double inverseAB = 1 / std::sqrt(A2 * B2);
+  cosTheta = -A.dot(B) * inverseAB;
+  sinTheta = -B.cross(A).dot(G) / g * inverseAB;
   if (gradient) {
     const Vec3 dp1 = -(g / A2) * A;
     const Vec3 dp4 = (g / B2) * B;
     const double fg = F.dot(G) / (A2 * g), hg = H.dot(G) / (B2 * g);
-    const Vec3 dp2 = -dp1 + fg * A - hg * B;
-    const Vec3 dp3 = -dp4 - fg * A + hg * B;
     gradient[0] = dp1;  // d theta = d phi
-    gradient[1] = dp2;
-    gradient[2] = dp3;
+    gradient[1] = -dp1 + fg * A - hg * B;
+    gradient[2] = -dp4 - fg * A + hg * B;
     gradient[3] = dp4;
   }
-  return theta;
+}
+
+double dihedralAngle(const Vec3& c, const Vec3& a, const Vec3& b, const Vec3& d, Vec3* gradient) {
+  double cosTheta, sinTheta;
+  dihedralCosSin(c, a, b, d, cosTheta, sinTheta, gradient);
+  return std::atan2(sinTheta, cosTheta);
 }
 
 MembranePopulation::MembranePopulation(std::string name, mesh::TriangleMesh reference, int species)
@@ -75,6 +80,31 @@ void MembranePopulation::gather(int cell, const system::Box& box, const system::
     }
     if (v) (*v)[k] = Vec3(p.vel[3 * i], p.vel[3 * i + 1], p.vel[3 * i + 2]);
   }
+}
+
+const MembranePopulation::Gathered& MembranePopulation::gatherAll(uint64_t evaluation,
+                                                                  const system::Box& box,
+                                                                  const system::Particles& p,
+                                                                  int threads) const {
+  if (evaluation != 0 && evaluation == gatheredAt_) return gathered_;
+  const int nv = verticesPerCell(), cells = cellCount();
+  gathered_.x.resize(size_t(nv) * cells);
+  gathered_.v.resize(size_t(nv) * cells);
+  gathered_.index.resize(size_t(nv) * cells);
+#pragma omp parallel num_threads(threads)
+  {
+    std::vector<Vec3> x, v;
+    std::vector<uint32_t> index;
+#pragma omp for schedule(static)
+    for (int c = 0; c < cells; ++c) {
+      gather(c, box, p, x, &v, index);
+      std::copy(x.begin(), x.end(), gathered_.x.begin() + size_t(c) * nv);
+      std::copy(v.begin(), v.end(), gathered_.v.begin() + size_t(c) * nv);
+      std::copy(index.begin(), index.end(), gathered_.index.begin() + size_t(c) * nv);
+    }
+  }
+  gatheredAt_ = evaluation;
+  return gathered_;
 }
 
 }  // namespace hemo::cells

@@ -48,6 +48,15 @@ class MembranePopulation {
   void gather(int cell, const system::Box& box, const system::Particles& p, std::vector<Vec3>& x,
               std::vector<Vec3>* v, std::vector<uint32_t>& indices) const;
 
+  // Every cell gathered at once (cell c's vertices at [c Nv, (c + 1) Nv)), kept until the next
+  // force evaluation so the membrane terms share one gather.
+  struct Gathered {
+    std::vector<Vec3> x, v;
+    std::vector<uint32_t> index;
+  };
+  const Gathered& gatherAll(uint64_t evaluation, const system::Box& box, const system::Particles& p,
+                            int threads) const;
+
  private:
   std::string name_;
   mesh::TriangleMesh mesh_;
@@ -55,11 +64,16 @@ class MembranePopulation {
   std::vector<uint32_t> firstId_;
   std::vector<double> edgeLength0_, triangleArea0_, dihedral0_;
   double area0_ = 0, volume0_ = 0;
+  mutable Gathered gathered_;
+  mutable uint64_t gatheredAt_ = 0;
 };
 
 // The dihedral angle of eq. (5) on edge (a, b) between triangles (a, b, c) and (b, a, d): zero
 // when flat, positive when the surface bends away from its outward normals (convex). With
 // gradient != nullptr it receives d theta / d(c, a, b, d).
 double dihedralAngle(const Vec3& c, const Vec3& a, const Vec3& b, const Vec3& d, Vec3* gradient);
+// The same angle as its cosine and sine (no inverse trigonometry), with the same gradient.
+void dihedralCosSin(const Vec3& c, const Vec3& a, const Vec3& b, const Vec3& d, double& cosTheta,
+                    double& sinTheta, Vec3* gradient);
 
 }  // namespace hemo::cells

@@ -19,6 +19,7 @@ struct ForceContext {
   uint64_t noiseKey;  // counter-based noise key for this evaluation (seed, step)
   double dt;
   int threads;
+  uint64_t evaluation = 0;  // counts force evaluations: a key for data gathered once per evaluation
   double energy = 0;  // potential energy added by the forces
   double virial = 0;  // sum over pairs of r_ij . F_ij (all pair forces)
 };

@@ -251,6 +251,7 @@ void Simulation::computeForces(uint64_t noiseStep, bool startFromBodyForce) {
     }
   }
   forces::ForceContext ctx{box_, particles_, neighbors_, stepKey(seed_, noiseStep), dt_, threads_};
+  ctx.evaluation = ++evaluations_;
   for (auto& force : forces_) force->compute(ctx);
   energy_ = ctx.energy;
   virial_ = ctx.virial;

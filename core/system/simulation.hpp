@@ -131,6 +131,7 @@ class Simulation {
   forces::DpdForce* dpd_ = nullptr;
   std::vector<std::unique_ptr<forces::Force>> forces_;
   bool forcesValid_ = false;
+  uint64_t evaluations_ = 0;
   double energy_ = 0, virial_ = 0;
 
   std::vector<HookEntry> hooks_;

@@ -11,18 +11,21 @@ AreaVolumeConstraint::AreaVolumeConstraint(std::shared_ptr<const cells::Membrane
     fail("area_volume_constraint: kd, ka and kv must be >= 0, got ", kd, ", ", ka, ", ", kv);
 }
 
-double AreaVolumeConstraint::cellForces(const std::vector<Vec3>& x, const std::vector<Vec3>&, int,
-                                        uint64_t, double, std::vector<Vec3>& f) const {
+double AreaVolumeConstraint::cellForces(const Vec3* x, const Vec3*, int, uint64_t, double,
+                                        Vec3* f) const {
   const auto& tris = population_->mesh().triangles();
   const auto& A0 = population_->triangleArea0();
   const double A0tot = population_->area0(), V0tot = population_->volume0();
   // volumes relative to the centroid keep round-off small for cells far from the origin
+  const int nv = population_->verticesPerCell();
   Vec3 c = Vec3::Zero();
-  for (const auto& xi : x) c += xi;
-  c /= x.size();
+  for (int k = 0; k < nv; ++k) c += x[k];
+  c /= nv;
   double area = 0, volume = 0;
-  std::vector<double> triArea(tris.size());
-  std::vector<Vec3> normal(tris.size());
+  thread_local std::vector<double> triArea;  // scratch, reused across calls
+  thread_local std::vector<Vec3> normal;
+  triArea.resize(tris.size());
+  normal.resize(tris.size());
   for (size_t t = 0; t < tris.size(); ++t) {
     const Vec3 &a = x[tris[t][0]], &b = x[tris[t][1]], &cc = x[tris[t][2]];
     const Vec3 n = (b - a).cross(cc - a);

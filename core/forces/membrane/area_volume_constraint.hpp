@@ -12,8 +12,9 @@ class AreaVolumeConstraint : public MembraneForce {
   AreaVolumeConstraint(std::shared_ptr<const cells::MembranePopulation> population, double kd,
                        double ka, double kv);
   std::string name() const override { return "area_volume_constraint"; }
-  double cellForces(const std::vector<Vec3>& x, const std::vector<Vec3>& v, int cell,
-                    uint64_t noiseKey, double dt, std::vector<Vec3>& f) const override;
+  using MembraneForce::cellForces;
+  double cellForces(const Vec3* x, const Vec3* v, int cell, uint64_t noiseKey, double dt,
+                    Vec3* f) const override;
 
  private:
   double kd_, ka_, kv_;

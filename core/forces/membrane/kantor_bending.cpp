@@ -10,21 +10,26 @@ KantorBending::KantorBending(std::shared_ptr<const cells::MembranePopulation> po
                              double kb, double theta0, bool stressFree)
     : MembraneForce(std::move(population)), kb_(kb) {
   if (!(kb >= 0)) fail("kantor_bending: kb must be >= 0, got ", kb);
-  if (stressFree) theta0_ = population_->dihedral0();
-  else theta0_.assign(population_->mesh().edgeCount(), theta0);
+  std::vector<double> theta = stressFree ? population_->dihedral0()
+                                         : std::vector<double>(population_->mesh().edgeCount(), theta0);
+  for (double t : theta) {
+    cos0_.push_back(std::cos(t));
+    sin0_.push_back(std::sin(t));
+  }
 }
 
-double KantorBending::cellForces(const std::vector<Vec3>& x, const std::vector<Vec3>&, int,
-                                 uint64_t, double, std::vector<Vec3>& f) const {
+double KantorBending::cellForces(const Vec3* x, const Vec3*, int, uint64_t, double,
+                                 Vec3* f) const {
   const auto& edges = population_->mesh().edges();
   double e = 0;
   Vec3 g[4];
   for (size_t k = 0; k < edges.size(); ++k) {
     const auto& edge = edges[k];
-    const double theta = cells::dihedralAngle(x[edge.oppositeLeft], x[edge.a], x[edge.b],
-                                              x[edge.oppositeRight], g);
-    e += kb_ * (1 - std::cos(theta - theta0_[k]));
-    const double dV = kb_ * std::sin(theta - theta0_[k]);  // dV / d theta
+    double c, s;
+    cells::dihedralCosSin(x[edge.oppositeLeft], x[edge.a], x[edge.b], x[edge.oppositeRight], c, s, g);
+    // cos(theta - theta0) and sin(theta - theta0) by the angle-difference identities
+    e += kb_ * (1 - (c * cos0_[k] + s * sin0_[k]));
+    const double dV = kb_ * (s * cos0_[k] - c * sin0_[k]);  // dV / d theta
     f[edge.oppositeLeft] -= dV * g[0];
     f[edge.a] -= dV * g[1];
     f[edge.b] -= dV * g[2];

@@ -11,12 +11,13 @@ class KantorBending : public MembraneForce {
   KantorBending(std::shared_ptr<const cells::MembranePopulation> population, double kb,
                 double theta0, bool stressFree);
   std::string name() const override { return "kantor_bending"; }
-  double cellForces(const std::vector<Vec3>& x, const std::vector<Vec3>& v, int cell,
-                    uint64_t noiseKey, double dt, std::vector<Vec3>& f) const override;
+  using MembraneForce::cellForces;
+  double cellForces(const Vec3* x, const Vec3* v, int cell, uint64_t noiseKey, double dt,
+                    Vec3* f) const override;
 
  private:
   double kb_;
-  std::vector<double> theta0_;
+  std::vector<double> cos0_, sin0_;  // of each edge's theta0
 };
 
 }  // namespace hemo::forces

@@ -19,18 +19,20 @@ void MembraneForce::compute(ForceContext& ctx) {
   // a stream of its own for this force's noise (the pair noise of the fluid uses the plain key)
   const uint64_t key = mix64(ctx.noiseKey ^ 0x6d656d6272616e65ULL);
   auto& p = ctx.particles;
+  const auto& g = population_->gatherAll(ctx.evaluation, ctx.box, p, ctx.threads);
+  const int nv = population_->verticesPerCell();
 #pragma omp parallel num_threads(ctx.threads)
   {
-    std::vector<Vec3> x, v, f;
-    std::vector<uint32_t> index;
+    std::vector<Vec3> f;
     // cells own disjoint vertices: no two threads write the same particle
 #pragma omp for schedule(dynamic, 1)
     for (int c = 0; c < cells; ++c) {
-      population_->gather(c, ctx.box, p, x, needsVelocities() ? &v : nullptr, index);
-      f.assign(x.size(), Vec3::Zero());
-      cellEnergy_[c] = cellForces(x, v, c, key, ctx.dt, f);
+      const Vec3* x = g.x.data() + size_t(c) * nv;
+      const uint32_t* index = g.index.data() + size_t(c) * nv;
+      f.assign(nv, Vec3::Zero());
+      cellEnergy_[c] = cellForces(x, g.v.data() + size_t(c) * nv, c, key, ctx.dt, f.data());
       double virial = 0;
-      for (size_t k = 0; k < x.size(); ++k) {
+      for (int k = 0; k < nv; ++k) {
         virial += (x[k] - x[0]).dot(f[k]);
         for (int a = 0; a < 3; ++a) p.force[3 * size_t(index[k]) + a] += f[k][a];
       }

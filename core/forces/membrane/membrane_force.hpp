@@ -18,8 +18,14 @@ class MembraneForce : public Force {
 
   // One cell: adds its forces into f (sized to the cell, zeroed by the caller) and returns the
   // potential energy. v is empty unless needsVelocities().
-  virtual double cellForces(const std::vector<Vec3>& x, const std::vector<Vec3>& v, int cell,
-                            uint64_t noiseKey, double dt, std::vector<Vec3>& f) const = 0;
+  // x and v point at the cell's Nv vertices.
+  virtual double cellForces(const Vec3* x, const Vec3* v, int cell, uint64_t noiseKey, double dt,
+                            Vec3* f) const = 0;
+  // The same on vectors (for tests).
+  double cellForces(const std::vector<Vec3>& x, const std::vector<Vec3>& v, int cell,
+                    uint64_t noiseKey, double dt, std::vector<Vec3>& f) const {
+    return cellForces(x.data(), v.empty() ? nullptr : v.data(), cell, noiseKey, dt, f.data());
+  }
   virtual bool needsVelocities() const { return false; }
   const cells::MembranePopulation& population() const { return *population_; }
 

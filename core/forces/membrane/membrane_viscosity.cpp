@@ -17,32 +17,34 @@ MembraneViscosity::MembraneViscosity(std::shared_ptr<const cells::MembranePopula
   if (!(kBT >= 0)) fail("membrane_viscosity: kBT must be >= 0, got ", kBT);
 }
 
-double MembraneViscosity::cellForces(const std::vector<Vec3>& x, const std::vector<Vec3>& v, int cell,
-                                     uint64_t noiseKey, double dt, std::vector<Vec3>& f) const {
+double MembraneViscosity::cellForces(const Vec3* x, const Vec3* v, int cell, uint64_t noiseKey,
+                                     double dt, Vec3* f) const {
   const auto& edges = population_->mesh().edges();
   const uint32_t first = population_->firstId(cell);
   const double scale = std::sqrt(2 * kBT_ / dt);
   const double symmetric = std::sqrt(2 * gammaT_), trace = std::sqrt(std::max(0.0, 3 * gammaC_ - gammaT_));
-  uint64_t keys[9];
-  for (int m = 0; m < 9; ++m) keys[m] = mix64(noiseKey + 0x9e3779b97f4a7c15ULL * (m + 1));
+  uint64_t keys[3];
+  for (int m = 0; m < 3; ++m) keys[m] = mix64(noiseKey + 0x9e3779b97f4a7c15ULL * (m + 1));
+  const double halfVariance = std::sqrt(0.5);
   for (const auto& e : edges) {
     const Vec3 d = x[e.a] - x[e.b];
-    const Vec3 n = d / d.norm();
+    const Vec3 n = d * (1 / d.norm());
     const Vec3 dv = v[e.a] - v[e.b];
     Vec3 force = -gammaT_ * dv - gammaC_ * dv.dot(n) * n;
-    // a unit-variance matrix W per edge and step: W dt^(1/2) is the Wiener increment
-    double W[3][3];
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) W[r][c] = pairNoise(keys[3 * r + c], first + e.a, first + e.b);
-    const double tr = W[0][0] + W[1][1] + W[2][2];
-    Vec3 random = Vec3::Zero();
-    for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 3; ++c) {
-        double sym = 0.5 * (W[r][c] + W[c][r]) - (r == c ? tr / 3 : 0.0);
-        random[r] += symmetric * sym * n[c];
-      }
-      random[r] += trace * tr / 3 * n[r];
-    }
+    // the symmetric part of a matrix of independent unit-variance increments: diagonal entries
+    // of variance 1, off-diagonal ones of variance 1/2 (six numbers from three hashes)
+    double d0, d1, d2, s01, s02, s12;
+    pairNoise2(keys[0], first + e.a, first + e.b, d0, d1);
+    pairNoise2(keys[1], first + e.a, first + e.b, d2, s01);
+    pairNoise2(keys[2], first + e.a, first + e.b, s02, s12);
+    s01 *= halfVariance;
+    s02 *= halfVariance;
+    s12 *= halfVariance;
+    const double tr = d0 + d1 + d2;
+    // traceless symmetric part times n, plus the trace term of eq. (4)
+    const Vec3 sym(d0 * n[0] + s01 * n[1] + s02 * n[2], s01 * n[0] + d1 * n[1] + s12 * n[2],
+                   s02 * n[0] + s12 * n[1] + d2 * n[2]);
+    const Vec3 random = symmetric * (sym - tr / 3 * n) + trace * tr / 3 * n;
     force += scale * random;
     f[e.a] += force;
     f[e.b] -= force;

@@ -14,8 +14,9 @@ class MembraneViscosity : public MembraneForce {
                     double gammaC, double kBT);
   std::string name() const override { return "membrane_viscosity"; }
   bool needsVelocities() const override { return true; }
-  double cellForces(const std::vector<Vec3>& x, const std::vector<Vec3>& v, int cell,
-                    uint64_t noiseKey, double dt, std::vector<Vec3>& f) const override;
+  using MembraneForce::cellForces;
+  double cellForces(const Vec3* x, const Vec3* v, int cell, uint64_t noiseKey, double dt,
+                    Vec3* f) const override;
 
  private:
   double gammaT_, gammaC_, kBT_;

@@ -6,6 +6,16 @@
 
 namespace hemo::forces {
 
+namespace {
+// l^e, by multiplication when e is a small whole number (n = 2 in the published model)
+inline double power(double l, double e) {
+  if (e == 1) return l;
+  if (e == 2) return l * l;
+  if (e == 3) return l * l * l;
+  return std::pow(l, e);
+}
+}  // namespace
+
 WlcPowSpring::Spring WlcPowSpring::springFor(double l0, const WlcPowParameters& q) {
   const double x0 = q.x0, n = q.n;
   // C: the WLC tension at l0 in units of kBT / p; kp = l0^n kBT C / p cancels it
@@ -22,12 +32,12 @@ WlcPowSpring::Spring WlcPowSpring::springFor(double l0, const WlcPowParameters& 
 double WlcPowSpring::energy(const Spring& s, double l, const WlcPowParameters& q) {
   const double x = l / s.lm;
   return q.kBT * s.lm * (3 * x * x - 2 * x * x * x) / (4 * s.p * (1 - x)) +
-         s.kp / ((q.n - 1) * std::pow(l, q.n - 1));
+         s.kp / ((q.n - 1) * power(l, q.n - 1));
 }
 
 double WlcPowSpring::tension(const Spring& s, double l, const WlcPowParameters& q) {
   const double x = l / s.lm;
-  return q.kBT / s.p * (1 / (4 * (1 - x) * (1 - x)) - 0.25 + x) - s.kp / std::pow(l, q.n);
+  return q.kBT / s.p * (1 / (4 * (1 - x) * (1 - x)) - 0.25 + x) - s.kp / power(l, q.n);
 }
 
 WlcPowSpring::WlcPowSpring(std::shared_ptr<const cells::MembranePopulation> population,
@@ -40,18 +50,30 @@ WlcPowSpring::WlcPowSpring(std::shared_ptr<const cells::MembranePopulation> popu
   for (double l0 : population_->edgeLength0()) springs_.push_back(springFor(l0, params_));
 }
 
-double WlcPowSpring::cellForces(const std::vector<Vec3>& x, const std::vector<Vec3>&, int cell,
-                                uint64_t, double, std::vector<Vec3>& f) const {
+double WlcPowSpring::cellForces(const Vec3* x, const Vec3*, int cell, uint64_t, double,
+                                Vec3* f) const {
   const auto& edges = population_->mesh().edges();
+  const bool square = params_.n == 2;
   double e = 0;
   for (size_t k = 0; k < edges.size(); ++k) {
+    const Spring& s = springs_[k];
     const Vec3 d = x[edges[k].a] - x[edges[k].b];
-    const double l = d.norm();
-    if (l >= springs_[k].lm)
+    const double l = d.norm(), inverseL = 1 / l;
+    const double xr = l / s.lm;  // x of eq. (2)
+    if (xr >= 1)
       fail("wlc_pow_spring: edge ", edges[k].a, "-", edges[k].b, " of cell ", cell,
-           " is stretched to its maximum length (", l, " >= lm = ", springs_[k].lm, ")");
-    e += energy(springs_[k], l, params_);
-    const Vec3 force = -tension(springs_[k], l, params_) / l * d;  // on a
+           " is stretched to its maximum length (", l, " >= lm = ", s.lm, ")");
+    const double wlc = params_.kBT / s.p, inverseSlack = 1 / (1 - xr);
+    double tension, powEnergy;
+    if (square) {  // n = 2: kp / l^2 and kp / l
+      powEnergy = s.kp * inverseL;
+      tension = wlc * (0.25 * inverseSlack * inverseSlack - 0.25 + xr) - powEnergy * inverseL;
+    } else {
+      powEnergy = s.kp / ((params_.n - 1) * power(l, params_.n - 1));
+      tension = wlc * (0.25 * inverseSlack * inverseSlack - 0.25 + xr) - s.kp / power(l, params_.n);
+    }
+    e += 0.25 * wlc * s.lm * xr * xr * (3 - 2 * xr) * inverseSlack + powEnergy;
+    const Vec3 force = -tension * inverseL * d;  // on a
     f[edges[k].a] += force;
     f[edges[k].b] -= force;
   }

@@ -17,8 +17,9 @@ class WlcPowSpring : public MembraneForce {
  public:
   WlcPowSpring(std::shared_ptr<const cells::MembranePopulation> population, WlcPowParameters params);
   std::string name() const override { return "wlc_pow_spring"; }
-  double cellForces(const std::vector<Vec3>& x, const std::vector<Vec3>& v, int cell,
-                    uint64_t noiseKey, double dt, std::vector<Vec3>& f) const override;
+  using MembraneForce::cellForces;
+  double cellForces(const Vec3* x, const Vec3* v, int cell, uint64_t noiseKey, double dt,
+                    Vec3* f) const override;
 
   // Per spring: the persistence length p, maximum length lm and power constant kp.
   struct Spring {

@@ -229,7 +229,7 @@ int addCells(lua_State* L) {
   }
   if (unknown.find_first_not_of(' ') != std::string::npos)
     fail("forces: unknown term in '", forceList, "' (terms: springs, bending, area_volume, viscosity)");
-  if (has("springs")) sim->addForce(std::make_unique<forces::WlcPowSpring>(population, forces::WlcPowParameters{kBT, mu0, x0, n}));
+  if (has("springs")) sim->addForce(std::make_unique<forces::WlcPowSpring>(population, forces::WlcPowParameters{kBT, mu0, x0, n, stressFree}));
   if (has("bending")) sim->addForce(std::make_unique<forces::KantorBending>(population, kb, theta0, stressFree));
   if (has("area_volume")) sim->addForce(std::make_unique<forces::AreaVolumeConstraint>(population, kd, ka, kv));
   if (has("viscosity")) sim->addForce(std::make_unique<forces::MembraneViscosity>(population, gammaT, gammaC, kBT));
@@ -363,6 +363,16 @@ int cellsStretchDiameters(lua_State* L) {
   return 2;
 }
 
+// cells:shape_deviation(cell) -> rms and largest distance of the vertices from the reference
+// shape after the best rigid alignment (a bump shows as a large maximum)
+int cellsShapeDeviation(lua_State* L) {
+  auto& c = cellsSelf(L);
+  auto d = analysis::rigidDeviation(c.population->mesh().vertices(), cellPositions(c, cellArg(L, 2, c)));
+  lua_pushnumber(L, d.first);
+  lua_pushnumber(L, d.second);
+  return 2;
+}
+
 // cells:gyration(cell) -> three eigenvalues of eq. (10), ascending
 int cellsGyration(lua_State* L) {
   auto& c = cellsSelf(L);
@@ -435,6 +445,7 @@ void openCells(lua_State* L) {
                                           {"select", wrap<cellsSelect>},
                                           {"stretch_diameters", wrap<cellsStretchDiameters>},
                                           {"gyration", wrap<cellsGyration>},
+                                          {"shape_deviation", wrap<cellsShapeDeviation>},
                                           {"apply_force", wrap<cellsApplyForceImpl>},
                                           {nullptr, nullptr}};
   defineType<CellsRef>(L, cellsMethods, wrap<cellsToString>, nullptr, "Cells:");

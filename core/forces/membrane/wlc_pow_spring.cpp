@@ -47,7 +47,11 @@ WlcPowSpring::WlcPowSpring(std::shared_ptr<const cells::MembranePopulation> popu
   if (!(params_.mu0 > 0)) fail("wlc_pow_spring: mu0 must be positive, got ", params_.mu0);
   if (!(params_.x0 > 0 && params_.x0 < 1)) fail("wlc_pow_spring: x0 = l0/lm must be in (0, 1), got ", params_.x0);
   if (!(params_.n > 1)) fail("wlc_pow_spring: the power n must be > 1, got ", params_.n);
-  for (double l0 : population_->edgeLength0()) springs_.push_back(springFor(l0, params_));
+  const auto& l0 = population_->edgeLength0();
+  double mean = 0;
+  for (double l : l0) mean += l;
+  mean /= l0.size();
+  for (double l : l0) springs_.push_back(springFor(params_.stressFree ? l : mean, params_));
 }
 
 double WlcPowSpring::cellForces(const Vec3* x, const Vec3*, int cell, uint64_t, double,

@@ -11,6 +11,9 @@ namespace hemo::forces {
 
 struct WlcPowParameters {
   double kBT, mu0, x0 = 1 / 2.2, n = 2;
+  // false: every spring takes the mean reference edge length as l0 (the plain model, whose
+  // irregular triangulation leaves stress in the reference shape)
+  bool stressFree = true;
 };
 
 class WlcPowSpring : public MembraneForce {

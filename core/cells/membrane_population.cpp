@@ -15,13 +15,14 @@ void dihedralCosSin(const Vec3& c, const Vec3& a, const Vec3& b, const Vec3& d, 
   const Vec3 F = c - a, G = a - b, H = d - b;
   const Vec3 A = F.cross(G), B = H.cross(G);
   const double A2 = A.squaredNorm(), B2 = B.squaredNorm(), g = G.norm();
-  const double inverseAB = 1 / std::sqrt(A2 * B2);
+  const double inverseA2 = 1 / A2, inverseB2 = 1 / B2, inverseG = 1 / g;
+  const double inverseAB = std::sqrt(inverseA2 * inverseB2);
   cosTheta = -A.dot(B) * inverseAB;
-  sinTheta = -B.cross(A).dot(G) / g * inverseAB;
+  sinTheta = -B.cross(A).dot(G) * inverseG * inverseAB;
   if (gradient) {
-    const Vec3 dp1 = -(g / A2) * A;
-    const Vec3 dp4 = (g / B2) * B;
-    const double fg = F.dot(G) / (A2 * g), hg = H.dot(G) / (B2 * g);
+    const Vec3 dp1 = -(g * inverseA2) * A;
+    const Vec3 dp4 = (g * inverseB2) * B;
+    const double fg = F.dot(G) * inverseA2 * inverseG, hg = H.dot(G) * inverseB2 * inverseG;
     gradient[0] = dp1;  // d theta = d phi
     gradient[1] = -dp1 + fg * A - hg * B;
     gradient[2] = -dp4 - fg * A + hg * B;

@@ -29,8 +29,9 @@ double AreaVolumeConstraint::cellForces(const Vec3* x, const Vec3*, int, uint64_
   for (size_t t = 0; t < tris.size(); ++t) {
     const Vec3 &a = x[tris[t][0]], &b = x[tris[t][1]], &cc = x[tris[t][2]];
     const Vec3 n = (b - a).cross(cc - a);
-    triArea[t] = 0.5 * n.norm();
-    normal[t] = n / n.norm();
+    const double length = n.norm();
+    triArea[t] = 0.5 * length;
+    normal[t] = n * (1 / length);
     area += triArea[t];
     volume += mesh::signedVolume(a - c, b - c, cc - c);
   }
@@ -41,18 +42,21 @@ double AreaVolumeConstraint::cellForces(const Vec3* x, const Vec3*, int, uint64_
   for (size_t t = 0; t < tris.size(); ++t) {
     const int ia = tris[t][0], ib = tris[t][1], ic = tris[t][2];
     const Vec3 &a = x[ia], &b = x[ib], &cc = x[ic];
-    e += kd_ * (triArea[t] - A0[t]) * (triArea[t] - A0[t]) / (2 * A0[t]);
-    const double areaFactor = kd_ * (triArea[t] - A0[t]) / A0[t] + globalFactor;
+    const double strain = (triArea[t] - A0[t]) / A0[t];
+    e += 0.5 * kd_ * strain * (triArea[t] - A0[t]);
+    const double areaFactor = kd_ * strain + globalFactor;
     // dA/da = (b - c) x n / 2 and cyclic
     const Vec3& n = normal[t];
-    f[ia] -= areaFactor * 0.5 * (b - cc).cross(n);
-    f[ib] -= areaFactor * 0.5 * (cc - a).cross(n);
-    f[ic] -= areaFactor * 0.5 * (a - b).cross(n);
+    const double half = 0.5 * areaFactor;
+    f[ia] -= half * (b - cc).cross(n);
+    f[ib] -= half * (cc - a).cross(n);
+    f[ic] -= half * (a - b).cross(n);
     // dV/da = (b x c) / 6 and cyclic, about the centroid
     const Vec3 ra = a - c, rb = b - c, rc = cc - c;
-    f[ia] -= volumeFactor * rb.cross(rc) / 6;
-    f[ib] -= volumeFactor * rc.cross(ra) / 6;
-    f[ic] -= volumeFactor * ra.cross(rb) / 6;
+    const double v6 = volumeFactor * (1.0 / 6);
+    f[ia] -= v6 * rb.cross(rc);
+    f[ib] -= v6 * rc.cross(ra);
+    f[ic] -= v6 * ra.cross(rb);
   }
   return e;
 }

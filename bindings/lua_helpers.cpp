@@ -97,6 +97,21 @@ std::vector<double> toPoints(lua_State* L, int index, const char* what) {
   return out;
 }
 
+std::array<double, 3> toVector3(lua_State* L, int index, const char* what) {
+  if (!lua_istable(L, index)) fail(what, " must be a table of 3 numbers {x, y, z}");
+  std::array<double, 3> v{};
+  for (int a = 0; a < 3; ++a) {
+    lua_rawgeti(L, index, a + 1);
+    if (lua_type(L, -1) != LUA_TNUMBER) {
+      lua_pop(L, 1);
+      fail(what, " must be a table of 3 numbers {x, y, z}");
+    }
+    v[a] = lua_tonumber(L, -1);
+    lua_pop(L, 1);
+  }
+  return v;
+}
+
 void pushPoints(lua_State* L, const std::vector<double>& xyz) {
   const size_t n = xyz.size() / 3;
   lua_createtable(L, static_cast<int>(n), 0);

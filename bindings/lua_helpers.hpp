@@ -3,6 +3,7 @@
 // type, the exception boundary, and conversions between Lua tables and core types.
 #include <lua.hpp>
 
+#include <array>
 #include <atomic>
 #include <memory>
 #include <string>
@@ -119,6 +120,8 @@ Params toParams(lua_State* L, int index, const std::string& context,
                 const std::vector<std::string>& skip = {});
 // A table of {x, y, z} tables as 3N numbers.
 std::vector<double> toPoints(lua_State* L, int index, const char* what);
+// A table {x, y, z} of three numbers.
+std::array<double, 3> toVector3(lua_State* L, int index, const char* what);
 // 3N numbers as a table of {x, y, z} tables.
 void pushPoints(lua_State* L, const std::vector<double>& xyz);
 // An integer argument, with a clear error for non-integers.

@@ -381,24 +381,12 @@ int cellsGyration(lua_State* L) {
   return 3;
 }
 
-std::array<double, 3> vectorArg(lua_State* L, int index, const char* what) {
-  if (!lua_istable(L, index)) fail(what, " must be a table {fx, fy, fz}");
-  std::array<double, 3> v{};
-  for (int a = 0; a < 3; ++a) {
-    lua_rawgeti(L, index, a + 1);
-    if (lua_type(L, -1) != LUA_TNUMBER) fail(what, " must be a table of 3 numbers");
-    v[a] = lua_tonumber(L, -1);
-    lua_pop(L, 1);
-  }
-  return v;
-}
-
 // cells:apply_force(cell, vertices, {fx, fy, fz}) -> a handle with :set{fx, fy, fz}
 int cellsApplyForceImpl(lua_State* L) {
   auto& c = cellsSelf(L);
   int cell = cellArg(L, 2, c);
   auto sel = selectionArg(L, 3, c.population->verticesPerCell(), "vertices");
-  auto total = vectorArg(L, 4, "the force");
+  auto total = toVector3(L, 4, "the force");
   std::vector<uint32_t> ids;
   for (int v : sel) ids.push_back(c.population->firstId(cell) + v);
   auto force = std::make_unique<forces::ConstantForce>(ids, total);
@@ -410,7 +398,7 @@ int cellsApplyForceImpl(lua_State* L) {
 
 int forceSet(lua_State* L) {
   auto& f = check<ForceRef>(L, 1);
-  f->force->setTotal(vectorArg(L, 2, "the force"));
+  f->force->setTotal(toVector3(L, 2, "the force"));
   f->sim->invalidate();
   return 0;
 }

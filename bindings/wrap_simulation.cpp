@@ -152,15 +152,8 @@ int addInteraction(lua_State* L) {
 int setBodyForce(lua_State* L) {
   Simulation& sim = self(L);
   int s = speciesArg(L, 2, sim);
-  std::vector<double> f;
-  if (!lua_istable(L, 3)) fail("the force must be a table {fx, fy, fz}");
-  for (int a = 1; a <= 3; ++a) {
-    lua_rawgeti(L, 3, a);
-    if (lua_type(L, -1) != LUA_TNUMBER) fail("the force must be a table of 3 numbers {fx, fy, fz}");
-    f.push_back(lua_tonumber(L, -1));
-    lua_pop(L, 1);
-  }
-  sim.setBodyForce(s, {f[0], f[1], f[2]});
+  auto f = toVector3(L, 3, "the force");
+  sim.setBodyForce(s, f);
   return 0;
 }
 

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <numeric>
 
+#include "bindings/handles.hpp"
 #include "bindings/lua_helpers.hpp"
 #include "core/analysis/cell_shape.hpp"
 #include "core/base/units.hpp"
@@ -22,10 +23,6 @@ namespace hemo::lua {
 
 using system::Simulation;
 
-struct CellsRef {
-  std::shared_ptr<Simulation> sim;
-  std::shared_ptr<cells::MembranePopulation> population;
-};
 struct ForceRef {
   std::shared_ptr<Simulation> sim;
   forces::ConstantForce* force;  // owned by the simulation
@@ -37,12 +34,9 @@ template <>
 const char* typeName<CellsRef>() { return "hemodpd.Cells"; }
 template <>
 const char* typeName<ForceRef>() { return "hemodpd.ConstantForce"; }
-// defined in wrap_mesh.cpp and wrap_simulation.cpp
+// defined in wrap_mesh.cpp
 template <>
 const char* typeName<mesh::TriangleMesh>();
-template <>
-const char* typeName<Simulation>();
-int speciesArgument(lua_State* L, int index, const Simulation& sim);
 
 namespace {
 

@@ -1,8 +1,18 @@
-// Lua bindings of output helpers: hd.write_csv, hd.versions.
+// Lua bindings of output: hd.write_csv, hd.versions, hd.VtuWriter.
+#include "bindings/handles.hpp"
 #include "bindings/lua_helpers.hpp"
 #include "core/io/csv.hpp"
+#include "core/io/vtu_writer.hpp"
 
 namespace hemo::lua {
+
+// A VTU series and the simulation it writes.
+struct VtuRef {
+  std::shared_ptr<system::Simulation> sim;
+  std::shared_ptr<io::VtuSeries> series;
+};
+template <>
+const char* typeName<VtuRef>() { return "hemodpd.VtuWriter"; }
 
 namespace {
 
@@ -37,6 +47,71 @@ int writeCsv(lua_State* L) {
   return 0;
 }
 
+// hd.VtuWriter{ sim = sim, folder = "out/vtu", name = "fluid", species = {water} | cells = c,
+//               every = n }
+int newVtuWriter(lua_State* L) {
+  if (!lua_istable(L, 1)) fail("expected a table of keyword arguments");
+  lua_getfield(L, 1, "sim");
+  auto sim = check<system::Simulation>(L, lua_gettop(L));
+  lua_pop(L, 1);
+  std::vector<int> species;
+  std::shared_ptr<const cells::MembranePopulation> membranes;
+  lua_getfield(L, 1, "cells");
+  if (!lua_isnil(L, -1)) {
+    auto& c = check<CellsRef>(L, lua_gettop(L));
+    if (c->sim != sim) fail("the cells belong to another simulation");
+    membranes = c->population;
+  }
+  lua_pop(L, 1);
+  lua_getfield(L, 1, "species");
+  if (!lua_isnil(L, -1)) {
+    if (membranes) fail("give either 'species' or 'cells', not both");
+    if (!lua_istable(L, -1)) fail("species must be a list of species");
+    const int t = lua_gettop(L);
+    for (lua_Integer k = 1; k <= luaL_len(L, t); ++k) {
+      lua_rawgeti(L, t, k);
+      species.push_back(speciesArgument(L, lua_gettop(L), *sim));
+      lua_pop(L, 1);
+    }
+  }
+  lua_pop(L, 1);
+  Params p = toParams(L, 1, "VtuWriter", {"sim", "cells", "species"});
+  std::string folder = p.string("folder", "out/vtu");
+  std::string name = p.string("name", membranes ? "cells" : "particles");
+  long long every = p.integer("every", 0);
+  p.checkAllUsed();
+  if (every < 0) fail("every must not be negative, got ", every);
+  auto series = std::make_shared<io::VtuSeries>(folder, name, species, membranes);
+  if (every > 0) {
+    sim->addHook(system::Stage::EndOfStep, every, [series](system::Simulation& s) { series->write(s); });
+  }
+  push(L, std::make_shared<VtuRef>(VtuRef{sim, series}));
+  return 1;
+}
+
+int vtuWrite(lua_State* L) {
+  auto& w = check<VtuRef>(L, 1);
+  w->sim->prepare();
+  lua_pushstring(L, w->series->write(*w->sim).c_str());
+  return 1;
+}
+
+int vtuFrames(lua_State* L) {
+  lua_pushinteger(L, check<VtuRef>(L, 1)->series->frames());
+  return 1;
+}
+
+int vtuPvd(lua_State* L) {
+  lua_pushstring(L, check<VtuRef>(L, 1)->series->pvdPath().c_str());
+  return 1;
+}
+
+int vtuToString(lua_State* L) {
+  auto& w = check<VtuRef>(L, 1);
+  lua_pushstring(L, message("VtuWriter ", w->series->pvdPath(), " (", w->series->frames(), " frames)").c_str());
+  return 1;
+}
+
 int versions(lua_State* L) {
   lua_pushstring(L, (io::libraryVersions() + "\n" + LUA_RELEASE).c_str());
   return 1;
@@ -45,8 +120,13 @@ int versions(lua_State* L) {
 }  // namespace
 
 void openIo(lua_State* L) {
-  static const Function functions[] = {
-      {"write_csv", wrap<writeCsv>}, {"versions", wrap<versions>}, {nullptr, nullptr}};
+  static const Function vtuMethods[] = {
+      {"write", wrap<vtuWrite>}, {"frames", wrap<vtuFrames>}, {"pvd", wrap<vtuPvd>}, {nullptr, nullptr}};
+  defineType<VtuRef>(L, vtuMethods, wrap<vtuToString>, nullptr, "VtuWriter:");
+  static const Function functions[] = {{"write_csv", wrap<writeCsv>},
+                                       {"versions", wrap<versions>},
+                                       {"VtuWriter", wrap<newVtuWriter>},
+                                       {nullptr, nullptr}};
   setFunctions(L, functions, "hemodpd.");
 }
 

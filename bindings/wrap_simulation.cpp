@@ -74,7 +74,7 @@ int speciesKey(lua_State* L, int t, const char* key, const Simulation& sim) {
 
 }  // namespace
 
-// for the other areas' bindings (wrap_cells.cpp)
+// for the other areas' bindings (handles.hpp)
 int speciesArgument(lua_State* L, int index, const Simulation& sim) { return speciesArg(L, index, sim); }
 lua_CFunction addCellsFunction();
 

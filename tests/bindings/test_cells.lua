@@ -68,3 +68,15 @@ expect("axis must be 'x', 'y' or 'z'", function() cells:select{ axis = "w" } end
 expect("vertex 999 out of range", function() cells:apply_force(1, {999}, {1, 0, 0}) end)
 expect("the force must be a table of 3 numbers", function() cells:apply_force(1, plus, {1, 0}) end)
 print("cells ok")
+
+-- VTU output of the cells and of the particles, attached to a run
+local w = hd.VtuWriter{ sim = sim, cells = cells, folder = "out_test_cells/vtu", name = "rbc", every = 100 }
+sim:run(300)
+assert(w:frames() == 3, "frames " .. w:frames())
+local pvd = assert(io.open(w:pvd())):read("a")
+assert(pvd:find("rbc_000002.vtu"), pvd)
+local once = hd.VtuWriter{ sim = sim, species = {membrane}, folder = "out_test_cells/vtu", name = "points" }
+assert(once:write():find("points_000000.vtu"))
+expect("give either 'species' or 'cells'", function() hd.VtuWriter{ sim = sim, cells = cells, species = {membrane} } end)
+expect("unknown key 'evry'", function() hd.VtuWriter{ sim = sim, evry = 5 } end)
+print("vtu ok")

@@ -1,0 +1,24 @@
+#pragma once
+// Handles shared between the areas' bindings.
+#include <memory>
+
+#include "bindings/lua_helpers.hpp"
+#include "core/cells/membrane_population.hpp"
+#include "core/system/simulation.hpp"
+
+namespace hemo::lua {
+
+// A population of cells in a simulation (from sim:add_cells).
+struct CellsRef {
+  std::shared_ptr<system::Simulation> sim;
+  std::shared_ptr<cells::MembranePopulation> population;
+};
+
+template <>
+const char* typeName<CellsRef>();
+template <>
+const char* typeName<system::Simulation>();
+// Argument `index` as a species of sim (a Species handle or a name).
+int speciesArgument(lua_State* L, int index, const system::Simulation& sim);
+
+}  // namespace hemo::lua

@@ -1,0 +1,47 @@
+#pragma once
+// VTU/PVD output for ParaView: particles of chosen species as points and membranes as
+// triangle surfaces, each with its fields, written by VTK's XML writer (binary, zlib
+// compressed). A series writes one .vtu per frame and keeps a .pvd collection up to date, so
+// ParaView opens the run as an animation. Every file is written to a temporary name and renamed.
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace hemo::system {
+class Simulation;
+}
+namespace hemo::cells {
+class MembranePopulation;
+}
+
+namespace hemo::io {
+
+// One file: points of the given species (all if empty) with velocity, force, species and
+// particle id.
+void writeParticlesVtu(const std::string& path, const system::Simulation& sim,
+                       const std::vector<int>& species);
+// One file: every cell of the population as triangles, with velocity, force, cell id and
+// particle id per vertex (cells unwrapped across periodic boundaries).
+void writeMembranesVtu(const std::string& path, const system::Simulation& sim,
+                       const cells::MembranePopulation& population);
+
+// A time series in a folder: <name>_<frame>.vtu files and <name>.pvd listing them.
+class VtuSeries {
+ public:
+  // Either particles of `species` (membranes == nullptr) or the cells of a population.
+  VtuSeries(std::string folder, std::string name, std::vector<int> species,
+            std::shared_ptr<const cells::MembranePopulation> membranes);
+  // Writes the next frame and rewrites the .pvd; returns the frame's path.
+  std::string write(const system::Simulation& sim);
+  int frames() const { return static_cast<int>(times_.size()); }
+  std::string pvdPath() const;
+
+ private:
+  std::string folder_, name_;
+  std::vector<int> species_;
+  std::shared_ptr<const cells::MembranePopulation> membranes_;
+  std::vector<double> times_;
+  std::vector<std::string> files_;
+};
+
+}  // namespace hemo::io

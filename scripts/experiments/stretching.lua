@@ -10,6 +10,7 @@
 --   measured_axial_um,measured_axial_lo_um,measured_axial_hi_um,
 --   measured_transverse_um,measured_transverse_lo_um,measured_transverse_hi_um   (Mills 2004)
 --   inside_spread                                          (1 if both diameters lie in the spread)
+--   vtu/cell_nv500.pvd, vtu/cell_nv1000.pvd   the cell at each force (ParaView)
 -- `quick` runs four forces with shorter relaxation.
 local hd = require "hemodpd"
 
@@ -32,31 +33,40 @@ end
 -- units: 1 model length = 1 um, kBT = 0.0945 at 310 K, 1 model time = 10 ms
 local units = hd.Units{ length_um = 1, model_length = 1, temperature = 310, model_kBT = 0.0945, time = 1e-2 }
 
+-- One simulation per mesh; the force is raised step by step (quasi-static loading), the cell
+-- relaxes at each force, then D_A and D_T are averaged.
 local function stretch(vertices, forces)
   local cell = hd.mesh.biconcave{ vertices = vertices, diameter = 7.82 }   -- model length = 1 um
   local params = hd.rbc_parameters{ units = units, mesh = cell, shear_modulus = 6.3e-6,
                                     bending_rigidity = 2.4e-19, membrane_viscosity = 0.022 }
   if vertices == 500 then print(params.description) end
+  local sim = hd.Simulation{ box = {40, 40, 40}, dt = 0.002, seed = 11, threads = 1 }
+  local membrane = sim:add_species{ name = "membrane", mass = 1 }
+  local cells = sim:add_cells{ name = "rbc", mesh = cell, species = membrane,
+                               centers = {{20, 20, 20}}, parameters = params }
+  local plus = cells:select{ cell = 1, fraction = 0.02, axis = "x", side = "max" }
+  local minus = cells:select{ cell = 1, fraction = 0.02, axis = "x", side = "min" }
+  local pullPlus = cells:apply_force(1, plus, {0, 0, 0})
+  local pullMinus = cells:apply_force(1, minus, {0, 0, 0})
+  local vtu = hd.VtuWriter{ sim = sim, cells = cells, folder = out .. "/vtu", name = "cell_nv" .. vertices }
+  local sumA, sumT, n, sampling = 0, 0, 0, false
+  sim:every(50, function()
+    if not sampling then return end
+    local dA, dT = cells:stretch_diameters(1, plus, minus, "x")
+    sumA, sumT, n = sumA + dA, sumT + dT, n + 1
+  end)
   local rows = {}
+  local relax, sample = quick and 4000 or 8000, quick and 2000 or 4000
   for _, fpN in ipairs(forces) do
-    local sim = hd.Simulation{ box = {40, 40, 40}, dt = 0.002, seed = 11, threads = 1 }
-    local membrane = sim:add_species{ name = "membrane", mass = 1 }
-    local cells = sim:add_cells{ name = "rbc", mesh = cell, species = membrane,
-                                 centers = {{20, 20, 20}}, parameters = params }
-    local plus = cells:select{ cell = 1, fraction = 0.02, axis = "x", side = "max" }
-    local minus = cells:select{ cell = 1, fraction = 0.02, axis = "x", side = "min" }
     local F = units:to_model(fpN * 1e-12, "N")
-    cells:apply_force(1, plus, {F, 0, 0})
-    cells:apply_force(1, minus, {-F, 0, 0})
-    local relax, sample = quick and 4000 or 8000, quick and 2000 or 4000
+    pullPlus:set{F, 0, 0}
+    pullMinus:set{-F, 0, 0}
+    sampling = false
     sim:run(relax)
-    local sumA, sumT, n = 0, 0, 0
-    sim:every(50, function()
-      local dA, dT = cells:stretch_diameters(1, plus, minus, "x")
-      sumA, sumT, n = sumA + dA, sumT + dT, n + 1
-    end)
+    sumA, sumT, n, sampling = 0, 0, 0, true
     sim:run(sample)
     local dA, dT = sumA / n, sumT / n
+    vtu:write()
     print(string.format("N_v %5d  F %6.1f pN  D_A %6.3f um  D_T %6.3f um", vertices, fpN, dA, dT))
     rows[#rows + 1] = { vertices, fpN, dA, dT }
   end

@@ -200,33 +200,40 @@ int addCells(lua_State* L) {
   std::string forceList = p.string("forces", "springs,bending,area_volume,viscosity");
   p.checkAllUsed();
 
+  // everything that can fail comes before the simulation changes
+  std::string unknown = forceList;
+  for (const char* term : {"springs", "bending", "area_volume", "viscosity", ","})
+    for (size_t at; (at = unknown.find(term)) != std::string::npos;) unknown.erase(at, std::strlen(term));
+  if (unknown.find_first_not_of(' ') != std::string::npos)
+    fail("forces: unknown term in '", forceList, "' (terms: springs, bending, area_volume, viscosity)");
+  auto has = [&](const char* term) { return forceList.find(term) != std::string::npos; };
   auto population = std::make_shared<cells::MembranePopulation>(name, *m, species);
   population->setTargets(area0, volume0);
+  std::vector<std::unique_ptr<forces::Force>> terms;
+  if (has("springs"))
+    terms.push_back(std::make_unique<forces::WlcPowSpring>(population, forces::WlcPowParameters{kBT, mu0, x0, n, stressFree}));
+  if (has("bending")) terms.push_back(std::make_unique<forces::KantorBending>(population, kb, theta0, stressFree));
+  if (has("area_volume")) terms.push_back(std::make_unique<forces::AreaVolumeConstraint>(population, kd, ka, kv));
+  if (has("viscosity")) terms.push_back(std::make_unique<forces::MembraneViscosity>(population, gammaT, gammaC, kBT));
   const auto& ref = m->vertices();
   const mesh::Vec3 centroid = m->centroid();
+  std::vector<double> x;
   for (size_t c = 0; c < centers.size() / 3; ++c) {
     Eigen::Matrix3d R = rotations.empty() ? Eigen::Matrix3d::Identity()
                                           : rotation(rotations[4 * c], rotations[4 * c + 1],
                                                      rotations[4 * c + 2], rotations[4 * c + 3]);
     const mesh::Vec3 at(centers[3 * c], centers[3 * c + 1], centers[3 * c + 2]);
-    std::vector<double> x, v(3 * ref.size(), 0.0);
     for (const auto& r : ref) {
       mesh::Vec3 y = at + R * (r - centroid);
       x.insert(x.end(), {y.x(), y.y(), y.z()});
     }
-    population->addCell(sim->addParticles(species, x, v));
   }
-  auto has = [&](const char* term) { return forceList.find(term) != std::string::npos; };
-  std::string unknown = forceList;
-  for (const char* term : {"springs", "bending", "area_volume", "viscosity", ","}) {
-    for (size_t at; (at = unknown.find(term)) != std::string::npos;) unknown.erase(at, std::strlen(term));
-  }
-  if (unknown.find_first_not_of(' ') != std::string::npos)
-    fail("forces: unknown term in '", forceList, "' (terms: springs, bending, area_volume, viscosity)");
-  if (has("springs")) sim->addForce(std::make_unique<forces::WlcPowSpring>(population, forces::WlcPowParameters{kBT, mu0, x0, n, stressFree}));
-  if (has("bending")) sim->addForce(std::make_unique<forces::KantorBending>(population, kb, theta0, stressFree));
-  if (has("area_volume")) sim->addForce(std::make_unique<forces::AreaVolumeConstraint>(population, kd, ka, kv));
-  if (has("viscosity")) sim->addForce(std::make_unique<forces::MembraneViscosity>(population, gammaT, gammaC, kBT));
+  // one call: it checks every position before adding any
+  const uint32_t first = sim->addParticles(species, x, std::vector<double>(x.size(), 0.0));
+  for (size_t c = 0; c < centers.size() / 3; ++c)
+    population->addCell(first + static_cast<uint32_t>(c * ref.size()));
+  sim->addPopulation(population);
+  for (auto& term : terms) sim->addForce(std::move(term));
   push(L, std::make_shared<CellsRef>(CellsRef{sim, population}));
   return 1;
 }

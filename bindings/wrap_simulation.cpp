@@ -8,6 +8,7 @@
 #include "core/analysis/msd.hpp"
 #include "core/analysis/rdf.hpp"
 #include "core/forces/pair/dpd.hpp"
+#include "core/io/checkpoint.hpp"
 #include "core/system/simulation.hpp"
 
 namespace hemo::lua {
@@ -447,6 +448,18 @@ int neighborStats(lua_State* L) {
   return 1;
 }
 
+int checkpoint(lua_State* L) {
+  Simulation& sim = self(L);
+  io::writeCheckpoint(checkString(L, 2, "the path (argument #2)"), sim);
+  return 0;
+}
+
+int restore(lua_State* L) {
+  Simulation& sim = self(L);
+  io::readCheckpoint(checkString(L, 2, "the path (argument #2)"), sim);
+  return 0;
+}
+
 int simToString(lua_State* L) {
   Simulation& sim = self(L);
   const auto& L3 = sim.box().lengths();
@@ -537,6 +550,8 @@ void openSimulation(lua_State* L) {
       {"track_msd", wrap<trackMsd>},
       {"neighbor_stats", wrap<neighborStats>},
       {"add_cells", addCellsFunction()},
+      {"checkpoint", wrap<checkpoint>},
+      {"restore", wrap<restore>},
       {nullptr, nullptr}};
   defineType<Simulation>(L, simulationMethods, wrap<simToString>, wrap<simPropertySafe>,
                          "Simulation:");

@@ -177,6 +177,41 @@ std::array<double, 3> Simulation::bodyForce(int s) const {
   return bodyForce_[s];
 }
 
+void Simulation::addPopulation(std::shared_ptr<cells::MembranePopulation> population) {
+  populations_.push_back(std::move(population));
+}
+
+void Simulation::settleForCheckpoint() {
+  checkNotMidStep("checkpoint");
+  prepare();
+  if (neighbors_.built()) {
+    neighbors_.invalidate();
+    rebuildNeighbors();  // permutes the particles with their forces: still valid
+  }
+}
+
+void Simulation::restoreState(const State& state, Particles particles) {
+  checkNotMidStep("restore");
+  if (particles.size() != particles_.size())
+    fail("restore: the checkpoint has ", particles.size(), " particles, the simulation ",
+         particles_.size(), " (rebuild the same set-up before restoring)");
+  for (size_t i = 0; i < particles.size(); ++i)
+    if (particles.species[i] >= species_.size())
+      fail("restore: particle ", particles.id[i], " has an unknown species index");
+  particles.velHalf.clear();
+  particles.reindex();
+  particles_ = std::move(particles);
+  step_ = state.step;
+  time_ = state.time;
+  fills_ = state.fills;
+  nextId_ = state.nextId;
+  neighbors_.invalidate();
+  rebuildNeighbors();  // the stored order is sorted already: the same list as when written
+  energy_ = state.energy;
+  virial_ = state.virial;
+  forcesValid_ = true;
+}
+
 // ---------------------------------------------------------------- hooks
 
 int Simulation::addHook(Stage stage, long every, Hook hook) {

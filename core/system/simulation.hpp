@@ -15,6 +15,10 @@
 #include "core/system/neighbor_list.hpp"
 #include "core/system/particles.hpp"
 
+namespace hemo::cells {
+class MembranePopulation;
+}
+
 namespace hemo::system {
 
 // The stages of one step, in the order they run.
@@ -45,6 +49,26 @@ class Simulation {
   void addForce(std::unique_ptr<forces::Force> force);
   void setBodyForce(int species, std::array<double, 3> f);
   std::array<double, 3> bodyForce(int species) const;
+
+  // Membrane populations of this simulation (for output and checkpoints).
+  void addPopulation(std::shared_ptr<cells::MembranePopulation> population);
+  const std::vector<std::shared_ptr<cells::MembranePopulation>>& populations() const { return populations_; }
+
+  // --- checkpoints: the state beyond the particles
+  struct State {
+    long step = 0;
+    double time = 0;
+    long fills = 0;
+    uint32_t nextId = 0;
+    double energy = 0, virial = 0;
+  };
+  State state() const { return {step_, time_, fills_, nextId_, energy_, virial_}; }
+  // Re-sorts the particles and rebuilds the neighbour list now, keeping the forces: a restart
+  // from this state rebuilds the same list, so the continuation is bitwise the same.
+  void settleForCheckpoint();
+  // Replaces particles and state with a checkpoint's (same species and counts as the set-up);
+  // the stored forces are taken as current.
+  void restoreState(const State& state, Particles particles);
 
   // --- hooks
   int addHook(Stage stage, long every, Hook hook);
@@ -134,6 +158,7 @@ class Simulation {
   uint64_t evaluations_ = 0;
   double energy_ = 0, virial_ = 0;
 
+  std::vector<std::shared_ptr<cells::MembranePopulation>> populations_;
   std::vector<HookEntry> hooks_;
   int nextHookId_ = 1;
   bool inHooks_ = false;

@@ -80,3 +80,21 @@ assert(once:write():find("points_000000.vtu"))
 expect("give either 'species' or 'cells'", function() hd.VtuWriter{ sim = sim, cells = cells, species = {membrane} } end)
 expect("unknown key 'evry'", function() hd.VtuWriter{ sim = sim, evry = 5 } end)
 print("vtu ok")
+
+-- checkpoint and restore (contract names): a rebuilt set-up continues where the first left off
+sim:checkpoint("out_test_cells/state.h5")
+local x1 = cells:vertices(1)
+local sim2 = hd.Simulation{ box = {40, 40, 40}, dt = 0.002, threads = 2, seed = 3 }
+local membrane2 = sim2:add_species{ name = "membrane" }
+local cells2 = sim2:add_cells{ name = "rbc", mesh = cell, species = membrane2, parameters = params,
+                               centers = {{10, 20, 20}, {30, 20, 20}},
+                               rotations = {{1, 0, 0, 0}, {1, 0, 0, math.pi / 2}} }
+sim2:restore("out_test_cells/state.h5")
+assert(sim2.step == sim.step, "restored step")
+local x2 = cells2:vertices(1)
+assert(x2[17][1] == x1[17][1] and x2[17][3] == x1[17][3], "restored positions")
+expect("no checkpoint file", function() sim2:restore("out_test_cells/none.h5") end)
+local other = hd.Simulation{ box = {40, 40, 40}, threads = 1, seed = 3 }
+other:add_species{ name = "membrane" }
+expect("holds 400 particles, the simulation 0", function() other:restore("out_test_cells/state.h5") end)
+print("checkpoint ok")

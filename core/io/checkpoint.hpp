@@ -1,0 +1,22 @@
+#pragma once
+// HDF5 checkpoints: everything needed to continue a run bitwise (particles in their internal
+// order with positions, velocities, forces, image counters, ids and species; step, time, seed,
+// counters; species; membrane populations), with a format version. The script rebuilds its
+// set-up (species, interactions, cells) and restores the state; a mismatch is a clear error,
+// and so is a truncated, corrupted or foreign file.
+#include <string>
+
+namespace hemo::system {
+class Simulation;
+}
+
+namespace hemo::io {
+
+constexpr int kCheckpointVersion = 1;
+
+// Written to a temporary name and renamed; re-sorts the particles first (see
+// Simulation::settleForCheckpoint).
+void writeCheckpoint(const std::string& path, system::Simulation& sim);
+void readCheckpoint(const std::string& path, system::Simulation& sim);
+
+}  // namespace hemo::io

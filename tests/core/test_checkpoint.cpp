@@ -1,0 +1,117 @@
+// HDF5 checkpoints: N + N steps through a checkpoint equal 2N steps bitwise (fluid and a
+// membrane), and every kind of bad file is a clear error.
+#include <doctest/doctest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "core/base/error.hpp"
+#include "core/cells/membrane_population.hpp"
+#include "core/forces/membrane/area_volume_constraint.hpp"
+#include "core/forces/membrane/kantor_bending.hpp"
+#include "core/forces/membrane/membrane_viscosity.hpp"
+#include "core/forces/membrane/wlc_pow_spring.hpp"
+#include "core/io/checkpoint.hpp"
+#include "core/mesh/generators.hpp"
+#include "core/system/simulation.hpp"
+
+using namespace hemo;
+
+namespace {
+std::string dir() {
+  auto d = std::filesystem::temp_directory_path() / "hemodpd_test_checkpoint";
+  std::filesystem::create_directories(d);
+  return d.string();
+}
+
+// the same set-up every time: fluid, a cell, all forces
+std::unique_ptr<system::Simulation> setUp(int threads, int extraSpecies = 0) {
+  Params p;
+  p.set("box", std::vector<double>{10, 10, 10});
+  p.set("dt", 0.005);
+  p.set("seed", 42.0);
+  p.set("threads", double(threads));
+  auto sim = std::make_unique<system::Simulation>(p);
+  int w = sim->addSpecies("water", 1), m = sim->addSpecies("membrane", 1);
+  for (int k = 0; k < extraSpecies; ++k) sim->addSpecies("extra" + std::to_string(k), 1);
+  Params fill;
+  fill.set("density", 3.0);
+  fill.set("kBT", 0.1);
+  sim->fill(w, fill);
+  sim->dpd().set(w, w, forces::DpdCoefficients::make(4, 30, 0.1, 1.0, 0.25));
+  sim->dpd().set(w, m, forces::DpdCoefficients::make(4, 10, 0.1, 1.0, 0.25));
+  auto cell = mesh::biconcave(100, mesh::BiconcaveShape{3.0}, 30);
+  auto pop = std::make_shared<cells::MembranePopulation>("rbc", cell, m);
+  std::vector<double> x, v(3 * 100, 0.0);
+  for (const auto& r : cell.vertices()) x.insert(x.end(), {r.x() + 5, r.y() + 5, r.z() + 5});
+  pop->addCell(sim->addParticles(m, x, v));
+  sim->addPopulation(pop);
+  sim->addForce(std::make_unique<forces::WlcPowSpring>(pop, forces::WlcPowParameters{0.1, 20, 1 / 2.2, 2}));
+  sim->addForce(std::make_unique<forces::KantorBending>(pop, 1.0, 0, true));
+  sim->addForce(std::make_unique<forces::AreaVolumeConstraint>(pop, 50, 500, 500));
+  sim->addForce(std::make_unique<forces::MembraneViscosity>(pop, 3, 1, 0.1));
+  return sim;
+}
+}  // namespace
+
+TEST_CASE("N + N steps through a checkpoint equal 2N steps, bitwise") {
+  const std::string path = dir() + "/middle.h5";
+  auto a = setUp(2);
+  a->run(150);
+  io::writeCheckpoint(path, *a);
+  a->run(150);
+
+  auto b = setUp(2);
+  io::readCheckpoint(path, *b);
+  CHECK(b->step() == 150);
+  b->run(150);
+  CHECK(b->step() == 300);
+  CHECK(b->time() == a->time());
+  CHECK(b->positions(-1) == a->positions(-1));
+  CHECK(b->velocities(-1) == a->velocities(-1));
+  // and with one thread, since the order of the force sums does not depend on threads
+  auto c = setUp(1);
+  io::readCheckpoint(path, *c);
+  c->run(150);
+  CHECK(c->positions(-1) == a->positions(-1));
+}
+
+TEST_CASE("bad checkpoints: missing, truncated, corrupted, foreign, mismatched") {
+  const std::string good = dir() + "/good.h5";
+  auto a = setUp(1);
+  a->run(5);
+  io::writeCheckpoint(good, *a);
+  auto expect = [&](const std::string& path, const char* what, int extra = 0) {
+    auto s = setUp(1, extra);
+    CHECK_THROWS_WITH_AS(io::readCheckpoint(path, *s), doctest::Contains(what), Error);
+  };
+  expect(dir() + "/none.h5", "no checkpoint file");
+  // truncated: the first half of a good file
+  const std::string cut = dir() + "/cut.h5";
+  {
+    std::ifstream in(good, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), {});
+    std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+    std::string corrupted = bytes;
+    for (size_t k = 0; k < 64; ++k) corrupted[k] = static_cast<char>(k * 7);
+    std::ofstream(dir() + "/corrupt.h5", std::ios::binary) << corrupted;
+  }
+  expect(cut, "truncated");
+  expect(dir() + "/corrupt.h5", "not an HDF5 file");
+  std::ofstream(dir() + "/text.h5") << "not hdf5 at all\n";
+  expect(dir() + "/text.h5", "not an HDF5 file");
+  expect(good, "species", 1);  // a set-up with one more species
+  // a set-up with more particles
+  auto more = setUp(1);
+  Params fill;
+  fill.set("count", 10.0);
+  fill.set("kBT", 0.1);
+  more->fill(0, fill);
+  CHECK_THROWS_WITH_AS(io::readCheckpoint(good, *more),
+                       doctest::Contains("holds 3100 particles, the simulation 3110"), Error);
+  // nothing half-written stays behind, and a good file still reads
+  for (const auto& e : std::filesystem::directory_iterator(dir()))
+    CHECK(e.path().string().find(".tmp.") == std::string::npos);
+  auto ok = setUp(1);
+  CHECK_NOTHROW(io::readCheckpoint(good, *ok));
+}

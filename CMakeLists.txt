@@ -26,7 +26,8 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML RenderingCore
-             RenderingOpenGL2 ChartsCore ViewsContext2D IOImage)
+             RenderingOpenGL2 RenderingFreeType RenderingContextOpenGL2 InteractionStyle
+             ChartsCore ViewsContext2D IOImage FiltersCore)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LUA REQUIRED IMPORTED_TARGET lua5.4-c++)
 pkg_check_modules(EDIT REQUIRED IMPORTED_TARGET libedit)
@@ -47,11 +48,18 @@ target_link_libraries(hemodpd_io PUBLIC hemodpd_core)
 target_link_libraries(hemodpd_io PRIVATE ${VTK_LIBRARIES} HDF5::HDF5)
 target_compile_definitions(hemodpd_io PRIVATE HEMODPD_VERSION="${PROJECT_VERSION}")
 
+# ---- pictures: its own target, off-screen VTK rendering
+file(GLOB_RECURSE RENDER_SOURCES CONFIGURE_DEPENDS core/render/*.cpp)
+add_library(hemodpd_render STATIC ${RENDER_SOURCES})
+target_link_libraries(hemodpd_render PUBLIC hemodpd_core)
+target_link_libraries(hemodpd_render PRIVATE ${VTK_LIBRARIES})
+vtk_module_autoinit(TARGETS hemodpd_render MODULES ${VTK_LIBRARIES})
+
 # ---- Lua bindings and the executable
 file(GLOB BINDING_SOURCES CONFIGURE_DEPENDS bindings/wrap_*.cpp bindings/module.cpp
      bindings/lua_helpers.cpp)
 add_library(hemodpd_lua STATIC ${BINDING_SOURCES})
-target_link_libraries(hemodpd_lua PUBLIC hemodpd_core hemodpd_io PkgConfig::LUA)
+target_link_libraries(hemodpd_lua PUBLIC hemodpd_core hemodpd_io hemodpd_render PkgConfig::LUA)
 target_compile_definitions(hemodpd_lua PRIVATE HEMODPD_VERSION="${PROJECT_VERSION}")
 
 add_executable(hemodpd bindings/main.cpp bindings/repl.cpp)

@@ -8,6 +8,7 @@ void openSimulation(lua_State* L);
 void openIo(lua_State* L);
 void openMesh(lua_State* L);
 void openCells(lua_State* L);
+void openRender(lua_State* L);
 }  // namespace hemo::lua
 
 extern "C" int luaopen_hemodpd(lua_State* L) {
@@ -16,6 +17,7 @@ extern "C" int luaopen_hemodpd(lua_State* L) {
   hemo::lua::openIo(L);
   hemo::lua::openMesh(L);
   hemo::lua::openCells(L);
+  hemo::lua::openRender(L);
   lua_pushstring(L, HEMODPD_VERSION);
   lua_setfield(L, -2, "version");
   return 1;

@@ -11,6 +11,8 @@
 --   measured_transverse_um,measured_transverse_lo_um,measured_transverse_hi_um   (Mills 2004)
 --   inside_spread                                          (1 if both diameters lie in the spread)
 --   vtu/cell_nv500.pvd, vtu/cell_nv1000.pvd   the cell at each force (ParaView)
+--   frames/frame_NNNN.png, movie.mp4            the N_v = 500 cell being stretched
+--   diameters.png                               D_A and D_T against force with the measured data
 -- `quick` runs four forces with shorter relaxation.
 local hd = require "hemodpd"
 
@@ -49,6 +51,14 @@ local function stretch(vertices, forces)
   local pullPlus = cells:apply_force(1, plus, {0, 0, 0})
   local pullMinus = cells:apply_force(1, minus, {0, 0, 0})
   local vtu = hd.VtuWriter{ sim = sim, cells = cells, folder = out .. "/vtu", name = "cell_nv" .. vertices }
+  local scene, frame = nil, 0
+  if vertices == 500 then
+    scene = hd.Scene{ sim = sim, cells = cells, width = 640, height = 400, view = "z", zoom = 1.6 }
+    sim:every(quick and 2000 or 1000, function()
+      scene:frame(string.format("%s/frames/frame_%04d.png", out, frame))
+      frame = frame + 1
+    end)
+  end
   local sumA, sumT, n, sampling = 0, 0, 0, false
   sim:every(50, function()
     if not sampling then return end
@@ -61,6 +71,7 @@ local function stretch(vertices, forces)
     local F = units:to_model(fpN * 1e-12, "N")
     pullPlus:set{F, 0, 0}
     pullMinus:set{-F, 0, 0}
+    if scene then scene:set_title(string.format("N_v = %d, stretching force %.0f pN", vertices, fpN)) end
     sampling = false
     sim:run(relax)
     sumA, sumT, n, sampling = 0, 0, 0, true
@@ -93,4 +104,26 @@ hd.write_csv(out .. "/diameters.csv",
    "measured_axial_hi_um", "measured_transverse_um", "measured_transverse_lo_um",
    "measured_transverse_hi_um", "inside_spread"}, all)
 print(string.format("%d of %d (N_v, force) points inside the measured spread", inside, total))
+
+-- the plot: simulated diameters against force, with the measurements and their spread
+local series = {}
+local mf, ma, malo, mahi, mt, mtlo, mthi = {}, {}, {}, {}, {}, {}, {}
+for _, m in ipairs(measured) do
+  mf[#mf + 1], ma[#ma + 1], malo[#malo + 1], mahi[#mahi + 1] = m.force, m.axial, m.axial_lo, m.axial_hi
+  mt[#mt + 1], mtlo[#mtlo + 1], mthi[#mthi + 1] = m.transverse, m.transverse_lo, m.transverse_hi
+end
+series[#series + 1] = { name = "D_A measured (Mills 2004)", x = mf, y = ma, lo = malo, hi = mahi, points = true }
+series[#series + 1] = { name = "D_T measured (Mills 2004)", x = mf, y = mt, lo = mtlo, hi = mthi, points = true }
+for _, nv in ipairs{500, 1000} do
+  local f, a, t = {}, {}, {}
+  for _, row in ipairs(all) do
+    if row[1] == nv then f[#f + 1], a[#a + 1], t[#t + 1] = row[2], row[3], row[4] end
+  end
+  series[#series + 1] = { name = "D_A, N_v = " .. nv, x = f, y = a }
+  series[#series + 1] = { name = "D_T, N_v = " .. nv, x = f, y = t }
+end
+hd.plot{ path = out .. "/diameters.png", series = series, title = "Optical-tweezers stretching of a red blood cell",
+         xlabel = "stretching force (pN)", ylabel = "diameter (um)" }
+local ok, err = pcall(hd.movie, { frames = out .. "/frames/frame_%04d.png", output = out .. "/movie.mp4", fps = 8 })
+print(ok and ("written: " .. out .. "/movie.mp4") or ("no movie: " .. tostring(err)))
 print("written: " .. out .. "/diameters.csv")

@@ -1,0 +1,157 @@
+// Lua bindings of pictures: hd.Scene (PNG frames), hd.plot (XY plots), hd.movie (MP4).
+#include "bindings/handles.hpp"
+#include "bindings/lua_helpers.hpp"
+#include "core/render/scene.hpp"
+
+namespace hemo::lua {
+
+template <>
+const char* typeName<render::Scene>() { return "hemodpd.Scene"; }
+
+namespace {
+
+std::vector<double> numberList(lua_State* L, int t, const char* key, const std::string& what) {
+  std::vector<double> out;
+  lua_getfield(L, t, key);
+  if (lua_isnil(L, -1)) {
+    lua_pop(L, 1);
+    return out;
+  }
+  if (!lua_istable(L, -1)) fail(what, ".", key, " must be a list of numbers");
+  for (lua_Integer k = 1; k <= luaL_len(L, -1); ++k) {
+    lua_rawgeti(L, -1, k);
+    if (lua_type(L, -1) != LUA_TNUMBER) fail(what, ".", key, "[", k, "] must be a number");
+    out.push_back(lua_tonumber(L, -1));
+    lua_pop(L, 1);
+  }
+  lua_pop(L, 1);
+  return out;
+}
+
+// hd.Scene{ sim, cells = c or {c1, c2}, species = {...}, width, height, view, title, zoom,
+//           particle_fraction }
+int newScene(lua_State* L) {
+  if (!lua_istable(L, 1)) fail("expected a table of keyword arguments");
+  lua_getfield(L, 1, "sim");
+  auto sim = check<system::Simulation>(L, lua_gettop(L));
+  lua_pop(L, 1);
+  std::vector<std::shared_ptr<const cells::MembranePopulation>> membranes;
+  lua_getfield(L, 1, "cells");
+  const int ct = lua_gettop(L);
+  if (is<CellsRef>(L, ct)) {
+    membranes.push_back(check<CellsRef>(L, ct)->population);
+  } else if (lua_istable(L, ct)) {
+    for (lua_Integer k = 1; k <= luaL_len(L, ct); ++k) {
+      lua_rawgeti(L, ct, k);
+      membranes.push_back(check<CellsRef>(L, lua_gettop(L))->population);
+      lua_pop(L, 1);
+    }
+  } else if (!lua_isnil(L, ct)) {
+    fail("cells must be a Cells object or a list of them");
+  }
+  lua_pop(L, 1);
+  std::vector<int> species;
+  lua_getfield(L, 1, "species");
+  if (lua_istable(L, -1)) {
+    const int t = lua_gettop(L);
+    for (lua_Integer k = 1; k <= luaL_len(L, t); ++k) {
+      lua_rawgeti(L, t, k);
+      species.push_back(speciesArgument(L, lua_gettop(L), *sim));
+      lua_pop(L, 1);
+    }
+  }
+  lua_pop(L, 1);
+  Params p = toParams(L, 1, "Scene", {"sim", "cells", "species"});
+  render::SceneOptions o;
+  o.width = static_cast<int>(p.integer("width", o.width));
+  o.height = static_cast<int>(p.integer("height", o.height));
+  o.view = p.string("view", o.view);
+  o.title = p.string("title", "");
+  o.zoom = p.number("zoom", 1.0);
+  o.particleFraction = p.number("particle_fraction", o.particleFraction);
+  p.checkAllUsed();
+  if (membranes.empty() && species.empty()) fail("a scene needs cells or species to show");
+  push(L, std::make_shared<render::Scene>(sim, membranes, species, o));
+  return 1;
+}
+
+int sceneFrame(lua_State* L) {
+  auto& s = check<render::Scene>(L, 1);
+  s->frame(checkString(L, 2, "the path (argument #2)"));
+  return 0;
+}
+
+int sceneSetTitle(lua_State* L) {
+  auto& s = check<render::Scene>(L, 1);
+  s->options().title = checkString(L, 2, "the title");
+  return 0;
+}
+
+int sceneToString(lua_State* L) {
+  auto& s = check<render::Scene>(L, 1);
+  lua_pushstring(L, message("Scene ", s->options().width, " x ", s->options().height, ", view ", s->options().view).c_str());
+  return 1;
+}
+
+// hd.plot{ path, title, xlabel, ylabel, width, height,
+//          series = {{name, x = {...}, y = {...}, lo, hi, points = false}, ...} }
+int plot(lua_State* L) {
+  if (!lua_istable(L, 1)) fail("expected a table of keyword arguments");
+  std::vector<render::PlotSeries> series;
+  lua_getfield(L, 1, "series");
+  if (!lua_istable(L, -1)) fail("missing required key 'series' (a list of {name, x, y})");
+  const int st = lua_gettop(L);
+  for (lua_Integer k = 1; k <= luaL_len(L, st); ++k) {
+    lua_rawgeti(L, st, k);
+    const int t = lua_gettop(L);
+    if (!lua_istable(L, t)) fail("series[", k, "] must be a table");
+    render::PlotSeries s;
+    std::string what = message("series[", k, "]");
+    lua_getfield(L, t, "name");
+    s.name = lua_isstring(L, -1) ? lua_tostring(L, -1) : what;
+    lua_pop(L, 1);
+    s.x = numberList(L, t, "x", what);
+    s.y = numberList(L, t, "y", what);
+    s.lo = numberList(L, t, "lo", what);
+    s.hi = numberList(L, t, "hi", what);
+    lua_getfield(L, t, "points");
+    s.points = lua_toboolean(L, -1);
+    lua_pop(L, 2);
+    series.push_back(std::move(s));
+  }
+  lua_pop(L, 1);
+  Params p = toParams(L, 1, "plot", {"series"});
+  std::string path = p.string("path");
+  render::PlotOptions o;
+  o.title = p.string("title", "");
+  o.xLabel = p.string("xlabel", "");
+  o.yLabel = p.string("ylabel", "");
+  o.width = static_cast<int>(p.integer("width", o.width));
+  o.height = static_cast<int>(p.integer("height", o.height));
+  p.checkAllUsed();
+  render::plotXY(path, series, o);
+  return 0;
+}
+
+// hd.movie{ frames = "out/frames/frame_%04d.png", output = "out/movie.mp4", fps = 10 }
+int movie(lua_State* L) {
+  Params p = toParams(L, 1, "movie");
+  std::string frames = p.string("frames"), output = p.string("output");
+  long long fps = p.integer("fps", 10);
+  p.checkAllUsed();
+  render::movie(frames, output, static_cast<int>(fps));
+  return 0;
+}
+
+}  // namespace
+
+void openRender(lua_State* L) {
+  static const Function methods[] = {
+      {"frame", wrap<sceneFrame>}, {"set_title", wrap<sceneSetTitle>}, {nullptr, nullptr}};
+  defineType<render::Scene>(L, methods, wrap<sceneToString>, nullptr, "Scene:");
+  static const Function functions[] = {
+      {"Scene", wrap<newScene>}, {"plot", wrap<plot>}, {"movie", wrap<movie>}, {nullptr, nullptr}};
+  setFunctions(L, functions, "hemodpd.");
+}
+
+}  // namespace hemo::lua

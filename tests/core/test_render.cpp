@@ -1,0 +1,78 @@
+// Off-screen pictures: a frame has the asked size and the cell's pixels differ from the
+// background where the cell is; a plot PNG is written; a movie is made when ffmpeg exists.
+// Without DISPLAY this starts its own Xvfb (part of what is tested).
+#include <doctest/doctest.h>
+#include <unistd.h>
+#include <vtkImageData.h>
+#include <vtkNew.h>
+#include <vtkPNGReader.h>
+
+#include <filesystem>
+
+#include "core/base/error.hpp"
+#include "core/cells/membrane_population.hpp"
+#include "core/mesh/generators.hpp"
+#include "core/render/scene.hpp"
+#include "core/system/simulation.hpp"
+
+using namespace hemo;
+
+namespace {
+std::string dir() {
+  auto d = std::filesystem::temp_directory_path() / "hemodpd_test_render";
+  std::filesystem::create_directories(d);
+  return d.string();
+}
+}  // namespace
+
+TEST_CASE("a frame of a cell, a plot and a movie") {
+  Params p;
+  p.set("box", std::vector<double>{20, 20, 20});
+  p.set("threads", 1.0);
+  auto sim = std::make_shared<system::Simulation>(p);
+  int m = sim->addSpecies("membrane", 1);
+  auto cell = mesh::biconcave(300, mesh::BiconcaveShape{}, 30);
+  auto pop = std::make_shared<cells::MembranePopulation>("rbc", cell, m);
+  std::vector<double> x, v(900, 0.0);
+  for (const auto& r : cell.vertices()) x.insert(x.end(), {r.x() + 10, r.y() + 10, r.z() + 10});
+  pop->addCell(sim->addParticles(m, x, v));
+  render::SceneOptions o;
+  o.width = 320;
+  o.height = 200;
+  o.view = "z";
+  render::Scene scene(sim, {pop}, {}, o);
+  const std::string frame = dir() + "/cell.png";
+  scene.frame(frame);
+  vtkNew<vtkPNGReader> reader;
+  reader->SetFileName(frame.c_str());
+  reader->Update();
+  int* size = reader->GetOutput()->GetDimensions();
+  CHECK(size[0] == 320);
+  CHECK(size[1] == 200);
+  auto pixel = [&](int i, int j, int c) {
+    return static_cast<unsigned char*>(reader->GetOutput()->GetScalarPointer(i, j, 0))[c];
+  };
+  // the corner is background (white), the centre is the cell (red, not white)
+  CHECK(pixel(2, 2, 0) == 255);
+  CHECK(pixel(2, 2, 2) == 255);
+  CHECK(pixel(160, 100, 2) < 200);
+
+  render::PlotSeries s{"y = x^2", {0, 1, 2, 3}, {0, 1, 4, 9}, {}, {}, false};
+  render::PlotSeries band{"band", {0, 1, 2, 3}, {1, 2, 3, 4}, {0.5, 1.5, 2.5, 3.5}, {1.5, 2.5, 3.5, 4.5}, true};
+  render::PlotOptions po;
+  po.title = "test";
+  render::plotXY(dir() + "/plot.png", {s, band}, po);
+  CHECK(std::filesystem::file_size(dir() + "/plot.png") > 1000);
+  CHECK_THROWS_WITH_AS(render::plotXY(dir() + "/bad.png", {render::PlotSeries{"a", {1, 2}, {1}, {}, {}, false}}, po),
+                       doctest::Contains("same, non-zero length"), Error);
+  render::SceneOptions tiny;
+  tiny.width = 10;
+  CHECK_THROWS_WITH_AS(render::Scene(sim, {pop}, {}, tiny), doctest::Contains("width"), Error);
+
+  if (access("/usr/bin/ffmpeg", X_OK) == 0) {
+    for (int k = 0; k < 4; ++k) scene.frame(dir() + "/frame_" + std::to_string(k) + ".png");
+    render::movie(dir() + "/frame_%d.png", dir() + "/movie.mp4", 4);
+    CHECK(std::filesystem::file_size(dir() + "/movie.mp4") > 1000);
+  }
+  CHECK_THROWS_WITH_AS(render::movie(dir() + "/none_%d.png", dir() + "/none.mp4", 4), doctest::Contains("ffmpeg"), Error);
+}

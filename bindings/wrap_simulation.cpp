@@ -460,6 +460,33 @@ int restore(lua_State* L) {
   return 0;
 }
 
+// sim:checkpoint_every{ folder = "out/checkpoints", every = n, keep = 2 }: a checkpoint every n
+// steps, the newest `keep` kept (a crash while writing one never leaves none valid)
+int checkpointEvery(lua_State* L) {
+  auto& sim = check<Simulation>(L, 1);
+  Params p = toParams(L, 2, "checkpoint_every");
+  std::string folder = p.string("folder", "out/checkpoints");
+  long long every = p.integer("every");
+  long long keep = p.integer("keep", 2);
+  p.checkAllUsed();
+  if (every < 1) fail("every must be a positive number of steps, got ", every);
+  if (keep < 1) fail("keep must be at least 1, got ", keep);
+  auto written = std::make_shared<std::vector<std::string>>();
+  int id = sim->addHook(system::Stage::EndOfStep, every, [folder, keep, written](Simulation& s) {
+    char name[64];
+    std::snprintf(name, sizeof name, "/checkpoint_%09ld.h5", s.step());
+    const std::string path = folder + name;
+    io::writeCheckpoint(path, s);
+    written->push_back(path);
+    while (static_cast<long long>(written->size()) > keep) {
+      std::remove(written->front().c_str());
+      written->erase(written->begin());
+    }
+  });
+  push(L, std::make_shared<HookRef>(HookRef{sim, id}));
+  return 1;
+}
+
 int simToString(lua_State* L) {
   Simulation& sim = self(L);
   const auto& L3 = sim.box().lengths();
@@ -552,6 +579,7 @@ void openSimulation(lua_State* L) {
       {"add_cells", addCellsFunction()},
       {"checkpoint", wrap<checkpoint>},
       {"restore", wrap<restore>},
+      {"checkpoint_every", wrap<checkpointEvery>},
       {nullptr, nullptr}};
   defineType<Simulation>(L, simulationMethods, wrap<simToString>, wrap<simPropertySafe>,
                          "Simulation:");

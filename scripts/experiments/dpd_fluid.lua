@@ -7,6 +7,7 @@
 --   rdf.csv       r,g
 --   msd.csv       time,msd
 --   summary.csv   quantity,value,uncertainty
+--   rdf.png       the RDF plotted
 local hd = require "hemodpd"
 
 local out = arg and arg[1] or "out/dpd_fluid"
@@ -70,6 +71,10 @@ for k = 1, #g.r do
 end
 
 hd.write_csv(out .. "/rdf.csv", {"r", "g"}, rdfRows)
+local ok, err = pcall(hd.plot, { path = out .. "/rdf.png", title = "Groot-Warren DPD fluid",
+                                 xlabel = "r (rc)", ylabel = "g(r)",
+                                 series = {{ name = "g(r)", x = g.r, y = g.g }} })
+if not ok then print("no plot: " .. tostring(err)) end
 hd.write_csv(out .. "/msd.csv", {"time", "msd"}, msdRows)
 hd.write_csv(out .. "/summary.csv", {"quantity", "value", "uncertainty"}, {
   {"temperature", T, dT},
@@ -82,4 +87,4 @@ print(string.format("temperature          %.4f +- %.4f   (kBT = 1)", T, dT))
 print(string.format("pressure             %.3f +- %.3f   (LAMMPS, same state: 23.69)", P, dP))
 print(string.format("diffusion coeff.     %.4f", D))
 print(string.format("rdf first peak       g = %.3f at r = %.3f", peak, peakR))
-print("written: " .. out .. "/rdf.csv, msd.csv, summary.csv")
+print("written: " .. out .. "/rdf.csv, rdf.png, msd.csv, summary.csv")

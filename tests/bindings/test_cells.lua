@@ -98,3 +98,20 @@ local other = hd.Simulation{ box = {40, 40, 40}, threads = 1, seed = 3 }
 other:add_species{ name = "membrane" }
 expect("holds 400 particles, the simulation 0", function() other:restore("out_test_cells/state.h5") end)
 print("checkpoint ok")
+
+-- periodic checkpoints keep the newest two
+os.execute("rm -rf out_test_cells/periodic")
+local every = sim:checkpoint_every{ folder = "out_test_cells/periodic", every = 10, keep = 2 }
+local start = sim.step
+sim:run(50)
+every:remove()
+local files = {}
+for k = 10, 50, 10 do
+  local f = io.open(string.format("out_test_cells/periodic/checkpoint_%09d.h5", start + k))
+  if f then files[#files + 1] = start + k; f:close() end
+end
+assert(#files == 2 and files[1] == start + 40 and files[2] == start + 50, "kept: " .. table.concat(files, ","))
+sim2:restore(string.format("out_test_cells/periodic/checkpoint_%09d.h5", start + 50))
+assert(sim2.step == start + 50)
+expect("every must be a positive", function() sim:checkpoint_every{ every = 0 } end)
+print("periodic checkpoints ok")

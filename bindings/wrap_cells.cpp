@@ -209,12 +209,12 @@ int addCells(lua_State* L) {
   auto has = [&](const char* term) { return forceList.find(term) != std::string::npos; };
   auto population = std::make_shared<cells::MembranePopulation>(name, *m, species);
   population->setTargets(area0, volume0);
-  std::vector<std::unique_ptr<forces::Force>> terms;
+  auto terms = std::make_unique<forces::MembraneTerms>(population);
   if (has("springs"))
-    terms.push_back(std::make_unique<forces::WlcPowSpring>(population, forces::WlcPowParameters{kBT, mu0, x0, n, stressFree}));
-  if (has("bending")) terms.push_back(std::make_unique<forces::KantorBending>(population, kb, theta0, stressFree));
-  if (has("area_volume")) terms.push_back(std::make_unique<forces::AreaVolumeConstraint>(population, kd, ka, kv));
-  if (has("viscosity")) terms.push_back(std::make_unique<forces::MembraneViscosity>(population, gammaT, gammaC, kBT));
+    terms->add(std::make_unique<forces::WlcPowSpring>(population, forces::WlcPowParameters{kBT, mu0, x0, n, stressFree}));
+  if (has("bending")) terms->add(std::make_unique<forces::KantorBending>(population, kb, theta0, stressFree));
+  if (has("area_volume")) terms->add(std::make_unique<forces::AreaVolumeConstraint>(population, kd, ka, kv));
+  if (has("viscosity")) terms->add(std::make_unique<forces::MembraneViscosity>(population, gammaT, gammaC, kBT));
   const auto& ref = m->vertices();
   const mesh::Vec3 centroid = m->centroid();
   std::vector<double> x;
@@ -233,7 +233,7 @@ int addCells(lua_State* L) {
   for (size_t c = 0; c < centers.size() / 3; ++c)
     population->addCell(first + static_cast<uint32_t>(c * ref.size()));
   sim->addPopulation(population);
-  for (auto& term : terms) sim->addForce(std::move(term));
+  if (terms->size() > 0) sim->addForce(std::move(terms));
   push(L, std::make_shared<CellsRef>(CellsRef{sim, population}));
   return 1;
 }

@@ -9,11 +9,14 @@
 
 namespace hemo::cells {
 
-void dihedralCosSin(const Vec3& c, const Vec3& a, const Vec3& b, const Vec3& d, double& cosTheta,
-                    double& sinTheta, Vec3* gradient) {
+void dihedralCosSinFromNormals(const Vec3& c, const Vec3& a, const Vec3& b, const Vec3& d,
+                               const Vec3& nLeft, const Vec3& nRight, double& cosTheta,
+                               double& sinTheta, Vec3* gradient) {
   // torsion angle phi of the chain c-a-b-d (Blondel & Karplus); theta = phi - pi (flat: phi = pi)
+  // with A = F x G = nLeft and B = H x G = -nRight
   const Vec3 F = c - a, G = a - b, H = d - b;
-  const Vec3 A = F.cross(G), B = H.cross(G);
+  const Vec3& A = nLeft;
+  const Vec3 B = -nRight;
   const double A2 = A.squaredNorm(), B2 = B.squaredNorm(), g = G.norm();
   const double inverseA2 = 1 / A2, inverseB2 = 1 / B2, inverseG = 1 / g;
   const double inverseAB = std::sqrt(inverseA2 * inverseB2);
@@ -28,6 +31,12 @@ void dihedralCosSin(const Vec3& c, const Vec3& a, const Vec3& b, const Vec3& d, 
     gradient[2] = -dp4 - fg * A + hg * B;
     gradient[3] = dp4;
   }
+}
+
+void dihedralCosSin(const Vec3& c, const Vec3& a, const Vec3& b, const Vec3& d, double& cosTheta,
+                    double& sinTheta, Vec3* gradient) {
+  dihedralCosSinFromNormals(c, a, b, d, (b - a).cross(c - a), (a - b).cross(d - b), cosTheta,
+                            sinTheta, gradient);
 }
 
 double dihedralAngle(const Vec3& c, const Vec3& a, const Vec3& b, const Vec3& d, Vec3* gradient) {

@@ -72,6 +72,11 @@ class MembranePopulation {
 // when flat, positive when the surface bends away from its outward normals (convex). With
 // gradient != nullptr it receives d theta / d(c, a, b, d).
 double dihedralAngle(const Vec3& c, const Vec3& a, const Vec3& b, const Vec3& d, Vec3* gradient);
+// The same from the two triangles' unnormalised normals, nLeft = (b - a) x (c - a) and
+// nRight = (a - b) x (d - b), when they are at hand.
+void dihedralCosSinFromNormals(const Vec3& c, const Vec3& a, const Vec3& b, const Vec3& d,
+                               const Vec3& nLeft, const Vec3& nRight, double& cosTheta,
+                               double& sinTheta, Vec3* gradient);
 // The same angle as its cosine and sine (no inverse trigonometry), with the same gradient.
 void dihedralCosSin(const Vec3& c, const Vec3& a, const Vec3& b, const Vec3& d, double& cosTheta,
                     double& sinTheta, Vec3* gradient);

@@ -75,10 +75,13 @@ int main(int argc, char** argv) {
           x.insert(x.end(), {r.x() + 12 * i + 6, r.y() + 12 * j + 6, r.z() + 12 * k + 6});
         pop->addCell(cells.addParticles(s, x, v));
       }
-  cells.addForce(std::make_unique<forces::WlcPowSpring>(pop, forces::WlcPowParameters{q.kBT, q.mu0, q.x0, q.n}));
-  cells.addForce(std::make_unique<forces::KantorBending>(pop, q.kb, 0, true));
-  cells.addForce(std::make_unique<forces::AreaVolumeConstraint>(pop, q.kd, q.ka, q.kv));
-  cells.addForce(std::make_unique<forces::MembraneViscosity>(pop, q.gammaT, q.gammaC, q.kBT));
+  // as sim:add_cells does: the four terms evaluated together
+  auto terms = std::make_unique<forces::MembraneTerms>(pop);
+  terms->add(std::make_unique<forces::WlcPowSpring>(pop, forces::WlcPowParameters{q.kBT, q.mu0, q.x0, q.n}));
+  terms->add(std::make_unique<forces::KantorBending>(pop, q.kb, 0, true));
+  terms->add(std::make_unique<forces::AreaVolumeConstraint>(pop, q.kd, q.ka, q.kv));
+  terms->add(std::make_unique<forces::MembraneViscosity>(pop, q.gammaT, q.gammaC, q.kBT));
+  cells.addForce(std::move(terms));
   cells.run(50);
 
   std::vector<double> fluidRate, membraneRate;

@@ -45,4 +45,48 @@ void MembraneForce::compute(ForceContext& ctx) {
   }
 }
 
+MembraneTerms::MembraneTerms(std::shared_ptr<const cells::MembranePopulation> population)
+    : population_(std::move(population)) {
+  if (!population_) fail("membrane terms: no population");
+}
+
+void MembraneTerms::add(std::unique_ptr<MembraneForce> term) {
+  if (&term->population() != population_.get()) fail("membrane terms: a term of another population");
+  terms_.push_back(std::move(term));
+}
+
+void MembraneTerms::compute(ForceContext& ctx) {
+  const int cells = population_->cellCount();
+  cellEnergy_.assign(cells, 0);
+  cellVirial_.assign(cells, 0);
+  const uint64_t key = mix64(ctx.noiseKey ^ 0x6d656d6272616e65ULL);  // as MembraneForce
+  auto& p = ctx.particles;
+  const auto& g = population_->gatherAll(ctx.evaluation, ctx.box, p, ctx.threads);
+  const int nv = population_->verticesPerCell();
+#pragma omp parallel num_threads(ctx.threads)
+  {
+    std::vector<Vec3> f;
+#pragma omp for schedule(dynamic, 1)
+    for (int c = 0; c < cells; ++c) {
+      const Vec3* x = g.x.data() + size_t(c) * nv;
+      const Vec3* v = g.v.data() + size_t(c) * nv;
+      const uint32_t* index = g.index.data() + size_t(c) * nv;
+      f.assign(nv, Vec3::Zero());
+      double energy = 0;
+      for (const auto& term : terms_) energy += term->cellForces(x, v, c, key, ctx.dt, f.data());
+      double virial = 0;
+      for (int k = 0; k < nv; ++k) {
+        virial += (x[k] - x[0]).dot(f[k]);
+        for (int a = 0; a < 3; ++a) p.force[3 * size_t(index[k]) + a] += f[k][a];
+      }
+      cellEnergy_[c] = energy;
+      cellVirial_[c] = virial;
+    }
+  }
+  for (int c = 0; c < cells; ++c) {
+    ctx.energy += cellEnergy_[c];
+    ctx.virial += cellVirial_[c];
+  }
+}
+
 }  // namespace hemo::forces

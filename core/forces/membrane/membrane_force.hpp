@@ -36,4 +36,20 @@ class MembraneForce : public Force {
   std::vector<double> cellEnergy_, cellVirial_;
 };
 
+// Several terms of one population evaluated together: one gather, one pass over the cells, one
+// force buffer per cell and one scatter for all of them (the terms stay separate classes).
+class MembraneTerms : public Force {
+ public:
+  explicit MembraneTerms(std::shared_ptr<const cells::MembranePopulation> population);
+  void add(std::unique_ptr<MembraneForce> term);
+  std::string name() const override { return "membrane_terms"; }
+  void compute(ForceContext& ctx) override;
+  size_t size() const { return terms_.size(); }
+
+ private:
+  std::shared_ptr<const cells::MembranePopulation> population_;
+  std::vector<std::unique_ptr<MembraneForce>> terms_;
+  std::vector<double> cellEnergy_, cellVirial_;
+};
+
 }  // namespace hemo::forces

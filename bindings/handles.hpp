@@ -1,6 +1,7 @@
 #pragma once
 // Handles shared between the areas' bindings.
 #include <memory>
+#include <vector>
 
 #include "bindings/lua_helpers.hpp"
 #include "core/cells/membrane_population.hpp"
@@ -20,5 +21,7 @@ template <>
 const char* typeName<system::Simulation>();
 // Argument `index` as a species of sim (a Species handle or a name).
 int speciesArgument(lua_State* L, int index, const system::Simulation& sim);
+// The list of species under `key` of the keyword table at `table` (empty when absent).
+std::vector<int> speciesListField(lua_State* L, int table, const char* key, const system::Simulation& sim);
 
 }  // namespace hemo::lua

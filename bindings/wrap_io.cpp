@@ -54,7 +54,6 @@ int newVtuWriter(lua_State* L) {
   lua_getfield(L, 1, "sim");
   auto sim = check<system::Simulation>(L, lua_gettop(L));
   lua_pop(L, 1);
-  std::vector<int> species;
   std::shared_ptr<const cells::MembranePopulation> membranes;
   lua_getfield(L, 1, "cells");
   if (!lua_isnil(L, -1)) {
@@ -63,18 +62,8 @@ int newVtuWriter(lua_State* L) {
     membranes = c->population;
   }
   lua_pop(L, 1);
-  lua_getfield(L, 1, "species");
-  if (!lua_isnil(L, -1)) {
-    if (membranes) fail("give either 'species' or 'cells', not both");
-    if (!lua_istable(L, -1)) fail("species must be a list of species");
-    const int t = lua_gettop(L);
-    for (lua_Integer k = 1; k <= luaL_len(L, t); ++k) {
-      lua_rawgeti(L, t, k);
-      species.push_back(speciesArgument(L, lua_gettop(L), *sim));
-      lua_pop(L, 1);
-    }
-  }
-  lua_pop(L, 1);
+  std::vector<int> species = speciesListField(L, 1, "species", *sim);
+  if (membranes && !species.empty()) fail("give either 'species' or 'cells', not both");
   Params p = toParams(L, 1, "VtuWriter", {"sim", "cells", "species"});
   std::string folder = p.string("folder", "out/vtu");
   std::string name = p.string("name", membranes ? "cells" : "particles");

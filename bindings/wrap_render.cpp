@@ -50,17 +50,7 @@ int newScene(lua_State* L) {
     fail("cells must be a Cells object or a list of them");
   }
   lua_pop(L, 1);
-  std::vector<int> species;
-  lua_getfield(L, 1, "species");
-  if (lua_istable(L, -1)) {
-    const int t = lua_gettop(L);
-    for (lua_Integer k = 1; k <= luaL_len(L, t); ++k) {
-      lua_rawgeti(L, t, k);
-      species.push_back(speciesArgument(L, lua_gettop(L), *sim));
-      lua_pop(L, 1);
-    }
-  }
-  lua_pop(L, 1);
+  std::vector<int> species = speciesListField(L, 1, "species", *sim);
   Params p = toParams(L, 1, "Scene", {"sim", "cells", "species"});
   render::SceneOptions o;
   o.width = static_cast<int>(p.integer("width", o.width));

@@ -77,6 +77,22 @@ int speciesKey(lua_State* L, int t, const char* key, const Simulation& sim) {
 
 // for the other areas' bindings (handles.hpp)
 int speciesArgument(lua_State* L, int index, const Simulation& sim) { return speciesArg(L, index, sim); }
+
+std::vector<int> speciesListField(lua_State* L, int table, const char* key, const Simulation& sim) {
+  std::vector<int> out;
+  lua_getfield(L, table, key);
+  if (!lua_isnil(L, -1)) {
+    if (!lua_istable(L, -1)) fail(key, " must be a list of species");
+    const int t = lua_gettop(L);
+    for (lua_Integer k = 1; k <= luaL_len(L, t); ++k) {
+      lua_rawgeti(L, t, k);
+      out.push_back(speciesArg(L, lua_gettop(L), sim));
+      lua_pop(L, 1);
+    }
+  }
+  lua_pop(L, 1);
+  return out;
+}
 lua_CFunction addCellsFunction();
 
 namespace {

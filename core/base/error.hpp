@@ -1,5 +1,5 @@
 #pragma once
-// Errors of the core: every failure is an exception with context; nothing calls exit().
+// Errors of the core: every failure is an exception with context; nothing ends the process.
 #include <sstream>
 #include <stdexcept>
 #include <string>

@@ -12,37 +12,52 @@ MembraneForce::MembraneForce(std::shared_ptr<const cells::MembranePopulation> po
   if (!population_) fail("membrane force: no population");
 }
 
-void MembraneForce::compute(ForceContext& ctx) {
-  const int cells = population_->cellCount();
-  cellEnergy_.assign(cells, 0);
-  cellVirial_.assign(cells, 0);
-  // a stream of its own for this force's noise (the pair noise of the fluid uses the plain key)
+namespace {
+
+// The loop both share: gather once, evaluate `terms` on each cell (in parallel: cells own
+// disjoint vertices), add the forces back, and sum energy and virial in cell order.
+template <typename Terms>
+void evaluateCells(const cells::MembranePopulation& population, ForceContext& ctx,
+                   std::vector<double>& cellEnergy, std::vector<double>& cellVirial,
+                   const Terms& terms) {
+  const int cells = population.cellCount();
+  cellEnergy.assign(cells, 0);
+  cellVirial.assign(cells, 0);
+  // a stream of its own for the membrane noise (the pair noise of the fluid uses the plain key)
   const uint64_t key = mix64(ctx.noiseKey ^ 0x6d656d6272616e65ULL);
   auto& p = ctx.particles;
-  const auto& g = population_->gatherAll(ctx.evaluation, ctx.box, p, ctx.threads);
-  const int nv = population_->verticesPerCell();
+  const auto& g = population.gatherAll(ctx.evaluation, ctx.box, p, ctx.threads);
+  const int nv = population.verticesPerCell();
 #pragma omp parallel num_threads(ctx.threads)
   {
     std::vector<Vec3> f;
-    // cells own disjoint vertices: no two threads write the same particle
 #pragma omp for schedule(dynamic, 1)
     for (int c = 0; c < cells; ++c) {
       const Vec3* x = g.x.data() + size_t(c) * nv;
       const uint32_t* index = g.index.data() + size_t(c) * nv;
       f.assign(nv, Vec3::Zero());
-      cellEnergy_[c] = cellForces(x, g.v.data() + size_t(c) * nv, c, key, ctx.dt, f.data());
+      cellEnergy[c] = terms(x, g.v.data() + size_t(c) * nv, c, key, ctx.dt, f.data());
       double virial = 0;
       for (int k = 0; k < nv; ++k) {
         virial += (x[k] - x[0]).dot(f[k]);
         for (int a = 0; a < 3; ++a) p.force[3 * size_t(index[k]) + a] += f[k][a];
       }
-      cellVirial_[c] = virial;
+      cellVirial[c] = virial;
     }
   }
   for (int c = 0; c < cells; ++c) {
-    ctx.energy += cellEnergy_[c];
-    ctx.virial += cellVirial_[c];
+    ctx.energy += cellEnergy[c];
+    ctx.virial += cellVirial[c];
   }
+}
+
+}  // namespace
+
+void MembraneForce::compute(ForceContext& ctx) {
+  evaluateCells(*population_, ctx, cellEnergy_, cellVirial_,
+                [this](const Vec3* x, const Vec3* v, int c, uint64_t key, double dt, Vec3* f) {
+                  return cellForces(x, v, c, key, dt, f);
+                });
 }
 
 MembraneTerms::MembraneTerms(std::shared_ptr<const cells::MembranePopulation> population)
@@ -56,37 +71,12 @@ void MembraneTerms::add(std::unique_ptr<MembraneForce> term) {
 }
 
 void MembraneTerms::compute(ForceContext& ctx) {
-  const int cells = population_->cellCount();
-  cellEnergy_.assign(cells, 0);
-  cellVirial_.assign(cells, 0);
-  const uint64_t key = mix64(ctx.noiseKey ^ 0x6d656d6272616e65ULL);  // as MembraneForce
-  auto& p = ctx.particles;
-  const auto& g = population_->gatherAll(ctx.evaluation, ctx.box, p, ctx.threads);
-  const int nv = population_->verticesPerCell();
-#pragma omp parallel num_threads(ctx.threads)
-  {
-    std::vector<Vec3> f;
-#pragma omp for schedule(dynamic, 1)
-    for (int c = 0; c < cells; ++c) {
-      const Vec3* x = g.x.data() + size_t(c) * nv;
-      const Vec3* v = g.v.data() + size_t(c) * nv;
-      const uint32_t* index = g.index.data() + size_t(c) * nv;
-      f.assign(nv, Vec3::Zero());
-      double energy = 0;
-      for (const auto& term : terms_) energy += term->cellForces(x, v, c, key, ctx.dt, f.data());
-      double virial = 0;
-      for (int k = 0; k < nv; ++k) {
-        virial += (x[k] - x[0]).dot(f[k]);
-        for (int a = 0; a < 3; ++a) p.force[3 * size_t(index[k]) + a] += f[k][a];
-      }
-      cellEnergy_[c] = energy;
-      cellVirial_[c] = virial;
-    }
-  }
-  for (int c = 0; c < cells; ++c) {
-    ctx.energy += cellEnergy_[c];
-    ctx.virial += cellVirial_[c];
-  }
+  evaluateCells(*population_, ctx, cellEnergy_, cellVirial_,
+                [this](const Vec3* x, const Vec3* v, int c, uint64_t key, double dt, Vec3* f) {
+                  double energy = 0;
+                  for (const auto& term : terms_) energy += term->cellForces(x, v, c, key, dt, f);
+                  return energy;
+                });
 }
 
 }  // namespace hemo::forces

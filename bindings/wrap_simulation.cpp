@@ -534,8 +534,6 @@ int simProperty(lua_State* L) {
   return 1;
 }
 
-// A property getter must not throw through Lua: wrap it.
-int simPropertySafe(lua_State* L) { return simProperty(L); }
 
 int speciesToString(lua_State* L) {
   auto& r = check<SpeciesRef>(L, 1);
@@ -597,7 +595,7 @@ void openSimulation(lua_State* L) {
       {"restore", wrap<restore>},
       {"checkpoint_every", wrap<checkpointEvery>},
       {nullptr, nullptr}};
-  defineType<Simulation>(L, simulationMethods, wrap<simToString>, wrap<simPropertySafe>,
+  defineType<Simulation>(L, simulationMethods, wrap<simToString>, wrap<simProperty>,
                          "Simulation:");
 
   static const Function speciesMethods[] = {{nullptr, nullptr}};

@@ -2,6 +2,7 @@
 // Writes a file under a temporary name in the same folder and renames it into place, so a
 // reader never sees half a file and a failed write never destroys the previous one.
 #include <fstream>
+#include <functional>
 #include <string>
 
 namespace hemo {
@@ -23,5 +24,12 @@ class AtomicFile {
   std::ofstream out_;
   bool committed_ = false;
 };
+
+// For writers that must be handed a file name (VTK, HDF5, ffmpeg): creates missing parent
+// folders, calls write(temporary name) and renames the result over `path`; the temporary file is
+// removed when write throws or the rename fails. `suffix` keeps an extension a writer needs.
+void writeThroughTemporary(const std::string& path,
+                           const std::function<void(const std::string& temporary)>& write,
+                           const std::string& suffix = "");
 
 }  // namespace hemo

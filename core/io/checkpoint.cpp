@@ -1,13 +1,13 @@
 #include "core/io/checkpoint.hpp"
 
 #include <hdf5.h>
-#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
 #include <cstring>
 
+#include "core/base/atomic_file.hpp"
 #include "core/base/error.hpp"
 #include "core/cells/membrane_population.hpp"
 #include "core/system/simulation.hpp"
@@ -126,13 +126,7 @@ std::string populationSignature(const system::Simulation& sim) {
 void writeCheckpoint(const std::string& path, system::Simulation& sim) {
   quietErrors();
   sim.settleForCheckpoint();
-  std::filesystem::path p(path);
-  if (p.has_parent_path()) {
-    std::error_code ec;
-    std::filesystem::create_directories(p.parent_path(), ec);
-  }
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  {
+  writeThroughTemporary(path, [&](const std::string& tmp) {
     Handle file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
     if (file.id < 0) fail("checkpoint: cannot create '", tmp, "'");
     Handle root(H5Gopen2(file.id, "/", H5P_DEFAULT), H5Gclose);
@@ -157,11 +151,7 @@ void writeCheckpoint(const std::string& path, system::Simulation& sim) {
     writeArray(group.id, "species", q.species, 1);
     writeArray(group.id, "id", q.id, 1);
     if (H5Fflush(file.id, H5F_SCOPE_GLOBAL) < 0) fail("checkpoint: writing '", path, "' failed");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    fail("checkpoint: cannot rename '", tmp, "' to '", path, "'");
-  }
+  });
 }
 
 void readCheckpoint(const std::string& path, system::Simulation& sim) {

@@ -1,6 +1,5 @@
 #include "core/io/vtu_writer.hpp"
 
-#include <unistd.h>
 #include <vtkCellArray.h>
 #include <vtkDoubleArray.h>
 #include <vtkIntArray.h>
@@ -40,28 +39,15 @@ vtkNew<vtkIntArray> intArray(const char* name, size_t n) {
   return a;
 }
 
-// VTK writes to a name it is given: write a temporary one in the same folder, then rename.
 void writeGrid(vtkUnstructuredGrid* grid, const std::string& path) {
-  std::filesystem::path p(path);
-  if (p.has_parent_path()) {
-    std::error_code ec;
-    std::filesystem::create_directories(p.parent_path(), ec);
-    if (ec) fail("cannot create folder '", p.parent_path().string(), "': ", ec.message());
-  }
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  vtkNew<vtkXMLUnstructuredGridWriter> writer;
-  writer->SetFileName(tmp.c_str());
-  writer->SetInputData(grid);
-  writer->SetDataModeToBinary();
-  writer->SetCompressorTypeToZLib();
-  if (writer->Write() != 1) {
-    std::remove(tmp.c_str());
-    fail("writing '", path, "' failed");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    fail("cannot rename '", tmp, "' to '", path, "'");
-  }
+  writeThroughTemporary(path, [&](const std::string& tmp) {
+    vtkNew<vtkXMLUnstructuredGridWriter> writer;
+    writer->SetFileName(tmp.c_str());
+    writer->SetInputData(grid);
+    writer->SetDataModeToBinary();
+    writer->SetCompressorTypeToZLib();
+    if (writer->Write() != 1) fail("writing '", path, "' failed");
+  });
 }
 
 }  // namespace

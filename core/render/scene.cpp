@@ -35,6 +35,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "core/base/atomic_file.hpp"
 #include "core/base/error.hpp"
 #include "core/base/rng.hpp"
 #include "core/cells/membrane_population.hpp"
@@ -45,29 +46,19 @@ namespace hemo::render {
 
 namespace {
 
-void prepareFolder(const std::string& path) {
-  std::filesystem::path p(path);
-  if (p.has_parent_path()) {
-    std::error_code ec;
-    std::filesystem::create_directories(p.parent_path(), ec);
-    if (ec) fail("cannot create folder '", p.parent_path().string(), "': ", ec.message());
-  }
-}
-
 void savePng(vtkRenderWindow* window, const std::string& path) {
-  prepareFolder(path);
   vtkNew<vtkWindowToImageFilter> grab;
   grab->SetInput(window);
   grab->Update();
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid()) + ".png";
-  vtkNew<vtkPNGWriter> writer;
-  writer->SetFileName(tmp.c_str());
-  writer->SetInputConnection(grab->GetOutputPort());
-  writer->Write();
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    fail("cannot write the picture '", path, "'");
-  }
+  writeThroughTemporary(
+      path,
+      [&](const std::string& tmp) {
+        vtkNew<vtkPNGWriter> writer;
+        writer->SetFileName(tmp.c_str());
+        writer->SetInputConnection(grab->GetOutputPort());
+        writer->Write();
+      },
+      ".png");
 }
 
 const double palette[][3] = {{0.80, 0.15, 0.15}, {0.15, 0.35, 0.80}, {0.10, 0.60, 0.25},
@@ -264,26 +255,26 @@ void movie(const std::string& framePattern, const std::string& output, int fps) 
   for (const char* dir : {"/usr/bin/", "/usr/local/bin/"})
     if (access((std::string(dir) + "ffmpeg").c_str(), X_OK) == 0) ffmpeg = std::string(dir) + "ffmpeg";
   if (ffmpeg.empty()) fail("movie: ffmpeg is not installed (apt-get install ffmpeg); the frames are kept");
-  prepareFolder(output);
-  const std::string tmp = output + ".tmp." + std::to_string(::getpid()) + ".mp4";
   const std::string rate = std::to_string(fps);
-  pid_t pid = fork();
-  if (pid < 0) fail("movie: cannot start ffmpeg");
-  if (pid == 0) {
-    freopen("/dev/null", "w", stdout);
-    freopen("/dev/null", "w", stderr);
-    execl(ffmpeg.c_str(), "ffmpeg", "-y", "-loglevel", "error", "-framerate", rate.c_str(), "-i",
-          framePattern.c_str(), "-c:v", "libx264", "-pix_fmt", "yuv420p", "-vf",
-          "pad=ceil(iw/2)*2:ceil(ih/2)*2", tmp.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  int status = 0;
-  waitpid(pid, &status, 0);
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    std::remove(tmp.c_str());
-    fail("movie: ffmpeg failed on '", framePattern, "' (exit status ", WEXITSTATUS(status), ")");
-  }
-  if (std::rename(tmp.c_str(), output.c_str()) != 0) fail("movie: cannot write '", output, "'");
+  writeThroughTemporary(
+      output,
+      [&](const std::string& tmp) {
+        pid_t pid = fork();
+        if (pid < 0) fail("movie: cannot start ffmpeg");
+        if (pid == 0) {
+          freopen("/dev/null", "w", stdout);
+          freopen("/dev/null", "w", stderr);
+          execl(ffmpeg.c_str(), "ffmpeg", "-y", "-loglevel", "error", "-framerate", rate.c_str(),
+                "-i", framePattern.c_str(), "-c:v", "libx264", "-pix_fmt", "yuv420p", "-vf",
+                "pad=ceil(iw/2)*2:ceil(ih/2)*2", tmp.c_str(), static_cast<char*>(nullptr));
+          _exit(127);
+        }
+        int status = 0;
+        waitpid(pid, &status, 0);
+        if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+          fail("movie: ffmpeg failed on '", framePattern, "' (exit status ", WEXITSTATUS(status), ")");
+      },
+      ".mp4");
 }
 
 }  // namespace hemo::render

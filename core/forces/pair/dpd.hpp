@@ -24,16 +24,6 @@ struct DpdCoefficients {
   static DpdCoefficients fromParams(Params& params);
   static DpdCoefficients make(double a, double gamma, double kBT, double rc, double k);
 
-  // w^R at s = 1 - r/rc (eq. 19)
-  double weightR(double s) const {
-    switch (weight) {
-      case Weight::Linear: return s;
-      case Weight::Sqrt: return std::sqrt(s);
-      case Weight::QuarterRoot: return std::sqrt(std::sqrt(s));
-      default: return std::pow(s, k);
-    }
-  }
-
   // w^R for a weight kind known at compile time
   template <Weight W>
   double weightFixed(double s) const {
@@ -45,18 +35,21 @@ struct DpdCoefficients {
 
   // Magnitude along e_ij of the pair force on i (eq. 16-18), for r < rc; adds U^C to energy.
   // vDotE = (v_i - v_j) . e_ij, xi the pair's noise, noiseScale = 1/sqrt(dt).
-  double force(double r, double vDotE, double xi, double noiseScale, double& energy) const {
-    const double s = 1 - r * inverseRc;
-    const double wR = weightR(s);
-    energy += 0.5 * a * rc * s * s;
-    return a * s - gamma * wR * wR * vDotE + sigma * wR * xi * noiseScale;
-  }
   template <Weight W>
   double forceFixed(double r, double vDotE, double xi, double noiseScale, double& energy) const {
     const double s = 1 - r * inverseRc;
     const double wR = weightFixed<W>(s);
     energy += 0.5 * a * rc * s * s;
     return a * s - gamma * wR * wR * vDotE + sigma * wR * xi * noiseScale;
+  }
+  // The same for the weight kind of these coefficients, chosen at run time.
+  double force(double r, double vDotE, double xi, double noiseScale, double& energy) const {
+    switch (weight) {
+      case Weight::Linear: return forceFixed<Weight::Linear>(r, vDotE, xi, noiseScale, energy);
+      case Weight::Sqrt: return forceFixed<Weight::Sqrt>(r, vDotE, xi, noiseScale, energy);
+      case Weight::QuarterRoot: return forceFixed<Weight::QuarterRoot>(r, vDotE, xi, noiseScale, energy);
+      default: return forceFixed<Weight::Power>(r, vDotE, xi, noiseScale, energy);
+    }
   }
 };
 

@@ -36,7 +36,7 @@ find_path(DOCTEST_INCLUDE_DIR doctest/doctest.h REQUIRED)
 # ---- the physics core: no Lua, VTK or HDF5 below core/ except core/io and core/render
 file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS
      core/base/*.cpp core/system/*.cpp core/forces/*.cpp core/analysis/*.cpp core/mesh/*.cpp
-     core/cells/*.cpp)
+     core/cells/*.cpp core/walls/*.cpp)
 add_library(hemodpd_core STATIC ${CORE_SOURCES})
 target_include_directories(hemodpd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hemodpd_core PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen)
@@ -64,7 +64,8 @@ target_compile_definitions(hemodpd_lua PRIVATE HEMODPD_VERSION="${PROJECT_VERSIO
 
 add_executable(hemodpd bindings/main.cpp bindings/repl.cpp)
 target_link_libraries(hemodpd PRIVATE hemodpd_lua PkgConfig::EDIT)
-target_compile_definitions(hemodpd PRIVATE HEMODPD_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(hemodpd PRIVATE HEMODPD_VERSION="${PROJECT_VERSION}"
+                           HEMODPD_SHARE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/share")
 vtk_module_autoinit(TARGETS hemodpd MODULES ${VTK_LIBRARIES})
 
 # ---- tests and benchmarks

@@ -114,6 +114,12 @@ int main(int argc, char** argv) {
   lua_pushcfunction(L, luaopen_hemodpd);
   lua_setfield(L, -2, "hemodpd");
   lua_pop(L, 1);
+  // the Lua helpers in share/lua (require "hemodpd.flow") before the default search path
+  lua_getglobal(L, "package");
+  lua_getfield(L, -1, "path");
+  lua_pushfstring(L, "%s/lua/?.lua;%s", HEMODPD_SHARE_DIR, lua_tostring(L, -1));
+  lua_setfield(L, -3, "path");
+  lua_pop(L, 2);
 
   // arg as in the standalone lua: arg[0] the script, arg[1..] its arguments
   lua_createtable(L, argc, 1);

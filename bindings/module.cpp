@@ -9,6 +9,7 @@ void openIo(lua_State* L);
 void openMesh(lua_State* L);
 void openCells(lua_State* L);
 void openRender(lua_State* L);
+void openWalls(lua_State* L);
 }  // namespace hemo::lua
 
 extern "C" int luaopen_hemodpd(lua_State* L) {
@@ -18,6 +19,7 @@ extern "C" int luaopen_hemodpd(lua_State* L) {
   hemo::lua::openMesh(L);
   hemo::lua::openCells(L);
   hemo::lua::openRender(L);
+  hemo::lua::openWalls(L);
   lua_pushstring(L, HEMODPD_VERSION);
   lua_setfield(L, -2, "version");
   return 1;

@@ -94,6 +94,7 @@ std::vector<int> speciesListField(lua_State* L, int table, const char* key, cons
   return out;
 }
 lua_CFunction addCellsFunction();
+lua_CFunction addWallFunction();
 
 namespace {
 
@@ -591,6 +592,7 @@ void openSimulation(lua_State* L) {
       {"track_msd", wrap<trackMsd>},
       {"neighbor_stats", wrap<neighborStats>},
       {"add_cells", addCellsFunction()},
+      {"add_wall", addWallFunction()},
       {"checkpoint", wrap<checkpoint>},
       {"restore", wrap<restore>},
       {"checkpoint_every", wrap<checkpointEvery>},

@@ -10,7 +10,14 @@ const Params::Value* Params::find(const std::string& key, bool required) {
   accepted_.insert(key);
   auto it = values_.find(key);
   if (it == values_.end()) {
-    if (required) fail(prefix(), "missing required key '", key, "'");
+    if (required) {
+      // a misspelt key is the likelier cause: name the keys nobody has asked for yet
+      std::string unread;
+      for (const auto& [k, v] : values_)
+        if (!accepted_.count(k)) unread += (unread.empty() ? "" : ", ") + ("'" + k + "'");
+      if (unread.empty()) fail(prefix(), "missing required key '", key, "'");
+      fail(prefix(), "missing required key '", key, "' (unknown key ", unread, " given)");
+    }
     return nullptr;
   }
   return &it->second;

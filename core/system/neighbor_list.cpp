@@ -16,7 +16,8 @@ std::vector<int> axisOffsets(int n, bool periodic) {
 }
 }  // namespace
 
-void NeighborList::build(const Box& box, Particles& p, double cutoff, double skin, int threads) {
+void NeighborList::build(const Box& box, Particles& p, double cutoff, double skin, int threads,
+                         const std::vector<uint8_t>* skipBoth) {
   const char* axisName = "xyz";
   if (!(cutoff > 0)) fail("neighbour list: cutoff must be positive, got ", cutoff);
   if (skin < 0) fail("neighbour list: skin must not be negative, got ", skin);
@@ -93,6 +94,10 @@ void NeighborList::build(const Box& box, Particles& p, double cutoff, double ski
   const bool smallBox = smallA || smallB || smallC;
   std::array<double, 3> length = box.lengths();
   maxRow_ = 0;
+  if (skipBoth) skipped_ = *skipBoth;
+  else skipped_.clear();
+  const uint8_t* skip = skipped_.empty() ? nullptr : skipped_.data();
+  const uint8_t* species = p.species.data();
 
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads) reduction(max : maxRow_)
   for (int s = 0; s < slabCount; ++s) {
@@ -151,6 +156,7 @@ void NeighborList::build(const Box& box, Particles& p, double cutoff, double ski
           }
           for (uint32_t i = cellStart_[c]; i < cellStart_[c + 1]; ++i) {
             const double xi = p.pos[3 * i], yi = p.pos[3 * i + 1], zi = p.pos[3 * i + 2];
+            const bool skipI = skip && skip[species[i]];
             const size_t rowBegin = used;
             for (int q = 0; q < nbCount; ++q) {
               const uint32_t jBegin = nbSame[q] ? std::max(cellStart_[nbCell[q]], i + 1)
@@ -167,14 +173,15 @@ void NeighborList::build(const Box& box, Particles& p, double cutoff, double ski
               uint32_t* out = slab.neighbors.data();
               const double sx = nbShift[q][0] - xi, sy = nbShift[q][1] - yi, sz = nbShift[q][2] - zi;
               const uint32_t flag = nbFlag[q];
-              if (smallBox) {
-                // one cell stands for several images: take the nearest
+              if (smallBox || skipI) {
+                // one cell stands for several images: take the nearest; and a frozen particle
+                // pairs only with particles that are not frozen
                 for (uint32_t j = jBegin; j < jEnd; ++j) {
                   const double dx = box.minimumImage(0, p.pos[3 * j] - xi),
                                dy = box.minimumImage(1, p.pos[3 * j + 1] - yi),
                                dz = box.minimumImage(2, p.pos[3 * j + 2] - zi);
                   out[used] = j | flag;
-                  used += (dx * dx + dy * dy + dz * dz < reach2);
+                  used += (dx * dx + dy * dy + dz * dz < reach2) && !(skipI && skip[species[j]]);
                 }
                 continue;
               }

@@ -31,7 +31,12 @@ class NeighborList {
 
   // Wraps positions into the box, re-sorts particles by cell and builds the list. Throws if a
   // periodic axis is shorter than twice the cutoff (the nearest image would not be unique).
-  void build(const Box& box, Particles& particles, double cutoff, double skin, int threads);
+  // With skipBoth (a flag per species), pairs of two flagged particles are left out (frozen
+  // wall particles never act on each other).
+  void build(const Box& box, Particles& particles, double cutoff, double skin, int threads,
+             const std::vector<uint8_t>* skipBoth = nullptr);
+  // The species flags of the last build's skipBoth (empty: none).
+  const std::vector<uint8_t>& skippedSpecies() const { return skipped_; }
 
   // True when some particle moved more than skin/2 since the last build (or never built).
   bool needsRebuild(const Particles& particles) const;
@@ -67,6 +72,7 @@ class NeighborList {
   uint32_t maxRow_ = 0;
   std::array<int, 3> cells_{1, 1, 1};
   std::vector<Slab> slabs_;
+  std::vector<uint8_t> skipped_;
   std::vector<float> reference_;  // 3N positions at the last build
   std::vector<uint32_t> cellStart_;
   std::vector<uint32_t> order_;

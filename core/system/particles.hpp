@@ -11,6 +11,7 @@ namespace hemo::system {
 struct Species {
   std::string name;
   double mass = 1;
+  bool frozen = false;  // wall particles: never integrated, moved only with their velocity
 };
 
 class Particles {

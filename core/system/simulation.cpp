@@ -8,6 +8,7 @@
 
 #include "core/base/error.hpp"
 #include "core/base/rng.hpp"
+#include "core/cells/membrane_population.hpp"
 
 namespace hemo::system {
 
@@ -68,6 +69,23 @@ int Simulation::addSpecies(const std::string& name, double mass) {
   return speciesCount() - 1;
 }
 
+void Simulation::freezeSpecies(int s) {
+  checkSpecies(s, "freeze");
+  if (s < 0) fail("freeze: a species is required");
+  checkNotMidStep("freeze");
+  for (const auto& p : populations_)
+    if (p->species() == s) fail("freeze: species '", species_[s].name, "' holds cell membranes");
+  species_[s].frozen = true;
+  bodyForce_[s] = {0, 0, 0};
+  invalidate();
+}
+
+bool Simulation::anyFrozen() const {
+  for (const auto& sp : species_)
+    if (sp.frozen) return true;
+  return false;
+}
+
 int Simulation::findSpecies(const std::string& name) const {
   for (size_t s = 0; s < species_.size(); ++s)
     if (species_[s].name == name) return static_cast<int>(s);
@@ -102,14 +120,36 @@ void Simulation::fill(int s, Params p) {
   std::mt19937_64 gen(mix64(seed_ ^ mix64(0x5eedULL + uint64_t(++fills_))));
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   std::normal_distribution<double> normal(0.0, std::sqrt(kBT / species_[s].mass));
-  std::vector<double> x(3 * n), v(3 * n);
+  // candidates are drawn over the whole box and those inside a boundary dropped, so that a
+  // density is the density of the free volume; a count is met by drawing on
+  std::vector<double> x, v;
+  x.reserve(3 * n);
+  v.reserve(3 * n);
   double mean[3] = {0, 0, 0};
-  for (long long i = 0; i < n; ++i)
-    for (int a = 0; a < 3; ++a) {
-      x[3 * i + a] = uniform(gen) * box_.length(a);
-      v[3 * i + a] = normal(gen);
-      mean[a] += v[3 * i + a];
+  auto excluded = [&](const double* point) {
+    for (const auto& b : boundaries_)
+      if (b->excludes(s, point)) return true;
+    return false;
+  };
+  const long long draws = hasDensity ? n : -1;
+  long long kept = 0, drawn = 0;
+  while (draws >= 0 ? drawn < draws : kept < n) {
+    double point[3];
+    for (int a = 0; a < 3; ++a) point[a] = uniform(gen) * box_.length(a);
+    ++drawn;
+    if (!boundaries_.empty() && excluded(point)) {
+      if (draws < 0 && drawn > 1000 * (n + 1000))
+        fail("fill: the boundaries leave (almost) no free volume for ", n, " particles");
+      continue;
     }
+    for (int a = 0; a < 3; ++a) {
+      x.push_back(point[a]);
+      v.push_back(normal(gen));
+      mean[a] += v.back();
+    }
+    ++kept;
+  }
+  n = kept;
   if (n > 1)
     for (long long i = 0; i < n; ++i)
       for (int a = 0; a < 3; ++a) v[3 * i + a] -= mean[a] / n;
@@ -166,6 +206,8 @@ void Simulation::addForce(std::unique_ptr<forces::Force> force) {
 
 void Simulation::setBodyForce(int s, std::array<double, 3> f) {
   checkSpecies(s, "body_force");
+  if (s >= 0 && species_[s].frozen)
+    fail("body_force: species '", species_[s].name, "' is frozen (a wall): it feels no force");
   for (double c : f)
     if (!std::isfinite(c)) fail("body_force: components must be finite numbers");
   bodyForce_[s] = f;
@@ -175,6 +217,42 @@ void Simulation::setBodyForce(int s, std::array<double, 3> f) {
 std::array<double, 3> Simulation::bodyForce(int s) const {
   checkSpecies(s, "body_force");
   return bodyForce_[s];
+}
+
+void Simulation::addBoundary(std::shared_ptr<Boundary> boundary) {
+  checkNotMidStep("add a wall");
+  boundaries_.push_back(std::move(boundary));
+  invalidate();
+}
+
+void Simulation::checkRemovable(int s) const {
+  for (const auto& p : populations_)
+    if (p->species() == s)
+      fail("cannot remove particles of species '", species_[s].name, "': they are vertices of cells in '",
+           p->name(), "' (place the cells outside the wall)");
+}
+
+void Simulation::compact(const std::vector<bool>& keep) {
+  Particles& p = particles_;
+  size_t k = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    if (!keep[i]) continue;
+    if (k != i) {
+      for (int a = 0; a < 3; ++a) {
+        p.pos[3 * k + a] = p.pos[3 * i + a];
+        p.vel[3 * k + a] = p.vel[3 * i + a];
+        p.force[3 * k + a] = p.force[3 * i + a];
+        p.image[3 * k + a] = p.image[3 * i + a];
+        if (!p.velHalf.empty()) p.velHalf[3 * k + a] = p.velHalf[3 * i + a];
+      }
+      p.species[k] = p.species[i];
+      p.id[k] = p.id[i];
+    }
+    ++k;
+  }
+  p.resize(k);
+  p.reindex(threads_);
+  invalidate();
 }
 
 void Simulation::addPopulation(std::shared_ptr<cells::MembranePopulation> population) {
@@ -269,7 +347,12 @@ void Simulation::invalidate() {
 
 void Simulation::rebuildNeighbors() {
   double rc = pairCutoff();
-  if (rc > 0) neighbors_.build(box_, particles_, rc, skin_, threads_);
+  if (rc > 0) {
+    frozenMask_.assign(species_.size(), 0);
+    for (size_t k = 0; k < species_.size(); ++k) frozenMask_[k] = species_[k].frozen;
+    neighbors_.build(box_, particles_, rc, skin_, threads_, anyFrozen() ? &frozenMask_ : nullptr);
+  }
+  for (const auto& b : boundaries_) b->afterRebuild(*this);
 }
 
 void Simulation::computeForces(uint64_t noiseStep, bool startFromBodyForce) {
@@ -305,6 +388,7 @@ void Simulation::run(long steps, const RunControl& control) {
   const double h = 0.5 * dt_, ldt = lambda_ * dt_, dt = dt_;
   const double limit2 = maxDisplacement_ * maxDisplacement_ / (dt_ * dt_);
   std::vector<double> inverseMass;
+  std::vector<uint32_t> moved;
   struct MidStep {  // cleared however the step ends
     bool& flag;
     ~MidStep() { flag = false; }
@@ -318,7 +402,9 @@ void Simulation::run(long steps, const RunControl& control) {
     const size_t n = particles_.size();
     if (inverseMass.size() != species_.size()) {
       inverseMass.resize(species_.size());
-      for (size_t s = 0; s < species_.size(); ++s) inverseMass[s] = 1 / species_[s].mass;
+      // frozen (wall) particles: no kick, so they drift with their own velocity
+      for (size_t s = 0; s < species_.size(); ++s)
+        inverseMass[s] = species_[s].frozen ? 0 : 1 / species_[s].mass;
     }
     if (modified && particles_.velHalf.size() != 3 * n) particles_.velHalf.resize(3 * n);
     prepare();
@@ -351,6 +437,21 @@ void Simulation::run(long steps, const RunControl& control) {
         }
       }
       if (d2 > threshold2) rebuild = 1;
+    }
+    if (!boundaries_.empty()) {
+      // bounce-back: the boundaries move particles that ended inside them
+      moved.clear();
+      Boundary::Drift drift{dt, vh, modified ? v : nullptr, moved};
+      for (const auto& b : boundaries_) b->afterDrift(*this, drift);
+      if (check)
+        for (uint32_t i : moved) {
+          double d2 = 0;
+          for (int a = 0; a < 3; ++a) {
+            const double d = x[3 * size_t(i) + a] - ref[3 * size_t(i) + a];
+            d2 += d * d;
+          }
+          if (d2 > threshold2) rebuild = 1;
+        }
     }
     if (rebuild || !check) neighbors_.invalidate();
     midStep_ = true;  // until the final kick, particles and species must not change
@@ -493,7 +594,7 @@ double Simulation::kineticEnergy(int s) const {
   checkSpecies(s, "kinetic_energy");
   double e = 0;
   for (size_t i = 0; i < particles_.size(); ++i) {
-    if (s >= 0 && particles_.species[i] != s) continue;
+    if (s >= 0 ? particles_.species[i] != s : species_[particles_.species[i]].frozen) continue;
     const double* v = &particles_.vel[3 * i];
     e += 0.5 * species_[particles_.species[i]].mass * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
   }
@@ -502,8 +603,11 @@ double Simulation::kineticEnergy(int s) const {
 
 double Simulation::temperature(int s) const {
   size_t n = count(s);
+  if (s < 0)
+    for (size_t k = 0; k < species_.size(); ++k)
+      if (species_[k].frozen) n -= count(static_cast<int>(k));
   if (n == 0) return 0;
-  bool allPeriodic = box_.periodic(0) && box_.periodic(1) && box_.periodic(2);
+  bool allPeriodic = box_.periodic(0) && box_.periodic(1) && box_.periodic(2) && !anyFrozen();
   double dof = (s < 0 && allPeriodic && n > 1) ? 3.0 * n - 3 : 3.0 * n;
   return 2 * kineticEnergy(s) / dof;
 }
@@ -516,7 +620,7 @@ std::array<double, 3> Simulation::momentum(int s) const {
   checkSpecies(s, "momentum");
   std::array<double, 3> p{0, 0, 0};
   for (size_t i = 0; i < particles_.size(); ++i) {
-    if (s >= 0 && particles_.species[i] != s) continue;
+    if (s >= 0 ? particles_.species[i] != s : species_[particles_.species[i]].frozen) continue;
     double m = species_[particles_.species[i]].mass;
     for (int a = 0; a < 3; ++a) p[a] += m * particles_.vel[3 * i + a];
   }

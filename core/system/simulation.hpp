@@ -11,6 +11,7 @@
 #include "core/base/params.hpp"
 #include "core/forces/force.hpp"
 #include "core/forces/pair/dpd.hpp"
+#include "core/system/boundary.hpp"
 #include "core/system/box.hpp"
 #include "core/system/neighbor_list.hpp"
 #include "core/system/particles.hpp"
@@ -38,7 +39,12 @@ class Simulation {
   int speciesCount() const { return static_cast<int>(species_.size()); }
   const Species& species(int s) const { return species_.at(s); }
   int findSpecies(const std::string& name) const;  // -1 if none
-  // Random positions in the box, Maxwell velocities at kBT (net momentum of the new particles
+  // Makes a species frozen (wall particles): its particles keep their velocity, move with it
+  // and feel no force; pairs of two frozen particles are never listed.
+  void freezeSpecies(int species);
+  bool anyFrozen() const;
+  // Random positions in the box outside every boundary's excluded region (density counts the
+  // free volume), Maxwell velocities at kBT (net momentum of the new particles
   // removed). Keys: density or count, kBT.
   void fill(int species, Params params);
   // Appends particles with given positions and velocities (3 values each); returns the id of
@@ -53,6 +59,14 @@ class Simulation {
   // Membrane populations of this simulation (for output and checkpoints).
   void addPopulation(std::shared_ptr<cells::MembranePopulation> population);
   const std::vector<std::shared_ptr<cells::MembranePopulation>>& populations() const { return populations_; }
+
+  // Boundaries (walls): applied after every drift, told of every neighbour-list rebuild.
+  void addBoundary(std::shared_ptr<Boundary> boundary);
+  const std::vector<std::shared_ptr<Boundary>>& boundaries() const { return boundaries_; }
+  // Removes the particles for which `remove(index)` is true (not allowed for particles of a
+  // cell population's species); returns how many went.
+  template <typename Predicate>
+  size_t removeParticles(Predicate remove);
 
   // --- checkpoints: the state beyond the particles
   struct State {
@@ -96,6 +110,7 @@ class Simulation {
   int threads() const { return threads_; }
   double lambda() const { return lambda_; }
   double skin() const { return skin_; }
+  double maxDisplacement() const { return maxDisplacement_; }
   const Box& box() const { return box_; }
   Particles& particles() { return particles_; }
   const Particles& particles() const { return particles_; }
@@ -111,10 +126,10 @@ class Simulation {
   void setPositions(int species, const std::vector<double>& xyz);
   void setVelocities(int species, const std::vector<double>& xyz);
 
-  // --- observables
+  // --- observables (species -1: every particle that is not frozen)
   double kineticEnergy(int species = -1) const;
   // Kinetic temperature: sum m v^2 / dof, dof = 3N - 3 for all particles with every axis
-  // periodic (momentum conserved), 3N otherwise or per species.
+  // periodic and no walls (momentum conserved), 3N otherwise or per species.
   double temperature(int species = -1) const;
   // Virial pressure (sum m v^2 + sum_pairs r_ij . F_ij) / (3V), all pair forces included.
   double pressure() const;
@@ -138,6 +153,8 @@ class Simulation {
   void checkSpecies(int s, const char* what) const;
   void checkNotMidStep(const char* what) const;
   std::vector<uint32_t> indicesById(int species) const;
+  void checkRemovable(int species) const;
+  void compact(const std::vector<bool>& keep);
 
   Box box_;
   double dt_ = 0.01, lambda_ = 0.5, skin_ = 0.35, maxDisplacement_ = 0.5;
@@ -159,10 +176,27 @@ class Simulation {
   double energy_ = 0, virial_ = 0;
 
   std::vector<std::shared_ptr<cells::MembranePopulation>> populations_;
+  std::vector<std::shared_ptr<Boundary>> boundaries_;
+  std::vector<uint8_t> frozenMask_;  // by species, for the neighbour list
   std::vector<HookEntry> hooks_;
   int nextHookId_ = 1;
   bool inHooks_ = false;
   bool midStep_ = false;  // between the drift and the final kick
 };
+
+template <typename Predicate>
+size_t Simulation::removeParticles(Predicate remove) {
+  checkNotMidStep("remove particles");
+  std::vector<bool> keep(particles_.size(), true);
+  size_t removed = 0;
+  for (size_t i = 0; i < particles_.size(); ++i)
+    if (remove(i)) {
+      checkRemovable(particles_.species[i]);
+      keep[i] = false;
+      ++removed;
+    }
+  if (removed) compact(keep);
+  return removed;
+}
 
 }  // namespace hemo::system

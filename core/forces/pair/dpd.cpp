@@ -56,6 +56,26 @@ void DpdForce::set(int a, int b, const DpdCoefficients& c) {
   table_[b * species_ + a] = c;
 }
 
+const DpdCoefficients* DpdForce::uniformCoefficients(const std::vector<uint8_t>& skipped) const {
+  const DpdCoefficients* first = nullptr;
+  for (int a = 0; a < species_; ++a)
+    for (int b = a; b < species_; ++b) {
+      const DpdCoefficients& c = table_[a * species_ + b];
+      if (!c.active) {
+        // an inactive pair is fine only if the neighbour list never holds it
+        const bool neverListed = size_t(a) < skipped.size() && size_t(b) < skipped.size() &&
+                                 skipped[a] && skipped[b];
+        if (!neverListed) return nullptr;
+        continue;
+      }
+      if (!first) first = &c;
+      else if (c.a != first->a || c.gamma != first->gamma || c.kBT != first->kBT ||
+               c.rc != first->rc || c.k != first->k)
+        return nullptr;
+    }
+  return first;
+}
+
 double DpdForce::cutoff() const {
   double rc = 0;
   for (const auto& c : table_)
@@ -65,9 +85,12 @@ double DpdForce::cutoff() const {
 
 void DpdForce::compute(ForceContext& ctx) {
   if (!ctx.neighbors.built() || cutoff() == 0) return;
-  // one species (the plain fluid): coefficients in registers and the weight fixed at compile time
-  if (species_ == 1) {
-    switch (table_[0].weight) {
+  // one coefficient set for every listed pair (the plain fluid, or a fluid and its walls):
+  // coefficients in registers and the weight fixed at compile time
+  const DpdCoefficients* common = uniformCoefficients(ctx.neighbors.skippedSpecies());
+  if (common) {
+    uniform_ = *common;
+    switch (uniform_.weight) {
       case DpdCoefficients::Weight::Linear: return kernel<0>(ctx);
       case DpdCoefficients::Weight::Sqrt: return kernel<1>(ctx);
       case DpdCoefficients::Weight::QuarterRoot: return kernel<2>(ctx);
@@ -95,7 +118,7 @@ void DpdForce::kernel(ForceContext& ctx) {
   // Mode 0-3: every particle pair has the same coefficients, of weight kind Mode; 4: table
   constexpr bool kUniform = Mode < 4;
   constexpr auto kWeight = static_cast<DpdCoefficients::Weight>(Mode < 4 ? Mode : 0);
-  const DpdCoefficients uniform = table_[0];
+  const DpdCoefficients uniform = kUniform ? uniform_ : table_[0];
   const double uniformRc2 = uniform.rc2;
   const int ns = species_;
   const double Lx = box.length(0), Ly = box.length(1), Lz = box.length(2);

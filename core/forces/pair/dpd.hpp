@@ -69,9 +69,12 @@ class DpdForce : public Force {
  private:
   template <int Mode>
   void kernel(ForceContext& ctx);
+  // The coefficients every pair the neighbour list can hold shares, or nullptr.
+  const DpdCoefficients* uniformCoefficients(const std::vector<uint8_t>& skipped) const;
 
   int species_ = 0;
   std::vector<DpdCoefficients> table_;
+  DpdCoefficients uniform_;
   std::vector<double> slabEnergy_, slabVirial_;
 };
 

@@ -1,0 +1,92 @@
+#include "core/analysis/flow_profile.hpp"
+
+#include <cmath>
+
+#include "core/base/error.hpp"
+#include "core/system/simulation.hpp"
+
+namespace hemo::analysis {
+
+FlowProfile::FlowProfile(const system::Simulation& sim, Setup s) : setup_(s) {
+  const system::Box& box = sim.box();
+  if (s.species < 0 || s.species >= sim.speciesCount())
+    fail("profile: no species with index ", s.species);
+  if (s.axis < 0 || s.axis > 2) fail("profile: axis must be x, y or z");
+  if (s.bins < 1 || s.bins > 100000)
+    fail("profile: bins must be between 1 and 100000, got ", s.bins);
+  for (int a = 0; a < 3; ++a) length_[a] = box.length(a);
+  if (s.upper == 0 && s.lower == 0) {
+    if (s.radial) {
+      const int b = (s.axis + 1) % 3, c = (s.axis + 2) % 3;
+      setup_.upper = 0.5 * std::min(box.length(b), box.length(c));
+    } else {
+      setup_.upper = box.length(s.axis);
+    }
+  }
+  if (!(setup_.upper > setup_.lower) || !std::isfinite(setup_.upper) ||
+      !std::isfinite(setup_.lower))
+    fail("profile: the range must have upper > lower, got ", setup_.lower, " to ", setup_.upper);
+  if (s.radial && setup_.lower < 0) fail("profile: a radial range starts at r >= 0");
+  const double width = (setup_.upper - setup_.lower) / setup_.bins;
+  binVolume_.resize(setup_.bins);
+  for (int k = 0; k < setup_.bins; ++k) {
+    if (s.radial) {
+      const double r0 = setup_.lower + k * width, r1 = r0 + width;
+      binVolume_[k] = M_PI * (r1 * r1 - r0 * r0) * box.length(s.axis);
+    } else {
+      binVolume_[k] = width * box.volume() / box.length(s.axis);
+    }
+  }
+  reset();
+}
+
+void FlowProfile::reset() {
+  count_.assign(setup_.bins, 0);
+  for (auto& v : velocitySum_) v.assign(setup_.bins, 0);
+  samples_ = 0;
+}
+
+void FlowProfile::sample(const system::Simulation& sim) {
+  const system::Particles& p = sim.particles();
+  const int b = (setup_.axis + 1) % 3, c = (setup_.axis + 2) % 3;
+  const double inverseWidth = setup_.bins / (setup_.upper - setup_.lower);
+  for (size_t i = 0; i < p.size(); ++i) {
+    if (p.species[i] != setup_.species) continue;
+    double coordinate;
+    auto wrapped = [&](int a) {
+      double x = p.pos[3 * i + a];
+      if (sim.box().periodic(a)) x -= length_[a] * std::floor(x / length_[a]);
+      return x;
+    };
+    if (setup_.radial) {
+      double db = wrapped(b) - setup_.center[b], dc = wrapped(c) - setup_.center[c];
+      if (sim.box().periodic(b)) db -= length_[b] * std::rint(db / length_[b]);
+      if (sim.box().periodic(c)) dc -= length_[c] * std::rint(dc / length_[c]);
+      coordinate = std::sqrt(db * db + dc * dc);
+    } else {
+      coordinate = wrapped(setup_.axis);
+    }
+    const double s = (coordinate - setup_.lower) * inverseWidth;
+    if (!(s >= 0) || s >= setup_.bins) continue;
+    const int k = static_cast<int>(s);
+    count_[k] += 1;
+    for (int a = 0; a < 3; ++a) velocitySum_[a][k] += p.vel[3 * i + a];
+  }
+  ++samples_;
+}
+
+FlowProfile::Result FlowProfile::result() const {
+  Result r;
+  const double width = (setup_.upper - setup_.lower) / setup_.bins;
+  r.samples = samples_;
+  for (int k = 0; k < setup_.bins; ++k) {
+    r.position.push_back(setup_.lower + (k + 0.5) * width);
+    const double n = count_[k];
+    r.count.push_back(samples_ ? n / samples_ : 0);
+    r.density.push_back(samples_ ? n / (samples_ * binVolume_[k]) : 0);
+    for (int a = 0; a < 3; ++a) r.velocity[a].push_back(n > 0 ? velocitySum_[a][k] / n : 0);
+  }
+  return r;
+}
+
+}  // namespace hemo::analysis

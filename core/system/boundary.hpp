@@ -1,0 +1,27 @@
+#pragma once
+// A boundary that keeps particles out of a region: it corrects positions and velocities right
+// after the drift of every step (bounce-back), hears of every neighbour-list rebuild (the
+// particle order changes then) and tells fill() where particles may not be placed.
+#include <cstdint>
+#include <vector>
+
+namespace hemo::system {
+
+class Simulation;
+
+class Boundary {
+ public:
+  struct Drift {
+    double dt;
+    double* velocityHalf;          // the velocity of the drift, x(t + dt) = x(t) + dt v_half
+    double* velocityPredicted;     // the modified integrator's predicted velocity (else nullptr)
+    std::vector<uint32_t>& moved;  // receives the index of every particle moved
+  };
+  virtual ~Boundary() = default;
+  virtual void afterDrift(Simulation& sim, Drift& drift) = 0;
+  virtual void afterRebuild(Simulation& sim) = 0;
+  // True when a particle of `species` may not lie at x.
+  virtual bool excludes(int species, const double* x) const = 0;
+};
+
+}  // namespace hemo::system

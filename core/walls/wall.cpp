@@ -1,0 +1,378 @@
+#include "core/walls/wall.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "core/base/error.hpp"
+#include "core/base/rng.hpp"
+#include "core/system/simulation.hpp"
+
+namespace hemo::walls {
+
+namespace {
+const char* kAxis = "xyz";
+
+// Per-axis size of the periodic sample the frozen layer is cut from: a whole fraction of the
+// box (so the tiles meet without a seam across periodic boundaries) of at least 10 cutoffs, or
+// the whole axis. A larger sample gives a wall with a longer period of its texture.
+std::array<double, 3> sampleSides(const system::Box& box, double rc, std::array<int, 3>& tiles) {
+  std::array<double, 3> side{};
+  for (int a = 0; a < 3; ++a) {
+    tiles[a] = std::max(1, static_cast<int>(std::floor(box.length(a) / (10 * rc))));
+    side[a] = box.length(a) / tiles[a];
+    if (side[a] < 2 * rc) {  // a short bounded axis: one sample, larger than the box
+      side[a] = 2 * rc;
+      tiles[a] = 1;
+    }
+  }
+  return side;
+}
+
+// Shape-specific checks that give the clearest message for the common mistakes.
+void checkFits(const Shape& shape, const system::Box& box, double thickness) {
+  if (auto* c = dynamic_cast<const Cylinder*>(&shape); c && c->fluidInside()) {
+    for (int k = 1; k <= 2; ++k) {
+      const int b = (c->axis() + k) % 3;
+      const double need = 2 * (c->radius() + thickness);
+      if (box.length(b) < need)
+        fail("wall: the tube of radius ", c->radius(), " with a wall ", thickness,
+             " thick needs the box to be at least ", need, " across along ", kAxis[b], ", it is ",
+             box.length(b));
+      const double lo = c->center()[b] - c->radius() - thickness,
+                   hi = c->center()[b] + c->radius() + thickness;
+      if (!box.periodic(b) && (lo < 0 || hi > box.length(b)))
+        fail("wall: the tube with its wall reaches outside the box along ", kAxis[b], " (from ", lo,
+             " to ", hi, "; the box is 0 to ", box.length(b), ")");
+    }
+  }
+  if (auto* c = dynamic_cast<const Channel*>(&shape)) {
+    const int a = c->axis();
+    if (box.periodic(a) && c->upper() - c->lower() > box.length(a) - thickness)
+      fail("wall: the channel from ", c->lower(), " to ", c->upper(), " along ", kAxis[a],
+           " leaves less than the wall thickness ", thickness, " of wall in a periodic box ",
+           box.length(a), " long");
+  }
+}
+}  // namespace
+
+double Wall::distance(const double* x) const {
+  Point p;
+  wrap(x, p);
+  return setup_.shape->distance(p);
+}
+
+void Wall::wrap(const double* x, Point& out) const {
+  for (int a = 0; a < 3; ++a) {
+    double c = x[a];
+    if (periodic_[a]) c -= boxLength_[a] * std::floor(c / boxLength_[a]);
+    out[a] = c;
+  }
+}
+
+std::shared_ptr<Wall> Wall::add(system::Simulation& sim, WallSetup setup) {
+  if (!setup.shape) fail("wall: a shape is required");
+  if (setup.fluid < 0 || setup.fluid >= sim.speciesCount())
+    fail("wall: 'fluid' must name a species");
+  const system::Species fluid = sim.species(setup.fluid);  // a copy: species are added below
+  if (fluid.frozen) fail("wall: the fluid '", fluid.name, "' is itself a wall species");
+  if (!(setup.density > 0) || !std::isfinite(setup.density))
+    fail("wall: density must be > 0 (the fluid's number density), got ", setup.density);
+  if (setup.equilibrate < 0)
+    fail("wall: equilibrate must not be negative, got ", setup.equilibrate);
+  for (double u : setup.velocity)
+    if (!std::isfinite(u)) fail("wall: velocity components must be finite");
+  forces::DpdForce& dpd = sim.dpd();
+  const forces::DpdCoefficients self = dpd.get(setup.fluid, setup.fluid);
+  if (!self.active)
+    fail("wall: the fluid '", fluid.name, "' has no dpd interaction with itself yet; add the ",
+         "fluid's interactions before the wall (the wall copies them)");
+  double reach = 0;
+  for (int s = 0; s < sim.speciesCount(); ++s)
+    if (dpd.get(setup.fluid, s).active) reach = std::max(reach, dpd.get(setup.fluid, s).rc);
+  if (setup.thickness == 0) setup.thickness = reach;
+  if (!(setup.thickness > 0) || !std::isfinite(setup.thickness))
+    fail("wall: thickness must be > 0, got ", setup.thickness);
+  if (setup.thickness < self.rc * (1 - 1e-12))
+    fail("wall: thickness ", setup.thickness, " is less than the fluid's cutoff ", self.rc,
+         ": the fluid near the wall would miss part of the layer");
+  const system::Box& box = sim.box();
+  for (int a = 0; a < 3; ++a)
+    if (setup.velocity[a] != 0 && !box.periodic(a))
+      fail("wall: a wall may move only along periodic axes (velocity along ", kAxis[a], ")");
+  checkFits(*setup.shape, box, setup.thickness);
+
+  std::shared_ptr<Wall> wall(new Wall(setup));
+  wall->boxLength_ = box.lengths();
+  wall->periodic_ = box.periodicFlags();
+  const Shape& shape = *setup.shape;
+
+  // a scan of the box: is there fluid, is there wall, does a moving wall move along itself, and
+  // what volume does the layer take?
+  double layerVolume = 0;
+  {
+    const double spacing = std::max(0.25 * self.rc, std::cbrt(box.volume() / 2.0e6));
+    std::array<int, 3> n{};
+    for (int a = 0; a < 3; ++a)
+      n[a] = std::max(2, static_cast<int>(std::ceil(box.length(a) / spacing)));
+    const double speed =
+        std::sqrt(setup.velocity[0] * setup.velocity[0] + setup.velocity[1] * setup.velocity[1] +
+                  setup.velocity[2] * setup.velocity[2]);
+    long long fluidPoints = 0, wallPoints = 0, layerPoints = 0;
+    double worstDrift = 0;
+    for (int k = 0; k < n[2]; ++k)
+      for (int j = 0; j < n[1]; ++j)
+        for (int i = 0; i < n[0]; ++i) {
+          const Point p{(i + 0.5) * box.length(0) / n[0], (j + 0.5) * box.length(1) / n[1],
+                        (k + 0.5) * box.length(2) / n[2]};
+          const double d = shape.distance(p);
+          (d < 0 ? fluidPoints : wallPoints) += 1;
+          layerPoints += d > 0 && d <= setup.thickness;
+          if (speed > 0 && std::fabs(d) < 2 * setup.thickness) {
+            Point q = p;
+            for (int a = 0; a < 3; ++a) q[a] += setup.velocity[a] / speed;
+            worstDrift = std::max(worstDrift, std::fabs(shape.distance(q) - d));
+          }
+        }
+    layerVolume = box.volume() * double(layerPoints) / (double(n[0]) * n[1] * n[2]);
+    if (fluidPoints == 0) fail("wall: the ", shape.describe(), " leaves no fluid in the box");
+    if (wallPoints == 0) fail("wall: the ", shape.describe(), " does not reach into the box");
+    if (worstDrift > 1e-6)
+      fail("wall: the ", shape.describe(), " would change shape moving with velocity (",
+           setup.velocity[0], ", ", setup.velocity[1], ", ", setup.velocity[2],
+           "): a wall may move only along its own surface");
+  }
+
+  // the frozen species, with the fluid's interactions (frozen pairs are never listed)
+  std::string name = setup.species;
+  if (name.empty()) {
+    name = "wall";
+    for (int k = 2; sim.findSpecies(name) >= 0; ++k) name = "wall" + std::to_string(k);
+  }
+  if (sim.findSpecies(name) >= 0) fail("wall: a species named '", name, "' exists already");
+  const int ws = sim.addSpecies(name, fluid.mass);
+  sim.freezeSpecies(ws);
+  for (int s = 0; s < sim.speciesCount(); ++s) {
+    if (s == ws || sim.species(s).frozen) continue;
+    const forces::DpdCoefficients c = dpd.get(setup.fluid, s);
+    if (c.active)
+      dpd.set(ws, s,
+              forces::DpdCoefficients::make(c.a, c.gamma * setup.gammaFactor, c.kBT, c.rc, c.k));
+  }
+  wall->species_ = ws;
+
+  // an equilibrated periodic sample of the fluid, tiled over the box, kept in the layer
+  std::array<int, 3> tiles{};
+  const std::array<double, 3> side = sampleSides(box, self.rc, tiles);
+  Params sp("wall sample");
+  sp.set("box", std::vector<double>{side[0], side[1], side[2]});
+  sp.set("dt", sim.dt());
+  sp.set("seed", static_cast<double>(mix64(sim.seed() * 0x9e3779b97f4a7c15ULL + ws) >> 12));
+  sp.set("threads", static_cast<double>(sim.threads()));
+  system::Simulation sample(sp);
+  sample.addSpecies("fluid", fluid.mass);
+  sample.dpd().set(0, 0, self);
+  Params fill("wall sample fill");
+  fill.set("density", setup.density);
+  fill.set("kBT", self.kBT);
+  sample.fill(0, fill);
+  sample.run(setup.equilibrate);
+  const std::vector<double> xs = sample.positions(0);
+  // The tiling may be shifted by any vector (the sample is periodic): of a few shifts, the one
+  // whose layer holds the number of particles closest to density x layer volume is kept, so
+  // that the layer's density is the fluid's even though the tiles repeat one sample.
+  auto cut = [&](const Point& shift, std::vector<double>* keep) {
+    size_t count = 0;
+    for (int tk = 0; tk < tiles[2]; ++tk)
+      for (int tj = 0; tj < tiles[1]; ++tj)
+        for (int ti = 0; ti < tiles[0]; ++ti)
+          for (size_t q = 0; q < xs.size() / 3; ++q) {
+            Point p{};
+            bool inBox = true;
+            const int t[3] = {ti, tj, tk};
+            for (int a = 0; a < 3; ++a) {
+              double u = xs[3 * q + a] + shift[a];
+              u -= side[a] * std::floor(u / side[a]);
+              p[a] = u + t[a] * side[a];
+              inBox = inBox && p[a] >= 0 && p[a] < box.length(a);
+            }
+            if (!inBox) continue;
+            const double d = shape.distance(p);
+            if (d > 0 && d <= setup.thickness) {
+              ++count;
+              if (keep) keep->insert(keep->end(), p.begin(), p.end());
+            }
+          }
+    return count;
+  };
+  const double target = setup.density * layerVolume;
+  std::mt19937_64 shifts(mix64(sim.seed() + 0x5a11ULL * (ws + 1)));
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  Point best{0, 0, 0};
+  double bestError = std::fabs(double(cut(best, nullptr)) - target);
+  for (int attempt = 0; attempt < 24 && bestError > 0.005 * target; ++attempt) {
+    const Point shift{unit(shifts) * side[0], unit(shifts) * side[1], unit(shifts) * side[2]};
+    const double error = std::fabs(double(cut(shift, nullptr)) - target);
+    if (error < bestError) {
+      bestError = error;
+      best = shift;
+    }
+  }
+  std::vector<double> positions, velocities;
+  cut(best, &positions);
+  for (size_t q = 0; q < positions.size() / 3; ++q)
+    velocities.insert(velocities.end(), setup.velocity.begin(), setup.velocity.end());
+  if (positions.empty())
+    fail("wall: the ", shape.describe(), " leaves no room for wall particles in the box");
+
+  // fluid already inside the wall goes; then the layer is added
+  wall->bounced_.assign(256, 0);
+  if (setup.bounce.empty()) {
+    for (int s = 0; s < sim.speciesCount(); ++s) wall->bounced_[s] = !sim.species(s).frozen;
+  } else {
+    for (int s : setup.bounce) {
+      if (s < 0 || s >= sim.speciesCount() || sim.species(s).frozen)
+        fail("wall: bounce lists an unknown or frozen species");
+      wall->bounced_[s] = 1;
+    }
+  }
+  system::Particles& particles = sim.particles();
+  sim.removeParticles([&](size_t i) {
+    const int s = particles.species[i];
+    return !sim.species(s).frozen && wall->distance(&particles.pos[3 * i]) > 0;
+  });
+  sim.addParticles(ws, positions, velocities);
+  wall->frozenCount_ = positions.size() / 3;
+  wall->margin_ = 0.5 * sim.skin() + sim.maxDisplacement() + 1e-9;
+  sim.addBoundary(wall);
+  sim.addHook(system::Stage::AfterForces, 1,
+              [w = wall.get()](system::Simulation& s) { w->accumulate(s); });
+  return wall;
+}
+
+bool Wall::excludes(int species, const double* x) const {
+  if (species >= 0 && species < 256 && !bounced_[species]) return false;
+  return distance(x) > 0;
+}
+
+void Wall::afterRebuild(system::Simulation& sim) {
+  const system::Particles& p = sim.particles();
+  const size_t n = p.size();
+  // species added after the wall are bounced too, unless the wall was told which to bounce
+  if (setup_.bounce.empty())
+    for (int s = 0; s < sim.speciesCount(); ++s) bounced_[s] = !sim.species(s).frozen;
+  candidates_.clear();
+  frozen_.clear();
+  const int threads = sim.threads();
+  std::vector<std::vector<uint32_t>> near(threads);
+#pragma omp parallel num_threads(threads)
+  {
+    auto& mine = near[omp_get_thread_num()];
+#pragma omp for schedule(static)
+    for (size_t i = 0; i < n; ++i)
+      if (bounced_[p.species[i]] && distance(&p.pos[3 * i]) > -margin_)
+        mine.push_back(static_cast<uint32_t>(i));
+  }
+  for (auto& part : near) candidates_.insert(candidates_.end(), part.begin(), part.end());
+  for (size_t i = 0; i < n; ++i)
+    if (p.species[i] == species_) frozen_.push_back(static_cast<uint32_t>(i));
+}
+
+void Wall::afterDrift(system::Simulation& sim, Drift& drift) {
+  system::Particles& p = sim.particles();
+  const Shape& shape = *setup_.shape;
+  const auto& u = setup_.velocity;
+  const double dt = drift.dt;
+  double* vh = drift.velocityHalf;
+  double* vp = drift.velocityPredicted;
+  double ix = 0, iy = 0, iz = 0;
+  long long count = 0;
+  std::vector<uint32_t> moved;
+  const int threads = candidates_.size() > 4096 ? sim.threads() : 1;
+#pragma omp parallel for schedule(static) num_threads(threads) reduction(+ : ix, iy, iz, count)
+  for (size_t k = 0; k < candidates_.size(); ++k) {
+    const size_t i = candidates_[k];
+    double* x = &p.pos[3 * i];
+    Point w;
+    wrap(x, w);
+    const double dNew = shape.distance(w);
+    if (!(dNew > 0)) continue;
+    // the wrapped frame: w = x + shift
+    const double shift[3] = {w[0] - x[0], w[1] - x[1], w[2] - x[2]};
+    double* v = &vh[3 * i];
+    Point start{w[0] - dt * v[0], w[1] - dt * v[1], w[2] - dt * v[2]};
+    Point end = w;
+    double vNew[3];
+    for (int a = 0; a < 3; ++a)
+      vNew[a] = 2 * u[a] - v[a];  // no slip: reversed relative to the wall
+    if (shape.distance(start) > 0) {
+      // already inside at the start of the step (placed there, or a corner of two walls):
+      // straight out along the normal
+      Point g = shape.gradient(w);
+      for (int a = 0; a < 3; ++a) end[a] = w[a] - (dNew + 1e-9) * g[a];
+      if (shape.distance(end) > 0) end = start;
+    } else {
+      // where the path crossed the surface (bisection on the fraction of the step)
+      double lo = 0, hi = 1;
+      for (int it = 0; it < 30; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        const Point q{start[0] + mid * dt * v[0], start[1] + mid * dt * v[1],
+                      start[2] + mid * dt * v[2]};
+        (shape.distance(q) > 0 ? hi : lo) = mid;
+      }
+      const Point hit{start[0] + lo * dt * v[0], start[1] + lo * dt * v[1],
+                      start[2] + lo * dt * v[2]};
+      for (int a = 0; a < 3; ++a) end[a] = hit[a] + (1 - lo) * dt * vNew[a];
+      if (shape.distance(end) > 0) end = hit;  // a corner: stay at the surface
+    }
+    const double m = sim.species(p.species[i]).mass;
+    ix += m * (v[0] - vNew[0]);
+    iy += m * (v[1] - vNew[1]);
+    iz += m * (v[2] - vNew[2]);
+    for (int a = 0; a < 3; ++a) {
+      x[a] = end[a] - shift[a];
+      v[a] = vNew[a];
+      if (vp) vp[3 * i + a] = 2 * u[a] - vp[3 * i + a];
+    }
+    ++count;
+#pragma omp critical(wall_moved)
+    moved.push_back(static_cast<uint32_t>(i));
+  }
+  std::sort(moved.begin(), moved.end());
+  drift.moved.insert(drift.moved.end(), moved.begin(), moved.end());
+  impulse_[0] += ix / dt;
+  impulse_[1] += iy / dt;
+  impulse_[2] += iz / dt;
+  bounces_ += count;
+}
+
+void Wall::accumulate(const system::Simulation& sim) {
+  const double* f = sim.particles().force.data();
+  double fx = 0, fy = 0, fz = 0;
+  for (uint32_t i : frozen_) {
+    fx += f[3 * size_t(i)];
+    fy += f[3 * size_t(i) + 1];
+    fz += f[3 * size_t(i) + 2];
+  }
+  forceSum_[0] += fx;
+  forceSum_[1] += fy;
+  forceSum_[2] += fz;
+  ++samples_;
+}
+
+std::array<double, 3> Wall::meanForce() const {
+  if (samples_ == 0) return {0, 0, 0};
+  return {(forceSum_[0] + impulse_[0]) / samples_, (forceSum_[1] + impulse_[1]) / samples_,
+          (forceSum_[2] + impulse_[2]) / samples_};
+}
+
+void Wall::resetForce() {
+  forceSum_ = {0, 0, 0};
+  impulse_ = {0, 0, 0};
+  samples_ = 0;
+  bounces_ = 0;
+}
+
+}  // namespace hemo::walls

@@ -1,0 +1,79 @@
+#pragma once
+// A no-slip wall (section 2.2 of the seed): a shape, a layer of frozen particles of the same
+// fluid (equilibrated, at the fluid's density, at least one cutoff thick) that acts on the
+// fluid through the DPD interaction, and bounce-back at the surface. A wall may move along
+// itself (Couette flow): its particles then move with its velocity.
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/system/boundary.hpp"
+#include "core/walls/shape.hpp"
+
+namespace hemo::system {
+class Simulation;
+}
+
+namespace hemo::walls {
+
+struct WallSetup {
+  ShapePtr shape;
+  int fluid = -1;       // the species whose density and interactions the layer copies
+  double density = 0;   // of the frozen layer (the fluid's number density)
+  std::string species;  // name of the frozen species (empty: "wall", "wall2", ...)
+  std::array<double, 3> velocity{0, 0, 0};
+  double thickness = 0;     // 0: the largest cutoff of the fluid's interactions
+  long equilibrate = 1000;  // steps of the periodic sample the layer is cut from
+  double gammaFactor = 1;   // the wall-fluid dissipation as a multiple of the fluid's
+  std::vector<int> bounce;  // species reflected at the surface (empty: every unfrozen one)
+};
+
+class Wall : public system::Boundary {
+ public:
+  // Adds a wall to the simulation: creates and freezes its species, gives it the fluid's
+  // interactions, builds the layer, removes unfrozen particles inside the wall and registers
+  // the bounce-back. Throws for a shape that leaves no fluid or no wall in the box.
+  static std::shared_ptr<Wall> add(system::Simulation& sim, WallSetup setup);
+
+  const Shape& shape() const { return *setup_.shape; }
+  int species() const { return species_; }
+  size_t particleCount() const { return frozenCount_; }
+  double thickness() const { return setup_.thickness; }
+  const std::array<double, 3>& velocity() const { return setup_.velocity; }
+  // Signed distance at a point of the box (periodic axes wrapped first).
+  double distance(const double* x) const;
+
+  // The mean force the fluid exerted on the wall per step since the last reset (pair forces on
+  // the frozen particles plus the momentum of the bounced particles per time step).
+  std::array<double, 3> meanForce() const;
+  long forceSamples() const { return samples_; }
+  void resetForce();
+  // Particles reflected since the last reset.
+  long long bounces() const { return bounces_; }
+
+  // Boundary
+  void afterDrift(system::Simulation& sim, Drift& drift) override;
+  void afterRebuild(system::Simulation& sim) override;
+  bool excludes(int species, const double* x) const override;
+
+ private:
+  explicit Wall(WallSetup setup) : setup_(std::move(setup)) {}
+  void wrap(const double* x, Point& out) const;
+  void accumulate(const system::Simulation& sim);
+
+  WallSetup setup_;
+  int species_ = -1;
+  size_t frozenCount_ = 0;
+  std::array<double, 3> boxLength_{};
+  std::array<bool, 3> periodic_{};
+  std::vector<uint8_t> bounced_;      // by species
+  std::vector<uint32_t> candidates_;  // particles near enough to reach the wall before a rebuild
+  std::vector<uint32_t> frozen_;      // this wall's particles (indices since the last rebuild)
+  double margin_ = 0;
+  std::array<double, 3> forceSum_{0, 0, 0}, impulse_{0, 0, 0};
+  long samples_ = 0;
+  long long bounces_ = 0;
+};
+
+}  // namespace hemo::walls

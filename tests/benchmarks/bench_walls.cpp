@@ -1,0 +1,101 @@
+// Benchmark: the cost of walls per fluid particle-step. A channel between two frozen-particle
+// plates (fluid 24 x 24 x 24 between plates one cutoff thick) against a periodic box with the
+// same number of fluid particles, alternating in the same run; medians of the repeats.
+//
+//   bench_walls [THREADS] [STEPS] [REPEATS] [KIND]    KIND: channel (default) or tube
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/system/simulation.hpp"
+#include "core/walls/wall.hpp"
+
+using hemo::Params;
+using hemo::system::Simulation;
+
+namespace {
+
+std::unique_ptr<Simulation> make(std::vector<double> box, int threads) {
+  Params p;
+  p.set("box", box);
+  p.set("dt", 0.01);
+  p.set("seed", 7.0);
+  p.set("threads", double(threads));
+  auto sim = std::make_unique<Simulation>(p);
+  int w = sim->addSpecies("fluid", 1);
+  sim->dpd().set(w, w, hemo::forces::DpdCoefficients::make(25, 4.5, 1, 1, 1));
+  return sim;
+}
+
+void fill(Simulation& sim, double density) {
+  Params f;
+  f.set("density", density);
+  f.set("kBT", 1.0);
+  sim.fill(0, f);
+}
+
+double fluidRate(Simulation& sim, long steps) {
+  const auto t0 = std::chrono::steady_clock::now();
+  sim.run(steps);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return double(sim.count(0)) * steps / s;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int threads = argc > 1 ? std::atoi(argv[1]) : 1;
+  const long steps = argc > 2 ? std::atol(argv[2]) : 300;
+  const int repeats = argc > 3 ? std::atoi(argv[3]) : 5;
+  const std::string kind = argc > 4 ? argv[4] : "channel";
+
+  std::unique_ptr<Simulation> walled;
+  std::shared_ptr<hemo::walls::Wall> wall;
+  if (kind == "tube") {
+    walled = make({24, 30, 30}, threads);
+    hemo::walls::WallSetup setup;
+    setup.shape =
+        std::make_shared<hemo::walls::Cylinder>(0, hemo::walls::Point{0, 15, 15}, 13.5, true);
+    setup.fluid = 0;
+    setup.density = 3;
+    wall = hemo::walls::Wall::add(*walled, setup);
+  } else {
+    walled = make({24, 24, 28}, threads);
+    hemo::walls::WallSetup setup;
+    setup.shape = std::make_shared<hemo::walls::Channel>(2, 2, 26);
+    setup.fluid = 0;
+    setup.density = 3;
+    wall = hemo::walls::Wall::add(*walled, setup);
+  }
+  fill(*walled, 3);
+  walled->setBodyForce(0, {0.02, 0, 0});
+  const double n = double(walled->count(0));
+  auto plain = make({std::cbrt(n / 3), std::cbrt(n / 3), std::cbrt(n / 3)}, threads);
+  fill(*plain, 3);
+  walled->run(200);
+  plain->run(200);
+  std::vector<double> withWalls, without;
+  for (int r = 0; r < repeats; ++r) {
+    without.push_back(fluidRate(*plain, steps));
+    withWalls.push_back(fluidRate(*walled, steps));
+  }
+  const double a = median(without), b = median(withWalls);
+  std::printf("%s: %.0f fluid + %zu wall particles, %d thread(s), %ld steps x %d\n", kind.c_str(),
+              n, wall->particleCount(), threads, steps, repeats);
+  std::printf("  periodic fluid, same count: %.3e fluid particle-steps/s (%.2f ms/step)\n", a,
+              n / a * 1e3);
+  std::printf("  with walls:                 %.3e fluid particle-steps/s (%.2f ms/step)\n", b,
+              n / b * 1e3);
+  std::printf("  walls add %.1f%% to the cost of a fluid particle-step\n", 100 * (a / b - 1));
+  return 0;
+}

@@ -1,0 +1,70 @@
+-- Walls, drivers and profiles from Lua: construction, queries and clear errors for bad input.
+local hd = require "hemodpd"
+
+local function expectError(pattern, f, ...)
+  local ok, err = pcall(f, ...)
+  assert(not ok, "expected an error matching '" .. pattern .. "'")
+  assert(tostring(err):find(pattern, 1, true), "error '" .. tostring(err) .. "' does not mention '" .. pattern .. "'")
+end
+
+local tube = hd.walls.cylinder{ axis = "x", center = { 0, 5, 5 }, radius = 3 }
+assert(math.abs(tube:distance(1, 5, 7) - (-1)) < 1e-12)
+assert(math.abs(tube:distance{ 1, 5, 9 } - 1) < 1e-12)
+assert(tostring(tube):find("tube of radius 3"))
+local post = hd.walls.sphere{ center = { 5, 5, 5 }, radius = 1 }  -- fluid outside by default
+assert(post:distance(5, 5, 5) > 0)
+local both = hd.walls.union{ hd.walls.channel{ axis = "z", lower = 1, upper = 9 }, post }
+assert(math.abs(both:distance(5, 5, 5) - 1) < 1e-12)
+local grid = hd.walls.grid{ sdf = function(x, y, z) return z - 8 end, lower = { 0, 0, 0 }, upper = { 10, 10, 10 }, spacing = 0.5 }
+assert(math.abs(grid:distance(3, 3, 7) + 1) < 1e-9)
+
+expectError("missing required key 'radius' (unknown key 'radus' given)", hd.walls.cylinder, { axis = "x", center = { 0, 5, 5 }, radus = 3 })
+expectError("axis must be 'x', 'y' or 'z'", hd.walls.channel, { axis = "w", lower = 1, upper = 2 })
+expectError("fluid must be 'inside' or 'outside'", hd.walls.box, { lower = { 0, 0, 0 }, upper = { 1, 1, 1 }, fluid = "within" })
+expectError("radius must be > 0", hd.walls.sphere, { center = { 0, 0, 0 }, radius = -2 })
+expectError("item 2 is not a wall shape", hd.walls.union, { tube, 3 })
+expectError("sdf must be a function", hd.walls.grid, { sdf = 1, lower = { 0, 0, 0 }, upper = { 1, 1, 1 }, spacing = 0.5 })
+expectError("returned nil", hd.walls.grid, { sdf = function() end, lower = { 0, 0, 0 }, upper = { 1, 1, 1 }, spacing = 0.5 })
+
+local sim = hd.Simulation{ box = { 6, 10, 10 }, seed = 2, threads = 1 }
+local fluid = sim:add_species{ name = "fluid" }
+expectError("no dpd interaction", sim.add_wall, sim, { shape = tube, fluid = fluid, density = 3 })
+sim:add_interaction("dpd", fluid, fluid, { a = 25, gamma = 4.5, kBT = 1, rc = 1 })
+expectError("missing required key 'shape'", sim.add_wall, sim, { fluid = fluid, density = 3 })
+expectError("shape must be a wall shape", sim.add_wall, sim, { shape = "tube", fluid = fluid, density = 3 })
+expectError("no species named 'water'", sim.add_wall, sim, { shape = tube, fluid = "water", density = 3 })
+expectError("density must be > 0", sim.add_wall, sim, { shape = tube, fluid = fluid, density = -3 })
+expectError("needs the box to be at least", sim.add_wall, sim,
+            { shape = hd.walls.cylinder{ axis = "x", center = { 0, 5, 5 }, radius = 5 }, fluid = fluid, density = 3 })
+expectError("leaves no fluid", sim.add_wall, sim,
+            { shape = hd.walls.box{ lower = { -1, -1, -1 }, upper = { 11, 11, 11 }, fluid = "outside" }, fluid = fluid, density = 3 })
+expectError("unknown key 'velocty'", sim.add_wall, sim, { shape = tube, fluid = fluid, density = 3, velocty = { 1, 0, 0 } })
+
+local wall = sim:add_wall{ shape = tube, fluid = fluid, density = 3, equilibrate = 100 }
+assert(wall:species() == "wall")
+assert(wall:count() > 0.9 * 3 * math.pi * (16 - 9) * 6)
+sim:fill{ species = fluid, density = 3, kBT = 1 }
+assert(wall:inside() == 0)
+assert(math.abs(wall:distance(1, 5, 5) + 3) < 1e-12)
+expectError("is frozen", sim.set_body_force, sim, "wall", { 1, 0, 0 })
+sim:set_body_force(fluid, { 0.05, 0, 0 })
+local profile = hd.Profile{ sim = sim, species = fluid, radial = "x", center = { 0, 5, 5 }, upper = 3, bins = 6, every = 2 }
+sim:run(20)
+assert(profile:samples() == 10)
+local r = profile:result()
+assert(#r.r == 6 and #r.velocity_x == 6 and r.samples == 10)
+assert(wall:samples() == 20 and wall:bounces() > 0)
+local fx = wall:force()
+assert(fx == fx)  -- a number
+profile:write_csv("walls_profile.csv")
+local header = io.open("walls_profile.csv"):read("l")
+assert(header == "r,density,velocity_x,velocity_y,velocity_z,count", header)
+expectError("give exactly one of 'axis'", hd.Profile, { sim = sim, species = fluid, bins = 4 })
+expectError("bins must be a positive number", hd.Profile, { sim = sim, species = fluid, axis = "z", bins = -1 })
+
+local rp = hd.ReversePoiseuille{ sim = sim, species = fluid, force = 0.1, flow = "x", across = "y" }
+rp:set_force(0.2)
+assert(rp:force() == 0.2)
+expectError("the flow and across axes must differ", hd.ReversePoiseuille, { sim = sim, species = fluid, force = 0.1, flow = "x", across = "x" })
+expectError("missing required key 'force'", hd.ReversePoiseuille, { sim = sim, species = fluid })
+print("walls from Lua: ok")

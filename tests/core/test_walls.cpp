@@ -1,0 +1,325 @@
+// Walls: signed distances of the shapes, the frozen layer, bounce-back (a hand-computed
+// reflection and its momentum), no particle inside after any step, bad shapes, the
+// reverse-Poiseuille driver and the flow profile sampler.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <string>
+
+#include "core/analysis/flow_profile.hpp"
+#include "core/base/error.hpp"
+#include "core/forces/external/reverse_poiseuille.hpp"
+#include "core/system/simulation.hpp"
+#include "core/walls/wall.hpp"
+
+using hemo::Params;
+using hemo::forces::DpdCoefficients;
+using hemo::system::Simulation;
+using namespace hemo::walls;
+
+namespace {
+Simulation makeSim(std::vector<double> L, int threads = 1, double dt = 0.01, long long seed = 4) {
+  Params p;
+  p.set("box", L);
+  p.set("dt", dt);
+  p.set("seed", double(seed));
+  p.set("threads", double(threads));
+  return Simulation(p);
+}
+
+int addFluid(Simulation& sim, DpdCoefficients c = DpdCoefficients::make(25, 4.5, 1, 1, 1)) {
+  int s = sim.addSpecies("fluid", 1);
+  sim.dpd().set(s, s, c);
+  return s;
+}
+
+void fill(Simulation& sim, int s, double density, double kBT) {
+  Params f;
+  f.set("density", density);
+  f.set("kBT", kBT);
+  sim.fill(s, f);
+}
+
+std::shared_ptr<Wall> addWall(Simulation& sim, ShapePtr shape, int fluid,
+                              std::array<double, 3> velocity = {0, 0, 0}) {
+  WallSetup w;
+  w.shape = std::move(shape);
+  w.fluid = fluid;
+  w.density = 3;
+  w.velocity = velocity;
+  w.equilibrate = 200;
+  return Wall::add(sim, w);
+}
+
+std::string errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const hemo::Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+size_t insideCount(const Simulation& sim, const Wall& wall) {
+  const auto& p = sim.particles();
+  size_t n = 0;
+  for (size_t i = 0; i < p.size(); ++i)
+    if (!sim.species(p.species[i]).frozen && wall.distance(&p.pos[3 * i]) > 0) ++n;
+  return n;
+}
+}  // namespace
+
+TEST_CASE("signed distances of the analytic shapes, by hand") {
+  Plane plane({0, 0, 1}, {0, 0, 2});  // fluid above z = 1
+  CHECK(plane.distance({5, 5, 3}) == doctest::Approx(-2));
+  CHECK(plane.distance({0, 0, 0.5}) == doctest::Approx(0.5));
+  Channel channel(1, 2, 8);
+  CHECK(channel.distance({0, 5, 0}) == doctest::Approx(-3));
+  CHECK(channel.distance({0, 1, 0}) == doctest::Approx(1));
+  CHECK(channel.distance({0, 8.5, 0}) == doctest::Approx(0.5));
+  Cylinder tube(0, {0, 5, 5}, 3, true);
+  CHECK(tube.distance({17, 5, 5}) == doctest::Approx(-3));
+  CHECK(tube.distance({1, 5 + 3, 5 + 4}) == doctest::Approx(2));  // r = 5
+  Cylinder post(2, {5, 5, 0}, 1, false);
+  CHECK(post.distance({5, 5.5, 9}) == doctest::Approx(0.5));
+  CHECK(post.distance({8, 5, 9}) == doctest::Approx(-2));
+  Sphere ball({1, 2, 3}, 2, false);
+  CHECK(ball.distance({1, 2, 3}) == doctest::Approx(2));
+  CHECK(ball.distance({1, 2, 7}) == doctest::Approx(-2));
+  BoxShape container({0, 0, 0}, {4, 6, 8}, true);
+  CHECK(container.distance({1, 3, 4}) == doctest::Approx(-1));  // nearest face x = 0
+  CHECK(container.distance({5, 3, 4}) == doctest::Approx(1));   // beyond a face
+  CHECK(container.distance({7, 10, 4}) == doctest::Approx(5));  // beyond an edge: 3-4-5
+  Union both({std::make_shared<Channel>(2, 1, 9),
+              std::make_shared<Cylinder>(2, Point{5, 5, 0}, 1, false)});
+  CHECK(both.distance({5, 5, 5}) == doctest::Approx(1));      // inside the post
+  CHECK(both.distance({0, 0, 0.5}) == doctest::Approx(0.5));  // inside the lower plate
+  CHECK(both.distance({8, 5, 5}) == doctest::Approx(-2));
+  // the gradient points into the wall
+  Point g = tube.gradient({0, 5, 7.5});
+  CHECK(g[2] == doctest::Approx(1).epsilon(1e-6));
+}
+
+TEST_CASE("a sampled grid reproduces the analytic distance") {
+  Cylinder tube(0, {0, 4, 4}, 2.5, true);
+  const double h = 0.25;
+  std::array<int, 3> n{9, 33, 33};
+  std::vector<double> values;
+  for (int k = 0; k < n[2]; ++k)
+    for (int j = 0; j < n[1]; ++j)
+      for (int i = 0; i < n[0]; ++i) values.push_back(tube.distance({i * h, j * h, k * h}));
+  GridShape grid({0, 0, 0}, n, h, values);
+  double worst = 0;
+  for (double y = 0.1; y < 8; y += 0.37)
+    for (double z = 0.05; z < 8; z += 0.41) {
+      const double d = tube.distance({1.1, y, z});
+      if (d < -2) continue;  // the kink of |r| on the axis
+      worst = std::max(worst, std::fabs(grid.distance({1.1, y, z}) - d));
+    }
+  CHECK(worst < 0.02);  // trilinear error ~ h^2 / (8 r), r >= 0.5 here
+  // beyond the grid the wall goes on
+  CHECK(grid.distance({1, -1, 4}) > 2.4);
+  CHECK(errorOf([&] {
+          GridShape({0, 0, 0}, {2, 2, 2}, 0.5, {1, 2, 3});
+        }).find("expected 8 values") != std::string::npos);
+}
+
+TEST_CASE(
+    "the frozen layer: the fluid's density, one cutoff thick, never moving, no frozen pairs") {
+  Simulation sim = makeSim({8, 8, 12});
+  int f = addFluid(sim);
+  auto wall = addWall(sim, std::make_shared<Channel>(2, 2, 10), f);
+  fill(sim, f, 3, 1);
+  // layer volume: two plates 1 thick of 8 x 8
+  CHECK(double(wall->particleCount()) == doctest::Approx(3 * 2 * 64).epsilon(0.08));
+  CHECK(sim.species(wall->species()).frozen);
+  CHECK(sim.species(wall->species()).name == "wall");
+  // the fluid fills the free volume at its density, none inside the wall
+  CHECK(double(sim.count(f)) == doctest::Approx(3 * 8 * 8 * 8).epsilon(0.03));
+  CHECK(insideCount(sim, *wall) == 0);
+  // the wall species copies the fluid's interaction
+  CHECK(sim.dpd().get(wall->species(), f).a == 25);
+  CHECK(!sim.dpd().get(wall->species(), wall->species()).active);
+  auto before = sim.positions(wall->species());
+  sim.run(50);
+  CHECK(sim.positions(wall->species()) == before);
+  size_t frozenPairs = 0;
+  const auto& p = sim.particles();
+  sim.neighborList().forEachPair([&](uint32_t i, uint32_t j) {
+    frozenPairs += p.species[i] == wall->species() && p.species[j] == wall->species();
+  });
+  CHECK(frozenPairs == 0);
+  // the temperature counts the fluid only
+  CHECK(sim.temperature() == doctest::Approx(sim.temperature(f)).epsilon(1e-3));
+}
+
+TEST_CASE(
+    "bounce-back reverses the velocity relative to the wall, by hand, and hands the momentum to "
+    "it") {
+  Simulation sim = makeSim({6, 6, 10}, 1, 0.2);
+  // no forces at all: the particle flies straight until it meets the wall
+  int f = addFluid(sim, DpdCoefficients::make(0, 0, 0, 1, 1));
+  auto wall = addWall(sim, std::make_shared<Channel>(2, 2, 8), f);
+  sim.addParticles(f, {3, 3, 7.9}, {0.5, 0, 1});
+  sim.run(1);
+  // crosses z = 8 after 0.1 of the 0.2 step, comes back 0.1: x goes 0.05 out and 0.05 back
+  auto x = sim.positions(f);
+  auto v = sim.velocities(f);
+  CHECK(x[0] == doctest::Approx(3));
+  CHECK(x[2] == doctest::Approx(7.9));
+  CHECK(v[0] == doctest::Approx(-0.5));
+  CHECK(v[2] == doctest::Approx(-1));
+  CHECK(wall->bounces() == 1);
+  // momentum change 2 m v over one step of 0.2
+  auto F = wall->meanForce();
+  CHECK(F[0] == doctest::Approx(5));
+  CHECK(F[2] == doctest::Approx(10));
+
+  // a moving wall: the reflection is relative to its velocity u, v' = 2u - v
+  Simulation moving = makeSim({6, 6, 10}, 1, 0.2);
+  int g = addFluid(moving, DpdCoefficients::make(0, 0, 0, 1, 1));
+  addWall(moving, std::make_shared<Channel>(2, 2, 8), g, {1, 0, 0});
+  moving.addParticles(g, {3, 3, 2.1}, {0, 0, -1});
+  moving.run(1);
+  auto mv = moving.velocities(g);
+  auto mx = moving.positions(g);
+  CHECK(mv[0] == doctest::Approx(2));
+  CHECK(mv[2] == doctest::Approx(1));
+  CHECK(mx[0] == doctest::Approx(3 + 0.1 * 2));
+  CHECK(mx[2] == doctest::Approx(2.1));
+}
+
+TEST_CASE("no fluid particle is inside any wall shape after any step") {
+  struct Case {
+    const char* name;
+    ShapePtr shape;
+  };
+  std::vector<Case> cases{
+      {"tube", std::make_shared<Cylinder>(0, Point{0, 4.5, 4.5}, 3.3, true)},
+      {"post in a channel", std::make_shared<Union>(std::vector<ShapePtr>{
+                                std::make_shared<Channel>(2, 1.5, 7.5),
+                                std::make_shared<Cylinder>(2, Point{4.5, 4.5, 0}, 1.2, false)})},
+      {"sphere obstacle", std::make_shared<Sphere>(Point{4.5, 4.5, 4.5}, 2, false)},
+      {"box container",
+       std::make_shared<BoxShape>(Point{1.2, 1.2, 1.2}, Point{7.8, 7.8, 7.8}, true)},
+  };
+  for (const auto& c : cases) {
+    CAPTURE(c.name);
+    Simulation sim = makeSim({9, 9, 9}, 2);
+    int f = addFluid(sim);
+    auto wall = addWall(sim, c.shape, f);
+    fill(sim, f, 3, 2.0);  // hot, so many particles hit the wall
+    size_t worst = 0;
+    sim.addHook(hemo::system::Stage::EndOfStep, 1,
+                [&](Simulation& s) { worst = std::max(worst, insideCount(s, *wall)); });
+    sim.run(300);
+    CHECK(worst == 0);
+    CHECK(wall->bounces() > 100);
+  }
+}
+
+TEST_CASE("walls keep the trajectory bitwise the same for 1 and 2 threads") {
+  auto make = [](int threads) {
+    Simulation sim = makeSim({8, 8, 10}, threads);
+    int f = addFluid(sim);
+    addWall(sim, std::make_shared<Cylinder>(2, Point{4, 4, 0}, 2.8, true), f);
+    fill(sim, f, 3, 1);
+    sim.setBodyForce(f, {0, 0, 0.1});
+    return sim;
+  };
+  Simulation a = make(1), b = make(2);
+  a.run(150);
+  b.run(150);
+  CHECK(a.positions(-1) == b.positions(-1));
+  CHECK(a.velocities(-1) == b.velocities(-1));
+}
+
+TEST_CASE("fluid placed before the wall is removed from inside it") {
+  Simulation sim = makeSim({8, 8, 8});
+  int f = addFluid(sim);
+  fill(sim, f, 3, 1);
+  const size_t before = sim.count(f);
+  auto wall = addWall(sim, std::make_shared<Channel>(0, 2, 6), f);
+  CHECK(insideCount(sim, *wall) == 0);
+  CHECK(double(sim.count(f)) == doctest::Approx(before * 0.5).epsilon(0.05));
+}
+
+TEST_CASE("bad walls are clear errors") {
+  Simulation sim = makeSim({8, 8, 8});
+  int f = addFluid(sim);
+  CHECK(errorOf([&] {
+          addWall(sim, std::make_shared<Cylinder>(0, Point{0, 4, 4}, 4.5, true), f);
+        }).find("needs the box to be at least") != std::string::npos);
+  CHECK(errorOf([&] {
+          addWall(sim, std::make_shared<BoxShape>(Point{-1, -1, -1}, Point{9, 9, 9}, false), f);
+        }).find("leaves no fluid") != std::string::npos);
+  CHECK(errorOf([&] {
+          addWall(sim, std::make_shared<Plane>(Point{0, 0, -3}, Point{0, 0, 1}), f);
+        }).find("does not reach into the box") != std::string::npos);
+  CHECK(errorOf([&] {
+          addWall(sim, std::make_shared<Channel>(2, 2, 6), f, {0, 0, 1});
+        }).find("only along its own surface") != std::string::npos);
+  CHECK(errorOf([] { Channel(2, 5, 5); }).find("no fluid") != std::string::npos);
+  CHECK(errorOf([] {
+          Cylinder(1, {0, 0, 0}, -1, true);
+        }).find("radius must be > 0") != std::string::npos);
+  Simulation bare = makeSim({8, 8, 8});
+  int g = bare.addSpecies("fluid", 1);
+  CHECK(errorOf([&] {
+          addWall(bare, std::make_shared<Channel>(2, 2, 6), g);
+        }).find("no dpd interaction") != std::string::npos);
+  // nothing was half-added by the failed calls
+  CHECK(sim.speciesCount() == 1);
+}
+
+TEST_CASE("the reverse-Poiseuille driver pushes the two halves opposite ways") {
+  Simulation sim = makeSim({4, 4, 10});
+  int f = addFluid(sim, DpdCoefficients::make(0, 0, 0, 1, 1));
+  sim.addParticles(f, {1, 1, 2, 1, 1, 7, 1, 1, -1}, {0, 0, 0, 0, 0, 0, 0, 0, 0});
+  sim.addForce(std::make_unique<hemo::forces::ReversePoiseuille>(f, 0.3, 0, 2));
+  sim.prepare();
+  const auto& p = sim.particles();
+  for (size_t i = 0; i < p.size(); ++i) {
+    double z = p.pos[3 * i + 2];  // -1 wraps to 9: upper half
+    CHECK(p.force[3 * i] == doctest::Approx(z < 5 ? 0.3 : -0.3));
+  }
+}
+
+TEST_CASE("the profile sampler bins density and velocity, planar and radial") {
+  Simulation sim = makeSim({4, 5, 10});
+  int f = addFluid(sim, DpdCoefficients::make(0, 0, 0, 1, 1));
+  // two particles in bin 0 of z (width 2), one in bin 3
+  sim.addParticles(f, {1, 1, 0.5, 2, 2, 1.5, 1, 1, 7.2}, {1, 0, 0, 3, 0, 0, -1, 2, 0});
+  hemo::analysis::FlowProfile::Setup s;
+  s.species = f;
+  s.axis = 2;
+  s.bins = 5;
+  hemo::analysis::FlowProfile planar(sim, s);
+  planar.sample(sim);
+  planar.sample(sim);
+  auto r = planar.result();
+  CHECK(r.position[0] == doctest::Approx(1));
+  CHECK(r.density[0] == doctest::Approx(2 / (2.0 * 4 * 5)));
+  CHECK(r.velocity[0][0] == doctest::Approx(2));
+  CHECK(r.velocity[0][3] == doctest::Approx(-1));
+  CHECK(r.velocity[1][3] == doctest::Approx(2));
+  CHECK(r.density[1] == 0);
+  CHECK(r.count[3] == doctest::Approx(1));
+
+  hemo::analysis::FlowProfile::Setup t;
+  t.species = f;
+  t.axis = 2;
+  t.radial = true;
+  t.center = {2, 2.5, 0};
+  t.upper = 2;
+  t.bins = 2;
+  hemo::analysis::FlowProfile radial(sim, t);
+  radial.sample(sim);
+  auto q = radial.result();
+  // distances from (2, 2.5): 1.80, 0.5, 1.80
+  CHECK(q.count[0] == doctest::Approx(1));
+  CHECK(q.count[1] == doctest::Approx(2));
+  CHECK(q.density[0] == doctest::Approx(1 / (M_PI * 1 * 10)));
+  CHECK(q.velocity[0][0] == doctest::Approx(3));
+  CHECK(q.velocity[1][1] == doctest::Approx(1));
+}

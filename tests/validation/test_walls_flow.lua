@@ -76,6 +76,11 @@ print(string.format("plane Poiseuille: eta = %.4f; the bulk parabola reaches zer
                     etaPlane, lo - z1, z2 - hi))
 check(math.abs(dLow) < 0.1 and math.abs(dHigh) < 0.1,
       "no slip: the velocity next to the walls extrapolates to zero within 0.1 rc of them (%.3f, %.3f)", dLow, dHigh)
+local worstDensity = 0
+for k, z in ipairs(r.position) do
+  if z - lo > 0.2 and hi - z > 0.2 then worstDensity = math.max(worstDensity, math.abs(r.density[k] / n - 1)) end
+end
+check(worstDensity < 0.10, "near-wall density within 10%% of the bulk beyond 0.2 rc of the walls (worst %.1f%%)", 100 * worstDensity)
 local fx = wall:force()
 local body = f * sim:count("fluid")
 check(math.abs(fx - body) < 0.02 * body, "momentum balance: walls take %.3f of the %.3f put in", fx, body)

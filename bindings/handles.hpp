@@ -6,6 +6,7 @@
 #include "bindings/lua_helpers.hpp"
 #include "core/cells/membrane_population.hpp"
 #include "core/system/simulation.hpp"
+#include "core/walls/shape.hpp"
 
 namespace hemo::lua {
 
@@ -23,5 +24,8 @@ const char* typeName<system::Simulation>();
 int speciesArgument(lua_State* L, int index, const system::Simulation& sim);
 // The list of species under `key` of the keyword table at `table` (empty when absent).
 std::vector<int> speciesListField(lua_State* L, int table, const char* key, const system::Simulation& sim);
+
+// Argument `index` as a wall of sim (from sim:add_wall): its shape.
+std::shared_ptr<const walls::Shape> wallShapeArgument(lua_State* L, int index, const system::Simulation& sim);
 
 }  // namespace hemo::lua

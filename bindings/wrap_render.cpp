@@ -28,8 +28,8 @@ std::vector<double> numberList(lua_State* L, int t, const char* key, const std::
   return out;
 }
 
-// hd.Scene{ sim, cells = c or {c1, c2}, species = {...}, width, height, view, title, zoom,
-//           particle_fraction }
+// hd.Scene{ sim, cells = c or {c1, c2}, species = {...}, walls = {...}, width, height, view,
+//           title, zoom, particle_fraction, color_by, color, color_range, follow, wall_opacity }
 int newScene(lua_State* L) {
   if (!lua_istable(L, 1)) fail("expected a table of keyword arguments");
   lua_getfield(L, 1, "sim");
@@ -51,7 +51,19 @@ int newScene(lua_State* L) {
   }
   lua_pop(L, 1);
   std::vector<int> species = speciesListField(L, 1, "species", *sim);
-  Params p = toParams(L, 1, "Scene", {"sim", "cells", "species"});
+  std::vector<std::shared_ptr<const walls::Shape>> walls;
+  lua_getfield(L, 1, "walls");
+  const int wt = lua_gettop(L);
+  if (!lua_isnil(L, wt)) {
+    if (!lua_istable(L, wt)) fail("walls must be a list of walls (from sim:add_wall)");
+    for (lua_Integer k = 1; k <= luaL_len(L, wt); ++k) {
+      lua_rawgeti(L, wt, k);
+      walls.push_back(wallShapeArgument(L, lua_gettop(L), *sim));
+      lua_pop(L, 1);
+    }
+  }
+  lua_pop(L, 1);
+  Params p = toParams(L, 1, "Scene", {"sim", "cells", "species", "walls"});
   render::SceneOptions o;
   o.width = static_cast<int>(p.integer("width", o.width));
   o.height = static_cast<int>(p.integer("height", o.height));
@@ -59,9 +71,18 @@ int newScene(lua_State* L) {
   o.title = p.string("title", "");
   o.zoom = p.number("zoom", 1.0);
   o.particleFraction = p.number("particle_fraction", o.particleFraction);
+  o.colorBy = p.string("color_by", p.has("color") ? "constant" : "cell");
+  auto rgb = p.numbers("color", 3, {o.color[0], o.color[1], o.color[2]});
+  o.color = {rgb[0], rgb[1], rgb[2]};
+  auto range = p.numbers("color_range", 2, {0, 0});
+  o.colorRange = {range[0], range[1]};
+  long long follow = p.integer("follow", 0);
+  if (follow < 0) fail("follow must be a cell number (1, 2, ...), got ", follow);
+  o.followCell = static_cast<int>(follow) - 1;
+  o.wallOpacity = p.number("wall_opacity", o.wallOpacity);
   p.checkAllUsed();
   if (membranes.empty() && species.empty()) fail("a scene needs cells or species to show");
-  push(L, std::make_shared<render::Scene>(sim, membranes, species, o));
+  push(L, std::make_shared<render::Scene>(sim, membranes, species, o, walls));
   return 1;
 }
 

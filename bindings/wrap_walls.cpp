@@ -458,6 +458,12 @@ lua_CFunction addWallFunction() {
   return wrap<addWall>;
 }
 
+std::shared_ptr<const walls::Shape> wallShapeArgument(lua_State* L, int index, const system::Simulation& sim) {
+  auto& w = check<WallRef>(L, index);
+  if (w->sim.get() != &sim) fail("the wall belongs to another simulation");
+  return w->wall->sharedShape();
+}
+
 void openWalls(lua_State* L) {
   static const Function shapeMethods[] = {{"distance", wrap<shapeDistance>}, {nullptr, nullptr}};
   defineType<ShapeRef>(L, shapeMethods, wrap<shapeToString>, nullptr, "WallShape:");

@@ -7,6 +7,8 @@
 #include <vtkBrush.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
+#include <vtkContourFilter.h>
+#include <vtkImageData.h>
 #include <vtkChartLegend.h>
 #include <vtkChartXY.h>
 #include <vtkContextScene.h>
@@ -41,6 +43,7 @@
 #include "core/cells/membrane_population.hpp"
 #include "core/render/display.hpp"
 #include "core/system/simulation.hpp"
+#include "core/walls/shape.hpp"
 
 namespace hemo::render {
 
@@ -68,9 +71,59 @@ const double palette[][3] = {{0.80, 0.15, 0.15}, {0.15, 0.35, 0.80}, {0.10, 0.60
 
 Scene::Scene(std::shared_ptr<const system::Simulation> sim,
              std::vector<std::shared_ptr<const cells::MembranePopulation>> membranes,
-             std::vector<int> species, SceneOptions options)
+             std::vector<int> species, SceneOptions options,
+             std::vector<std::shared_ptr<const walls::Shape>> walls)
     : sim_(std::move(sim)), membranes_(std::move(membranes)), species_(std::move(species)),
       options_(std::move(options)) {
+  if (options_.colorBy != "cell" && options_.colorBy != "speed" && options_.colorBy != "force" &&
+      options_.colorBy != "constant")
+    fail("scene: color_by must be 'cell', 'speed', 'force' or 'constant', got '", options_.colorBy, "'");
+  for (double c : options_.color)
+    if (!(c >= 0 && c <= 1)) fail("scene: color components must be in [0, 1]");
+  if (options_.followCell >= 0 &&
+      (membranes_.empty() || options_.followCell >= membranes_.front()->cellCount()))
+    fail("scene: follow names cell ", options_.followCell + 1, " but the first population has ",
+         membranes_.empty() ? 0 : membranes_.front()->cellCount(), " cells");
+  if (!(options_.wallOpacity >= 0 && options_.wallOpacity <= 1)) fail("scene: wall_opacity must be in [0, 1]");
+  // a wall does not change shape (a moving wall moves along itself): its surface is found once,
+  // as the zero level of its distance sampled over the box
+  const system::Box& box = sim_->box();
+  for (const auto& shape : walls) {
+    const double spacing = std::max({box.length(0), box.length(1), box.length(2)}) / 96;
+    int n[3];
+    for (int a = 0; a < 3; ++a) n[a] = std::max(2, static_cast<int>(std::ceil(box.length(a) / spacing)) + 1);
+    vtkNew<vtkImageData> grid;
+    grid->SetDimensions(n[0], n[1], n[2]);
+    grid->SetSpacing(box.length(0) / (n[0] - 1), box.length(1) / (n[1] - 1), box.length(2) / (n[2] - 1));
+    vtkNew<vtkFloatArray> values;
+    values->SetNumberOfValues(vtkIdType(n[0]) * n[1] * n[2]);
+    vtkIdType k = 0;
+    for (int iz = 0; iz < n[2]; ++iz)
+      for (int iy = 0; iy < n[1]; ++iy)
+        for (int ix = 0; ix < n[0]; ++ix)
+          values->SetValue(k++, static_cast<float>(shape->distance(
+                                    {ix * box.length(0) / (n[0] - 1), iy * box.length(1) / (n[1] - 1),
+                                     iz * box.length(2) / (n[2] - 1)})));
+    grid->GetPointData()->SetScalars(values);
+    vtkNew<vtkContourFilter> contour;
+    contour->SetInputData(grid);
+    contour->SetValue(0, 0.0);
+    contour->Update();
+    vtkPolyData* out = contour->GetOutput();
+    std::vector<float> triangles;
+    vtkCellArray* polys = out->GetPolys();
+    polys->InitTraversal();
+    vtkIdType count;
+    const vtkIdType* ids;
+    while (polys->GetNextCell(count, ids))
+      if (count == 3)
+        for (int c = 0; c < 3; ++c) {
+          double x[3];
+          out->GetPoint(ids[c], x);
+          triangles.insert(triangles.end(), {float(x[0]), float(x[1]), float(x[2])});
+        }
+    wallSurfaces_.push_back(std::move(triangles));
+  }
   if (options_.width < 16 || options_.height < 16 || options_.width > 8192 || options_.height > 8192)
     fail("scene: width and height must be between 16 and 8192, got ", options_.width, " x ", options_.height);
   if (options_.view != "x" && options_.view != "y" && options_.view != "z" && options_.view != "iso")
@@ -88,16 +141,24 @@ void Scene::frame(const std::string& path) const {
   for (const auto& pop : membranes_) {
     vtkNew<vtkPoints> points;
     vtkNew<vtkCellArray> triangles;
-    vtkNew<vtkFloatArray> cellIds;
-    cellIds->SetName("cell");
+    vtkNew<vtkFloatArray> scalars;
+    scalars->SetName(options_.colorBy.c_str());
     const int nv = pop->verticesPerCell();
     std::vector<mesh::Vec3> x;
     std::vector<uint32_t> index;
+    double lo = HUGE_VAL, hi = -HUGE_VAL;
     for (int c = 0; c < pop->cellCount(); ++c) {
       pop->gather(c, sim_->box(), p, x, nullptr, index);
-      for (const auto& xi : x) {
-        points->InsertNextPoint(xi.data());
-        cellIds->InsertNextValue(static_cast<float>(c));
+      for (size_t k = 0; k < x.size(); ++k) {
+        points->InsertNextPoint(x[k].data());
+        double value = c;
+        if (options_.colorBy == "speed" || options_.colorBy == "force") {
+          const double* v = options_.colorBy == "speed" ? &p.vel[3 * size_t(index[k])] : &p.force[3 * size_t(index[k])];
+          value = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+        }
+        lo = std::min(lo, value);
+        hi = std::max(hi, value);
+        scalars->InsertNextValue(static_cast<float>(value));
       }
       for (const auto& t : pop->mesh().triangles()) {
         vtkIdType ids[3] = {c * nv + t[0], c * nv + t[1], c * nv + t[2]};
@@ -107,26 +168,66 @@ void Scene::frame(const std::string& path) const {
     vtkNew<vtkPolyData> surface;
     surface->SetPoints(points);
     surface->SetPolys(triangles);
-    surface->GetPointData()->SetScalars(cellIds);
+    surface->GetPointData()->SetScalars(scalars);
     vtkNew<vtkPolyDataNormals> normals;
     normals->SetInputData(surface);
     vtkNew<vtkLookupTable> table;
-    const int n = std::max(1, pop->cellCount());
-    table->SetNumberOfTableValues(n);
-    for (int c = 0; c < n; ++c) {
-      const double* rgb = palette[(colour + c) % 6];
-      table->SetTableValue(c, rgb[0], rgb[1], rgb[2], 1.0);
-    }
-    table->Build();
     vtkNew<vtkPolyDataMapper> mapper;
     mapper->SetInputConnection(normals->GetOutputPort());
-    mapper->SetLookupTable(table);
-    mapper->SetScalarRange(0, n - 1);
+    const int n = std::max(1, pop->cellCount());
+    if (options_.colorBy == "cell") {
+      table->SetNumberOfTableValues(n);
+      for (int c = 0; c < n; ++c) {
+        const double* rgb = palette[(colour + c) % 6];
+        table->SetTableValue(c, rgb[0], rgb[1], rgb[2], 1.0);
+      }
+      table->Build();
+      mapper->SetLookupTable(table);
+      mapper->SetScalarRange(0, n - 1);
+    } else if (options_.colorBy == "constant") {
+      mapper->ScalarVisibilityOff();
+    } else {
+      // a field: blue (low) to red (high) over the given or the frame's range
+      if (options_.colorRange[1] > options_.colorRange[0]) {
+        lo = options_.colorRange[0];
+        hi = options_.colorRange[1];
+      }
+      if (!(hi > lo)) hi = lo + 1;
+      table->SetHueRange(0.667, 0.0);
+      table->Build();
+      mapper->SetLookupTable(table);
+      mapper->SetScalarRange(lo, hi);
+    }
     vtkNew<vtkActor> actor;
     actor->SetMapper(mapper);
     actor->GetProperty()->SetSpecular(0.3);
+    if (options_.colorBy == "constant")
+      actor->GetProperty()->SetColor(options_.color[0], options_.color[1], options_.color[2]);
     renderer->AddActor(actor);
     colour += n;
+  }
+  for (const auto& triangles : wallSurfaces_) {
+    // walls: translucent grey surfaces
+    vtkNew<vtkPoints> points;
+    vtkNew<vtkCellArray> cells;
+    for (size_t k = 0; k + 9 <= triangles.size(); k += 9) {
+      vtkIdType ids[3];
+      for (int c = 0; c < 3; ++c) ids[c] = points->InsertNextPoint(triangles[k + 3 * c], triangles[k + 3 * c + 1], triangles[k + 3 * c + 2]);
+      cells->InsertNextCell(3, ids);
+    }
+    vtkNew<vtkPolyData> surface;
+    surface->SetPoints(points);
+    surface->SetPolys(cells);
+    vtkNew<vtkPolyDataNormals> normals;
+    normals->SetInputData(surface);
+    vtkNew<vtkPolyDataMapper> mapper;
+    mapper->SetInputConnection(normals->GetOutputPort());
+    mapper->ScalarVisibilityOff();
+    vtkNew<vtkActor> actor;
+    actor->SetMapper(mapper);
+    actor->GetProperty()->SetColor(0.55, 0.55, 0.6);
+    actor->GetProperty()->SetOpacity(options_.wallOpacity);
+    renderer->AddActor(actor);
   }
   if (!species_.empty() && options_.particleFraction > 0) {
     vtkNew<vtkPoints> points;
@@ -182,6 +283,26 @@ void Scene::frame(const std::string& path) const {
   } else {
     camera->SetPosition(focal[0] + distance / 1.7, focal[1] - distance / 1.7, focal[2] + distance / 1.7);
     camera->SetViewUp(0, 0, 1);
+  }
+  if (options_.followCell >= 0) {
+    // follow a cell: look at its centre from a distance that fits about three of its sizes
+    const auto& pop = *membranes_.front();
+    std::vector<mesh::Vec3> x;
+    std::vector<uint32_t> index;
+    pop.gather(options_.followCell, sim_->box(), p, x, nullptr, index);
+    mesh::Vec3 centre = mesh::Vec3::Zero();
+    for (const auto& xi : x) centre += xi;
+    centre /= double(x.size());
+    double extent = 0;
+    for (const auto& xi : x) extent = std::max(extent, (xi - centre).norm());
+    const double* position = camera->GetPosition();
+    const double* oldFocal = camera->GetFocalPoint();
+    mesh::Vec3 direction(position[0] - oldFocal[0], position[1] - oldFocal[1], position[2] - oldFocal[2]);
+    direction.normalize();
+    const double fit = 3 * extent / std::tan(0.5 * camera->GetViewAngle() * M_PI / 180);
+    camera->SetFocalPoint(centre.x(), centre.y(), centre.z());
+    camera->SetPosition(centre.x() + fit * direction.x(), centre.y() + fit * direction.y(),
+                        centre.z() + fit * direction.z());
   }
   renderer->ResetCameraClippingRange();
   camera->Zoom(options_.zoom);

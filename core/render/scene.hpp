@@ -2,6 +2,7 @@
 // Off-screen pictures with VTK: a scene of membranes (shaded surfaces coloured by cell) and
 // particles (points, subsampled, coloured by species) written as PNG frames; XY plots (lines,
 // points, error bands, legend, axis labels); movies from frames with ffmpeg.
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -12,6 +13,9 @@ class Simulation;
 namespace hemo::cells {
 class MembranePopulation;
 }
+namespace hemo::walls {
+class Shape;
+}
 
 namespace hemo::render {
 
@@ -21,13 +25,21 @@ struct SceneOptions {
   std::string title;
   double particleFraction = 0.2;  // share of the particles drawn
   double zoom = 1.0;
+  // membranes: "cell" (a colour per cell), "speed" or "force" (a field, blue to red), or
+  // "constant" (colour below)
+  std::string colorBy = "cell";
+  std::array<double, 3> color{0.80, 0.15, 0.15};
+  std::array<double, 2> colorRange{0, 0};  // of the field; {0, 0}: the frame's own range
+  int followCell = -1;  // >= 0: the camera looks at this cell of the first population
+  double wallOpacity = 0.25;
 };
 
 class Scene {
  public:
   Scene(std::shared_ptr<const system::Simulation> sim,
         std::vector<std::shared_ptr<const cells::MembranePopulation>> membranes,
-        std::vector<int> species, SceneOptions options);
+        std::vector<int> species, SceneOptions options,
+        std::vector<std::shared_ptr<const walls::Shape>> walls = {});
   // Renders the present state to a PNG (temporary name, then renamed).
   void frame(const std::string& path) const;
   SceneOptions& options() { return options_; }
@@ -37,6 +49,8 @@ class Scene {
   std::vector<std::shared_ptr<const cells::MembranePopulation>> membranes_;
   std::vector<int> species_;
   SceneOptions options_;
+  // each wall's surface (the zero level of its distance over the box), as triangles
+  std::vector<std::vector<float>> wallSurfaces_;
 };
 
 struct PlotSeries {

@@ -37,6 +37,7 @@ class Wall : public system::Boundary {
   static std::shared_ptr<Wall> add(system::Simulation& sim, WallSetup setup);
 
   const Shape& shape() const { return *setup_.shape; }
+  const ShapePtr& sharedShape() const { return setup_.shape; }
   int species() const { return species_; }
   size_t particleCount() const { return frozenCount_; }
   double thickness() const { return setup_.thickness; }

@@ -115,3 +115,17 @@ sim2:restore(string.format("out_test_cells/periodic/checkpoint_%09d.h5", start +
 assert(sim2.step == start + 50)
 expect("every must be a positive", function() sim:checkpoint_every{ every = 0 } end)
 print("periodic checkpoints ok")
+
+-- an overstretched spring is an error of the run (on two threads too: the error leaves the
+-- parallel loop over cells cleanly), not the end of the process
+do
+  local s2 = hd.Simulation{ box = {40, 40, 40}, dt = 0.002, threads = 2, seed = 3 }
+  local m2 = s2:add_species{ name = "membrane" }
+  s2:add_cells{ name = "rbc", mesh = cell, species = m2, parameters = params,
+                centers = {{10, 20, 20}, {30, 20, 20}} }
+  local x = s2:positions(m2)
+  x[1][1] = x[1][1] + 5
+  s2:set_positions(m2, x)
+  local ok, err = pcall(s2.run, s2, 1)
+  assert(not ok and tostring(err):find("stretched to its maximum length"), tostring(err))
+end

@@ -68,3 +68,11 @@ assert(rp:force() == 0.2)
 expectError("the flow and across axes must differ", hd.ReversePoiseuille, { sim = sim, species = fluid, force = 0.1, flow = "x", across = "x" })
 expectError("missing required key 'force'", hd.ReversePoiseuille, { sim = sim, species = fluid })
 print("walls from Lua: ok")
+
+-- walls in a scene
+local scene = hd.Scene{ sim = sim, species = { fluid }, walls = { wall }, width = 64, height = 48, view = "x", particle_fraction = 0.1 }
+scene:frame("walls_scene.png")
+assert(io.open("walls_scene.png"):read(8):find("PNG"))
+expectError("walls must be a list", hd.Scene, { sim = sim, species = { fluid }, walls = wall })
+expectError("must be a Wall", hd.Scene, { sim = sim, species = { fluid }, walls = { tube } })
+print("walls in a scene: ok")

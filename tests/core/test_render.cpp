@@ -14,6 +14,7 @@
 #include "core/mesh/generators.hpp"
 #include "core/render/scene.hpp"
 #include "core/system/simulation.hpp"
+#include "core/walls/shape.hpp"
 
 using namespace hemo;
 
@@ -75,4 +76,88 @@ TEST_CASE("a frame of a cell, a plot and a movie") {
     CHECK(std::filesystem::file_size(dir() + "/movie.mp4") > 1000);
   }
   CHECK_THROWS_WITH_AS(render::movie(dir() + "/none_%d.png", dir() + "/none.mp4", 4), doctest::Contains("ffmpeg"), Error);
+}
+
+namespace {
+struct Picture {
+  vtkNew<vtkPNGReader> reader;
+  explicit Picture(const std::string& path) {
+    reader->SetFileName(path.c_str());
+    reader->Update();
+  }
+  int at(int i, int j, int c) {
+    return static_cast<unsigned char*>(reader->GetOutput()->GetScalarPointer(i, j, 0))[c];
+  }
+};
+}  // namespace
+
+TEST_CASE("walls drawn translucent, a constant colour, a field colour, a camera following a cell") {
+  Params p;
+  p.set("box", std::vector<double>{40, 16, 16});
+  p.set("threads", 1.0);
+  auto sim = std::make_shared<system::Simulation>(p);
+  int m = sim->addSpecies("membrane", 1);
+  auto cell = mesh::biconcave(300, mesh::BiconcaveShape{}, 30);
+  auto pop = std::make_shared<cells::MembranePopulation>("rbc", cell, m);
+  for (double cx : {8.0, 30.0}) {
+    std::vector<double> x, v;
+    for (const auto& r : cell.vertices()) {
+      x.insert(x.end(), {r.x() + cx, r.y() + 8, r.z() + 8});
+      v.insert(v.end(), {cx > 10 ? 1.0 : 0.0, 0, 0});  // the second cell moves
+    }
+    pop->addCell(sim->addParticles(m, x, v));
+  }
+  auto tube = std::make_shared<walls::Cylinder>(0, walls::Point{0, 8, 8}, 6.5, true);
+  render::SceneOptions o;
+  o.width = 400;
+  o.height = 200;
+  o.view = "z";
+  o.colorBy = "constant";
+  o.color = {0.1, 0.8, 0.1};
+  render::Scene withWall(sim, {pop}, {}, o, {tube});
+  withWall.frame(dir() + "/wall.png");
+  Picture wall(dir() + "/wall.png");
+  // the tube is grey where there is no cell (between the cells, off the axis), white outside it
+  const int wx = 200, wy = 100 + 15;
+  CHECK(wall.at(wx, wy, 0) < 250);
+  CHECK(std::abs(wall.at(wx, wy, 0) - wall.at(wx, wy, 2)) < 40);
+  CHECK(wall.at(2, 2, 0) == 255);
+  render::Scene noWall(sim, {pop}, {}, o);
+  noWall.frame(dir() + "/nowall.png");
+  Picture bare(dir() + "/nowall.png");
+  CHECK(bare.at(wx, wy, 0) == 255);
+  // the constant colour: green, not red, where a cell is (the first cell, left of centre)
+  int greenest = 0;
+  for (int i = 0; i < 400; i += 4)
+    greenest = std::max(greenest, bare.at(i, 100, 1) - bare.at(i, 100, 0));
+  CHECK(greenest > 80);
+
+  // a field: by speed, the moving cell red and the resting one blue
+  render::SceneOptions f = o;
+  f.colorBy = "speed";
+  render::Scene speed(sim, {pop}, {}, f);
+  speed.frame(dir() + "/speed.png");
+  Picture sp(dir() + "/speed.png");
+  int redRight = 0, blueLeft = 0;
+  for (int i = 0; i < 200; i += 2)
+    blueLeft = std::max(blueLeft, sp.at(i, 100, 2) - sp.at(i, 100, 0));
+  for (int i = 200; i < 400; i += 2)
+    redRight = std::max(redRight, sp.at(i, 100, 0) - sp.at(i, 100, 2));
+  CHECK(blueLeft > 80);
+  CHECK(redRight > 80);
+
+  // following cell 2 (index 1): it fills the centre of the picture
+  render::SceneOptions g = o;
+  g.followCell = 1;
+  render::Scene follow(sim, {pop}, {}, g);
+  follow.frame(dir() + "/follow.png");
+  Picture fp(dir() + "/follow.png");
+  CHECK(fp.at(200, 100, 1) - fp.at(200, 100, 0) > 80);
+  render::SceneOptions bad = o;
+  bad.followCell = 5;
+  CHECK_THROWS_WITH_AS(render::Scene(sim, {pop}, {}, bad), doctest::Contains("follow names cell 6"),
+                       Error);
+  bad = o;
+  bad.colorBy = "pressure";
+  CHECK_THROWS_WITH_AS(render::Scene(sim, {pop}, {}, bad), doctest::Contains("color_by"), Error);
 }

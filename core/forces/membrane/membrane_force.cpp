@@ -1,5 +1,7 @@
 #include "core/forces/membrane/membrane_force.hpp"
 
+#include <exception>
+
 #include "core/base/error.hpp"
 #include "core/base/rng.hpp"
 #include "core/system/box.hpp"
@@ -28,23 +30,39 @@ void evaluateCells(const cells::MembranePopulation& population, ForceContext& ct
   auto& p = ctx.particles;
   const auto& g = population.gatherAll(ctx.evaluation, ctx.box, p, ctx.threads);
   const int nv = population.verticesPerCell();
+  // an exception must not leave an OpenMP region (it would end the process): the first one is
+  // kept, the remaining cells are skipped, and it is thrown again after the region
+  std::exception_ptr failure;
+  bool failed = false;
 #pragma omp parallel num_threads(ctx.threads)
   {
     std::vector<Vec3> f;
 #pragma omp for schedule(dynamic, 1)
     for (int c = 0; c < cells; ++c) {
-      const Vec3* x = g.x.data() + size_t(c) * nv;
-      const uint32_t* index = g.index.data() + size_t(c) * nv;
-      f.assign(nv, Vec3::Zero());
-      cellEnergy[c] = terms(x, g.v.data() + size_t(c) * nv, c, key, ctx.dt, f.data());
-      double virial = 0;
-      for (int k = 0; k < nv; ++k) {
-        virial += (x[k] - x[0]).dot(f[k]);
-        for (int a = 0; a < 3; ++a) p.force[3 * size_t(index[k]) + a] += f[k][a];
+      bool stop;
+#pragma omp atomic read
+      stop = failed;
+      if (stop) continue;
+      try {
+        const Vec3* x = g.x.data() + size_t(c) * nv;
+        const uint32_t* index = g.index.data() + size_t(c) * nv;
+        f.assign(nv, Vec3::Zero());
+        cellEnergy[c] = terms(x, g.v.data() + size_t(c) * nv, c, key, ctx.dt, f.data());
+        double virial = 0;
+        for (int k = 0; k < nv; ++k) {
+          virial += (x[k] - x[0]).dot(f[k]);
+          for (int a = 0; a < 3; ++a) p.force[3 * size_t(index[k]) + a] += f[k][a];
+        }
+        cellVirial[c] = virial;
+      } catch (...) {
+#pragma omp critical(membrane_failure)
+        if (!failure) failure = std::current_exception();
+#pragma omp atomic write
+        failed = true;
       }
-      cellVirial[c] = virial;
     }
   }
+  if (failure) std::rethrow_exception(failure);
   for (int c = 0; c < cells; ++c) {
     ctx.energy += cellEnergy[c];
     ctx.virial += cellVirial[c];

@@ -1,7 +1,9 @@
-// Lua bindings of output: hd.write_csv, hd.versions, hd.VtuWriter.
+// Lua bindings of output: hd.write_csv, hd.versions, hd.VtuWriter, hd.Trajectory,
+// hd.read_trajectory.
 #include "bindings/handles.hpp"
 #include "bindings/lua_helpers.hpp"
 #include "core/io/csv.hpp"
+#include "core/io/trajectory.hpp"
 #include "core/io/vtu_writer.hpp"
 
 namespace hemo::lua {
@@ -13,6 +15,16 @@ struct VtuRef {
 };
 template <>
 const char* typeName<VtuRef>() { return "hemodpd.VtuWriter"; }
+
+// An HDF5 trajectory writer and the simulation it writes.
+struct TrajectoryRef {
+  std::shared_ptr<system::Simulation> sim;
+  std::shared_ptr<io::TrajectoryWriter> writer;
+};
+template <>
+const char* typeName<TrajectoryRef>() { return "hemodpd.Trajectory"; }
+template <>
+const char* typeName<io::TrajectoryFile>() { return "hemodpd.TrajectoryFile"; }
 
 namespace {
 
@@ -47,6 +59,20 @@ int writeCsv(lua_State* L) {
   return 0;
 }
 
+// The cells of keyword 'cells' (nil where absent), checked to belong to `sim`.
+std::shared_ptr<const cells::MembranePopulation> cellsField(lua_State* L, int table,
+                                                            const std::shared_ptr<system::Simulation>& sim) {
+  std::shared_ptr<const cells::MembranePopulation> membranes;
+  lua_getfield(L, table, "cells");
+  if (!lua_isnil(L, -1)) {
+    auto& c = check<CellsRef>(L, lua_gettop(L));
+    if (c->sim != sim) fail("the cells belong to another simulation");
+    membranes = c->population;
+  }
+  lua_pop(L, 1);
+  return membranes;
+}
+
 // hd.VtuWriter{ sim = sim, folder = "out/vtu", name = "fluid", species = {water} | cells = c,
 //               every = n }
 int newVtuWriter(lua_State* L) {
@@ -54,14 +80,7 @@ int newVtuWriter(lua_State* L) {
   lua_getfield(L, 1, "sim");
   auto sim = check<system::Simulation>(L, lua_gettop(L));
   lua_pop(L, 1);
-  std::shared_ptr<const cells::MembranePopulation> membranes;
-  lua_getfield(L, 1, "cells");
-  if (!lua_isnil(L, -1)) {
-    auto& c = check<CellsRef>(L, lua_gettop(L));
-    if (c->sim != sim) fail("the cells belong to another simulation");
-    membranes = c->population;
-  }
-  lua_pop(L, 1);
+  auto membranes = cellsField(L, 1, sim);
   std::vector<int> species = speciesListField(L, 1, "species", *sim);
   if (membranes && !species.empty()) fail("give either 'species' or 'cells', not both");
   Params p = toParams(L, 1, "VtuWriter", {"sim", "cells", "species"});
@@ -101,6 +120,146 @@ int vtuToString(lua_State* L) {
   return 1;
 }
 
+// hd.Trajectory{ sim = sim, path = "out/trajectory.h5", species = {...} | cells = c,
+//                fields = {"velocity", ...}, every = n }
+int newTrajectory(lua_State* L) {
+  if (!lua_istable(L, 1)) fail("expected a table of keyword arguments");
+  lua_getfield(L, 1, "sim");
+  auto sim = check<system::Simulation>(L, lua_gettop(L));
+  lua_pop(L, 1);
+  auto membranes = cellsField(L, 1, sim);
+  std::vector<int> species = speciesListField(L, 1, "species", *sim);
+  if (membranes && !species.empty()) fail("give either 'species' or 'cells', not both");
+  std::vector<std::string> fields;
+  lua_getfield(L, 1, "fields");
+  if (!lua_isnil(L, -1)) {
+    if (!lua_istable(L, -1)) fail("fields must be a table of field names, got a ", luaL_typename(L, -1));
+    for (lua_Integer k = 1; k <= luaL_len(L, -1); ++k) {
+      lua_rawgeti(L, -1, k);
+      if (lua_type(L, -1) != LUA_TSTRING) fail("fields[", k, "] must be a string");
+      fields.push_back(lua_tostring(L, -1));
+      lua_pop(L, 1);
+    }
+  } else {
+    fields = {"velocity", "species", "id"};
+  }
+  lua_pop(L, 1);
+  Params p = toParams(L, 1, "Trajectory", {"sim", "cells", "species", "fields"});
+  std::string path = p.string("path", "out/trajectory.h5");
+  long long every = p.integer("every", 0);
+  p.checkAllUsed();
+  if (every < 0) fail("every must not be negative, got ", every);
+  auto writer = std::make_shared<io::TrajectoryWriter>(path, *sim, fields, species, membranes);
+  if (every > 0) {
+    sim->addHook(system::Stage::EndOfStep, every, [writer](system::Simulation& s) { writer->write(s); });
+  }
+  push(L, std::make_shared<TrajectoryRef>(TrajectoryRef{sim, writer}));
+  return 1;
+}
+
+int trajectoryWrite(lua_State* L) {
+  auto& t = check<TrajectoryRef>(L, 1);
+  t->sim->prepare();
+  t->writer->write(*t->sim);
+  return 0;
+}
+
+int trajectoryFrames(lua_State* L) {
+  lua_pushinteger(L, check<TrajectoryRef>(L, 1)->writer->frames());
+  return 1;
+}
+
+int trajectoryPath(lua_State* L) {
+  lua_pushstring(L, check<TrajectoryRef>(L, 1)->writer->path().c_str());
+  return 1;
+}
+
+int trajectoryXdmf(lua_State* L) {
+  lua_pushstring(L, check<TrajectoryRef>(L, 1)->writer->xdmfPath().c_str());
+  return 1;
+}
+
+int trajectoryToString(lua_State* L) {
+  auto& t = check<TrajectoryRef>(L, 1);
+  lua_pushstring(L, message("Trajectory ", t->writer->path(), " (", t->writer->frames(), " frames)").c_str());
+  return 1;
+}
+
+void pushStrings(lua_State* L, const std::vector<std::string>& items) {
+  lua_createtable(L, static_cast<int>(items.size()), 0);
+  for (size_t k = 0; k < items.size(); ++k) {
+    lua_pushstring(L, items[k].c_str());
+    lua_rawseti(L, -2, static_cast<lua_Integer>(k + 1));
+  }
+}
+
+// hd.read_trajectory(path): the file, for reading frames back.
+int readTrajectory(lua_State* L) {
+  push(L, std::make_shared<io::TrajectoryFile>(checkString(L, 1, "the path (argument #1)")));
+  return 1;
+}
+
+// Frames are numbered from 1 in Lua.
+int fileFrame(lua_State* L, const io::TrajectoryFile& file) {
+  long long k = checkInteger(L, 2, "the frame number (argument #1)");
+  if (k < 1 || k > file.frames())
+    fail("frame ", k, " does not exist: the trajectory has ", file.frames(), " frames, numbered from 1");
+  return static_cast<int>(k - 1);
+}
+
+int fileFrames(lua_State* L) {
+  lua_pushinteger(L, check<io::TrajectoryFile>(L, 1)->frames());
+  return 1;
+}
+
+int fileFields(lua_State* L) {
+  pushStrings(L, check<io::TrajectoryFile>(L, 1)->fields());
+  return 1;
+}
+
+int fileSpecies(lua_State* L) {
+  pushStrings(L, check<io::TrajectoryFile>(L, 1)->speciesNames());
+  return 1;
+}
+
+int fileContent(lua_State* L) {
+  lua_pushstring(L, check<io::TrajectoryFile>(L, 1)->content().c_str());
+  return 1;
+}
+
+// file:frame(k) -> {step =, time =, count =, position = {{x, y, z}, ...}, velocity = ..., id = {...}}
+int fileReadFrame(lua_State* L) {
+  auto& file = *check<io::TrajectoryFile>(L, 1);
+  const int k = fileFrame(L, file);
+  lua_newtable(L);
+  lua_pushinteger(L, file.step(k));
+  lua_setfield(L, -2, "step");
+  lua_pushnumber(L, file.time(k));
+  lua_setfield(L, -2, "time");
+  lua_pushinteger(L, file.count(k));
+  lua_setfield(L, -2, "count");
+  for (const auto& f : file.fields()) {
+    std::vector<double> values = file.read(k, f);
+    if (values.size() == 3 * size_t(file.count(k)) && f != "species" && f != "id" && f != "cell_id") {
+      pushPoints(L, values);
+    } else {
+      lua_createtable(L, static_cast<int>(values.size()), 0);
+      for (size_t i = 0; i < values.size(); ++i) {
+        lua_pushinteger(L, static_cast<lua_Integer>(values[i]));
+        lua_rawseti(L, -2, static_cast<lua_Integer>(i + 1));
+      }
+    }
+    lua_setfield(L, -2, f.c_str());
+  }
+  return 1;
+}
+
+int fileToString(lua_State* L) {
+  auto& file = *check<io::TrajectoryFile>(L, 1);
+  lua_pushstring(L, message("TrajectoryFile (", file.content(), ", ", file.frames(), " frames)").c_str());
+  return 1;
+}
+
 int versions(lua_State* L) {
   lua_pushstring(L, (io::libraryVersions() + "\n" + LUA_RELEASE).c_str());
   return 1;
@@ -112,9 +271,21 @@ void openIo(lua_State* L) {
   static const Function vtuMethods[] = {
       {"write", wrap<vtuWrite>}, {"frames", wrap<vtuFrames>}, {"pvd", wrap<vtuPvd>}, {nullptr, nullptr}};
   defineType<VtuRef>(L, vtuMethods, wrap<vtuToString>, nullptr, "VtuWriter:");
+  static const Function trajectoryMethods[] = {{"write", wrap<trajectoryWrite>},
+                                               {"frames", wrap<trajectoryFrames>},
+                                               {"path", wrap<trajectoryPath>},
+                                               {"xdmf", wrap<trajectoryXdmf>},
+                                               {nullptr, nullptr}};
+  defineType<TrajectoryRef>(L, trajectoryMethods, wrap<trajectoryToString>, nullptr, "Trajectory:");
+  static const Function fileMethods[] = {{"frames", wrap<fileFrames>},   {"frame", wrap<fileReadFrame>},
+                                         {"fields", wrap<fileFields>},   {"species", wrap<fileSpecies>},
+                                         {"content", wrap<fileContent>}, {nullptr, nullptr}};
+  defineType<io::TrajectoryFile>(L, fileMethods, wrap<fileToString>, nullptr, "TrajectoryFile:");
   static const Function functions[] = {{"write_csv", wrap<writeCsv>},
                                        {"versions", wrap<versions>},
                                        {"VtuWriter", wrap<newVtuWriter>},
+                                       {"Trajectory", wrap<newTrajectory>},
+                                       {"read_trajectory", wrap<readTrajectory>},
                                        {nullptr, nullptr}};
   setFunctions(L, functions, "hemodpd.");
 }

@@ -2,7 +2,7 @@
 file(GLOB CORE_TEST_SOURCES CONFIGURE_DEPENDS core/test_*.cpp)
 add_executable(core_tests doctest_main.cpp ${CORE_TEST_SOURCES})
 target_include_directories(core_tests PRIVATE ${DOCTEST_INCLUDE_DIR})
-target_link_libraries(core_tests PRIVATE hemodpd_core hemodpd_io hemodpd_render ${VTK_LIBRARIES})
+target_link_libraries(core_tests PRIVATE hemodpd_core hemodpd_io hemodpd_render ${VTK_LIBRARIES} HDF5::HDF5)
 vtk_module_autoinit(TARGETS core_tests MODULES ${VTK_LIBRARIES})
 foreach(src ${CORE_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)

@@ -81,6 +81,27 @@ expect("give either 'species' or 'cells'", function() hd.VtuWriter{ sim = sim, c
 expect("unknown key 'evry'", function() hd.VtuWriter{ sim = sim, evry = 5 } end)
 print("vtu ok")
 
+-- HDF5 trajectory of the cells with its XDMF sidecar, read back frame by frame
+local traj = hd.Trajectory{ sim = sim, cells = cells, path = "out_test_cells/rbc.h5",
+                            fields = {"velocity", "cell_id"}, every = 50 }
+sim:run(100)
+assert(traj:frames() == 2, "trajectory frames " .. traj:frames())
+local xdmf = assert(io.open(traj:xdmf())):read("a")
+assert(xdmf:find("rbc.h5:/frames/000001/velocity", 1, true), xdmf)
+local file = hd.read_trajectory(traj:path())
+assert(file:frames() == 2 and file:content() == "cells", tostring(file))
+local last = file:frame(2)
+assert(last.step == sim.step and last.count == 2 * cell:vertex_count(), "frame step and count")
+local now = cells:vertices(2)
+local row = cell:vertex_count() + 17
+assert(math.abs(last.position[row][2] - now[17][2]) < 1e-12 and last.cell_id[row] == 1,
+       "trajectory rows are cell by cell, vertex by vertex")
+expect("frame 3 does not exist", function() file:frame(3) end)
+expect("unknown field 'speed'", function() hd.Trajectory{ sim = sim, path = "out_test_cells/x.h5", fields = {"speed"} } end)
+expect("fields[1] must be a string", function() hd.Trajectory{ sim = sim, fields = {5} } end)
+expect("not an HDF5 file", function() hd.read_trajectory(traj:xdmf()) end)
+print("trajectory ok")
+
 -- checkpoint and restore (contract names): a rebuilt set-up continues where the first left off
 sim:checkpoint("out_test_cells/state.h5")
 local x1 = cells:vertices(1)

@@ -10,6 +10,7 @@
 #include "bindings/lua_helpers.hpp"
 #include "core/analysis/cell_shape.hpp"
 #include "core/base/units.hpp"
+#include "core/cells/membrane_bounce.hpp"
 #include "core/cells/membrane_population.hpp"
 #include "core/cells/rbc_model.hpp"
 #include "core/forces/external/constant_force.hpp"
@@ -34,6 +35,13 @@ template <>
 const char* typeName<CellsRef>() { return "hemodpd.Cells"; }
 template <>
 const char* typeName<ForceRef>() { return "hemodpd.ConstantForce"; }
+// A bounce-back of fluid on a population's membranes.
+struct BounceRef {
+  std::shared_ptr<system::Simulation> sim;
+  std::shared_ptr<cells::MembraneBounce> bounce;
+};
+template <>
+const char* typeName<BounceRef>() { return "hemodpd.MembraneBounce"; }
 // defined in wrap_mesh.cpp
 template <>
 const char* typeName<mesh::TriangleMesh>();
@@ -412,6 +420,67 @@ int forceToString(lua_State* L) {
   return 1;
 }
 
+// the species of keyword `key` of the table at `table`, required
+int requiredSpecies(lua_State* L, int table, const char* key, const system::Simulation& sim) {
+  lua_getfield(L, table, key);
+  if (lua_isnil(L, -1)) fail("missing required key '", key, "'");
+  const int s = speciesArgument(L, lua_gettop(L), sim);
+  lua_pop(L, 1);
+  return s;
+}
+
+// cells:split_inside{from = plasma, to = cytosol} -> how many particles of `from` inside the
+// cells became `to`
+int cellsSplitInside(lua_State* L) {
+  auto& c = cellsSelf(L);
+  const int from = requiredSpecies(L, 2, "from", *c.sim), to = requiredSpecies(L, 2, "to", *c.sim);
+  Params p = toParams(L, 2, "split_inside", {"from", "to"});
+  p.checkAllUsed();
+  if (from == to) fail("split_inside: 'from' and 'to' are the same species");
+  lua_pushinteger(L, static_cast<lua_Integer>(cells::splitInside(*c.sim, *c.population, from, to)));
+  return 1;
+}
+
+// cells:bounce_back{species = {plasma, cytosol}} -> a handle with :bounces()
+int cellsBounceBack(lua_State* L) {
+  auto& c = cellsSelf(L);
+  if (!lua_istable(L, 2)) fail("expected a table of keyword arguments");
+  std::vector<int> species = speciesListField(L, 2, "species", *c.sim);
+  Params p = toParams(L, 2, "bounce_back", {"species"});
+  p.checkAllUsed();
+  if (species.empty()) fail("bounce_back: give the fluid species to keep off the membranes, species = {...}");
+  for (const auto& b : c.sim->boundaries()) {
+    auto other = std::dynamic_pointer_cast<cells::MembraneBounce>(b);
+    if (other && &other->population() == c.population.get())
+      fail("bounce_back: these cells already bounce fluid back (one bounce_back per population)");
+  }
+  auto bounce = std::make_shared<cells::MembraneBounce>(c.population, species);
+  c.sim->addBoundary(bounce);
+  push(L, std::make_shared<BounceRef>(BounceRef{c.sim, bounce}));
+  return 1;
+}
+
+int bounceCount(lua_State* L) {
+  lua_pushinteger(L, static_cast<lua_Integer>(check<BounceRef>(L, 1)->bounce->bounces()));
+  return 1;
+}
+
+int bounceToString(lua_State* L) {
+  auto& b = check<BounceRef>(L, 1);
+  lua_pushstring(L, message("MembraneBounce on '", b->bounce->population().name(), "': ", b->bounce->bounces(),
+                            " bounces").c_str());
+  return 1;
+}
+
+// cells:inside(cell, {x, y, z}) -> whether the point (any periodic image) is inside the cell
+int cellsInside(lua_State* L) {
+  auto& c = cellsSelf(L);
+  const int cell = cellArg(L, 2, c);
+  const auto x = toVector3(L, 3, "the point");
+  lua_pushboolean(L, cells::insideCell(*c.sim, *c.population, cell, x.data()));
+  return 1;
+}
+
 int cellsToString(lua_State* L) {
   auto& c = cellsSelf(L);
   lua_pushstring(L, message("Cells '", c.population->name(), "': ", c.population->cellCount(), " of ",
@@ -436,10 +505,15 @@ void openCells(lua_State* L) {
                                           {"gyration", wrap<cellsGyration>},
                                           {"shape_deviation", wrap<cellsShapeDeviation>},
                                           {"apply_force", wrap<cellsApplyForceImpl>},
+                                          {"split_inside", wrap<cellsSplitInside>},
+                                          {"bounce_back", wrap<cellsBounceBack>},
+                                          {"inside", wrap<cellsInside>},
                                           {nullptr, nullptr}};
   defineType<CellsRef>(L, cellsMethods, wrap<cellsToString>, nullptr, "Cells:");
   static const Function forceMethods[] = {{"set", wrap<forceSet>}, {nullptr, nullptr}};
   defineType<ForceRef>(L, forceMethods, wrap<forceToString>, nullptr, "ConstantForce:");
+  static const Function bounceMethods[] = {{"bounces", wrap<bounceCount>}, {nullptr, nullptr}};
+  defineType<BounceRef>(L, bounceMethods, wrap<bounceToString>, nullptr, "MembraneBounce:");
   static const Function functions[] = {
       {"Units", wrap<newUnits>}, {"rbc_parameters", wrap<rbcParameters>}, {nullptr, nullptr}};
   setFunctions(L, functions, "hemodpd.");

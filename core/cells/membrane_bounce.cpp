@@ -1,0 +1,329 @@
+#include "core/cells/membrane_bounce.hpp"
+
+#include <algorithm>
+#include <cmath>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "core/base/error.hpp"
+#include "core/cells/membrane_population.hpp"
+#include "core/mesh/inside.hpp"
+#include "core/system/simulation.hpp"
+
+namespace hemo::cells {
+
+namespace {
+
+// f(t) = c0 + c1 t + c2 t^2 + c3 t^3
+double cubic(const double c[4], double t) { return c[0] + t * (c[1] + t * (c[2] + t * c[3])); }
+
+// Barycentric weights of p in triangle (a, b, c) (p projected on its plane).
+void barycentric(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& p, double& wa, double& wb, double& wc) {
+  const Vec3 e0 = b - a, e1 = c - a, e2 = p - a;
+  const double d00 = e0.dot(e0), d01 = e0.dot(e1), d11 = e1.dot(e1), d20 = e2.dot(e0), d21 = e2.dot(e1);
+  const double denominator = d00 * d11 - d01 * d01;
+  wb = (d11 * d20 - d01 * d21) / denominator;
+  wc = (d00 * d21 - d01 * d20) / denominator;
+  wa = 1 - wb - wc;
+}
+
+// How far off the surface a bounced particle is put, on the side it came from.
+constexpr double kOffset = 1e-7;
+
+}  // namespace
+
+bool sweptTriangleHit(const double* p0_, const double* dp_, const double* a0_, const double* da_, const double* b0_,
+                      const double* db_, const double* c0_, const double* dc_, SweptHit& hit) {
+  const Vec3 p0(p0_), dp(dp_), a0(a0_), da(da_), b0(b0_), db(db_), c0(c0_), dc(dc_);
+  // edges and the particle relative to vertex a, each linear in t
+  const Vec3 e1 = b0 - a0, de1 = db - da, e2 = c0 - a0, de2 = dc - da, r = p0 - a0, dr = dp - da;
+  // (e1 x e2)(t) = n0 + n1 t + n2 t^2, and f(t) = (e1 x e2) . r: six times the signed volume
+  const Vec3 n0 = e1.cross(e2), n1 = e1.cross(de2) + de1.cross(e2), n2 = de1.cross(de2);
+  const double c[4] = {n0.dot(r), n1.dot(r) + n0.dot(dr), n2.dot(r) + n1.dot(dr), n2.dot(dr)};
+  if (c[0] == 0) return false;  // on the plane at the start: the side is unknown, leave it
+  // the end points of the monotone pieces: 0, the extrema of f inside (0, 1), 1
+  double knots[4] = {0, 0, 0, 1};
+  int count = 1;
+  const double qa = 3 * c[3], qb = 2 * c[2], qc = c[1];
+  if (std::abs(qa) > 1e-300) {
+    const double disc = qb * qb - 4 * qa * qc;
+    if (disc > 0) {
+      const double s = std::sqrt(disc);
+      double t1 = (-qb - s) / (2 * qa), t2 = (-qb + s) / (2 * qa);
+      if (t1 > t2) std::swap(t1, t2);
+      if (t1 > 0 && t1 < 1) knots[count++] = t1;
+      if (t2 > 0 && t2 < 1) knots[count++] = t2;
+    }
+  } else if (std::abs(qb) > 1e-300) {
+    const double t1 = -qc / qb;
+    if (t1 > 0 && t1 < 1) knots[count++] = t1;
+  }
+  knots[count++] = 1;
+  double left = knots[0], fl = c[0];
+  for (int k = 1; k < count; ++k) {
+    const double right = knots[k], fr = cubic(c, right);
+    if ((fl > 0) != (fr > 0)) {
+      // a crossing of the plane in (left, right]: bisection to the last point on the start side
+      double lo = left, hi = right;
+      for (int it = 0; it < 52 && hi - lo > 1e-15; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        ((cubic(c, mid) > 0) == (c[0] > 0) ? lo : hi) = mid;
+      }
+      const double t = hi;
+      const Vec3 a = a0 + t * da, b = b0 + t * db, cc = c0 + t * dc, p = p0 + t * dp;
+      double wa, wb, wc;
+      barycentric(a, b, cc, p, wa, wb, wc);
+      const double tolerance = -1e-9;  // shared edges are hit by one of their triangles at least
+      if (wa >= tolerance && wb >= tolerance && wc >= tolerance) {
+        hit = {t, wa, wb, wc};
+        return true;
+      }
+    }
+    left = right;
+    fl = fr;
+  }
+  return false;
+}
+
+MembraneBounce::MembraneBounce(std::shared_ptr<const MembranePopulation> population, std::vector<int> species)
+    : population_(std::move(population)), species_(std::move(species)) {
+  if (!population_) fail("membrane bounce-back: no cell population");
+  if (species_.empty()) fail("membrane bounce-back: no species to bounce");
+  for (int s : species_)
+    if (s == population_->species())
+      fail("membrane bounce-back: the membrane's own species cannot be bounced on it");
+  // bins of about two edge lengths: a few triangles each
+  const auto stats = population_->mesh().edgeLengths();
+  binSize_ = std::max(2 * stats.mean, 1e-6);
+}
+
+void MembraneBounce::afterRebuild(system::Simulation& sim) {
+  const auto& p = sim.particles();
+  const auto& box = sim.box();
+  const int cells = population_->cellCount();
+  candidates_.assign(cells, {});
+  if (cells == 0) return;
+  const double margin = sim.skin() + 2 * sim.maxDisplacement();
+  std::vector<Vec3> x;
+  std::vector<uint32_t> index;
+  std::vector<bool> bounced(sim.speciesCount(), false);
+  for (int s : species_) bounced.at(s) = true;
+  for (int c = 0; c < cells; ++c) {
+    population_->gather(c, box, p, x, nullptr, index);
+    Vec3 lo = x[0], hi = x[0];
+    for (const auto& v : x) {
+      lo = lo.cwiseMin(v);
+      hi = hi.cwiseMax(v);
+    }
+    const Vec3 centre = 0.5 * (lo + hi), half = 0.5 * (hi - lo) + Vec3::Constant(margin);
+    auto& list = candidates_[c];
+    for (size_t i = 0; i < p.size(); ++i) {
+      if (!bounced[p.species[i]]) continue;
+      bool near = true;
+      for (int a = 0; a < 3 && near; ++a)
+        near = std::abs(box.minimumImage(a, p.pos[3 * i + a] - centre[a])) <= half[a];
+      if (near) list.push_back(static_cast<uint32_t>(i));
+    }
+  }
+}
+
+void MembraneBounce::afterDrift(system::Simulation& sim, Drift& drift) {
+  auto& p = sim.particles();
+  const auto& box = sim.box();
+  const auto& triangles = population_->mesh().triangles();
+  const int cells = std::min<int>(population_->cellCount(), static_cast<int>(candidates_.size()));
+  const double dt = drift.dt;
+  double* vh = drift.velocityHalf;
+  double* vp = drift.velocityPredicted;
+  struct Meeting {
+    uint32_t particle;
+    int cell, triangle;
+    SweptHit hit;
+  };
+  std::vector<Meeting> meetings;
+  std::vector<std::vector<Vec3>> newX(cells), oldX(cells);
+  std::vector<std::vector<uint32_t>> vertexIndex(cells);
+  for (int c = 0; c < cells; ++c) {
+    if (candidates_[c].empty()) continue;
+    auto& xn = newX[c];
+    auto& xo = oldX[c];
+    auto& index = vertexIndex[c];
+    population_->gather(c, box, p, xn, nullptr, index);
+    xo.resize(xn.size());
+    for (size_t k = 0; k < xn.size(); ++k)
+      for (int a = 0; a < 3; ++a) xo[k][a] = xn[k][a] - dt * vh[3 * size_t(index[k]) + a];
+    // triangles binned by the box they sweep during the step
+    Vec3 lo = xn[0].cwiseMin(xo[0]), hi = xn[0].cwiseMax(xo[0]);
+    for (size_t k = 0; k < xn.size(); ++k) {
+      lo = lo.cwiseMin(xn[k]).cwiseMin(xo[k]);
+      hi = hi.cwiseMax(xn[k]).cwiseMax(xo[k]);
+    }
+    int dims[3];
+    for (int a = 0; a < 3; ++a) dims[a] = std::clamp(int((hi[a] - lo[a]) / binSize_) + 1, 1, 128);
+    auto binOf = [&](int a, double v) {
+      return std::clamp(int((v - lo[a]) / (hi[a] - lo[a] + 1e-300) * dims[a]), 0, dims[a] - 1);
+    };
+    const size_t bins = size_t(dims[0]) * dims[1] * dims[2];
+    std::vector<int> start(bins + 1, 0), members;
+    std::vector<std::array<int, 6>> range(triangles.size());
+    for (size_t t = 0; t < triangles.size(); ++t) {
+      Vec3 tl = xo[triangles[t][0]], th = tl;
+      for (int v = 0; v < 3; ++v) {
+        tl = tl.cwiseMin(xo[triangles[t][v]]).cwiseMin(xn[triangles[t][v]]);
+        th = th.cwiseMax(xo[triangles[t][v]]).cwiseMax(xn[triangles[t][v]]);
+      }
+      for (int a = 0; a < 3; ++a) {
+        range[t][a] = binOf(a, tl[a]);
+        range[t][3 + a] = binOf(a, th[a]);
+      }
+      for (int i = range[t][0]; i <= range[t][3]; ++i)
+        for (int j = range[t][1]; j <= range[t][4]; ++j)
+          for (int k = range[t][2]; k <= range[t][5]; ++k) ++start[(size_t(i) * dims[1] + j) * dims[2] + k + 1];
+    }
+    for (size_t b = 0; b < bins; ++b) start[b + 1] += start[b];
+    members.resize(start[bins]);
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (size_t t = 0; t < triangles.size(); ++t)
+      for (int i = range[t][0]; i <= range[t][3]; ++i)
+        for (int j = range[t][1]; j <= range[t][4]; ++j)
+          for (int k = range[t][2]; k <= range[t][5]; ++k)
+            members[fill[(size_t(i) * dims[1] + j) * dims[2] + k]++] = static_cast<int>(t);
+    const auto& list = candidates_[c];
+    const Vec3 origin = xn[0];
+    const int threads = list.size() > 2048 ? sim.threads() : 1;
+    std::vector<std::vector<Meeting>> found(threads);
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (size_t q = 0; q < list.size(); ++q) {
+      const uint32_t i = list[q];
+      // the particle's path in the frame of the gathered cell
+      Vec3 pn, dp;
+      for (int a = 0; a < 3; ++a) {
+        pn[a] = origin[a] + box.minimumImage(a, p.pos[3 * size_t(i) + a] - origin[a]);
+        dp[a] = dt * vh[3 * size_t(i) + a];
+      }
+      const Vec3 po = pn - dp;
+      const Vec3 pl = po.cwiseMin(pn), ph = po.cwiseMax(pn);
+      if ((pl.array() > hi.array()).any() || (ph.array() < lo.array()).any()) continue;
+      int b0[3], b1[3];
+      for (int a = 0; a < 3; ++a) {
+        b0[a] = binOf(a, pl[a]);
+        b1[a] = binOf(a, ph[a]);
+      }
+      Meeting best{i, c, -1, {2, 0, 0, 0}};
+      for (int bi = b0[0]; bi <= b1[0]; ++bi)
+        for (int bj = b0[1]; bj <= b1[1]; ++bj)
+          for (int bk = b0[2]; bk <= b1[2]; ++bk) {
+            const size_t b = (size_t(bi) * dims[1] + bj) * dims[2] + bk;
+            for (int m = start[b]; m < start[b + 1]; ++m) {
+              const int t = members[m];
+              const auto& tri = triangles[t];
+              const Vec3 da = xn[tri[0]] - xo[tri[0]], db = xn[tri[1]] - xo[tri[1]], dc = xn[tri[2]] - xo[tri[2]];
+              SweptHit hit;
+              if (sweptTriangleHit(po.data(), dp.data(), xo[tri[0]].data(), da.data(), xo[tri[1]].data(), db.data(),
+                                   xo[tri[2]].data(), dc.data(), hit) &&
+                  hit.t < best.hit.t)
+                best = {i, c, t, hit};
+            }
+          }
+      if (best.triangle >= 0) {
+#ifdef _OPENMP
+        found[omp_get_thread_num()].push_back(best);
+#else
+        found[0].push_back(best);
+#endif
+      }
+    }
+    for (auto& f : found) meetings.insert(meetings.end(), f.begin(), f.end());
+  }
+  if (meetings.empty()) return;
+  // the earliest meeting of each particle, applied in a fixed order (any thread count)
+  std::sort(meetings.begin(), meetings.end(), [](const Meeting& a, const Meeting& b) {
+    return a.particle != b.particle ? a.particle < b.particle : a.hit.t < b.hit.t;
+  });
+  const double vertexMass = sim.species(population_->species()).mass;
+  uint32_t last = UINT32_MAX;
+  for (const Meeting& m : meetings) {
+    if (m.particle == last) continue;  // a later meeting of a particle already bounced
+    last = m.particle;
+    const auto& tri = triangles[m.triangle];
+    const auto& xn = newX[m.cell];
+    const auto& xo = oldX[m.cell];
+    const double w[3] = {m.hit.wa, m.hit.wb, m.hit.wc};
+    const size_t i = m.particle;
+    const double mass = sim.species(p.species[i]).mass;
+    // the triangle's velocity where they met, and the side the particle came from
+    Vec3 U = Vec3::Zero();
+    for (int v = 0; v < 3; ++v) U += w[v] * (xn[tri[v]] - xo[tri[v]]) / dt;
+    Vec3 pn;
+    for (int a = 0; a < 3; ++a) pn[a] = xn[0][a] + box.minimumImage(a, p.pos[3 * i + a] - xn[0][a]);
+    const Vec3 po = pn - dt * Vec3(vh[3 * i], vh[3 * i + 1], vh[3 * i + 2]);
+    const Vec3 normalOld = (xo[tri[1]] - xo[tri[0]]).cross(xo[tri[2]] - xo[tri[0]]);
+    const double side = normalOld.dot(po - xo[tri[0]]) > 0 ? 1 : -1;
+    // the end of the step: on the triangle where it is then (weights kept a little inside it),
+    // a hair off its surface on the particle's side
+    double wc[3], total = 0;
+    for (int v = 0; v < 3; ++v) total += (wc[v] = std::max(w[v], 1e-6));
+    Vec3 onTriangle = Vec3::Zero();
+    for (int v = 0; v < 3; ++v) onTriangle += (wc[v] / total) * xn[tri[v]];
+    const Vec3 normalNew = (xn[tri[1]] - xn[tri[0]]).cross(xn[tri[2]] - xn[tri[0]]).normalized();
+    const Vec3 end = onTriangle + side * kOffset * normalNew;
+    for (int a = 0; a < 3; ++a) {
+      const size_t k = 3 * i + a;
+      const double vNew = 2 * U[a] - vh[k];
+      const double impulse = mass * (vh[k] - vNew);  // the momentum the particle gives up
+      p.pos[k] += end[a] - pn[a];
+      vh[k] = vNew;
+      if (vp) vp[k] = 2 * U[a] - vp[k];
+      for (int v = 0; v < 3; ++v) {
+        const size_t kv = 3 * size_t(vertexIndex[m.cell][tri[v]]) + a;
+        vh[kv] += w[v] * impulse / vertexMass;
+        if (vp) vp[kv] += w[v] * impulse / vertexMass;
+      }
+    }
+    drift.moved.push_back(static_cast<uint32_t>(i));
+    ++bounces_;
+  }
+}
+
+bool insideCell(const system::Simulation& sim, const MembranePopulation& population, int cell, const double* x) {
+  std::vector<Vec3> v;
+  std::vector<uint32_t> index;
+  population.gather(cell, sim.box(), sim.particles(), v, nullptr, index);
+  Vec3 q;
+  for (int a = 0; a < 3; ++a) q[a] = v[0][a] + sim.box().minimumImage(a, x[a] - v[0][a]);
+  return mesh::InsideTest(v, population.mesh().triangles()).inside(q);
+}
+
+size_t splitInside(system::Simulation& sim, const MembranePopulation& population, int from, int to) {
+  if (from < 0 || from >= sim.speciesCount() || to < 0 || to >= sim.speciesCount())
+    fail("split inside cells: no such species");
+  if (from == population.species() || to == population.species())
+    fail("split inside cells: the membrane's own species cannot be split");
+  auto& p = sim.particles();
+  std::vector<Vec3> v;
+  std::vector<uint32_t> index;
+  size_t moved = 0;
+  for (int c = 0; c < population.cellCount(); ++c) {
+    population.gather(c, sim.box(), p, v, nullptr, index);
+    const mesh::InsideTest test(v, population.mesh().triangles());
+    const Vec3 origin = v[0];
+    std::vector<char> inside(p.size(), 0);
+#pragma omp parallel for schedule(dynamic, 256) num_threads(sim.threads())
+    for (size_t i = 0; i < p.size(); ++i) {
+      if (p.species[i] != from) continue;
+      Vec3 q;
+      for (int a = 0; a < 3; ++a) q[a] = origin[a] + sim.box().minimumImage(a, p.pos[3 * i + a] - origin[a]);
+      inside[i] = test.inside(q);
+    }
+    for (size_t i = 0; i < p.size(); ++i)
+      if (inside[i]) {
+        p.species[i] = static_cast<uint8_t>(to);
+        ++moved;
+      }
+  }
+  sim.invalidate();
+  return moved;
+}
+
+}  // namespace hemo::cells

@@ -1,0 +1,65 @@
+#pragma once
+// Fluid kept on its side of the membranes (section 2.2 of the chapter): bounce-back of fluid
+// particles on the moving triangles of a cell population, and the split of a filled box into the
+// fluid inside the cells and the fluid outside.
+//
+// During a step a particle moves on a straight line, x(t) = x0 + t (x1 - x0), and so does each
+// vertex; a particle meets a triangle when the tetrahedron of the particle and the triangle's
+// three vertices loses its volume - a cubic in t - at a point inside the triangle. The earliest
+// such meeting reflects the particle relative to the triangle's local velocity U (interpolated
+// from its vertices): v' = 2 U - v (no slip), and puts it on the triangle where it is at the end
+// of the step, a hair off the surface on the side it came from. The momentum the particle loses,
+// m (v - v'), goes to the triangle's three vertices by the same interpolation weights, so total
+// momentum is conserved to round-off.
+//
+// Candidates: the particles of the bounced species within the cell's bounding box plus
+// skin + 2 max_displacement are listed at every neighbour-list rebuild (between rebuilds neither
+// they nor the vertices move further than that); each step the triangles are binned on a grid
+// over the space they sweep, and a candidate tests only the triangles of the bins its path
+// touches.
+#include <memory>
+#include <vector>
+
+#include "core/system/boundary.hpp"
+
+namespace hemo::cells {
+
+class MembranePopulation;
+
+class MembraneBounce : public system::Boundary {
+ public:
+  MembraneBounce(std::shared_ptr<const MembranePopulation> population, std::vector<int> species);
+  void afterDrift(system::Simulation& sim, Drift& drift) override;
+  void afterRebuild(system::Simulation& sim) override;
+  bool excludes(int, const double*) const override { return false; }
+
+  long long bounces() const { return bounces_; }
+  const std::vector<int>& species() const { return species_; }
+  const MembranePopulation& population() const { return *population_; }
+
+ private:
+  std::shared_ptr<const MembranePopulation> population_;
+  std::vector<int> species_;
+  std::vector<std::vector<uint32_t>> candidates_;  // per cell, particle indices
+  double binSize_;
+  long long bounces_ = 0;
+};
+
+// The particles of species `from` inside any cell of the population become species `to`;
+// returns how many did. Cells must be closed meshes smaller than half the box.
+size_t splitInside(system::Simulation& sim, const MembranePopulation& population, int from, int to);
+// Whether point x (any periodic image) lies inside cell `cell`.
+bool insideCell(const system::Simulation& sim, const MembranePopulation& population, int cell,
+                const double* x);
+
+// The earliest meeting of a moving point with a moving triangle during one step (exposed for
+// tests): point p0 + t dp, vertices a0 + t da, b0 + t db, c0 + t dc, t in [0, 1]. Returns false
+// when they do not meet; otherwise t and the barycentric weights (wa, wb, wc) of the meeting
+// point in the triangle.
+struct SweptHit {
+  double t, wa, wb, wc;
+};
+bool sweptTriangleHit(const double* p0, const double* dp, const double* a0, const double* da, const double* b0,
+                      const double* db, const double* c0, const double* dc, SweptHit& hit);
+
+}  // namespace hemo::cells

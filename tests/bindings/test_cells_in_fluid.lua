@@ -1,0 +1,52 @@
+-- Cells in fluid from Lua: the inner fluid split off, bounce-back on the membranes, and the
+-- inside test; and their errors.
+local hd = require "hemodpd"
+
+local units = hd.Units{ length_um = 1, model_length = 1, temperature = 310, model_kBT = 0.0945, time = 1e-2 }
+local cell = hd.mesh.biconcave{ vertices = 300, relax = 100 }
+local params = hd.rbc_parameters{ units = units, mesh = cell }
+local sim = hd.Simulation{ box = { 14, 14, 14 }, dt = 0.002, threads = 2, seed = 4 }
+local plasma = sim:add_species{ name = "plasma" }
+local cytosol = sim:add_species{ name = "cytosol" }
+local membrane = sim:add_species{ name = "membrane" }
+local cells = sim:add_cells{ name = "rbc", mesh = cell, species = membrane, parameters = params,
+                             centers = { { 7, 7, 7 } } }
+sim:fill{ species = plasma, density = 3, kBT = 0.0945 }
+local moved = cells:split_inside{ from = plasma, to = cytosol }
+-- about density x volume of the cell (Poisson noise about 17)
+assert(math.abs(moved - 3 * cell:volume()) < 60, "inside: " .. moved .. " for volume " .. cell:volume())
+assert(sim:count(cytosol) == moved)
+-- eq. (1): the disc is 2 x 0.405 thick at its centre and 2 x 1.26 thick 2.5 from it
+assert(cells:inside(1, { 7, 7, 7.3 }) and not cells:inside(1, { 7, 7, 7.5 }), "the dimple")
+assert(cells:inside(1, { 9.5, 7, 8.15 }) and not cells:inside(1, { 9.5, 7, 8.35 }), "the rim")
+assert(cells:inside(1, { 9.5 - 14, 7, 8.15 + 14 }), "any periodic image")
+
+local fluid = { a = 4, gamma = 30, kBT = 0.0945, rc = 1.5, k = 0.25 }
+for _, a in ipairs{ plasma, cytosol } do
+  for _, b in ipairs{ plasma, cytosol } do sim:add_interaction("dpd", a, b, fluid) end
+  sim:add_interaction("dpd", a, membrane, { a = 0, gamma = 20, kBT = 0.0945, rc = 1.5, k = 0.25 })
+end
+local bounce = cells:bounce_back{ species = { plasma, cytosol } }
+sim:set_body_force(plasma, { 0.01, 0, 0 })
+sim:run(500)
+assert(bounce:bounces() > 0, tostring(bounce))
+-- no particle changed side
+local wrong = 0
+for _, x in ipairs(sim:positions(cytosol)) do if not cells:inside(1, x) then wrong = wrong + 1 end end
+for _, x in ipairs(sim:positions(plasma)) do if cells:inside(1, x) then wrong = wrong + 1 end end
+assert(wrong == 0, wrong .. " particles on the wrong side")
+assert(sim:count(cytosol) == moved)
+
+local function expect(pattern, f)
+  local ok, err = pcall(f)
+  assert(not ok, "expected an error for " .. pattern)
+  assert(tostring(err):find(pattern, 1, true), "expected '" .. pattern .. "' in: " .. tostring(err))
+end
+expect("one bounce_back per population", function() cells:bounce_back{ species = { plasma } } end)
+expect("missing required key 'to'", function() cells:split_inside{ from = plasma } end)
+expect("the same species", function() cells:split_inside{ from = plasma, to = plasma } end)
+expect("membrane's own species", function() cells:split_inside{ from = membrane, to = plasma } end)
+expect("give the fluid species", function() cells:bounce_back{} end)
+expect("unknown key 'speces'", function() cells:bounce_back{ species = { plasma }, speces = 1 } end)
+expect("no cell 2", function() cells:inside(2, { 1, 1, 1 }) end)
+print("cells in fluid ok")

@@ -1,0 +1,218 @@
+// Fluid on its side of the membranes: the inside test next to vertices and edges, the split of
+// a filled box against a sphere, a moving point meeting a moving triangle by hand, one bounce
+// with its momentum, and a deforming cell in a hot fluid that no particle crosses in a long run
+// with total momentum conserved to round-off.
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "core/base/error.hpp"
+#include "core/cells/membrane_bounce.hpp"
+#include "core/cells/membrane_population.hpp"
+#include "core/forces/membrane/area_volume_constraint.hpp"
+#include "core/forces/membrane/kantor_bending.hpp"
+#include "core/forces/membrane/wlc_pow_spring.hpp"
+#include "core/mesh/generators.hpp"
+#include "core/mesh/inside.hpp"
+#include "core/system/simulation.hpp"
+
+using namespace hemo;
+using mesh::Vec3;
+
+TEST_CASE("the winding number tells inside from outside, also next to vertices and edges") {
+  const auto sphere = mesh::icosphere(2, 1.0);
+  const auto& x = sphere.vertices();
+  const auto& t = sphere.triangles();
+  CHECK(mesh::windingNumber(x, t, Vec3(0, 0, 0)) == doctest::Approx(1).epsilon(1e-12));
+  CHECK(mesh::windingNumber(x, t, Vec3(3, 0.2, 0)) == doctest::Approx(0).scale(1).epsilon(1e-12));
+  mesh::InsideTest test(x, t);
+  for (size_t v = 0; v < x.size(); v += 7) {
+    // a vertex of the unit icosphere is at radius 1: its normal there is radial
+    CHECK(test.inside(x[v] * (1 - 1e-9)));
+    CHECK_FALSE(test.inside(x[v] * (1 + 1e-9)));
+  }
+  for (const auto& e : sphere.edges()) {
+    const Vec3 mid = 0.5 * (x[e.a] + x[e.b]);  // on the edge, inside the unit sphere
+    CHECK(test.inside(mid * (1 - 1e-9)));
+    CHECK_FALSE(test.inside(mid * (1 + 1e-9)));
+  }
+}
+
+TEST_CASE("a moving point meets a moving triangle where and when computed by hand") {
+  const double a0[3] = {0, 0, 0}, b0[3] = {1, 0, 0}, c0[3] = {0, 1, 0}, still[3] = {0, 0, 0};
+  cells::SweptHit hit;
+  // straight down through a resting triangle: z = 1 - 2t meets z = 0 at t = 1/2
+  const double p0[3] = {0.2, 0.3, 1}, down[3] = {0, 0, -2};
+  REQUIRE(cells::sweptTriangleHit(p0, down, a0, still, b0, still, c0, still, hit));
+  CHECK(hit.t == doctest::Approx(0.5).epsilon(1e-12));
+  CHECK(hit.wb == doctest::Approx(0.2).epsilon(1e-9));
+  CHECK(hit.wc == doctest::Approx(0.3).epsilon(1e-9));
+  CHECK(hit.wa == doctest::Approx(0.5).epsilon(1e-9));
+  // beside the triangle: no meeting
+  const double beside[3] = {0.8, 0.8, 1};
+  CHECK_FALSE(cells::sweptTriangleHit(beside, down, a0, still, b0, still, c0, still, hit));
+  // not far enough: z = 1 - 0.5 t never reaches 0
+  const double slow[3] = {0, 0, -0.5};
+  CHECK_FALSE(cells::sweptTriangleHit(p0, slow, a0, still, b0, still, c0, still, hit));
+  // a resting point met by a rising triangle: z = -1 + 4t reaches 0.5 at t = 3/8
+  const double p1[3] = {0.25, 0.25, 0.5}, rise[3] = {0, 0, 4};
+  const double a1[3] = {0, 0, -1}, b1[3] = {1, 0, -1}, c1[3] = {0, 1, -1};
+  REQUIRE(cells::sweptTriangleHit(p1, still, a1, rise, b1, rise, c1, rise, hit));
+  CHECK(hit.t == doctest::Approx(0.375).epsilon(1e-12));
+  // a tilting triangle: vertex c rises from z = -1 to z = 1 while a and b stay; the resting
+  // point (0, 0.5, 0.2) is on its plane when z_c(t) / 2 = 0.2, i.e. -1 + 2t = 0.4, t = 0.7
+  const double p2[3] = {0, 0.5, 0.2}, c2[3] = {0, 1, -1}, tilt[3] = {0, 0, 2};
+  REQUIRE(cells::sweptTriangleHit(p2, still, a0, still, b0, still, c2, tilt, hit));
+  CHECK(hit.t == doctest::Approx(0.7).epsilon(1e-9));
+}
+
+namespace {
+struct CellInFluid {
+  std::unique_ptr<system::Simulation> sim;
+  std::shared_ptr<cells::MembranePopulation> pop;
+  std::shared_ptr<cells::MembraneBounce> bounce;
+  int outer = 0, inner = 0, membrane = 0;
+};
+
+// a soft spherical cell of radius 2.5 in a box of fluid at kBT = 1, inner fluid split off
+CellInFluid cellInFluid(int threads, double lambda = 0.5) {
+  Params p;
+  p.set("box", std::vector<double>{10, 10, 10});
+  p.set("dt", 0.005);
+  p.set("seed", 17.0);
+  p.set("threads", double(threads));
+  p.set("lambda", lambda);
+  CellInFluid s;
+  s.sim = std::make_unique<system::Simulation>(p);
+  s.outer = s.sim->addSpecies("plasma", 1);
+  s.inner = s.sim->addSpecies("cytosol", 1);
+  s.membrane = s.sim->addSpecies("membrane", 1);
+  auto sphere = mesh::icosphere(3, 2.5);  // 642 vertices
+  s.pop = std::make_shared<cells::MembranePopulation>("cell", sphere, s.membrane);
+  std::vector<double> x, v;
+  for (const auto& r : sphere.vertices()) {
+    x.insert(x.end(), {r.x() + 5, r.y() + 5, r.z() + 5});
+    v.insert(v.end(), {0, 0, 0});
+  }
+  s.pop->addCell(s.sim->addParticles(s.membrane, x, v));
+  s.sim->addPopulation(s.pop);
+  Params fill;
+  fill.set("density", 3.0);
+  fill.set("kBT", 1.0);
+  s.sim->fill(s.outer, fill);
+  cells::splitInside(*s.sim, *s.pop, s.outer, s.inner);
+  const auto fluid = forces::DpdCoefficients::make(25, 4.5, 1.0, 1.0, 1.0);
+  for (int a : {s.outer, s.inner})
+    for (int b : {s.outer, s.inner}) s.sim->dpd().set(a, b, fluid);
+  for (int a : {s.outer, s.inner}) s.sim->dpd().set(a, s.membrane, forces::DpdCoefficients::make(0, 10, 1.0, 1.0, 1.0));
+  // soft: the cell wobbles visibly in the hot fluid
+  s.sim->addForce(std::make_unique<forces::WlcPowSpring>(s.pop, forces::WlcPowParameters{1.0, 20, 1 / 2.2, 2}));
+  s.sim->addForce(std::make_unique<forces::KantorBending>(s.pop, 5.0, 0, true));
+  s.sim->addForce(std::make_unique<forces::AreaVolumeConstraint>(s.pop, 50, 500, 500));
+  s.bounce = std::make_shared<cells::MembraneBounce>(s.pop, std::vector<int>{s.outer, s.inner});
+  s.sim->addBoundary(s.bounce);
+  return s;
+}
+
+// particles of `species` on the wrong side of the cell
+long wrongSide(const CellInFluid& s, int species, bool shouldBeInside) {
+  const auto& p = s.sim->particles();
+  long wrong = 0;
+  for (size_t i = 0; i < p.size(); ++i)
+    if (p.species[i] == species && cells::insideCell(*s.sim, *s.pop, 0, &p.pos[3 * i]) != shouldBeInside) ++wrong;
+  return wrong;
+}
+}  // namespace
+
+TEST_CASE("splitting a filled box: the fluid inside the sphere becomes the inner species") {
+  auto s = cellInFluid(2);
+  const auto& p = s.sim->particles();
+  const double inscribed = 2.5 * std::cos(0.2);  // the icosphere's faces lie between this and 2.5
+  long inner = 0, checked = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    if (p.species[i] == s.membrane) continue;
+    const double r = (Vec3(p.pos[3 * i], p.pos[3 * i + 1], p.pos[3 * i + 2]) - Vec3(5, 5, 5)).norm();
+    if (p.species[i] == s.inner) ++inner;
+    if (r < inscribed) {
+      CHECK(p.species[i] == s.inner);
+      ++checked;
+    }
+    if (r > 2.5) {
+      CHECK(p.species[i] == s.outer);
+      ++checked;
+    }
+  }
+  CHECK(checked > 2500);
+  // about density x volume: 3 x 4/3 pi 2.5^3 = 196 less the flat faces, Poisson noise +- 14
+  CHECK(std::abs(inner - 3 * s.pop->mesh().volume()) < 3 * std::sqrt(3 * s.pop->mesh().volume()));
+  CHECK_THROWS_AS(cells::splitInside(*s.sim, *s.pop, s.membrane, s.inner), Error);
+}
+
+TEST_CASE("one particle bounces off a moving cell: reversed relative to it, momentum conserved") {
+  Params p;
+  p.set("box", std::vector<double>{12, 12, 12});
+  p.set("dt", 0.01);
+  p.set("threads", 1.0);
+  system::Simulation sim(p);
+  const int fluid = sim.addSpecies("fluid", 1), membrane = sim.addSpecies("membrane", 2);
+  auto sphere = mesh::icosphere(2, 2.0);
+  auto pop = std::make_shared<cells::MembranePopulation>("cell", sphere, membrane);
+  std::vector<double> x, v;
+  for (const auto& r : sphere.vertices()) {
+    x.insert(x.end(), {r.x() + 6, r.y() + 6, r.z() + 6});
+    v.insert(v.end(), {0.5, 0, 0});  // the cell moves along +x at 0.5
+  }
+  pop->addCell(sim.addParticles(membrane, x, v));
+  sim.addPopulation(pop);
+  // a particle just outside the cell's -x side flying at it: the faces there lie between radius
+  // 2 cos(0.2) = 1.96 and 2, so the path from x = 3.97 to 4.07 crosses them
+  sim.addParticles(fluid, {6 - 2.0 - 0.03, 6, 6}, {10, 0, 0});
+  sim.addBoundary(std::make_shared<cells::MembraneBounce>(pop, std::vector<int>{fluid}));
+  const auto before = sim.momentum(-1);
+  sim.run(1);
+  const auto after = sim.momentum(-1);
+  for (int a = 0; a < 3; ++a) CHECK(after[a] == doctest::Approx(before[a]).epsilon(1e-13));
+  const auto vf = sim.velocities(fluid);
+  // relative to the cell (0.5), 9.5 becomes -9.5: v' = 2 U - v = 1 - 10 = -9
+  CHECK(vf[0] == doctest::Approx(-9).epsilon(1e-12));
+  CHECK(std::abs(vf[1]) + std::abs(vf[2]) < 1e-12);
+  // it ends on the cell's surface where the cell is after the step, on the outside
+  const auto xf = sim.positions(fluid);
+  CHECK(xf[0] > 6 - 2.0 + 0.005 - 1e-9);
+  CHECK(xf[0] < 6 - 2.0 * std::cos(0.2) + 0.005);
+  CHECK_FALSE(cells::insideCell(sim, *pop, 0, xf.data()));
+  auto bounce = std::dynamic_pointer_cast<cells::MembraneBounce>(sim.boundaries()[0]);
+  CHECK(bounce->bounces() == 1);
+}
+
+TEST_CASE("a deforming cell in a hot fluid: no particle changes side, momentum conserved") {
+  for (double lambda : {0.5, 0.65}) {
+    CAPTURE(lambda);
+    auto s = cellInFluid(2, lambda);
+    const long innerCount = static_cast<long>(s.sim->count(s.inner));
+    REQUIRE(innerCount > 100);
+    REQUIRE(wrongSide(s, s.inner, true) == 0);
+    REQUIRE(wrongSide(s, s.outer, false) == 0);
+    s.sim->prepare();
+    const auto p0 = s.sim->momentum(-1);
+    long wrong = 0;
+    for (int block = 0; block < 10; ++block) {
+      s.sim->run(100);
+      wrong += wrongSide(s, s.inner, true) + wrongSide(s, s.outer, false);
+    }
+    const auto p1 = s.sim->momentum(-1);
+    CHECK(wrong == 0);
+    CHECK(s.bounce->bounces() > 500);  // about 950
+    for (int a = 0; a < 3; ++a) CHECK(std::abs(p1[a] - p0[a]) < 1e-9);
+    // the cell did deform: its vertices moved off the sphere
+    double spread = 0;
+    std::vector<Vec3> xv;
+    std::vector<uint32_t> index;
+    s.pop->gather(0, s.sim->box(), s.sim->particles(), xv, nullptr, index);
+    Vec3 centre = Vec3::Zero();
+    for (const auto& q : xv) centre += q / double(xv.size());
+    for (const auto& q : xv) spread = std::max(spread, std::abs((q - centre).norm() - 2.5));
+    CHECK(spread > 0.05);
+    MESSAGE("lambda ", lambda, ": ", s.bounce->bounces(), " bounces, largest radial excursion ", spread);
+  }
+}

@@ -10,6 +10,7 @@
 #include "bindings/lua_helpers.hpp"
 #include "core/analysis/cell_shape.hpp"
 #include "core/base/units.hpp"
+#include "core/cells/fluid_coupling.hpp"
 #include "core/cells/membrane_bounce.hpp"
 #include "core/cells/membrane_population.hpp"
 #include "core/cells/rbc_model.hpp"
@@ -382,12 +383,23 @@ int cellsShapeDeviation(lua_State* L) {
   return 2;
 }
 
-// cells:gyration(cell) -> three eigenvalues of eq. (10), ascending
+// cells:gyration(cell) -> three eigenvalues of eq. (10), ascending;
+// cells:gyration(cell, axis) -> the eigenvalue whose eigenvector lies closest to the axis ("x",
+// "y" or "z") and |cos| of the angle between them
 int cellsGyration(lua_State* L) {
   auto& c = cellsSelf(L);
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(analysis::gyrationTensor(cellPositions(c, cellArg(L, 2, c))));
-  for (int k = 0; k < 3; ++k) lua_pushnumber(L, solver.eigenvalues()[k]);
-  return 3;
+  if (lua_isnoneornil(L, 3)) {
+    for (int k = 0; k < 3; ++k) lua_pushnumber(L, solver.eigenvalues()[k]);
+    return 3;
+  }
+  const int axis = axisIndex(checkString(L, 3, "the axis (argument #2)"));
+  int best = 0;
+  for (int k = 1; k < 3; ++k)
+    if (std::abs(solver.eigenvectors()(axis, k)) > std::abs(solver.eigenvectors()(axis, best))) best = k;
+  lua_pushnumber(L, solver.eigenvalues()[best]);
+  lua_pushnumber(L, std::abs(solver.eigenvectors()(axis, best)));
+  return 2;
 }
 
 // cells:apply_force(cell, vertices, {fx, fy, fz}) -> a handle with :set{fx, fy, fz}
@@ -481,6 +493,32 @@ int cellsInside(lua_State* L) {
   return 1;
 }
 
+// hd.no_slip_gamma{viscosity = eta, density = n, cells = c | vertex_density = n_s, rc = 1, k = 1}
+// -> the membrane-fluid gamma of fluid_coupling.hpp
+int noSlipGamma(lua_State* L) {
+  if (!lua_istable(L, 1)) fail("expected a table of keyword arguments");
+  double vertexDensity = 0;
+  lua_getfield(L, 1, "cells");
+  const bool fromCells = !lua_isnil(L, -1);
+  if (fromCells) {
+    auto& c = check<CellsRef>(L, lua_gettop(L));
+    vertexDensity = c->population->verticesPerCell() / c->population->area0();
+  }
+  lua_pop(L, 1);
+  Params p = toParams(L, 1, "no_slip_gamma", {"cells"});
+  const double eta = p.number("viscosity"), n = p.number("density");
+  if (p.has("vertex_density")) {
+    if (fromCells) fail("give either 'cells' or 'vertex_density', not both");
+    vertexDensity = p.number("vertex_density");
+  } else if (!fromCells) {
+    fail("give the membrane as 'cells' or its vertices per area as 'vertex_density'");
+  }
+  const double rc = p.number("rc", 1.0), k = p.number("k", 1.0);
+  p.checkAllUsed();
+  lua_pushnumber(L, cells::noSlipGamma(eta, n, vertexDensity, rc, k));
+  return 1;
+}
+
 int cellsToString(lua_State* L) {
   auto& c = cellsSelf(L);
   lua_pushstring(L, message("Cells '", c.population->name(), "': ", c.population->cellCount(), " of ",
@@ -515,7 +553,10 @@ void openCells(lua_State* L) {
   static const Function bounceMethods[] = {{"bounces", wrap<bounceCount>}, {nullptr, nullptr}};
   defineType<BounceRef>(L, bounceMethods, wrap<bounceToString>, nullptr, "MembraneBounce:");
   static const Function functions[] = {
-      {"Units", wrap<newUnits>}, {"rbc_parameters", wrap<rbcParameters>}, {nullptr, nullptr}};
+      {"Units", wrap<newUnits>},
+      {"rbc_parameters", wrap<rbcParameters>},
+      {"no_slip_gamma", wrap<noSlipGamma>},
+      {nullptr, nullptr}};
   setFunctions(L, functions, "hemodpd.");
 }
 

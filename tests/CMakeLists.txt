@@ -54,10 +54,10 @@ add_executable(bench_membrane benchmarks/bench_membrane.cpp)
 target_link_libraries(bench_membrane PRIVATE hemodpd_core)
 
 # Under the sanitizers, the GL driver that VTK loads for pictures (Mesa, dlopen'ed) leaves a
-# few allocations that LeakSanitizer cannot attribute; leak checking is off for that one test
-# only (address and undefined-behaviour checks stay on).
+# few allocations that LeakSanitizer cannot attribute; leak checking is off for the tests that
+# render only (address and undefined-behaviour checks stay on).
 if(HEMODPD_SANITIZE)
-  set_tests_properties(core.test_render PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+  set_tests_properties(core.test_render bindings.test_walls PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endif()
 add_executable(bench_walls benchmarks/bench_walls.cpp)
 target_link_libraries(bench_walls PRIVATE hemodpd_core)

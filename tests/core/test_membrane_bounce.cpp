@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "core/base/error.hpp"
+#include "core/cells/fluid_coupling.hpp"
 #include "core/cells/membrane_bounce.hpp"
 #include "core/cells/membrane_population.hpp"
 #include "core/forces/membrane/area_volume_constraint.hpp"
@@ -215,4 +216,31 @@ TEST_CASE("a deforming cell in a hot fluid: no particle changes side, momentum c
     CHECK(spread > 0.05);
     MESSAGE("lambda ", lambda, ": ", s.bounce->bounces(), " bounces, largest radial excursion ", spread);
   }
+}
+
+TEST_CASE("the no-slip gamma: its plane integral against a sum over a lattice of vertices") {
+  // I = int_0^rc h dh sum over a square lattice of vertices (spacing s, density 1/s^2) of
+  // w^D(r) (x/r)^2, times s^2: a direct sum, independent of the closed form
+  for (double k : {1.0, 0.25}) {
+    const double rc = 1.5, s = 0.01;
+    const int reach = int(rc / s) + 1;
+    double sum = 0;
+    const int heights = 300;
+    for (int ih = 0; ih < heights; ++ih) {
+      const double h = (ih + 0.5) * rc / heights;
+      double plane = 0;
+      for (int i = -reach; i <= reach; ++i)
+        for (int j = -reach; j <= reach; ++j) {
+          const double x = (i + 0.5) * s, y = (j + 0.5) * s, r = std::sqrt(x * x + y * y + h * h);
+          if (r < rc) plane += std::pow(1 - r / rc, 2 * k) * x * x / (r * r);
+        }
+      sum += h * plane * s * s * rc / heights;
+    }
+    CAPTURE(k);
+    CHECK(cells::planarDissipationIntegral(rc, k) == doctest::Approx(sum).epsilon(2e-3));
+  }
+  // k = 1: I = pi rc^4 / 240, so gamma = 240 eta / (pi n n_s rc^4)
+  CHECK(cells::noSlipGamma(0.85, 3, 4, 1, 1) == doctest::Approx(240 * 0.85 / (M_PI * 3 * 4)));
+  CHECK_THROWS_AS(cells::noSlipGamma(-1, 3, 4, 1, 1), Error);
+  CHECK_THROWS_AS(cells::noSlipGamma(1, 3, 0, 1, 1), Error);
 }

@@ -1,0 +1,155 @@
+-- The parachute transition (section 2.5, figure 7 of the chapter): a single red blood cell in
+-- Poiseuille flow through a tube of 9 um diameter. At low mean velocities it keeps its
+-- biconcave shape; above a transition (about 65 um/s for a healthy cell in the chapter, moving
+-- almost linearly to stronger flows with the bending rigidity) it folds into a parachute, which
+-- the axial eigenvalue of its gyration tensor (eq. 10) shows as an excess over that of the
+-- biconcave rest shape.
+--
+--   hemodpd scripts/experiments/parachute.lua [output folder] [quick]
+--
+-- Physical units in, model units inside: 1 model length = 1 um, kBT = 0.0945 at 310 K, and the
+-- model time unit chosen so that the blood model's solvent (viscosity 64.9 in model units, from
+-- the viscosity experiment) is plasma of 1.2 mPa s. Inner fluid (cytosol) and outer fluid
+-- (plasma) are that solvent, kept apart by bounce-back on the membrane, coupled to it by the
+-- no-slip gamma; the tube is a frozen-particle wall; a body force on both fluids drives the flow.
+-- The cell starts biconcave on the tube axis with its symmetry axis along the flow.
+--
+-- Writes to the output folder (default out/parachute):
+--   shape.csv   mean_velocity_um_s,bending_rigidity_J,excess_axial_eigenvalue (a contract),
+--               plus the target velocity, the eigenvalues and the axis alignment
+--   shape.png   excess axial eigenvalue against mean velocity, one line per bending rigidity
+--   frames/     a picture of the steady shape of each run; movie_frames/ and movie.mp4: the
+--               cell at the fastest flow of the healthy cell turning into a parachute
+--   vtu/        the steady shape of each run (cell_<kc>_<v>.vtu)
+-- quick: the healthy cell at four velocities (about 20 minutes on 2 cores); the full sweep adds
+-- two larger bending rigidities and more velocities.
+local hd = require "hemodpd"
+
+local out = arg and arg[1] or "out/parachute"
+local quick = arg and arg[2] == "quick"
+
+-- ---------------------------------------------------------------- units and parameters
+local kBT, rho = 0.0945, 3
+local solvent = { a = 4, gamma = 30, kBT = kBT, rc = 1.5, k = 0.25 }
+local etaModel, etaPlasma = 64.9, 1.2e-3  -- model units; Pa s
+local probe = hd.Units{ length_um = 1, model_length = 1, temperature = 310, model_kBT = kBT, time = 1 }
+-- a model viscosity of 1 Pa s with a time unit of 1 s is probe:to_model(1, "Pa s"); with a time
+-- unit T it is that over T
+local timeUnit = etaPlasma * probe:to_model(1, "Pa s") / etaModel
+local units = hd.Units{ length_um = 1, model_length = 1, temperature = 310, model_kBT = kBT, time = timeUnit }
+print(string.format("model time unit %.3g s; 65 um/s = %.4f model units", timeUnit, units:to_model(65e-6, "m/s")))
+
+local diameter = 9            -- um: the tube
+local R = diameter / 2
+local length = 16             -- um: the periodic length of the tube
+local side = diameter + 2 * solvent.rc + 1
+local dt = 0.002
+local cell = hd.mesh.biconcave{ vertices = 500, diameter = 7.82 }
+
+-- The membrane-viscosity term is left out (unless `viscosity` is the third argument): the steady
+-- shape of a cell in steady axisymmetric flow does not depend on it (its membrane is at rest in
+-- the cell's frame), and with it the shape takes ~5x longer to settle while its gamma^T
+-- (eta_m = 0.022 Pa s is 18 times the plasma's viscosity times 1 um: gamma^T = 634 here) needs
+-- dt = 0.0003 to stay stable. The fluid coupling thermostats the membrane.
+local withViscosity = arg and arg[3] == "viscosity"
+local membraneTerms = withViscosity and "springs,bending,area_volume,viscosity" or "springs,bending,area_volume"
+if withViscosity then dt = 0.0003 end
+
+local healthy = 2.4e-19
+local rigidities = quick and { healthy } or { healthy, 2 * healthy, 4 * healthy }
+local velocities = quick and { 0, 50, 120, 250 } or { 0, 25, 50, 75, 100, 150, 200, 300 }
+local relaxSteps = quick and 12000 or 20000
+local sampleSteps = quick and 4000 or 8000
+print(string.format("tube %g um, %d steps to relax and %d to sample per run", diameter, relaxSteps, sampleSteps))
+
+-- the rest shape's axial eigenvalue: the disc's thin direction along the tube axis x
+local function axialEigenvalue(cells)
+  local value, alignment = cells:gyration(1, "x")
+  return value, alignment
+end
+
+local function run(kc, velocityUm, movie)
+  local params = hd.rbc_parameters{ units = units, mesh = cell, shear_modulus = 6.3e-6, bending_rigidity = kc,
+                                    membrane_viscosity = 0.022 }
+  local sim = hd.Simulation{ box = { length, side, side }, periodic = { true, true, true }, dt = dt, seed = 31 }
+  local plasma = sim:add_species{ name = "plasma" }
+  local cytosol = sim:add_species{ name = "cytosol" }
+  local membrane = sim:add_species{ name = "membrane" }
+  for _, a in ipairs{ plasma, cytosol } do
+    for _, b in ipairs{ plasma, cytosol } do sim:add_interaction("dpd", a, b, solvent) end
+  end
+  local c = side / 2
+  local tube = sim:add_wall{ shape = hd.walls.cylinder{ axis = "x", center = { 0, c, c }, radius = R },
+                            fluid = plasma, density = rho }
+  -- symmetry axis (z of the mesh) turned onto the tube axis x
+  local cells = sim:add_cells{ name = "rbc", mesh = cell, species = membrane, parameters = params,
+                               centers = { { length / 2, c, c } }, rotations = { { 0, 1, 0, math.pi / 2 } },
+                               forces = membraneTerms }
+  sim:fill{ species = plasma, density = rho, kBT = kBT }
+  cells:split_inside{ from = plasma, to = cytosol }
+  local g = hd.no_slip_gamma{ viscosity = etaModel, density = rho, cells = cells, rc = solvent.rc, k = solvent.k }
+  for _, f in ipairs{ plasma, cytosol } do
+    sim:add_interaction("dpd", f, membrane, { a = 0, gamma = g, kBT = kBT, rc = solvent.rc, k = solvent.k })
+  end
+  cells:bounce_back{ species = { plasma, cytosol } }
+  local rest = axialEigenvalue(cells)
+  -- Poiseuille: mean velocity n f R^2 / (8 eta)
+  local vModel = units:to_model(velocityUm * 1e-6, "m/s")
+  local f = 8 * etaModel * vModel / (rho * R * R)
+  sim:set_body_force(plasma, { f, 0, 0 })
+  sim:set_body_force(cytosol, { f, 0, 0 })
+  local scene = hd.Scene{ sim = sim, cells = cells, walls = { tube }, width = 640,
+                          height = 360, view = "z", zoom = 1.5, color_by = "constant", color = { 0.8, 0.1, 0.1 },
+                          follow = 1 }
+  if movie then
+    local frame = 0
+    sim:every(500, function()
+      scene:set_title(string.format("mean velocity %g um/s, t = %.1f ms", velocityUm, units:to_physical(sim.time, "ms")))
+      scene:frame(string.format("%s/movie_frames/frame_%04d.png", out, frame))
+      frame = frame + 1
+    end)
+  end
+  local started = os.clock()
+  sim:run(relaxSteps)
+  local sum, sum3, align, flowSum, n = 0, { 0, 0, 0 }, 0, 0, 0
+  sim:every(50, function()
+    local value, alignment = axialEigenvalue(cells)
+    local g1, g2, g3 = cells:gyration(1)
+    sum, align, n = sum + value, align + alignment, n + 1
+    sum3[1], sum3[2], sum3[3] = sum3[1] + g1, sum3[2] + g2, sum3[3] + g3
+    local px = sim:momentum(plasma) + sim:momentum(cytosol)
+    flowSum = flowSum + px / (sim:count(plasma) + sim:count(cytosol))
+  end)
+  sim:run(sampleSteps)
+  local axial = sum / n
+  local measured = units:to_physical(flowSum / n, "um/s")
+  scene:set_title(string.format("k_c = %.2g J, mean velocity %.0f um/s", kc, measured))
+  local tag = string.format("%.1fe-19_%03d", kc * 1e19, velocityUm)
+  scene:frame(string.format("%s/frames/cell_%s.png", out, tag))
+  local vtu = hd.VtuWriter{ sim = sim, cells = cells, folder = out .. "/vtu", name = "cell_" .. tag }
+  vtu:write()
+  print(string.format("k_c %.2g J, target %4g um/s, measured %6.1f um/s: axial eigenvalue %.4f (rest %.4f), excess %.4f um^2, alignment %.3f (%.0f s)",
+                      kc, velocityUm, measured, axial, rest, axial - rest, align / n, os.clock() - started))
+  return { measured, kc, axial - rest, velocityUm, axial, rest, sum3[1] / n, sum3[2] / n, sum3[3] / n, align / n }
+end
+
+local rows, series = {}, {}
+local colors = 0
+for _, kc in ipairs(rigidities) do
+  local xs, ys = {}, {}
+  for k, v in ipairs(velocities) do
+    local row = run(kc, v, kc == healthy and k == #velocities)
+    rows[#rows + 1] = row
+    xs[#xs + 1], ys[#ys + 1] = row[1], row[3]
+    hd.write_csv(out .. "/shape.csv", { "mean_velocity_um_s", "bending_rigidity_J", "excess_axial_eigenvalue",
+                                        "target_velocity_um_s", "axial_eigenvalue", "rest_axial_eigenvalue",
+                                        "eigenvalue_1", "eigenvalue_2", "eigenvalue_3", "axis_alignment" }, rows)
+  end
+  colors = colors + 1
+  series[#series + 1] = { name = string.format("k_c = %.2g J", kc), x = xs, y = ys, points = true }
+end
+hd.plot{ path = out .. "/shape.png", series = series, title = "Red cell in a 9 um tube: biconcave to parachute",
+         xlabel = "mean velocity (um/s)", ylabel = "excess axial eigenvalue (um^2)" }
+local ok, err = pcall(hd.movie, { frames = out .. "/movie_frames/frame_%04d.png", output = out .. "/movie.mp4", fps = 8 })
+print(ok and ("written: " .. out .. "/movie.mp4") or ("no movie: " .. tostring(err)))
+print("written: " .. out .. "/shape.csv, " .. out .. "/shape.png")

@@ -1,0 +1,77 @@
+-- No slip at a membrane: a spherical cell (the red-cell membrane model on an icosphere of radius
+-- 3, inner and outer fluid of the blood model's solvent, bounce-back on the membrane and the
+-- membrane-fluid gamma of hd.no_slip_gamma) held midway between two walls moving in opposite
+-- directions. A sphere in simple shear turns at half the shear rate; its membrane does so when
+-- the fluid does not slip on it. Measured (seeds 8, 9, 10): 0.974, 1.007, 0.974 of half the
+-- fluid's shear rate; with a tenth of the gamma 0.92 (bounce-back alone gives most of the no-slip
+-- condition; without any dissipative coupling the bounces heat a membrane that has no thermostat
+-- of its own). The membrane-viscosity term is left out here: its gamma^T part (eq. 3) damps any
+-- relative velocity of the two ends of an edge, rigid rotation included, and slows the membrane
+-- by itself (to 0.87 of half the shear rate in this set-up).
+local hd = require "hemodpd"
+local flow = require "hemodpd.flow"
+local seed = tonumber(arg and arg[1]) or 8
+
+local kBT, eta, rho = 0.0945, 64.9, 3
+local solvent = { a = 4, gamma = 30, kBT = kBT, rc = 1.5, k = 0.25 }
+local units = hd.Units{ length_um = 1, model_length = 1, temperature = 310, model_kBT = kBT, time = 1e-2 }
+local sphere = hd.mesh.icosphere{ subdivisions = 3, radius = 3 }
+local params = hd.rbc_parameters{ units = units, mesh = sphere }
+local L, lo, hi, U = 14, 2, 16, 2
+
+-- returns the membrane's mean angular velocity over half the measured shear rate
+local function rotation(gamma, steps)
+  local sim = hd.Simulation{ box = { L, L, 18 }, periodic = { true, true, false }, dt = 0.002, seed = seed }
+  local plasma = sim:add_species{ name = "plasma" }
+  local cytosol = sim:add_species{ name = "cytosol" }
+  local membrane = sim:add_species{ name = "membrane" }
+  for _, a in ipairs{ plasma, cytosol } do
+    for _, b in ipairs{ plasma, cytosol } do sim:add_interaction("dpd", a, b, solvent) end
+  end
+  sim:add_wall{ shape = hd.walls.plane{ point = { 0, 0, lo }, normal = { 0, 0, 1 } }, fluid = plasma,
+                density = rho, velocity = { -U, 0, 0 } }
+  sim:add_wall{ shape = hd.walls.plane{ point = { 0, 0, hi }, normal = { 0, 0, -1 } }, fluid = plasma,
+                density = rho, velocity = { U, 0, 0 } }
+  local cells = sim:add_cells{ name = "cell", mesh = sphere, species = membrane, parameters = params,
+                               centers = { { L / 2, L / 2, (lo + hi) / 2 } }, forces = "springs,bending,area_volume" }
+  sim:fill{ species = plasma, density = rho, kBT = kBT }
+  cells:split_inside{ from = plasma, to = cytosol }
+  if gamma == "no_slip" then gamma = hd.no_slip_gamma{ viscosity = eta, density = rho, cells = cells, rc = 1.5, k = 0.25 } end
+  for _, a in ipairs{ plasma, cytosol } do
+    sim:add_interaction("dpd", a, membrane, { a = 0, gamma = gamma, kBT = kBT, rc = 1.5, k = 0.25 })
+  end
+  cells:bounce_back{ species = { plasma, cytosol } }
+  local x, v = sim:positions(plasma), sim:velocities(plasma)
+  for k = 1, #x do v[k][1] = v[k][1] - U + 2 * U * (x[k][3] - lo) / (hi - lo) end
+  sim:set_velocities(plasma, v)
+  sim:run(1000)
+  local profile = hd.Profile{ sim = sim, species = plasma, axis = "z", lower = lo, upper = hi, bins = 28, every = 10 }
+  local sum, n = 0, 0
+  sim:every(10, function()
+    local cx, _, cz = cells:center(1)
+    local xs, vs = cells:vertices(1), sim:velocities(membrane)
+    local num, den = 0, 0
+    for k = 1, #xs do
+      local dx, dz = xs[k][1] - cx, xs[k][3] - cz
+      num = num + dz * vs[k][1] - dx * vs[k][3]  -- (r x v)_y
+      den = den + dx * dx + dz * dz
+    end
+    sum, n = sum + num / den, n + 1
+  end)
+  sim:run(steps)
+  -- the shear rate of the fluid itself, between the walls and the cell
+  local r = profile:result()
+  local zs, us = {}, {}
+  for k, z in ipairs(r.position) do
+    if (z > lo + 1.5 and z < 5.5) or (z > 12.5 and z < hi - 1.5) then zs[#zs + 1], us[#us + 1] = z, r.velocity_x[k] end
+  end
+  local shear = flow.polyfit(zs, us, 1)[2]
+  print(string.format("gamma %.3f: membrane angular velocity %.4f, fluid shear rate %.4f (walls %.4f): ratio %.3f",
+                      gamma, sum / n, shear, 2 * U / (hi - lo), (sum / n) / (shear / 2)))
+  return (sum / n) / (shear / 2)
+end
+
+local noSlip = rotation("no_slip", 3000)
+-- three standard deviations of the seeds' spread (0.02) about their mean 0.985
+assert(noSlip > 0.93 and noSlip < 1.05, string.format("with the no-slip gamma the membrane turns at %.3f of half the shear rate", noSlip))
+print("no slip at the membrane: ok")

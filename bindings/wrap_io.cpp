@@ -1,5 +1,7 @@
 // Lua bindings of output: hd.write_csv, hd.versions, hd.VtuWriter, hd.Trajectory,
 // hd.read_trajectory.
+#include <chrono>
+
 #include "bindings/handles.hpp"
 #include "bindings/lua_helpers.hpp"
 #include "core/io/csv.hpp"
@@ -260,6 +262,14 @@ int fileToString(lua_State* L) {
   return 1;
 }
 
+// hd.wall_clock() -> seconds of a steady clock (for timing runs: os.clock counts the CPU time
+// of every thread)
+int wallClock(lua_State* L) {
+  const auto now = std::chrono::steady_clock::now().time_since_epoch();
+  lua_pushnumber(L, std::chrono::duration<double>(now).count());
+  return 1;
+}
+
 int versions(lua_State* L) {
   lua_pushstring(L, (io::libraryVersions() + "\n" + LUA_RELEASE).c_str());
   return 1;
@@ -283,6 +293,7 @@ void openIo(lua_State* L) {
   defineType<io::TrajectoryFile>(L, fileMethods, wrap<fileToString>, nullptr, "TrajectoryFile:");
   static const Function functions[] = {{"write_csv", wrap<writeCsv>},
                                        {"versions", wrap<versions>},
+                                       {"wall_clock", wrap<wallClock>},
                                        {"VtuWriter", wrap<newVtuWriter>},
                                        {"Trajectory", wrap<newTrajectory>},
                                        {"read_trajectory", wrap<readTrajectory>},

@@ -133,7 +133,6 @@ void MembraneBounce::afterDrift(system::Simulation& sim, Drift& drift) {
   const auto& box = sim.box();
   const auto& triangles = population_->mesh().triangles();
   const int cells = std::min<int>(population_->cellCount(), static_cast<int>(candidates_.size()));
-  const double dt = drift.dt;
   double* vh = drift.velocityHalf;
   double* vp = drift.velocityPredicted;
   struct Meeting {
@@ -152,7 +151,11 @@ void MembraneBounce::afterDrift(system::Simulation& sim, Drift& drift) {
     population_->gather(c, box, p, xn, nullptr, index);
     xo.resize(xn.size());
     for (size_t k = 0; k < xn.size(); ++k)
-      for (int a = 0; a < 3; ++a) xo[k][a] = xn[k][a] - dt * vh[3 * size_t(index[k]) + a];
+      for (int a = 0; a < 3; ++a) {
+        // the same image as the gathered vertex: the displacement of this step
+        const size_t at = 3 * size_t(index[k]) + a;
+        xo[k][a] = xn[k][a] - (p.pos[at] - drift.positionBefore[at]);
+      }
     // triangles binned by the box they sweep during the step
     Vec3 lo = xn[0].cwiseMin(xo[0]), hi = xn[0].cwiseMax(xo[0]);
     for (size_t k = 0; k < xn.size(); ++k) {
@@ -200,7 +203,7 @@ void MembraneBounce::afterDrift(system::Simulation& sim, Drift& drift) {
       Vec3 pn, dp;
       for (int a = 0; a < 3; ++a) {
         pn[a] = origin[a] + box.minimumImage(a, p.pos[3 * size_t(i) + a] - origin[a]);
-        dp[a] = dt * vh[3 * size_t(i) + a];
+        dp[a] = p.pos[3 * size_t(i) + a] - drift.positionBefore[3 * size_t(i) + a];
       }
       const Vec3 po = pn - dp;
       const Vec3 pl = po.cwiseMin(pn), ph = po.cwiseMax(pn);
@@ -252,12 +255,15 @@ void MembraneBounce::afterDrift(system::Simulation& sim, Drift& drift) {
     const double w[3] = {m.hit.wa, m.hit.wb, m.hit.wc};
     const size_t i = m.particle;
     const double mass = sim.species(p.species[i]).mass;
-    // the triangle's velocity where they met, and the side the particle came from
+    // the velocity of the triangle's point where they met - from the vertices' present velocities,
+    // which earlier bounces of this step may have changed - and the side the particle came from
     Vec3 U = Vec3::Zero();
-    for (int v = 0; v < 3; ++v) U += w[v] * (xn[tri[v]] - xo[tri[v]]) / dt;
+    for (int v = 0; v < 3; ++v)
+      for (int a = 0; a < 3; ++a) U[a] += w[v] * vh[3 * size_t(vertexIndex[m.cell][tri[v]]) + a];
     Vec3 pn;
     for (int a = 0; a < 3; ++a) pn[a] = xn[0][a] + box.minimumImage(a, p.pos[3 * i + a] - xn[0][a]);
-    const Vec3 po = pn - dt * Vec3(vh[3 * i], vh[3 * i + 1], vh[3 * i + 2]);
+    const Vec3 po = pn - Vec3(p.pos[3 * i] - drift.positionBefore[3 * i], p.pos[3 * i + 1] - drift.positionBefore[3 * i + 1],
+                              p.pos[3 * i + 2] - drift.positionBefore[3 * i + 2]);
     const Vec3 normalOld = (xo[tri[1]] - xo[tri[0]]).cross(xo[tri[2]] - xo[tri[0]]);
     const double side = normalOld.dot(po - xo[tri[0]]) > 0 ? 1 : -1;
     // the end of the step: on the triangle where it is then (weights kept a little inside it),
@@ -268,17 +274,23 @@ void MembraneBounce::afterDrift(system::Simulation& sim, Drift& drift) {
     for (int v = 0; v < 3; ++v) onTriangle += (wc[v] / total) * xn[tri[v]];
     const Vec3 normalNew = (xn[tri[1]] - xn[tri[0]]).cross(xn[tri[2]] - xn[tri[0]]).normalized();
     const Vec3 end = onTriangle + side * kOffset * normalNew;
+    // an elastic collision of the particle with the point of the triangle it met, whose mass is
+    // M = 1 / sum(w_v^2 / m_v) when an impulse J moves vertex v by w_v J / m_v: the relative
+    // velocity reverses, J = 2 mu (v - U) with mu = m M / (m + M), and momentum and kinetic
+    // energy are conserved (v' = 2U - v for an infinitely heavy membrane)
+    double inverseM = 0;
+    for (int v = 0; v < 3; ++v) inverseM += w[v] * w[v] / vertexMass;
+    const double mu = mass / (1 + mass * inverseM);
     for (int a = 0; a < 3; ++a) {
       const size_t k = 3 * i + a;
-      const double vNew = 2 * U[a] - vh[k];
-      const double impulse = mass * (vh[k] - vNew);  // the momentum the particle gives up
+      const double J = 2 * mu * (vh[k] - U[a]);  // the momentum the particle gives up
       p.pos[k] += end[a] - pn[a];
-      vh[k] = vNew;
-      if (vp) vp[k] = 2 * U[a] - vp[k];
+      vh[k] -= J / mass;
+      if (vp) vp[k] -= J / mass;
       for (int v = 0; v < 3; ++v) {
         const size_t kv = 3 * size_t(vertexIndex[m.cell][tri[v]]) + a;
-        vh[kv] += w[v] * impulse / vertexMass;
-        if (vp) vp[kv] += w[v] * impulse / vertexMass;
+        vh[kv] += w[v] * J / vertexMass;
+        if (vp) vp[kv] += w[v] * J / vertexMass;
       }
     }
     drift.moved.push_back(static_cast<uint32_t>(i));

@@ -6,11 +6,13 @@
 // During a step a particle moves on a straight line, x(t) = x0 + t (x1 - x0), and so does each
 // vertex; a particle meets a triangle when the tetrahedron of the particle and the triangle's
 // three vertices loses its volume - a cubic in t - at a point inside the triangle. The earliest
-// such meeting reflects the particle relative to the triangle's local velocity U (interpolated
-// from its vertices): v' = 2 U - v (no slip), and puts it on the triangle where it is at the end
-// of the step, a hair off the surface on the side it came from. The momentum the particle loses,
-// m (v - v'), goes to the triangle's three vertices by the same interpolation weights, so total
-// momentum is conserved to round-off.
+// such meeting reverses the particle's velocity relative to the triangle's local velocity U
+// (interpolated from its vertices with the meeting point's weights w) - no slip - in an elastic
+// collision with the triangle's point, whose mass is 1 / sum(w^2 / m_vertex): the momentum J the
+// particle gives up goes to the vertices as w J, and total momentum and kinetic energy are
+// conserved (v' = 2U - v for a membrane much heavier than a particle; with vertices as light as
+// the particles, that rule would pump energy into the membrane). The particle is put on the
+// triangle where it is at the end of the step, a hair off the surface on the side it came from.
 //
 // Candidates: the particles of the bounced species within the cell's bounding box plus
 // skin + 2 max_displacement are listed at every neighbour-list rebuild (between rebuilds neither

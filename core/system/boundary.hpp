@@ -13,6 +13,9 @@ class Boundary {
  public:
   struct Drift {
     double dt;
+    // the positions before the drift: x(t) + dt v_half is where a particle went, unless an
+    // earlier boundary of this step moved it (its velocity is no guide to its path then)
+    const double* positionBefore;
     double* velocityHalf;          // the velocity of the drift, x(t + dt) = x(t) + dt v_half
     double* velocityPredicted;     // the modified integrator's predicted velocity (else nullptr)
     std::vector<uint32_t>& moved;  // receives the index of every particle moved

@@ -389,6 +389,7 @@ void Simulation::run(long steps, const RunControl& control) {
   const double limit2 = maxDisplacement_ * maxDisplacement_ / (dt_ * dt_);
   std::vector<double> inverseMass;
   std::vector<uint32_t> moved;
+  std::vector<double> before;  // positions at the start of the drift, for the boundaries
   struct MidStep {  // cleared however the step ends
     bool& flag;
     ~MidStep() { flag = false; }
@@ -419,6 +420,7 @@ void Simulation::run(long steps, const RunControl& control) {
     const double threshold2 = neighbors_.rebuildThreshold2();
     int rebuild = 0;
 
+    if (!boundaries_.empty()) before.assign(particles_.pos.begin(), particles_.pos.end());
     // modified velocity-Verlet (Groot & Warren): half kick, drift, predicted velocity
 #pragma omp parallel for schedule(static) reduction(| : rebuild) num_threads(threads_)
     for (size_t i = 0; i < n; ++i) {
@@ -441,7 +443,7 @@ void Simulation::run(long steps, const RunControl& control) {
     if (!boundaries_.empty()) {
       // bounce-back: the boundaries move particles that ended inside them
       moved.clear();
-      Boundary::Drift drift{dt, vh, modified ? v : nullptr, moved};
+      Boundary::Drift drift{dt, before.data(), vh, modified ? v : nullptr, moved};
       for (const auto& b : boundaries_) b->afterDrift(*this, drift);
       if (check)
         for (uint32_t i : moved) {

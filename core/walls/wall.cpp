@@ -302,7 +302,10 @@ void Wall::afterDrift(system::Simulation& sim, Drift& drift) {
     // the wrapped frame: w = x + shift
     const double shift[3] = {w[0] - x[0], w[1] - x[1], w[2] - x[2]};
     double* v = &vh[3 * i];
-    Point start{w[0] - dt * v[0], w[1] - dt * v[1], w[2] - dt * v[2]};
+    // the path of this step, from where the particle was (in the same frame) to where it is
+    const double* b = &drift.positionBefore[3 * i];
+    Point start{b[0] + shift[0], b[1] + shift[1], b[2] + shift[2]};
+    const double path[3] = {w[0] - start[0], w[1] - start[1], w[2] - start[2]};
     Point end = w;
     double vNew[3];
     for (int a = 0; a < 3; ++a)
@@ -318,12 +321,10 @@ void Wall::afterDrift(system::Simulation& sim, Drift& drift) {
       double lo = 0, hi = 1;
       for (int it = 0; it < 30; ++it) {
         const double mid = 0.5 * (lo + hi);
-        const Point q{start[0] + mid * dt * v[0], start[1] + mid * dt * v[1],
-                      start[2] + mid * dt * v[2]};
+        const Point q{start[0] + mid * path[0], start[1] + mid * path[1], start[2] + mid * path[2]};
         (shape.distance(q) > 0 ? hi : lo) = mid;
       }
-      const Point hit{start[0] + lo * dt * v[0], start[1] + lo * dt * v[1],
-                      start[2] + lo * dt * v[2]};
+      const Point hit{start[0] + lo * path[0], start[1] + lo * path[1], start[2] + lo * path[2]};
       for (int a = 0; a < 3; ++a) end[a] = hit[a] + (1 - lo) * dt * vNew[a];
       if (shape.distance(end) > 0) end = hit;  // a corner: stay at the surface
     }

@@ -21,8 +21,9 @@
 --   frames/     a picture of the steady shape of each run; movie_frames/ and movie.mp4: the
 --               cell at the fastest flow of the healthy cell turning into a parachute
 --   vtu/        the steady shape of each run (cell_<kc>_<v>.vtu)
--- quick: the healthy cell at four velocities (about 20 minutes on 2 cores); the full sweep adds
--- two larger bending rigidities and more velocities.
+--   transition.csv  bending_rigidity_J,transition_velocity_um_s (-1: none within the velocities)
+-- quick: the healthy cell at four velocities (about 8 minutes on 2 cores); the full sweep (about
+-- 80 minutes) adds twice and four times the bending rigidity and more velocities.
 local hd = require "hemodpd"
 
 local out = arg and arg[1] or "out/parachute"
@@ -57,9 +58,14 @@ if withViscosity then dt = 0.0003 end
 
 local healthy = 2.4e-19
 local rigidities = quick and { healthy } or { healthy, 2 * healthy, 4 * healthy }
-local velocities = quick and { 0, 50, 120, 250 } or { 0, 25, 50, 75, 100, 150, 200, 300 }
-local relaxSteps = quick and 12000 or 20000
-local sampleSteps = quick and 4000 or 8000
+local velocities = quick and { 0, 65, 130, 250 } or { 0, 25, 50, 75, 100, 125, 150, 200, 300 }
+-- near the transition the shape settles slowly: at 130 um/s the axial eigenvalue still grows
+-- between 12,000 and 40,000 steps (10 and 33 ms), at 65 um/s it is flat from the start
+local relaxSteps = quick and 40000 or 60000
+local sampleSteps = quick and 5000 or 10000
+-- the transition: where the excess axial eigenvalue reaches this (between the sampled velocities,
+-- linearly); at rest it is 0.015 (thermal), a parachute has 0.2 and more
+local transitionExcess = 0.1
 print(string.format("tube %g um, %d steps to relax and %d to sample per run", diameter, relaxSteps, sampleSteps))
 
 -- the rest shape's axial eigenvalue: the disc's thin direction along the tube axis x
@@ -133,8 +139,7 @@ local function run(kc, velocityUm, movie)
   return { measured, kc, axial - rest, velocityUm, axial, rest, sum3[1] / n, sum3[2] / n, sum3[3] / n, align / n }
 end
 
-local rows, series = {}, {}
-local colors = 0
+local rows, series, transitions = {}, {}, {}
 for _, kc in ipairs(rigidities) do
   local xs, ys = {}, {}
   for k, v in ipairs(velocities) do
@@ -145,8 +150,17 @@ for _, kc in ipairs(rigidities) do
                                         "target_velocity_um_s", "axial_eigenvalue", "rest_axial_eigenvalue",
                                         "eigenvalue_1", "eigenvalue_2", "eigenvalue_3", "axis_alignment" }, rows)
   end
-  colors = colors + 1
   series[#series + 1] = { name = string.format("k_c = %.2g J", kc), x = xs, y = ys, points = true }
+  local at = nil
+  for k = 2, #xs do
+    if not at and ys[k - 1] < transitionExcess and ys[k] >= transitionExcess then
+      at = xs[k - 1] + (transitionExcess - ys[k - 1]) * (xs[k] - xs[k - 1]) / (ys[k] - ys[k - 1])
+    end
+  end
+  transitions[#transitions + 1] = { kc, at or -1 }
+  print(at and string.format("k_c %.2g J: transition (excess %.2g um^2) at %.0f um/s", kc, transitionExcess, at)
+           or string.format("k_c %.2g J: no transition within the velocities run", kc))
+  hd.write_csv(out .. "/transition.csv", { "bending_rigidity_J", "transition_velocity_um_s" }, transitions)
 end
 hd.plot{ path = out .. "/shape.png", series = series, title = "Red cell in a 9 um tube: biconcave to parachute",
          xlabel = "mean velocity (um/s)", ylabel = "excess axial eigenvalue (um^2)" }

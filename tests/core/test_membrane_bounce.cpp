@@ -10,12 +10,14 @@
 #include "core/cells/fluid_coupling.hpp"
 #include "core/cells/membrane_bounce.hpp"
 #include "core/cells/membrane_population.hpp"
+#include "core/forces/external/constant_force.hpp"
 #include "core/forces/membrane/area_volume_constraint.hpp"
 #include "core/forces/membrane/kantor_bending.hpp"
 #include "core/forces/membrane/wlc_pow_spring.hpp"
 #include "core/mesh/generators.hpp"
 #include "core/mesh/inside.hpp"
 #include "core/system/simulation.hpp"
+#include "core/walls/wall.hpp"
 
 using namespace hemo;
 using mesh::Vec3;
@@ -75,8 +77,9 @@ struct CellInFluid {
   int outer = 0, inner = 0, membrane = 0;
 };
 
-// a soft spherical cell of radius 2.5 in a box of fluid at kBT = 1, inner fluid split off
-CellInFluid cellInFluid(int threads, double lambda = 0.5) {
+// a soft spherical cell of radius 2.5 in a box of fluid at kBT = 1, inner fluid split off;
+// with `floor`, the cell between plates, 0.3 above the lower one, onto which a force presses it
+CellInFluid cellInFluid(int threads, double lambda = 0.5, bool floor = false) {
   Params p;
   p.set("box", std::vector<double>{10, 10, 10});
   p.set("dt", 0.005);
@@ -88,6 +91,17 @@ CellInFluid cellInFluid(int threads, double lambda = 0.5) {
   s.outer = s.sim->addSpecies("plasma", 1);
   s.inner = s.sim->addSpecies("cytosol", 1);
   s.membrane = s.sim->addSpecies("membrane", 1);
+  const auto fluid = forces::DpdCoefficients::make(25, 4.5, 1.0, 1.0, 1.0);
+  for (int a : {s.outer, s.inner})
+    for (int b : {s.outer, s.inner}) s.sim->dpd().set(a, b, fluid);
+  if (floor) {
+    walls::WallSetup w;
+    w.shape = std::make_shared<walls::Channel>(2, 2.2, 9.8);
+    w.fluid = s.outer;
+    w.density = 3;
+    w.equilibrate = 200;
+    walls::Wall::add(*s.sim, w);
+  }
   auto sphere = mesh::icosphere(3, 2.5);  // 642 vertices
   s.pop = std::make_shared<cells::MembranePopulation>("cell", sphere, s.membrane);
   std::vector<double> x, v;
@@ -102,14 +116,16 @@ CellInFluid cellInFluid(int threads, double lambda = 0.5) {
   fill.set("kBT", 1.0);
   s.sim->fill(s.outer, fill);
   cells::splitInside(*s.sim, *s.pop, s.outer, s.inner);
-  const auto fluid = forces::DpdCoefficients::make(25, 4.5, 1.0, 1.0, 1.0);
-  for (int a : {s.outer, s.inner})
-    for (int b : {s.outer, s.inner}) s.sim->dpd().set(a, b, fluid);
   for (int a : {s.outer, s.inner}) s.sim->dpd().set(a, s.membrane, forces::DpdCoefficients::make(0, 10, 1.0, 1.0, 1.0));
   // soft: the cell wobbles visibly in the hot fluid
-  s.sim->addForce(std::make_unique<forces::WlcPowSpring>(s.pop, forces::WlcPowParameters{1.0, 20, 1 / 2.2, 2}));
+  s.sim->addForce(std::make_unique<forces::WlcPowSpring>(s.pop, forces::WlcPowParameters{1.0, floor ? 100.0 : 20.0, 1 / 2.2, 2}));
   s.sim->addForce(std::make_unique<forces::KantorBending>(s.pop, 5.0, 0, true));
   s.sim->addForce(std::make_unique<forces::AreaVolumeConstraint>(s.pop, 50, 500, 500));
+  if (floor) {
+    std::vector<uint32_t> ids(sphere.vertexCount());
+    for (int k = 0; k < sphere.vertexCount(); ++k) ids[k] = s.pop->firstId(0) + k;
+    s.sim->addForce(std::make_unique<forces::ConstantForce>(ids, std::array<double, 3>{0, 0, -60}));
+  }
   s.bounce = std::make_shared<cells::MembraneBounce>(s.pop, std::vector<int>{s.outer, s.inner});
   s.sim->addBoundary(s.bounce);
   return s;
@@ -149,7 +165,7 @@ TEST_CASE("splitting a filled box: the fluid inside the sphere becomes the inner
   CHECK_THROWS_AS(cells::splitInside(*s.sim, *s.pop, s.membrane, s.inner), Error);
 }
 
-TEST_CASE("one particle bounces off a moving cell: reversed relative to it, momentum conserved") {
+TEST_CASE("one particle bounces off a moving cell: an elastic, no-slip collision") {
   Params p;
   p.set("box", std::vector<double>{12, 12, 12});
   p.set("dt", 0.01);
@@ -168,22 +184,30 @@ TEST_CASE("one particle bounces off a moving cell: reversed relative to it, mome
   // a particle just outside the cell's -x side flying at it: the faces there lie between radius
   // 2 cos(0.2) = 1.96 and 2, so the path from x = 3.97 to 4.07 crosses them
   sim.addParticles(fluid, {6 - 2.0 - 0.03, 6, 6}, {10, 0, 0});
-  sim.addBoundary(std::make_shared<cells::MembraneBounce>(pop, std::vector<int>{fluid}));
+  auto bounce = std::make_shared<cells::MembraneBounce>(pop, std::vector<int>{fluid});
+  sim.addBoundary(bounce);
   const auto before = sim.momentum(-1);
+  const double energyBefore = sim.kineticEnergy(-1);
   sim.run(1);
+  REQUIRE(bounce->bounces() == 1);
   const auto after = sim.momentum(-1);
   for (int a = 0; a < 3; ++a) CHECK(after[a] == doctest::Approx(before[a]).epsilon(1e-13));
+  CHECK(sim.kineticEnergy(-1) == doctest::Approx(energyBefore).epsilon(1e-13));
+  // the particle came at 9.5 relative to the cell and leaves backwards relative to it (by how
+  // much depends on the weights of the point it met: the vertices are as light as it)
   const auto vf = sim.velocities(fluid);
-  // relative to the cell (0.5), 9.5 becomes -9.5: v' = 2 U - v = 1 - 10 = -9
-  CHECK(vf[0] == doctest::Approx(-9).epsilon(1e-12));
+  CHECK(vf[0] < 0.5);
   CHECK(std::abs(vf[1]) + std::abs(vf[2]) < 1e-12);
+  // the vertices it met took the momentum: the cell's own momentum grew by 2 mu (10 - 0.5)
+  const auto vm = sim.velocities(membrane);
+  double cellMomentum = 0;
+  for (size_t k = 0; k < vm.size(); k += 3) cellMomentum += 2 * vm[k];
+  CHECK(cellMomentum - 2 * 0.5 * sphere.vertexCount() == doctest::Approx(10 - vf[0]).epsilon(1e-12));
   // it ends on the cell's surface where the cell is after the step, on the outside
   const auto xf = sim.positions(fluid);
   CHECK(xf[0] > 6 - 2.0 + 0.005 - 1e-9);
   CHECK(xf[0] < 6 - 2.0 * std::cos(0.2) + 0.005);
   CHECK_FALSE(cells::insideCell(sim, *pop, 0, xf.data()));
-  auto bounce = std::dynamic_pointer_cast<cells::MembraneBounce>(sim.boundaries()[0]);
-  CHECK(bounce->bounces() == 1);
 }
 
 TEST_CASE("a deforming cell in a hot fluid: no particle changes side, momentum conserved") {
@@ -197,10 +221,15 @@ TEST_CASE("a deforming cell in a hot fluid: no particle changes side, momentum c
     s.sim->prepare();
     const auto p0 = s.sim->momentum(-1);
     long wrong = 0;
+    double membraneT = 0;
     for (int block = 0; block < 10; ++block) {
       s.sim->run(100);
       wrong += wrongSide(s, s.inner, true) + wrongSide(s, s.outer, false);
+      membraneT += s.sim->temperature(s.membrane) / 10;
     }
+    // the bounces neither heat nor cool the membrane: it takes the fluid's kBT = 1 (the mean of
+    // ten samples of 642 vertices: noise about 1%)
+    CHECK(membraneT == doctest::Approx(1.0).epsilon(0.05));
     const auto p1 = s.sim->momentum(-1);
     CHECK(wrong == 0);
     CHECK(s.bounce->bounces() > 500);  // about 950
@@ -214,7 +243,8 @@ TEST_CASE("a deforming cell in a hot fluid: no particle changes side, momentum c
     for (const auto& q : xv) centre += q / double(xv.size());
     for (const auto& q : xv) spread = std::max(spread, std::abs((q - centre).norm() - 2.5));
     CHECK(spread > 0.05);
-    MESSAGE("lambda ", lambda, ": ", s.bounce->bounces(), " bounces, largest radial excursion ", spread);
+    MESSAGE("lambda ", lambda, ": ", s.bounce->bounces(), " bounces, largest radial excursion ", spread,
+            ", membrane kBT ", membraneT);
   }
 }
 
@@ -243,4 +273,27 @@ TEST_CASE("the no-slip gamma: its plane integral against a sum over a lattice of
   CHECK(cells::noSlipGamma(0.85, 3, 4, 1, 1) == doctest::Approx(240 * 0.85 / (M_PI * 3 * 4)));
   CHECK_THROWS_AS(cells::noSlipGamma(-1, 3, 4, 1, 1), Error);
   CHECK_THROWS_AS(cells::noSlipGamma(1, 3, 0, 1, 1), Error);
+}
+
+TEST_CASE("a cell pressed onto a wall: both bounce-backs in one step, no particle changes side") {
+  // the wall bounces membrane vertices and fluid alike, the membrane bounces the fluid: a
+  // particle moved by one of them has a path its velocity no longer tells
+  auto s = cellInFluid(2, 0.5, true);
+  REQUIRE(wrongSide(s, s.inner, true) == 0);
+  REQUIRE(wrongSide(s, s.outer, false) == 0);
+  long wrong = 0;
+  for (int block = 0; block < 8; ++block) {
+    s.sim->run(100);
+    wrong += wrongSide(s, s.inner, true) + wrongSide(s, s.outer, false);
+  }
+  CHECK(wrong == 0);
+  // the cell reached the wall: its lowest vertex is at the surface
+  std::vector<Vec3> xv;
+  std::vector<uint32_t> index;
+  s.pop->gather(0, s.sim->box(), s.sim->particles(), xv, nullptr, index);
+  double lowest = 1e9;
+  for (const auto& q : xv) lowest = std::min(lowest, q.z());
+  CHECK(lowest < 2.3);
+  CHECK(lowest > 2.2 - 1e-9);
+  MESSAGE("lowest vertex at z = ", lowest, " (the wall at 2.2), ", s.bounce->bounces(), " bounces");
 }

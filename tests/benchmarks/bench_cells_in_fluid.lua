@@ -1,0 +1,75 @@
+-- Benchmark: cells in fluid against the plain fluid of the same particle count, alternately in
+-- the same run; medians of the repeats.
+--
+--   hemodpd tests/benchmarks/bench_cells_in_fluid.lua [threads] [steps] [repeats]
+--
+-- Cells: three red cells of 500 vertices on the axis of a tube of 10 um diameter and 32 um
+-- length (1 model length = 1 um) with inner and outer fluid (the blood model's solvent),
+-- bounce-back on the membranes, the no-slip membrane-fluid coupling, all four membrane terms
+-- and a body force; the plain fluid: the solvent alone in a periodic box holding as many
+-- particles as the tube's fluid and vertices together. Prints particle-steps per second (wall
+-- particles not counted) and the ratio.
+local hd = require "hemodpd"
+local threads = tonumber(arg and arg[1]) or 2
+local steps = tonumber(arg and arg[2]) or 300
+local repeats = tonumber(arg and arg[3]) or 3
+
+local kBT, rho = 0.0945, 3
+local solvent = { a = 4, gamma = 30, kBT = kBT, rc = 1.5, k = 0.25 }
+local units = hd.Units{ length_um = 1, model_length = 1, temperature = 310, model_kBT = kBT, time = 1e-2 }
+local cell = hd.mesh.biconcave{ vertices = 500, diameter = 7.82 }
+local params = hd.rbc_parameters{ units = units, mesh = cell }
+
+local function cellsInTube()
+  local side, length = 10 + 2 * 1.5 + 1, 32
+  local c = side / 2
+  local sim = hd.Simulation{ box = { length, side, side }, dt = 0.002, seed = 5, threads = threads }
+  local plasma = sim:add_species{ name = "plasma" }
+  local cytosol = sim:add_species{ name = "cytosol" }
+  local membrane = sim:add_species{ name = "membrane" }
+  for _, a in ipairs{ plasma, cytosol } do
+    for _, b in ipairs{ plasma, cytosol } do sim:add_interaction("dpd", a, b, solvent) end
+  end
+  sim:add_wall{ shape = hd.walls.cylinder{ axis = "x", center = { 0, c, c }, radius = 5 }, fluid = plasma, density = rho }
+  local cells = sim:add_cells{ name = "rbc", mesh = cell, species = membrane, parameters = params,
+                               centers = { { 5, c, c }, { 16, c, c }, { 27, c, c } },
+                               rotations = { { 0, 1, 0, math.pi / 2 }, { 0, 1, 0, math.pi / 2 }, { 0, 1, 0, math.pi / 2 } } }
+  sim:fill{ species = plasma, density = rho, kBT = kBT }
+  cells:split_inside{ from = plasma, to = cytosol }
+  local g = hd.no_slip_gamma{ viscosity = 64.9, density = rho, cells = cells, rc = 1.5, k = 0.25 }
+  for _, f in ipairs{ plasma, cytosol } do
+    sim:add_interaction("dpd", f, membrane, { a = 0, gamma = g, kBT = kBT, rc = 1.5, k = 0.25 })
+    sim:set_body_force(f, { 0.05, 0, 0 })
+  end
+  cells:bounce_back{ species = { plasma, cytosol } }
+  return sim, sim:count(plasma) + sim:count(cytosol) + sim:count(membrane)
+end
+
+local function plainFluid(count)
+  local L = (count / rho) ^ (1 / 3)
+  local sim = hd.Simulation{ box = { L, L, L }, dt = 0.002, seed = 5, threads = threads }
+  local fluid = sim:add_species{ name = "fluid" }
+  sim:add_interaction("dpd", fluid, fluid, solvent)
+  sim:fill{ species = fluid, count = count, kBT = kBT }
+  return sim, count
+end
+
+local a, na = cellsInTube()
+local b, nb = plainFluid(na)
+a:run(200)
+b:run(200)
+local ta, tb = {}, {}
+for k = 1, repeats do
+  for _, case in ipairs{ { a, na, ta }, { b, nb, tb } } do
+    local t0 = hd.wall_clock()
+    case[1]:run(steps)
+    case[3][k] = case[2] * steps / (hd.wall_clock() - t0)
+  end
+end
+table.sort(ta)
+table.sort(tb)
+local ma, mb = ta[(repeats + 1) // 2], tb[(repeats + 1) // 2]
+print(string.format("threads %d, %d steps x %d repeats", threads, steps, repeats))
+print(string.format("cells in a tube (%d particles: fluid and vertices): %.3g particle-steps/s", na, ma))
+print(string.format("plain fluid (%d particles): %.3g particle-steps/s", nb, mb))
+print(string.format("ratio %.2f (target >= 0.33)", ma / mb))

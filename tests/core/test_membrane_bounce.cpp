@@ -210,7 +210,7 @@ TEST_CASE("one particle bounces off a moving cell: an elastic, no-slip collision
   CHECK_FALSE(cells::insideCell(sim, *pop, 0, xf.data()));
 }
 
-TEST_CASE("a deforming cell in a hot fluid: no particle changes side, momentum conserved") {
+TEST_CASE("a deforming cell in a hot, sheared fluid: no particle changes side, momentum conserved") {
   for (double lambda : {0.5, 0.65}) {
     CAPTURE(lambda);
     auto s = cellInFluid(2, lambda);
@@ -218,6 +218,11 @@ TEST_CASE("a deforming cell in a hot fluid: no particle changes side, momentum c
     REQUIRE(innerCount > 100);
     REQUIRE(wrongSide(s, s.inner, true) == 0);
     REQUIRE(wrongSide(s, s.outer, false) == 0);
+    // a decaying shear flow, u_x = 2 sin(2 pi z / L), with no body force: the cell deforms in it
+    auto& q = s.sim->particles();
+    for (size_t i = 0; i < q.size(); ++i)
+      if (q.species[i] == s.outer) q.vel[3 * i] += 2 * std::sin(2 * M_PI * q.pos[3 * i + 2] / 10);
+    s.sim->invalidate();
     s.sim->prepare();
     const auto p0 = s.sim->momentum(-1);
     long wrong = 0;

@@ -5,7 +5,7 @@
 -- the axial eigenvalue of its gyration tensor (eq. 10) shows as an excess over that of the
 -- biconcave rest shape.
 --
---   hemodpd scripts/experiments/parachute.lua [output folder] [quick]
+--   hemodpd scripts/experiments/parachute.lua [output folder] [quick | smoke] [viscosity]
 --
 -- Physical units in, model units inside: 1 model length = 1 um, kBT = 0.0945 at 310 K, and the
 -- model time unit chosen so that the blood model's solvent (viscosity 64.9 in model units, from
@@ -22,12 +22,15 @@
 --               cell at the fastest flow of the healthy cell turning into a parachute
 --   vtu/        the steady shape of each run (cell_<kc>_<v>.vtu)
 --   transition.csv  bending_rigidity_J,transition_velocity_um_s (-1: none within the velocities)
--- quick: the healthy cell at four velocities (about 8 minutes on 2 cores); the full sweep (about
--- 80 minutes) adds twice and four times the bending rigidity and more velocities.
+-- smoke: one short run that writes every output (for the tests).
+-- quick: the healthy cell at four velocities (about 8 minutes on 2 cores); the full sweep (seven
+-- velocities for k_c and twice and four times k_c: about 45 minutes on 2 cores, 75 on one).
 local hd = require "hemodpd"
 
 local out = arg and arg[1] or "out/parachute"
-local quick = arg and arg[2] == "quick"
+local mode = arg and arg[2]
+local smoke = mode == "smoke"  -- one short run: the test of the outputs, not of the physics
+local quick = mode == "quick" or smoke
 
 -- ---------------------------------------------------------------- units and parameters
 local kBT, rho = 0.0945, 3
@@ -58,11 +61,12 @@ if withViscosity then dt = 0.0003 end
 
 local healthy = 2.4e-19
 local rigidities = quick and { healthy } or { healthy, 2 * healthy, 4 * healthy }
-local velocities = quick and { 0, 65, 130, 250 } or { 0, 25, 50, 75, 100, 125, 150, 200, 300 }
+local velocities = quick and { 0, 65, 130, 250 } or { 0, 50, 100, 150, 200, 300, 450 }
 -- near the transition the shape settles slowly: at 130 um/s the axial eigenvalue still grows
 -- between 12,000 and 40,000 steps (10 and 33 ms), at 65 um/s it is flat from the start
 local relaxSteps = quick and 40000 or 60000
 local sampleSteps = quick and 5000 or 10000
+if smoke then velocities, relaxSteps, sampleSteps = { 130 }, 1000, 200 end
 -- the transition: where the excess axial eigenvalue reaches this (between the sampled velocities,
 -- linearly); at rest it is 0.015 (thermal), a parachute has 0.2 and more
 local transitionExcess = 0.1
@@ -109,7 +113,7 @@ local function run(kc, velocityUm, movie)
                           follow = 1 }
   if movie then
     local frame = 0
-    sim:every(500, function()
+    sim:every(smoke and 200 or 500, function()
       scene:set_title(string.format("mean velocity %g um/s, t = %.1f ms", velocityUm, units:to_physical(sim.time, "ms")))
       scene:frame(string.format("%s/movie_frames/frame_%04d.png", out, frame))
       frame = frame + 1
@@ -150,7 +154,7 @@ for _, kc in ipairs(rigidities) do
                                         "target_velocity_um_s", "axial_eigenvalue", "rest_axial_eigenvalue",
                                         "eigenvalue_1", "eigenvalue_2", "eigenvalue_3", "axis_alignment" }, rows)
   end
-  series[#series + 1] = { name = string.format("k_c = %.2g J", kc), x = xs, y = ys, points = true }
+  series[#series + 1] = { name = string.format("k_c = %.2g J", kc), x = xs, y = ys, points = #xs < 2 }
   local at = nil
   for k = 2, #xs do
     if not at and ys[k - 1] < transitionExcess and ys[k] >= transitionExcess then

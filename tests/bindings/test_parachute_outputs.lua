@@ -1,0 +1,18 @@
+-- The parachute experiment's outputs (a contract): one short run in smoke mode writes
+-- shape.csv with its columns, the plot, a frame, a VTU file and the movie frames.
+local here = debug.getinfo(1, "S").source:match("^@(.*)/tests/bindings/[^/]+$") or "."
+local out = "out_test_parachute"
+arg = { out, "smoke" }
+dofile(here .. "/scripts/experiments/parachute.lua")
+local file = assert(io.open(out .. "/shape.csv"))
+local header = file:read("l")
+local row = file:read("l")
+file:close()
+assert(header:find("^mean_velocity_um_s,bending_rigidity_J,excess_axial_eigenvalue"), header)
+local v, kc, excess = row:match("^([^,]+),([^,]+),([^,]+)")
+assert(tonumber(v) > 50 and tonumber(kc) == 2.4e-19 and tonumber(excess), row)
+for _, path in ipairs{ "/shape.png", "/transition.csv", "/frames/cell_2.4e-19_130.png",
+                       "/vtu/cell_2.4e-19_130_000000.vtu", "/movie_frames/frame_0000.png" } do
+  assert(io.open(out .. path), "missing " .. out .. path):close()
+end
+print("parachute outputs ok")

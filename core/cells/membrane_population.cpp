@@ -9,17 +9,16 @@
 
 namespace hemo::cells {
 
-void dihedralCosSinFromNormals(const Vec3& c, const Vec3& a, const Vec3& b, const Vec3& d,
-                               const Vec3& nLeft, const Vec3& nRight, double& cosTheta,
-                               double& sinTheta, Vec3* gradient) {
+void dihedralCosSinFromGeometry(const Vec3& c, const Vec3& a, const Vec3& b, const Vec3& d,
+                                const Vec3& nLeft, const Vec3& nRight, double inverseA,
+                                double inverseB, const Vec3& G, double g, double inverseG,
+                                double& cosTheta, double& sinTheta, Vec3* gradient) {
   // torsion angle phi of the chain c-a-b-d (Blondel & Karplus); theta = phi - pi (flat: phi = pi)
-  // with A = F x G = nLeft and B = H x G = -nRight
-  const Vec3 F = c - a, G = a - b, H = d - b;
+  // with A = F x G = nLeft, B = H x G = -nRight and G = a - b
+  const Vec3 F = c - a, H = d - b;
   const Vec3& A = nLeft;
   const Vec3 B = -nRight;
-  const double A2 = A.squaredNorm(), B2 = B.squaredNorm(), g = G.norm();
-  const double inverseA2 = 1 / A2, inverseB2 = 1 / B2, inverseG = 1 / g;
-  const double inverseAB = std::sqrt(inverseA2 * inverseB2);
+  const double inverseAB = inverseA * inverseB, inverseA2 = inverseA * inverseA, inverseB2 = inverseB * inverseB;
   cosTheta = -A.dot(B) * inverseAB;
   sinTheta = -B.cross(A).dot(G) * inverseG * inverseAB;
   if (gradient) {
@@ -31,6 +30,15 @@ void dihedralCosSinFromNormals(const Vec3& c, const Vec3& a, const Vec3& b, cons
     gradient[2] = -dp4 - fg * A + hg * B;
     gradient[3] = dp4;
   }
+}
+
+void dihedralCosSinFromNormals(const Vec3& c, const Vec3& a, const Vec3& b, const Vec3& d,
+                               const Vec3& nLeft, const Vec3& nRight, double& cosTheta,
+                               double& sinTheta, Vec3* gradient) {
+  const Vec3 G = a - b;
+  const double g = G.norm();
+  dihedralCosSinFromGeometry(c, a, b, d, nLeft, nRight, 1 / nLeft.norm(), 1 / nRight.norm(), G, g, 1 / g, cosTheta,
+                             sinTheta, gradient);
 }
 
 void dihedralCosSin(const Vec3& c, const Vec3& a, const Vec3& b, const Vec3& d, double& cosTheta,

@@ -77,6 +77,13 @@ double dihedralAngle(const Vec3& c, const Vec3& a, const Vec3& b, const Vec3& d,
 void dihedralCosSinFromNormals(const Vec3& c, const Vec3& a, const Vec3& b, const Vec3& d,
                                const Vec3& nLeft, const Vec3& nRight, double& cosTheta,
                                double& sinTheta, Vec3* gradient);
+// The same with the quantities a membrane term already has: 1/|nLeft|, 1/|nRight|, and the
+// edge vector a - b with its length and inverse length.
+void dihedralCosSinFromGeometry(const Vec3& c, const Vec3& a, const Vec3& b, const Vec3& d,
+                                const Vec3& nLeft, const Vec3& nRight, double inverseLeft,
+                                double inverseRight, const Vec3& edge, double edgeLength,
+                                double inverseEdgeLength, double& cosTheta, double& sinTheta,
+                                Vec3* gradient);
 // The same angle as its cosine and sine (no inverse trigonometry), with the same gradient.
 void dihedralCosSin(const Vec3& c, const Vec3& a, const Vec3& b, const Vec3& d, double& cosTheta,
                     double& sinTheta, Vec3* gradient);

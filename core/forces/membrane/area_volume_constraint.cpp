@@ -11,8 +11,8 @@ AreaVolumeConstraint::AreaVolumeConstraint(std::shared_ptr<const cells::Membrane
     fail("area_volume_constraint: kd, ka and kv must be >= 0, got ", kd, ", ", ka, ", ", kv);
 }
 
-double AreaVolumeConstraint::cellForces(const Vec3* x, const Vec3*, int, uint64_t, double,
-                                        Vec3* f) const {
+double AreaVolumeConstraint::cellForces(const CellGeometry& g, const Vec3* x, const Vec3*, int, uint64_t,
+                                        double, Vec3* f) const {
   const auto& tris = population_->mesh().triangles();
   const auto& A0 = population_->triangleArea0();
   const double A0tot = population_->area0(), V0tot = population_->volume0();
@@ -22,18 +22,9 @@ double AreaVolumeConstraint::cellForces(const Vec3* x, const Vec3*, int, uint64_
   for (int k = 0; k < nv; ++k) c += x[k];
   c /= nv;
   double area = 0, volume = 0;
-  thread_local std::vector<double> triArea;  // scratch, reused across calls
-  thread_local std::vector<Vec3> normal;
-  triArea.resize(tris.size());
-  normal.resize(tris.size());
   for (size_t t = 0; t < tris.size(); ++t) {
-    const Vec3 &a = x[tris[t][0]], &b = x[tris[t][1]], &cc = x[tris[t][2]];
-    const Vec3 n = (b - a).cross(cc - a);
-    const double length = n.norm();
-    triArea[t] = 0.5 * length;
-    normal[t] = n * (1 / length);
-    area += triArea[t];
-    volume += mesh::signedVolume(a - c, b - c, cc - c);
+    area += 0.5 * g.normalLength2[t] * g.inverseNormalLength[t];
+    volume += mesh::signedVolume(x[tris[t][0]] - c, x[tris[t][1]] - c, x[tris[t][2]] - c);
   }
   const double globalFactor = ka_ * (area - A0tot) / A0tot;     // dV/dA
   const double volumeFactor = kv_ * (volume - V0tot) / V0tot;   // dV/dV
@@ -42,11 +33,12 @@ double AreaVolumeConstraint::cellForces(const Vec3* x, const Vec3*, int, uint64_
   for (size_t t = 0; t < tris.size(); ++t) {
     const int ia = tris[t][0], ib = tris[t][1], ic = tris[t][2];
     const Vec3 &a = x[ia], &b = x[ib], &cc = x[ic];
-    const double strain = (triArea[t] - A0[t]) / A0[t];
-    e += 0.5 * kd_ * strain * (triArea[t] - A0[t]);
+    const double triArea = 0.5 * g.normalLength2[t] * g.inverseNormalLength[t];
+    const double strain = (triArea - A0[t]) / A0[t];
+    e += 0.5 * kd_ * strain * (triArea - A0[t]);
     const double areaFactor = kd_ * strain + globalFactor;
     // dA/da = (b - c) x n / 2 and cyclic
-    const Vec3& n = normal[t];
+    const Vec3 n = g.normal[t] * g.inverseNormalLength[t];
     const double half = 0.5 * areaFactor;
     f[ia] -= half * (b - cc).cross(n);
     f[ib] -= half * (cc - a).cross(n);

@@ -13,7 +13,7 @@ class AreaVolumeConstraint : public MembraneForce {
                        double ka, double kv);
   std::string name() const override { return "area_volume_constraint"; }
   using MembraneForce::cellForces;
-  double cellForces(const Vec3* x, const Vec3* v, int cell, uint64_t noiseKey, double dt,
+  double cellForces(const CellGeometry& g, const Vec3* x, const Vec3* v, int cell, uint64_t noiseKey, double dt,
                     Vec3* f) const override;
 
  private:

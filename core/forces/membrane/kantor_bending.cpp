@@ -18,22 +18,18 @@ KantorBending::KantorBending(std::shared_ptr<const cells::MembranePopulation> po
   }
 }
 
-double KantorBending::cellForces(const Vec3* x, const Vec3*, int, uint64_t, double,
+double KantorBending::cellForces(const CellGeometry& geo, const Vec3* x, const Vec3*, int, uint64_t, double,
                                  Vec3* f) const {
   const auto& edges = population_->mesh().edges();
-  const auto& tris = population_->mesh().triangles();
-  // each triangle's normal once (every triangle serves three edges)
-  thread_local std::vector<Vec3> normal;
-  normal.resize(tris.size());
-  for (size_t t = 0; t < tris.size(); ++t)
-    normal[t] = (x[tris[t][1]] - x[tris[t][0]]).cross(x[tris[t][2]] - x[tris[t][0]]);
   double e = 0;
   Vec3 g[4];
   for (size_t k = 0; k < edges.size(); ++k) {
     const auto& edge = edges[k];
     double c, s;
-    cells::dihedralCosSinFromNormals(x[edge.oppositeLeft], x[edge.a], x[edge.b], x[edge.oppositeRight],
-                                     normal[edge.left], normal[edge.right], c, s, g);
+    cells::dihedralCosSinFromGeometry(x[edge.oppositeLeft], x[edge.a], x[edge.b], x[edge.oppositeRight],
+                                      geo.normal[edge.left], geo.normal[edge.right],
+                                      geo.inverseNormalLength[edge.left], geo.inverseNormalLength[edge.right],
+                                      geo.edge[k], geo.length[k], geo.inverseLength[k], c, s, g);
     // cos(theta - theta0) and sin(theta - theta0) by the angle-difference identities
     e += kb_ * (1 - (c * cos0_[k] + s * sin0_[k]));
     const double dV = kb_ * (s * cos0_[k] - c * sin0_[k]);  // dV / d theta

@@ -12,7 +12,7 @@ class KantorBending : public MembraneForce {
                 double theta0, bool stressFree);
   std::string name() const override { return "kantor_bending"; }
   using MembraneForce::cellForces;
-  double cellForces(const Vec3* x, const Vec3* v, int cell, uint64_t noiseKey, double dt,
+  double cellForces(const CellGeometry& g, const Vec3* x, const Vec3* v, int cell, uint64_t noiseKey, double dt,
                     Vec3* f) const override;
 
  private:

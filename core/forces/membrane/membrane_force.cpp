@@ -1,5 +1,6 @@
 #include "core/forces/membrane/membrane_force.hpp"
 
+#include <cmath>
 #include <exception>
 
 #include "core/base/error.hpp"
@@ -12,6 +13,35 @@ namespace hemo::forces {
 MembraneForce::MembraneForce(std::shared_ptr<const cells::MembranePopulation> population)
     : population_(std::move(population)) {
   if (!population_) fail("membrane force: no population");
+}
+
+void CellGeometry::compute(const mesh::TriangleMesh& mesh, const Vec3* x) {
+  const auto& edges = mesh.edges();
+  const auto& tris = mesh.triangles();
+  edge.resize(edges.size());
+  length.resize(edges.size());
+  inverseLength.resize(edges.size());
+  for (size_t k = 0; k < edges.size(); ++k) {
+    edge[k] = x[edges[k].a] - x[edges[k].b];
+    length[k] = edge[k].norm();
+    inverseLength[k] = 1 / length[k];
+  }
+  normal.resize(tris.size());
+  normalLength2.resize(tris.size());
+  inverseNormalLength.resize(tris.size());
+  for (size_t t = 0; t < tris.size(); ++t) {
+    const Vec3& a = x[tris[t][0]];
+    normal[t] = (x[tris[t][1]] - a).cross(x[tris[t][2]] - a);
+    normalLength2[t] = normal[t].squaredNorm();
+    inverseNormalLength[t] = 1 / std::sqrt(normalLength2[t]);
+  }
+}
+
+double MembraneForce::cellForces(const Vec3* x, const Vec3* v, int cell, uint64_t noiseKey, double dt,
+                                 Vec3* f) const {
+  CellGeometry g;
+  g.compute(population_->mesh(), x);
+  return cellForces(g, x, v, cell, noiseKey, dt, f);
 }
 
 namespace {
@@ -37,6 +67,7 @@ void evaluateCells(const cells::MembranePopulation& population, ForceContext& ct
 #pragma omp parallel num_threads(ctx.threads)
   {
     std::vector<Vec3> f;
+    CellGeometry geometry;
 #pragma omp for schedule(dynamic, 1)
     for (int c = 0; c < cells; ++c) {
       bool stop;
@@ -47,7 +78,8 @@ void evaluateCells(const cells::MembranePopulation& population, ForceContext& ct
         const Vec3* x = g.x.data() + size_t(c) * nv;
         const uint32_t* index = g.index.data() + size_t(c) * nv;
         f.assign(nv, Vec3::Zero());
-        cellEnergy[c] = terms(x, g.v.data() + size_t(c) * nv, c, key, ctx.dt, f.data());
+        geometry.compute(population.mesh(), x);
+        cellEnergy[c] = terms(geometry, x, g.v.data() + size_t(c) * nv, c, key, ctx.dt, f.data());
         double virial = 0;
         for (int k = 0; k < nv; ++k) {
           virial += (x[k] - x[0]).dot(f[k]);
@@ -73,9 +105,8 @@ void evaluateCells(const cells::MembranePopulation& population, ForceContext& ct
 
 void MembraneForce::compute(ForceContext& ctx) {
   evaluateCells(*population_, ctx, cellEnergy_, cellVirial_,
-                [this](const Vec3* x, const Vec3* v, int c, uint64_t key, double dt, Vec3* f) {
-                  return cellForces(x, v, c, key, dt, f);
-                });
+                [this](const CellGeometry& g, const Vec3* x, const Vec3* v, int c, uint64_t key, double dt,
+                       Vec3* f) { return cellForces(g, x, v, c, key, dt, f); });
 }
 
 MembraneTerms::MembraneTerms(std::shared_ptr<const cells::MembranePopulation> population)
@@ -90,9 +121,10 @@ void MembraneTerms::add(std::unique_ptr<MembraneForce> term) {
 
 void MembraneTerms::compute(ForceContext& ctx) {
   evaluateCells(*population_, ctx, cellEnergy_, cellVirial_,
-                [this](const Vec3* x, const Vec3* v, int c, uint64_t key, double dt, Vec3* f) {
+                [this](const CellGeometry& g, const Vec3* x, const Vec3* v, int c, uint64_t key, double dt,
+                       Vec3* f) {
                   double energy = 0;
-                  for (const auto& term : terms_) energy += term->cellForces(x, v, c, key, dt, f);
+                  for (const auto& term : terms_) energy += term->cellForces(g, x, v, c, key, dt, f);
                   return energy;
                 });
 }

@@ -17,8 +17,8 @@ MembraneViscosity::MembraneViscosity(std::shared_ptr<const cells::MembranePopula
   if (!(kBT >= 0)) fail("membrane_viscosity: kBT must be >= 0, got ", kBT);
 }
 
-double MembraneViscosity::cellForces(const Vec3* x, const Vec3* v, int cell, uint64_t noiseKey,
-                                     double dt, Vec3* f) const {
+double MembraneViscosity::cellForces(const CellGeometry& g, const Vec3*, const Vec3* v, int cell,
+                                     uint64_t noiseKey, double dt, Vec3* f) const {
   const auto& edges = population_->mesh().edges();
   const uint32_t first = population_->firstId(cell);
   const double scale = std::sqrt(2 * kBT_ / dt);
@@ -26,9 +26,9 @@ double MembraneViscosity::cellForces(const Vec3* x, const Vec3* v, int cell, uin
   uint64_t keys[3];
   for (int m = 0; m < 3; ++m) keys[m] = mix64(noiseKey + 0x9e3779b97f4a7c15ULL * (m + 1));
   const double halfVariance = std::sqrt(0.5);
-  for (const auto& e : edges) {
-    const Vec3 d = x[e.a] - x[e.b];
-    const Vec3 n = d * (1 / d.norm());
+  for (size_t k = 0; k < edges.size(); ++k) {
+    const auto& e = edges[k];
+    const Vec3 n = g.edge[k] * g.inverseLength[k];
     const Vec3 dv = v[e.a] - v[e.b];
     Vec3 force = -gammaT_ * dv - gammaC_ * dv.dot(n) * n;
     // the symmetric part of a matrix of independent unit-variance increments: diagonal entries

@@ -15,7 +15,7 @@ class MembraneViscosity : public MembraneForce {
   std::string name() const override { return "membrane_viscosity"; }
   bool needsVelocities() const override { return true; }
   using MembraneForce::cellForces;
-  double cellForces(const Vec3* x, const Vec3* v, int cell, uint64_t noiseKey, double dt,
+  double cellForces(const CellGeometry& g, const Vec3* x, const Vec3* v, int cell, uint64_t noiseKey, double dt,
                     Vec3* f) const override;
 
  private:

@@ -54,15 +54,15 @@ WlcPowSpring::WlcPowSpring(std::shared_ptr<const cells::MembranePopulation> popu
   for (double l : l0) springs_.push_back(springFor(params_.stressFree ? l : mean, params_));
 }
 
-double WlcPowSpring::cellForces(const Vec3* x, const Vec3*, int cell, uint64_t, double,
+double WlcPowSpring::cellForces(const CellGeometry& g, const Vec3*, const Vec3*, int cell, uint64_t, double,
                                 Vec3* f) const {
   const auto& edges = population_->mesh().edges();
   const bool square = params_.n == 2;
   double e = 0;
   for (size_t k = 0; k < edges.size(); ++k) {
     const Spring& s = springs_[k];
-    const Vec3 d = x[edges[k].a] - x[edges[k].b];
-    const double l = d.norm(), inverseL = 1 / l;
+    const Vec3& d = g.edge[k];
+    const double l = g.length[k], inverseL = g.inverseLength[k];
     const double xr = l / s.lm;  // x of eq. (2)
     if (xr >= 1)
       fail("wlc_pow_spring: edge ", edges[k].a, "-", edges[k].b, " of cell ", cell,

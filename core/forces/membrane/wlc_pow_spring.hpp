@@ -21,7 +21,7 @@ class WlcPowSpring : public MembraneForce {
   WlcPowSpring(std::shared_ptr<const cells::MembranePopulation> population, WlcPowParameters params);
   std::string name() const override { return "wlc_pow_spring"; }
   using MembraneForce::cellForces;
-  double cellForces(const Vec3* x, const Vec3* v, int cell, uint64_t noiseKey, double dt,
+  double cellForces(const CellGeometry& g, const Vec3* x, const Vec3* v, int cell, uint64_t noiseKey, double dt,
                     Vec3* f) const override;
 
   // Per spring: the persistence length p, maximum length lm and power constant kp.

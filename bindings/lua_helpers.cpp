@@ -144,6 +144,13 @@ std::string checkString(lua_State* L, int index, const char* what) {
   return lua_tostring(L, index);
 }
 
+int axisIndex(const std::string& name, const char* what) {
+  if (name == "x") return 0;
+  if (name == "y") return 1;
+  if (name == "z") return 2;
+  fail(what, " must be 'x', 'y' or 'z', got '", name, "'");
+}
+
 std::atomic<bool>& interruptFlag() {
   static std::atomic<bool> flag{false};
   return flag;

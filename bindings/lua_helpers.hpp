@@ -128,6 +128,8 @@ void pushPoints(lua_State* L, const std::vector<double>& xyz);
 long long checkInteger(lua_State* L, int index, const char* what);
 double checkNumber(lua_State* L, int index, const char* what);
 std::string checkString(lua_State* L, int index, const char* what);
+// "x", "y" or "z" as 0, 1 or 2; anything else is an error naming `what`.
+int axisIndex(const std::string& name, const char* what = "axis");
 
 // Set by the executable's SIGINT handler; a running sim:run stops at the next step.
 std::atomic<bool>& interruptFlag();

@@ -304,12 +304,6 @@ int cellsVertices(lua_State* L) {
   return 1;
 }
 
-int axisIndex(const std::string& axis) {
-  if (axis == "x") return 0;
-  if (axis == "y") return 1;
-  if (axis == "z") return 2;
-  fail("axis must be 'x', 'y' or 'z', got '", axis, "'");
-}
 
 std::vector<int> selectionArg(lua_State* L, int index, int nv, const char* what) {
   if (!lua_istable(L, index)) fail(what, " must be a table of vertex numbers (from cells:select)");

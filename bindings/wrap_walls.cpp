@@ -45,12 +45,6 @@ const char* typeName<ProfileRef>() {
 
 namespace {
 
-int axisOf(const std::string& name, const char* key) {
-  if (name == "x") return 0;
-  if (name == "y") return 1;
-  if (name == "z") return 2;
-  fail(key, " must be 'x', 'y' or 'z', got '", name, "'");
-}
 
 bool fluidInside(Params& p, const char* fallback) {
   std::string where = p.string("fluid", fallback);
@@ -81,7 +75,7 @@ int plane(lua_State* L) {
 
 int channel(lua_State* L) {
   Params p = toParams(L, 1, "channel");
-  int axis = axisOf(p.string("axis"), "axis");
+  int axis = axisIndex(p.string("axis"), "axis");
   double lower = p.number("lower"), upper = p.number("upper");
   p.checkAllUsed();
   return pushShape(L, std::make_shared<walls::Channel>(axis, lower, upper));
@@ -89,7 +83,7 @@ int channel(lua_State* L) {
 
 int cylinder(lua_State* L) {
   Params p = toParams(L, 1, "cylinder");
-  int axis = axisOf(p.string("axis"), "axis");
+  int axis = axisIndex(p.string("axis"), "axis");
   auto center = point3(p, "center");
   double radius = p.number("radius");
   bool inside = fluidInside(p, "inside");
@@ -295,8 +289,8 @@ int newReversePoiseuille(lua_State* L) {
   int s = speciesArgument(L, lua_gettop(L), *sim);
   lua_pop(L, 1);
   double f = p.number("force");
-  int flow = axisOf(p.string("flow", "x"), "flow");
-  int across = axisOf(p.string("across", "z"), "across");
+  int flow = axisIndex(p.string("flow", "x"), "flow");
+  int across = axisIndex(p.string("across", "z"), "across");
   p.checkAllUsed();
   if (!sim->box().periodic(across)) fail("the box must be periodic along the across axis");
   auto force = std::make_unique<forces::ReversePoiseuille>(s, f, flow, across);
@@ -344,7 +338,7 @@ int newProfile(lua_State* L) {
   if (p.has("axis") == p.has("radial"))
     fail("give exactly one of 'axis' (planar bins) or 'radial' (the tube's axis)");
   setup.radial = p.has("radial");
-  setup.axis = axisOf(setup.radial ? p.string("radial") : p.string("axis"),
+  setup.axis = axisIndex(setup.radial ? p.string("radial") : p.string("axis"),
                       setup.radial ? "radial" : "axis");
   if (setup.radial) {
     auto c = p.numbers(

@@ -21,7 +21,8 @@
 --   frames/     a picture of the steady shape of each run; movie_frames/ and movie.mp4: the
 --               cell at the fastest flow of the healthy cell turning into a parachute
 --   vtu/        the steady shape of each run (cell_<kc>_<v>.vtu)
---   transition.csv  bending_rigidity_J,transition_velocity_um_s (-1: none within the velocities)
+--   transition.csv  bending_rigidity_J,transition_velocity_um_s,onset_velocity_um_s (excess
+--               0.1 and 0.05 um^2; -1: not reached within the velocities run)
 -- smoke: one short run that writes every output (for the tests).
 -- quick: the healthy cell at four velocities (about 8 minutes on 2 cores); the full sweep (seven
 -- velocities for k_c and twice and four times k_c: about 45 minutes on 2 cores, 75 on one).
@@ -67,9 +68,10 @@ local velocities = quick and { 0, 65, 130, 250 } or { 0, 50, 100, 150, 200, 300,
 local relaxSteps = quick and 40000 or 60000
 local sampleSteps = quick and 5000 or 10000
 if smoke then velocities, relaxSteps, sampleSteps = { 130 }, 1000, 200 end
--- the transition: where the excess axial eigenvalue reaches this (between the sampled velocities,
--- linearly); at rest it is 0.015 (thermal), a parachute has 0.2 and more
-local transitionExcess = 0.1
+-- the transition: where the excess axial eigenvalue reaches 0.1 um^2 (between the sampled
+-- velocities, linearly), and its onset, where it reaches 0.05; at rest it is 0.01 (thermal), a
+-- parachute has 0.13 and more
+local transitionExcess, onsetExcess = 0.1, 0.05
 print(string.format("tube %g um, %d steps to relax and %d to sample per run", diameter, relaxSteps, sampleSteps))
 
 -- the rest shape's axial eigenvalue: the disc's thin direction along the tube axis x
@@ -155,16 +157,21 @@ for _, kc in ipairs(rigidities) do
                                         "eigenvalue_1", "eigenvalue_2", "eigenvalue_3", "axis_alignment" }, rows)
   end
   series[#series + 1] = { name = string.format("k_c = %.2g J", kc), x = xs, y = ys, points = #xs < 2 }
-  local at = nil
-  for k = 2, #xs do
-    if not at and ys[k - 1] < transitionExcess and ys[k] >= transitionExcess then
-      at = xs[k - 1] + (transitionExcess - ys[k - 1]) * (xs[k] - xs[k - 1]) / (ys[k] - ys[k - 1])
+  -- where the excess first reaches a level, linearly between the sampled velocities (nil: never)
+  local function crossing(level)
+    for k = 2, #xs do
+      if ys[k - 1] < level and ys[k] >= level then
+        return xs[k - 1] + (level - ys[k - 1]) * (xs[k] - xs[k - 1]) / (ys[k] - ys[k - 1])
+      end
     end
   end
-  transitions[#transitions + 1] = { kc, at or -1 }
-  print(at and string.format("k_c %.2g J: transition (excess %.2g um^2) at %.0f um/s", kc, transitionExcess, at)
-           or string.format("k_c %.2g J: no transition within the velocities run", kc))
-  hd.write_csv(out .. "/transition.csv", { "bending_rigidity_J", "transition_velocity_um_s" }, transitions)
+  local at, onset = crossing(transitionExcess), crossing(onsetExcess)
+  transitions[#transitions + 1] = { kc, at or -1, onset or -1 }
+  print(string.format("k_c %.2g J: excess %.2g um^2 at %s um/s, %.2g um^2 at %s um/s", kc, onsetExcess,
+                      onset and string.format("%.0f", onset) or "(not reached)", transitionExcess,
+                      at and string.format("%.0f", at) or "(not reached)"))
+  hd.write_csv(out .. "/transition.csv", { "bending_rigidity_J", "transition_velocity_um_s", "onset_velocity_um_s" },
+               transitions)
 end
 hd.plot{ path = out .. "/shape.png", series = series, title = "Red cell in a 9 um tube: biconcave to parachute",
          xlabel = "mean velocity (um/s)", ylabel = "excess axial eigenvalue (um^2)" }

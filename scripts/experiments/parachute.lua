@@ -53,20 +53,23 @@ local cell = hd.mesh.biconcave{ vertices = 500, diameter = 7.82 }
 
 -- The membrane-viscosity term is left out (unless `viscosity` is the third argument): the steady
 -- shape of a cell in steady axisymmetric flow does not depend on it (its membrane is at rest in
--- the cell's frame), and with it the shape takes ~5x longer to settle while its gamma^T
+-- the cell's frame), and with it the shape settles more slowly (eta_m / mu0 = 3.5 ms against
+-- eta_plasma R / mu0 = 0.8 ms) while its gamma^T
 -- (eta_m = 0.022 Pa s is 18 times the plasma's viscosity times 1 um: gamma^T = 634 here) needs
--- dt = 0.0003 to stay stable. The fluid coupling thermostats the membrane.
+-- dt = 0.0001 to stay stable (0.0003 is not): 20 times the steps for the same time. The fluid
+-- coupling thermostats the membrane.
 local withViscosity = arg and arg[3] == "viscosity"
 local membraneTerms = withViscosity and "springs,bending,area_volume,viscosity" or "springs,bending,area_volume"
-if withViscosity then dt = 0.0003 end
+if withViscosity then dt = 0.0001 end
 
 local healthy = 2.4e-19
 local rigidities = quick and { healthy } or { healthy, 2 * healthy, 4 * healthy }
 local velocities = quick and { 0, 65, 130, 250 } or { 0, 50, 100, 150, 200, 300, 450 }
 -- near the transition the shape settles slowly: at 130 um/s the axial eigenvalue still grows
 -- between 12,000 and 40,000 steps (10 and 33 ms), at 65 um/s it is flat from the start
-local relaxSteps = quick and 40000 or 60000
-local sampleSteps = quick and 5000 or 10000
+-- (in model time: 80 or 120 units to settle, 10 or 20 to sample; 1 unit = 0.41 ms)
+local relaxSteps = math.floor((quick and 80 or 120) / dt + 0.5)
+local sampleSteps = math.floor((quick and 10 or 20) / dt + 0.5)
 if smoke then velocities, relaxSteps, sampleSteps = { 130 }, 1000, 200 end
 -- the transition: where the excess axial eigenvalue reaches 0.1 um^2 (between the sampled
 -- velocities, linearly), and its onset, where it reaches 0.05; at rest it is 0.01 (thermal), a

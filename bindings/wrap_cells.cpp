@@ -439,10 +439,13 @@ int requiredSpecies(lua_State* L, int table, const char* key, const system::Simu
 // cells became `to`
 int cellsSplitInside(lua_State* L) {
   auto& c = cellsSelf(L);
+  if (!lua_istable(L, 2)) fail("expected a table of keyword arguments {from = ..., to = ...}");
   const int from = requiredSpecies(L, 2, "from", *c.sim), to = requiredSpecies(L, 2, "to", *c.sim);
   Params p = toParams(L, 2, "split_inside", {"from", "to"});
   p.checkAllUsed();
   if (from == to) fail("split_inside: 'from' and 'to' are the same species");
+  if (c.sim->species(to).frozen || c.sim->species(from).frozen)
+    fail("split_inside: wall species cannot be split");
   lua_pushinteger(L, static_cast<lua_Integer>(cells::splitInside(*c.sim, *c.population, from, to)));
   return 1;
 }

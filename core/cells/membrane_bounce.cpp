@@ -45,15 +45,16 @@ bool sweptTriangleHit(const double* p0_, const double* dp_, const double* a0_, c
   // the end points of the monotone pieces: 0, the extrema of f inside (0, 1), 1
   double knots[4] = {0, 0, 0, 1};
   int count = 1;
+  // f'(t) = qc + qb t + qa t^2; its roots in the form that does not cancel when qa is small
   const double qa = 3 * c[3], qb = 2 * c[2], qc = c[1];
-  if (std::abs(qa) > 1e-300) {
+  if (std::abs(qa) > 1e-12 * std::abs(qb) && std::abs(qa) > 1e-300) {
     const double disc = qb * qb - 4 * qa * qc;
     if (disc > 0) {
-      const double s = std::sqrt(disc);
-      double t1 = (-qb - s) / (2 * qa), t2 = (-qb + s) / (2 * qa);
+      const double q = -0.5 * (qb + std::copysign(std::sqrt(disc), qb));
+      double t1 = q / qa, t2 = q != 0 ? qc / q : t1;
       if (t1 > t2) std::swap(t1, t2);
       if (t1 > 0 && t1 < 1) knots[count++] = t1;
-      if (t2 > 0 && t2 < 1) knots[count++] = t2;
+      if (t2 > 0 && t2 < 1 && t2 != t1) knots[count++] = t2;
     }
   } else if (std::abs(qb) > 1e-300) {
     const double t1 = -qc / qb;
@@ -64,11 +65,11 @@ bool sweptTriangleHit(const double* p0_, const double* dp_, const double* a0_, c
   for (int k = 1; k < count; ++k) {
     const double right = knots[k], fr = cubic(c, right);
     if ((fl > 0) != (fr > 0)) {
-      // a crossing of the plane in (left, right]: bisection to the last point on the start side
+      // a crossing of the plane in (left, right]: bisection between the two sides of the plane
       double lo = left, hi = right;
       for (int it = 0; it < 52 && hi - lo > 1e-15; ++it) {
         const double mid = 0.5 * (lo + hi);
-        ((cubic(c, mid) > 0) == (c[0] > 0) ? lo : hi) = mid;
+        ((cubic(c, mid) > 0) == (fl > 0) ? lo : hi) = mid;
       }
       const double t = hi;
       const Vec3 a = a0 + t * da, b = b0 + t * db, cc = c0 + t * dc, p = p0 + t * dp;
@@ -76,7 +77,7 @@ bool sweptTriangleHit(const double* p0_, const double* dp_, const double* a0_, c
       barycentric(a, b, cc, p, wa, wb, wc);
       const double tolerance = -1e-9;  // shared edges are hit by one of their triangles at least
       if (wa >= tolerance && wb >= tolerance && wc >= tolerance) {
-        hit = {t, wa, wb, wc};
+        hit = {t, wa, wb, wc, fl > 0 ? 1.0 : -1.0};
         return true;
       }
     }
@@ -104,7 +105,9 @@ void MembraneBounce::afterRebuild(system::Simulation& sim) {
   const int cells = population_->cellCount();
   candidates_.assign(cells, {});
   if (cells == 0) return;
-  const double margin = sim.skin() + 2 * sim.maxDisplacement();
+  // the half-step velocity of a drift may exceed the end-of-step one the run checks: a third
+  // max_displacement to spare
+  const double margin = sim.skin() + 3 * sim.maxDisplacement();
   std::vector<Vec3> x;
   std::vector<uint32_t> index;
   std::vector<bool> bounced(sim.speciesCount(), false);
@@ -139,6 +142,7 @@ void MembraneBounce::afterDrift(system::Simulation& sim, Drift& drift) {
     uint32_t particle;
     int cell, triangle;
     SweptHit hit;
+    Vec3 origin;  // the cell's frame
   };
   std::vector<Meeting> meetings;
   std::vector<std::vector<Vec3>> newX(cells), oldX(cells);
@@ -193,7 +197,7 @@ void MembraneBounce::afterDrift(system::Simulation& sim, Drift& drift) {
           for (int k = range[t][2]; k <= range[t][5]; ++k)
             members[fill[(size_t(i) * dims[1] + j) * dims[2] + k]++] = static_cast<int>(t);
     const auto& list = candidates_[c];
-    const Vec3 origin = xn[0];
+    const Vec3 origin = 0.5 * (lo + hi);  // the frame of the gathered cell: its box's centre
     const int threads = list.size() > 2048 ? sim.threads() : 1;
     std::vector<std::vector<Meeting>> found(threads);
 #pragma omp parallel for schedule(static) num_threads(threads)
@@ -213,7 +217,7 @@ void MembraneBounce::afterDrift(system::Simulation& sim, Drift& drift) {
         b0[a] = binOf(a, pl[a]);
         b1[a] = binOf(a, ph[a]);
       }
-      Meeting best{i, c, -1, {2, 0, 0, 0}};
+      Meeting best{i, c, -1, {2, 0, 0, 0, 0}, origin};
       for (int bi = b0[0]; bi <= b1[0]; ++bi)
         for (int bj = b0[1]; bj <= b1[1]; ++bj)
           for (int bk = b0[2]; bk <= b1[2]; ++bk) {
@@ -226,7 +230,7 @@ void MembraneBounce::afterDrift(system::Simulation& sim, Drift& drift) {
               if (sweptTriangleHit(po.data(), dp.data(), xo[tri[0]].data(), da.data(), xo[tri[1]].data(), db.data(),
                                    xo[tri[2]].data(), dc.data(), hit) &&
                   hit.t < best.hit.t)
-                best = {i, c, t, hit};
+                best = {i, c, t, hit, origin};
             }
           }
       if (best.triangle >= 0) {
@@ -251,7 +255,6 @@ void MembraneBounce::afterDrift(system::Simulation& sim, Drift& drift) {
     last = m.particle;
     const auto& tri = triangles[m.triangle];
     const auto& xn = newX[m.cell];
-    const auto& xo = oldX[m.cell];
     const double w[3] = {m.hit.wa, m.hit.wb, m.hit.wc};
     const size_t i = m.particle;
     const double mass = sim.species(p.species[i]).mass;
@@ -261,11 +264,8 @@ void MembraneBounce::afterDrift(system::Simulation& sim, Drift& drift) {
     for (int v = 0; v < 3; ++v)
       for (int a = 0; a < 3; ++a) U[a] += w[v] * vh[3 * size_t(vertexIndex[m.cell][tri[v]]) + a];
     Vec3 pn;
-    for (int a = 0; a < 3; ++a) pn[a] = xn[0][a] + box.minimumImage(a, p.pos[3 * i + a] - xn[0][a]);
-    const Vec3 po = pn - Vec3(p.pos[3 * i] - drift.positionBefore[3 * i], p.pos[3 * i + 1] - drift.positionBefore[3 * i + 1],
-                              p.pos[3 * i + 2] - drift.positionBefore[3 * i + 2]);
-    const Vec3 normalOld = (xo[tri[1]] - xo[tri[0]]).cross(xo[tri[2]] - xo[tri[0]]);
-    const double side = normalOld.dot(po - xo[tri[0]]) > 0 ? 1 : -1;
+    for (int a = 0; a < 3; ++a) pn[a] = m.origin[a] + box.minimumImage(a, p.pos[3 * i + a] - m.origin[a]);
+    const double side = m.hit.side;  // of the triangle's plane, just before they met
     // the end of the step: on the triangle where it is then (weights kept a little inside it),
     // a hair off its surface on the particle's side
     double wc[3], total = 0;
@@ -302,9 +302,11 @@ bool insideCell(const system::Simulation& sim, const MembranePopulation& populat
   std::vector<Vec3> v;
   std::vector<uint32_t> index;
   population.gather(cell, sim.box(), sim.particles(), v, nullptr, index);
+  const mesh::InsideTest test(v, population.mesh().triangles());
+  const Vec3 centre = 0.5 * (test.lower() + test.upper());
   Vec3 q;
-  for (int a = 0; a < 3; ++a) q[a] = v[0][a] + sim.box().minimumImage(a, x[a] - v[0][a]);
-  return mesh::InsideTest(v, population.mesh().triangles()).inside(q);
+  for (int a = 0; a < 3; ++a) q[a] = centre[a] + sim.box().minimumImage(a, x[a] - centre[a]);
+  return test.inside(q);
 }
 
 size_t splitInside(system::Simulation& sim, const MembranePopulation& population, int from, int to) {
@@ -319,7 +321,7 @@ size_t splitInside(system::Simulation& sim, const MembranePopulation& population
   for (int c = 0; c < population.cellCount(); ++c) {
     population.gather(c, sim.box(), p, v, nullptr, index);
     const mesh::InsideTest test(v, population.mesh().triangles());
-    const Vec3 origin = v[0];
+    const Vec3 origin = 0.5 * (test.lower() + test.upper());
     std::vector<char> inside(p.size(), 0);
 #pragma omp parallel for schedule(dynamic, 256) num_threads(sim.threads())
     for (size_t i = 0; i < p.size(); ++i) {

@@ -15,7 +15,7 @@
 // triangle where it is at the end of the step, a hair off the surface on the side it came from.
 //
 // Candidates: the particles of the bounced species within the cell's bounding box plus
-// skin + 2 max_displacement are listed at every neighbour-list rebuild (between rebuilds neither
+// skin + 3 max_displacement are listed at every neighbour-list rebuild (between rebuilds neither
 // they nor the vertices move further than that); each step the triangles are binned on a grid
 // over the space they sweep, and a candidate tests only the triangles of the bins its path
 // touches.
@@ -56,10 +56,11 @@ bool insideCell(const system::Simulation& sim, const MembranePopulation& populat
 
 // The earliest meeting of a moving point with a moving triangle during one step (exposed for
 // tests): point p0 + t dp, vertices a0 + t da, b0 + t db, c0 + t dc, t in [0, 1]. Returns false
-// when they do not meet; otherwise t and the barycentric weights (wa, wb, wc) of the meeting
-// point in the triangle.
+// when they do not meet; otherwise t, the barycentric weights (wa, wb, wc) of the meeting point
+// in the triangle, and the side of the triangle's plane the point was on just before (+1: the
+// side its normal (b - a) x (c - a) points to).
 struct SweptHit {
-  double t, wa, wb, wc;
+  double t, wa, wb, wc, side;
 };
 bool sweptTriangleHit(const double* p0, const double* dp, const double* a0, const double* da, const double* b0,
                       const double* db, const double* c0, const double* dc, SweptHit& hit);

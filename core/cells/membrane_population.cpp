@@ -1,5 +1,7 @@
 #include "core/cells/membrane_population.hpp"
 
+#include <exception>
+
 #include <algorithm>
 #include <cmath>
 
@@ -109,18 +111,28 @@ const MembranePopulation::Gathered& MembranePopulation::gatherAll(uint64_t evalu
   gathered_.x.resize(size_t(nv) * cells);
   gathered_.v.resize(size_t(nv) * cells);
   gathered_.index.resize(size_t(nv) * cells);
+  // a missing vertex is an error; it must not leave the OpenMP region (that would end the
+  // process): the first is kept and thrown after it
+  std::exception_ptr failure;
 #pragma omp parallel num_threads(threads)
   {
     std::vector<Vec3> x, v;
     std::vector<uint32_t> index;
 #pragma omp for schedule(static)
     for (int c = 0; c < cells; ++c) {
-      gather(c, box, p, x, &v, index);
+      try {
+        gather(c, box, p, x, &v, index);
+      } catch (...) {
+#pragma omp critical(gather_failure)
+        if (!failure) failure = std::current_exception();
+        continue;
+      }
       std::copy(x.begin(), x.end(), gathered_.x.begin() + size_t(c) * nv);
       std::copy(v.begin(), v.end(), gathered_.v.begin() + size_t(c) * nv);
       std::copy(index.begin(), index.end(), gathered_.index.begin() + size_t(c) * nv);
     }
   }
+  if (failure) std::rethrow_exception(failure);
   gatheredAt_ = evaluation;
   return gathered_;
 }

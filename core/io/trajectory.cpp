@@ -140,8 +140,19 @@ void TrajectoryWriter::write(const system::Simulation& sim) {
     if (!std::filesystem::exists(path_)) fail("trajectory: the file '", path_, "' has gone");
     Handle file(H5Fopen(path_.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose);
     if (file.id < 0) fail("trajectory: cannot open '", path_, "' to append a frame");
+    // a leftover of a frame that failed halfway is replaced
+    if (H5Lexists(file.id, frameName(frame).c_str(), H5P_DEFAULT) > 0) H5Ldelete(file.id, frameName(frame).c_str(), H5P_DEFAULT);
     Handle group(H5Gcreate2(file.id, frameName(frame).c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
     if (group.id < 0) fail("trajectory: cannot add frame ", frame, " to '", path_, "'");
+    // a frame that fails halfway is taken out again, so that the file stays readable
+    struct Unfinished {
+      hid_t file;
+      std::string name;
+      bool done = false;
+      ~Unfinished() {
+        if (!done) H5Ldelete(file, name.c_str(), H5P_DEFAULT);
+      }
+    } unfinished{file.id, frameName(frame)};
     writeScalar<int64_t>(w, group.id, "step", sim.step());
     writeScalar<double>(w, group.id, "time", sim.time());
     writeScalar<int64_t>(w, group.id, "count", static_cast<int64_t>(n));
@@ -184,6 +195,7 @@ void TrajectoryWriter::write(const system::Simulation& sim) {
       }
       writeArray(w, file.id, trianglesName(cells).c_str(), t, 3);
     }
+    unfinished.done = true;
     if (H5Fflush(file.id, H5F_SCOPE_GLOBAL) < 0) fail("trajectory: writing '", path_, "' failed");
   }
   times_.push_back(sim.time());

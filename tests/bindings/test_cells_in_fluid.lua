@@ -44,6 +44,7 @@ local function expect(pattern, f)
 end
 expect("one bounce_back per population", function() cells:bounce_back{ species = { plasma } } end)
 expect("missing required key 'to'", function() cells:split_inside{ from = plasma } end)
+expect("expected a table of keyword arguments", function() cells:split_inside() end)
 expect("the same species", function() cells:split_inside{ from = plasma, to = plasma } end)
 expect("membrane's own species", function() cells:split_inside{ from = membrane, to = plasma } end)
 expect("give the fluid species", function() cells:bounce_back{} end)

@@ -57,7 +57,8 @@ target_link_libraries(bench_membrane PRIVATE hemodpd_core)
 # few allocations that LeakSanitizer cannot attribute; leak checking is off for the tests that
 # render only (address and undefined-behaviour checks stay on).
 if(HEMODPD_SANITIZE)
-  set_tests_properties(core.test_render bindings.test_walls PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+  set_tests_properties(core.test_render bindings.test_walls bindings.test_parachute_outputs
+                       PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endif()
 add_executable(bench_walls benchmarks/bench_walls.cpp)
 target_link_libraries(bench_walls PRIVATE hemodpd_core)

@@ -75,6 +75,9 @@ if smoke then velocities, relaxSteps, sampleSteps = { 130 }, 1000, 200 end
 -- velocities, linearly), and its onset, where it reaches 0.05; at rest it is 0.01 (thermal), a
 -- parachute has 0.13 and more
 local transitionExcess, onsetExcess = 0.1, 0.05
+-- |cos| of the angle between the eigenvector taken as axial and the tube axis, below which a run
+-- is left out of the plot and the transition (the cell tilted: at 520 um/s it is 0.74-0.80)
+local minimumAlignment = 0.9
 print(string.format("tube %g um, %d steps to relax and %d to sample per run", diameter, relaxSteps, sampleSteps))
 
 -- the rest shape's axial eigenvalue: the disc's thin direction along the tube axis x
@@ -154,7 +157,9 @@ for _, kc in ipairs(rigidities) do
   for k, v in ipairs(velocities) do
     local row = run(kc, v, kc == healthy and k == #velocities)
     rows[#rows + 1] = row
-    xs[#xs + 1], ys[#ys + 1] = row[1], row[3]
+    -- a cell that tilted off the tube axis (fast flows) has no axial eigenvalue to speak of:
+    -- kept in the CSV with its alignment, left out of the plot and the transition
+    if row[10] >= minimumAlignment then xs[#xs + 1], ys[#ys + 1] = row[1], row[3] end
     hd.write_csv(out .. "/shape.csv", { "mean_velocity_um_s", "bending_rigidity_J", "excess_axial_eigenvalue",
                                         "target_velocity_um_s", "axial_eigenvalue", "rest_axial_eigenvalue",
                                         "eigenvalue_1", "eigenvalue_2", "eigenvalue_3", "axis_alignment" }, rows)

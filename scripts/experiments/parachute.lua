@@ -16,7 +16,8 @@
 --
 -- Writes to the output folder (default out/parachute):
 --   shape.csv   mean_velocity_um_s,bending_rigidity_J,excess_axial_eigenvalue (a contract),
---               plus the target velocity, the eigenvalues and the axis alignment
+--               plus the target velocity, the eigenvalues, the axis alignment and the fluid
+--               particles on the wrong side of the membrane at the end (wrong_side)
 --   shape.png   excess axial eigenvalue against mean velocity, one line per bending rigidity
 --   frames/     a picture of the steady shape of each run; movie_frames/ and movie.mp4: the
 --               cell at the fastest flow of the healthy cell turning into a parachute
@@ -139,6 +140,10 @@ local function run(kc, velocityUm, movie)
     flowSum = flowSum + px / (sim:count(plasma) + sim:count(cytosol))
   end)
   sim:run(sampleSteps)
+  -- fluid on the wrong side of the membrane at the end (bounce-back keeps it at 0)
+  local wrong = 0
+  for _, x in ipairs(sim:positions(cytosol)) do if not cells:inside(1, x) then wrong = wrong + 1 end end
+  for _, x in ipairs(sim:positions(plasma)) do if cells:inside(1, x) then wrong = wrong + 1 end end
   local axial = sum / n
   local measured = units:to_physical(flowSum / n, "um/s")
   scene:set_title(string.format("k_c = %.2g J, mean velocity %.0f um/s", kc, measured))
@@ -146,9 +151,10 @@ local function run(kc, velocityUm, movie)
   scene:frame(string.format("%s/frames/cell_%s.png", out, tag))
   local vtu = hd.VtuWriter{ sim = sim, cells = cells, folder = out .. "/vtu", name = "cell_" .. tag }
   vtu:write()
-  print(string.format("k_c %.2g J, target %4g um/s, measured %6.1f um/s: axial eigenvalue %.4f (rest %.4f), excess %.4f um^2, alignment %.3f (%.0f s)",
-                      kc, velocityUm, measured, axial, rest, axial - rest, align / n, os.clock() - started))
-  return { measured, kc, axial - rest, velocityUm, axial, rest, sum3[1] / n, sum3[2] / n, sum3[3] / n, align / n }
+  print(string.format("k_c %.2g J, target %4g um/s, measured %6.1f um/s: axial eigenvalue %.4f (rest %.4f), excess %.4f um^2, alignment %.3f, %d particles on the wrong side (%.0f s)",
+                      kc, velocityUm, measured, axial, rest, axial - rest, align / n, wrong, os.clock() - started))
+  return { measured, kc, axial - rest, velocityUm, axial, rest, sum3[1] / n, sum3[2] / n, sum3[3] / n, align / n,
+           wrong }
 end
 
 local rows, series, transitions = {}, {}, {}
@@ -162,7 +168,8 @@ for _, kc in ipairs(rigidities) do
     if row[10] >= minimumAlignment then xs[#xs + 1], ys[#ys + 1] = row[1], row[3] end
     hd.write_csv(out .. "/shape.csv", { "mean_velocity_um_s", "bending_rigidity_J", "excess_axial_eigenvalue",
                                         "target_velocity_um_s", "axial_eigenvalue", "rest_axial_eigenvalue",
-                                        "eigenvalue_1", "eigenvalue_2", "eigenvalue_3", "axis_alignment" }, rows)
+                                        "eigenvalue_1", "eigenvalue_2", "eigenvalue_3", "axis_alignment",
+                                        "wrong_side" }, rows)
   end
   series[#series + 1] = { name = string.format("k_c = %.2g J", kc), x = xs, y = ys, points = #xs < 2 }
   -- where the excess first reaches a level, linearly between the sampled velocities (nil: never)

@@ -142,11 +142,11 @@ void MembraneBounce::afterDrift(system::Simulation& sim, Drift& drift) {
     uint32_t particle;
     int cell, triangle;
     SweptHit hit;
-    Vec3 origin;  // the cell's frame
   };
   std::vector<Meeting> meetings;
   std::vector<std::vector<Vec3>> newX(cells), oldX(cells);
   std::vector<std::vector<uint32_t>> vertexIndex(cells);
+  std::vector<Vec3> origins(cells);  // each cell's frame: the centre of the box it sweeps
   for (int c = 0; c < cells; ++c) {
     if (candidates_[c].empty()) continue;
     auto& xn = newX[c];
@@ -197,7 +197,7 @@ void MembraneBounce::afterDrift(system::Simulation& sim, Drift& drift) {
           for (int k = range[t][2]; k <= range[t][5]; ++k)
             members[fill[(size_t(i) * dims[1] + j) * dims[2] + k]++] = static_cast<int>(t);
     const auto& list = candidates_[c];
-    const Vec3 origin = 0.5 * (lo + hi);  // the frame of the gathered cell: its box's centre
+    const Vec3 origin = origins[c] = 0.5 * (lo + hi);
     const int threads = list.size() > 2048 ? sim.threads() : 1;
     std::vector<std::vector<Meeting>> found(threads);
 #pragma omp parallel for schedule(static) num_threads(threads)
@@ -217,7 +217,7 @@ void MembraneBounce::afterDrift(system::Simulation& sim, Drift& drift) {
         b0[a] = binOf(a, pl[a]);
         b1[a] = binOf(a, ph[a]);
       }
-      Meeting best{i, c, -1, {2, 0, 0, 0, 0}, origin};
+      Meeting best{i, c, -1, {2, 0, 0, 0, 0}};
       for (int bi = b0[0]; bi <= b1[0]; ++bi)
         for (int bj = b0[1]; bj <= b1[1]; ++bj)
           for (int bk = b0[2]; bk <= b1[2]; ++bk) {
@@ -230,7 +230,7 @@ void MembraneBounce::afterDrift(system::Simulation& sim, Drift& drift) {
               if (sweptTriangleHit(po.data(), dp.data(), xo[tri[0]].data(), da.data(), xo[tri[1]].data(), db.data(),
                                    xo[tri[2]].data(), dc.data(), hit) &&
                   hit.t < best.hit.t)
-                best = {i, c, t, hit, origin};
+                best = {i, c, t, hit};
             }
           }
       if (best.triangle >= 0) {
@@ -264,7 +264,7 @@ void MembraneBounce::afterDrift(system::Simulation& sim, Drift& drift) {
     for (int v = 0; v < 3; ++v)
       for (int a = 0; a < 3; ++a) U[a] += w[v] * vh[3 * size_t(vertexIndex[m.cell][tri[v]]) + a];
     Vec3 pn;
-    for (int a = 0; a < 3; ++a) pn[a] = m.origin[a] + box.minimumImage(a, p.pos[3 * i + a] - m.origin[a]);
+    for (int a = 0; a < 3; ++a) pn[a] = origins[m.cell][a] + box.minimumImage(a, p.pos[3 * i + a] - origins[m.cell][a]);
     const double side = m.hit.side;  // of the triangle's plane, just before they met
     // the end of the step: on the triangle where it is then (weights kept a little inside it),
     // a hair off its surface on the particle's side

@@ -208,6 +208,8 @@ int addWall(lua_State* L) {
     fail("thickness must be > 0, got ", setup.thickness);
   setup.equilibrate = static_cast<long>(p.integer("equilibrate", 1000));
   setup.gammaFactor = p.number("gamma_factor", 1.0);
+  setup.imageVelocities = p.boolean("image_velocities", true);
+  setup.imageMemory = static_cast<long>(p.integer("image_memory", 100));
   p.checkAllUsed();
   auto wall = walls::Wall::add(*sim, setup);
   push(L, std::make_shared<WallRef>(WallRef{sim, wall}));
@@ -271,7 +273,8 @@ int wallToString(lua_State* L) {
   auto& w = check<WallRef>(L, 1);
   lua_pushstring(L, message("Wall '", w->sim->species(w->wall->species()).name,
                             "': ", w->wall->shape().describe(), ", ", w->wall->particleCount(),
-                            " particles, ", w->wall->thickness(), " thick")
+                            " particles, ", w->wall->thickness(), " thick, ",
+                            w->wall->images() ? "image velocities" : "a plain frozen layer")
                         .c_str());
   return 1;
 }

@@ -131,7 +131,27 @@ void Simulation::fill(int s, Params p) {
       if (b->excludes(s, point)) return true;
     return false;
   };
-  const long long draws = hasDensity ? n : -1;
+  if (hasDensity && !boundaries_.empty() && n > 0) {
+    // the density is that of the free volume: its fraction of the box from a Halton sequence
+    // (bases 2, 3, 5: an error near 1/M rather than the 1/sqrt(M) of random points), then
+    // exactly density x free volume particles, drawn below as for a count
+    const long long m = std::max<long long>(20000, 4 * n);
+    long long free = 0;
+    auto radical = [](long long k, int base) {
+      double r = 0, f = 1.0 / base;
+      for (; k > 0; k /= base, f /= base) r += f * double(k % base);
+      return r;
+    };
+    for (long long k = 1; k <= m; ++k) {
+      const double point[3] = {radical(k, 2) * box_.length(0), radical(k, 3) * box_.length(1),
+                               radical(k, 5) * box_.length(2)};
+      if (!excluded(point)) ++free;
+    }
+    if (free == 0) fail("fill: the boundaries leave no free volume in the box");
+    n = std::llround(density * box_.volume() * double(free) / double(m));
+    hasCount = true;
+  }
+  const long long draws = hasCount ? -1 : n;
   long long kept = 0, drawn = 0;
   while (draws >= 0 ? drawn < draws : kept < n) {
     double point[3];

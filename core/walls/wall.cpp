@@ -82,6 +82,8 @@ std::shared_ptr<Wall> Wall::add(system::Simulation& sim, WallSetup setup) {
     fail("wall: density must be > 0 (the fluid's number density), got ", setup.density);
   if (setup.equilibrate < 0)
     fail("wall: equilibrate must not be negative, got ", setup.equilibrate);
+  if (setup.imageMemory < 1)
+    fail("wall: image_memory must be a positive number of steps, got ", setup.imageMemory);
   for (double u : setup.velocity)
     if (!std::isfinite(u)) fail("wall: velocity components must be finite");
   forces::DpdForce& dpd = sim.dpd();
@@ -246,9 +248,25 @@ std::shared_ptr<Wall> Wall::add(system::Simulation& sim, WallSetup setup) {
   sim.addParticles(ws, positions, velocities);
   wall->frozenCount_ = positions.size() / 3;
   wall->margin_ = 0.5 * sim.skin() + sim.maxDisplacement() + 1e-9;
+  if (setup.imageVelocities) {
+    ImageVelocities::Setup is;
+    is.fluid = setup.fluid;
+    is.reach = reach;
+    is.memory = setup.imageMemory;
+    is.velocity = setup.velocity;
+    wall->images_ = std::make_unique<ImageVelocities>(sim, is);
+  }
   sim.addBoundary(wall);
   sim.addHook(system::Stage::AfterForces, 1,
               [w = wall.get()](system::Simulation& s) { w->accumulate(s); });
+  if (wall->images_) {
+    sim.addHook(system::Stage::BeforeForces, 1, [w = wall.get()](system::Simulation& s) {
+      w->images_->apply(s, w->frozen_);
+    });
+    sim.addHook(system::Stage::AfterForces, 1, [w = wall.get()](system::Simulation& s) {
+      w->images_->restore(s, w->frozen_);
+    });
+  }
   return wall;
 }
 
@@ -278,6 +296,7 @@ void Wall::afterRebuild(system::Simulation& sim) {
   for (auto& part : near) candidates_.insert(candidates_.end(), part.begin(), part.end());
   for (size_t i = 0; i < n; ++i)
     if (p.species[i] == species_) frozen_.push_back(static_cast<uint32_t>(i));
+  if (images_) images_->rebuild(sim, *this, frozen_, margin_);
 }
 
 void Wall::afterDrift(system::Simulation& sim, Drift& drift) {

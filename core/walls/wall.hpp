@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/system/boundary.hpp"
+#include "core/walls/image_velocity.hpp"
 #include "core/walls/shape.hpp"
 
 namespace hemo::system {
@@ -27,6 +28,8 @@ struct WallSetup {
   long equilibrate = 1000;  // steps of the periodic sample the layer is cut from
   double gammaFactor = 1;   // the wall-fluid dissipation as a multiple of the fluid's
   std::vector<int> bounce;  // species reflected at the surface (empty: every unfrozen one)
+  bool imageVelocities = true;  // wall particles mirror the flow in the pair forces (image_velocity.hpp)
+  long imageMemory = 100;       // steps of the running means of the mirrored flow
 };
 
 class Wall : public system::Boundary {
@@ -44,6 +47,14 @@ class Wall : public system::Boundary {
   const std::array<double, 3>& velocity() const { return setup_.velocity; }
   // Signed distance at a point of the box (periodic axes wrapped first).
   double distance(const double* x) const;
+  // The point wrapped into the box along its periodic axes.
+  Point wrapped(const double* x) const {
+    Point p;
+    wrap(x, p);
+    return p;
+  }
+  // The image velocities, or null for a plain frozen layer.
+  const ImageVelocities* images() const { return images_.get(); }
 
   // The mean force the fluid exerted on the wall per step since the last reset (pair forces on
   // the frozen particles plus the momentum of the bounced particles per time step).
@@ -72,6 +83,7 @@ class Wall : public system::Boundary {
   std::vector<uint32_t> candidates_;  // particles near enough to reach the wall before a rebuild
   std::vector<uint32_t> frozen_;      // this wall's particles (indices since the last rebuild)
   double margin_ = 0;
+  std::unique_ptr<ImageVelocities> images_;
   std::array<double, 3> forceSum_{0, 0, 0}, impulse_{0, 0, 0};
   long samples_ = 0;
   long long bounces_ = 0;

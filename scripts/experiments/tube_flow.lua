@@ -1,12 +1,13 @@
--- Poiseuille flow of the Groot-Warren fluid in a tube (a cylindrical wall of frozen particles
--- with bounce-back) driven by a body force, against the analytic profile
+-- Poiseuille flow in a tube (a cylindrical wall of frozen particles with bounce-back and image
+-- velocities) driven by a body force, against the analytic profile
 -- v(r) = n f (R^2 - r^2) / (4 eta) with eta from the viscosity experiment.
 --
---   hemodpd scripts/experiments/tube_flow.lua [output folder] [diameter] [viscosity.csv]
+--   hemodpd scripts/experiments/tube_flow.lua [output folder] [diameter] [viscosity.csv] [fluid]
 --
--- diameter in model units (default 10); eta is read from the groot_warren row of
--- viscosity.csv (default out/viscosity/viscosity.csv), or measured here by reverse Poiseuille
--- when that file is missing. Writes to the output folder (default out/tube_flow):
+-- fluid: blood_solvent (the blood model's solvent, the default) or groot_warren; diameter in
+-- model units (default 10); eta is read from that fluid's row of viscosity.csv (default
+-- out/viscosity/viscosity.csv), or measured here by reverse Poiseuille when the file or the row
+-- is missing. Writes to the output folder (default out/tube_flow):
 --   profile.csv   r,velocity,analytic (a contract), plus density and count
 --   profile.png   the measured profile and the analytic one
 --   summary.csv   quantity,value
@@ -16,8 +17,17 @@ local flow = require "hemodpd.flow"
 local out = arg and arg[1] or "out/tube_flow"
 local diameter = tonumber(arg and arg[2]) or 10
 local viscosityFile = arg and arg[3] or "out/viscosity/viscosity.csv"
-local GW = { a = 25, gamma = 4.5, kBT = 1, rc = 1 }
-local rho, f = 3, 0.04
+local fluidName = arg and arg[4] or "blood_solvent"
+-- the fluids of scripts/experiments/viscosity.lua; f gives a peak velocity about the thermal one
+local fluids = {
+  groot_warren = { dpd = { a = 25, gamma = 4.5, kBT = 1, rc = 1, k = 1 }, dt = 0.01, force = 0.04,
+                   rp_force = 0.05, rp_box = { 10, 10, 12 } },
+  blood_solvent = { dpd = { a = 4, gamma = 30, kBT = 0.0945, rc = 1.5, k = 0.25 }, dt = 0.005,
+                    force = 1.0, rp_force = 0.3, rp_box = { 10, 10, 20 } },
+}
+local fluid = fluids[fluidName]
+if not fluid then error("tube_flow: fluid must be groot_warren or blood_solvent, got '" .. fluidName .. "'") end
+local dpd, rho, f, dt = fluid.dpd, 3, fluid.force, fluid.dt
 
 -- eta: from the viscosity experiment's CSV, else measured now
 local eta
@@ -25,46 +35,46 @@ local file = io.open(viscosityFile)
 if file then
   for line in file:lines() do
     local name, value = line:match("^([%w_]+),([%d%.eE%+%-]+)")
-    if name == "groot_warren" then eta = tonumber(value) end
+    if name == fluidName then eta = tonumber(value) end
   end
   file:close()
 end
 if eta then
   print(string.format("eta = %.4f from %s", eta, viscosityFile))
 else
-  local L = 12
-  local rp = hd.Simulation{ box = { 10, 10, L }, dt = 0.01, seed = 21 }
+  local L = fluid.rp_box[3]
+  local rp = hd.Simulation{ box = fluid.rp_box, dt = dt, seed = 21 }
   rp:add_species{ name = "fluid" }
-  rp:add_interaction("dpd", "fluid", "fluid", GW)
-  rp:fill{ species = "fluid", density = rho, kBT = 1 }
-  hd.ReversePoiseuille{ sim = rp, species = "fluid", force = 0.05 }
+  rp:add_interaction("dpd", "fluid", "fluid", dpd)
+  rp:fill{ species = "fluid", density = rho, kBT = dpd.kBT }
+  hd.ReversePoiseuille{ sim = rp, species = "fluid", force = fluid.rp_force }
   rp:run(8000)
   local p = hd.Profile{ sim = rp, species = "fluid", axis = "z", bins = 40, every = 5 }
   rp:run(16000)
-  eta = flow.reverse_poiseuille_viscosity(p:result(), "velocity_x", 0.05, 1, L, 1)
-  print(string.format("eta = %.4f measured by reverse Poiseuille (%s not found)", eta, viscosityFile))
+  eta = flow.reverse_poiseuille_viscosity(p:result(), "velocity_x", fluid.rp_force, 1, L, dpd.rc)
+  print(string.format("eta = %.4f measured by reverse Poiseuille (no %s row in %s)", eta, fluidName, viscosityFile))
 end
 
 local R = diameter / 2
-local side = diameter + 2 * GW.rc + 1
+local side = diameter + 2 * dpd.rc + 1
 local c = side / 2
-local sim = hd.Simulation{ box = { 10, side, side }, dt = 0.01, seed = 22 }
+local sim = hd.Simulation{ box = { 10, side, side }, dt = dt, seed = 22 }
 sim:add_species{ name = "fluid" }
-sim:add_interaction("dpd", "fluid", "fluid", GW)
+sim:add_interaction("dpd", "fluid", "fluid", dpd)
 local wall = sim:add_wall{ shape = hd.walls.cylinder{ axis = "x", center = { 0, c, c }, radius = R },
                            fluid = "fluid", density = rho }
-sim:fill{ species = "fluid", density = rho, kBT = 1 }
+sim:fill{ species = "fluid", density = rho, kBT = dpd.kBT }
 sim:set_body_force("fluid", { f, 0, 0 })
-print(string.format("tube of diameter %g: %d fluid and %d wall particles", diameter, sim:count("fluid"), wall:count()))
+print(string.format("%s in a tube of diameter %g: %d fluid and %d wall particles", fluidName, diameter, sim:count("fluid"), wall:count()))
 -- from rest to steady flow: about 6 relaxation times rho R^2 / (5.78 eta)
 local relax = rho * R * R / (5.78 * eta)
 local started = os.clock()
-sim:run(math.ceil(6 * relax / 0.01))
+sim:run(math.max(2000, math.ceil(6 * relax / dt)))
 local profile = hd.Profile{ sim = sim, species = "fluid", radial = "x", center = { 0, c, c }, upper = R, bins = 20, every = 5 }
 wall:reset_force()
 sim:run(20000)
 local r = profile:result()
-local n = flow.mean_density(r, 0.5, R - 1)
+local n = flow.mean_density(r, 0.5, R - dpd.rc)
 local rows, analytic = {}, {}
 for k, radius in ipairs(r.r) do
   analytic[k] = n * f * (R * R - radius * radius) / (4 * eta)
@@ -74,16 +84,16 @@ hd.write_csv(out .. "/profile.csv", { "r", "velocity", "analytic", "density", "c
 local vmax = n * f * R * R / (4 * eta)
 local worst = 0
 for k, radius in ipairs(r.r) do
-  if radius < R - 0.5 then worst = math.max(worst, math.abs(r.velocity_x[k] - analytic[k]) / vmax) end
+  if radius < R - 0.5 * dpd.rc then worst = math.max(worst, math.abs(r.velocity_x[k] - analytic[k]) / vmax) end
 end
 local fx = wall:force()
 hd.write_csv(out .. "/summary.csv", { "quantity", "value" }, {
-  { "diameter", diameter }, { "viscosity", eta }, { "body_force", f }, { "number_density", n },
+  { "fluid", fluidName }, { "diameter", diameter }, { "viscosity", eta }, { "body_force", f }, { "number_density", n },
   { "analytic_peak_velocity", vmax }, { "measured_centre_velocity", r.velocity_x[1] },
   { "largest_deviation_of_vmax", worst },
   { "wall_force_over_body_force", fx / (f * sim:count("fluid")) },
 })
-hd.plot{ path = out .. "/profile.png", title = string.format("Poiseuille flow in a tube of diameter %g", diameter),
+hd.plot{ path = out .. "/profile.png", title = string.format("%s: Poiseuille flow in a tube of diameter %g", fluidName, diameter),
          xlabel = "r (model units)", ylabel = "v_x (model units)",
          series = { { name = "measured", x = r.r, y = r.velocity_x, points = true },
                     { name = "n f (R^2 - r^2) / (4 eta)", x = r.r, y = analytic } } }

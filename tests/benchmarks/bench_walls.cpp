@@ -1,6 +1,7 @@
 // Benchmark: the cost of walls per fluid particle-step. A channel between two frozen-particle
 // plates (fluid 24 x 24 x 24 between plates one cutoff thick) against a periodic box with the
-// same number of fluid particles, alternating in the same run; medians of the repeats.
+// same number of fluid particles, alternating in the same run; medians of the repeats. The walls
+// run twice: with image velocities (the default) and as a plain frozen layer.
 //
 //   bench_walls [THREADS] [STEPS] [REPEATS] [KIND]    KIND: channel (default) or tube
 #include <algorithm>
@@ -59,43 +60,49 @@ int main(int argc, char** argv) {
   const int repeats = argc > 3 ? std::atoi(argv[3]) : 5;
   const std::string kind = argc > 4 ? argv[4] : "channel";
 
-  std::unique_ptr<Simulation> walled;
-  std::shared_ptr<hemo::walls::Wall> wall;
-  if (kind == "tube") {
-    walled = make({24, 30, 30}, threads);
+  auto build = [&](bool images, std::shared_ptr<hemo::walls::Wall>& wall) {
+    std::unique_ptr<Simulation> sim;
     hemo::walls::WallSetup setup;
-    setup.shape =
-        std::make_shared<hemo::walls::Cylinder>(0, hemo::walls::Point{0, 15, 15}, 13.5, true);
+    if (kind == "tube") {
+      sim = make({24, 30, 30}, threads);
+      setup.shape =
+          std::make_shared<hemo::walls::Cylinder>(0, hemo::walls::Point{0, 15, 15}, 13.5, true);
+    } else {
+      sim = make({24, 24, 28}, threads);
+      setup.shape = std::make_shared<hemo::walls::Channel>(2, 2, 26);
+    }
     setup.fluid = 0;
     setup.density = 3;
-    wall = hemo::walls::Wall::add(*walled, setup);
-  } else {
-    walled = make({24, 24, 28}, threads);
-    hemo::walls::WallSetup setup;
-    setup.shape = std::make_shared<hemo::walls::Channel>(2, 2, 26);
-    setup.fluid = 0;
-    setup.density = 3;
-    wall = hemo::walls::Wall::add(*walled, setup);
-  }
-  fill(*walled, 3);
-  walled->setBodyForce(0, {0.02, 0, 0});
+    setup.imageVelocities = images;
+    wall = hemo::walls::Wall::add(*sim, setup);
+    fill(*sim, 3);
+    sim->setBodyForce(0, {0.02, 0, 0});
+    sim->run(200);
+    return sim;
+  };
+  std::shared_ptr<hemo::walls::Wall> wall, plainWall;
+  auto frozenOnly = build(false, plainWall);
+  auto walled = build(true, wall);
   const double n = double(walled->count(0));
   auto plain = make({std::cbrt(n / 3), std::cbrt(n / 3), std::cbrt(n / 3)}, threads);
   fill(*plain, 3);
-  walled->run(200);
   plain->run(200);
-  std::vector<double> withWalls, without;
+  std::vector<double> withWalls, withPlainWalls, without;
   for (int r = 0; r < repeats; ++r) {
     without.push_back(fluidRate(*plain, steps));
+    withPlainWalls.push_back(fluidRate(*frozenOnly, steps));
     withWalls.push_back(fluidRate(*walled, steps));
   }
-  const double a = median(without), b = median(withWalls);
+  const double a = median(without), b = median(withWalls), c = median(withPlainWalls);
   std::printf("%s: %.0f fluid + %zu wall particles, %d thread(s), %ld steps x %d\n", kind.c_str(),
               n, wall->particleCount(), threads, steps, repeats);
   std::printf("  periodic fluid, same count: %.3e fluid particle-steps/s (%.2f ms/step)\n", a,
               n / a * 1e3);
   std::printf("  with walls:                 %.3e fluid particle-steps/s (%.2f ms/step)\n", b,
               n / b * 1e3);
-  std::printf("  walls add %.1f%% to the cost of a fluid particle-step\n", 100 * (a / b - 1));
+  std::printf("  plain frozen walls:         %.3e fluid particle-steps/s (%.2f ms/step)\n", c,
+              n / c * 1e3);
+  std::printf("  walls add %.1f%% to the cost of a fluid particle-step (plain frozen walls %.1f%%)\n",
+              100 * (a / b - 1), 100 * (a / c - 1));
   return 0;
 }

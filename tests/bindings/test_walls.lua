@@ -39,9 +39,13 @@ expectError("needs the box to be at least", sim.add_wall, sim,
 expectError("leaves no fluid", sim.add_wall, sim,
             { shape = hd.walls.box{ lower = { -1, -1, -1 }, upper = { 11, 11, 11 }, fluid = "outside" }, fluid = fluid, density = 3 })
 expectError("unknown key 'velocty'", sim.add_wall, sim, { shape = tube, fluid = fluid, density = 3, velocty = { 1, 0, 0 } })
+expectError("image_memory must be a positive number of steps", sim.add_wall, sim,
+            { shape = tube, fluid = fluid, density = 3, image_memory = 0 })
+expectError("image_velocities", sim.add_wall, sim, { shape = tube, fluid = fluid, density = 3, image_velocities = "yes" })
 
 local wall = sim:add_wall{ shape = tube, fluid = fluid, density = 3, equilibrate = 100 }
 assert(wall:species() == "wall")
+assert(tostring(wall):find("image velocities"), tostring(wall))
 assert(wall:count() > 0.9 * 3 * math.pi * (16 - 9) * 6)
 sim:fill{ species = fluid, density = 3, kBT = 1 }
 assert(wall:inside() == 0)

@@ -134,8 +134,9 @@ TEST_CASE(
   CHECK(double(wall->particleCount()) == doctest::Approx(3 * 2 * 64).epsilon(0.08));
   CHECK(sim.species(wall->species()).frozen);
   CHECK(sim.species(wall->species()).name == "wall");
-  // the fluid fills the free volume at its density, none inside the wall
-  CHECK(double(sim.count(f)) == doctest::Approx(3 * 8 * 8 * 8).epsilon(0.03));
+  // the fluid fills the free volume at its density (exactly: the free volume is measured
+  // first), none inside the wall
+  CHECK(std::fabs(double(sim.count(f)) - 3 * 8 * 8 * 8) <= 2);
   CHECK(insideCount(sim, *wall) == 0);
   // the wall species copies the fluid's interaction
   CHECK(sim.dpd().get(wall->species(), f).a == 25);
@@ -151,6 +152,13 @@ TEST_CASE(
   CHECK(frozenPairs == 0);
   // the temperature counts the fluid only
   CHECK(sim.temperature() == doctest::Approx(sim.temperature(f)).epsilon(1e-3));
+
+  // a tube of radius 3 and length 6 holds 3 pi 3^2 6 = 508.9 particles at density 3
+  Simulation tube = makeSim({6, 10, 10});
+  int g = addFluid(tube);
+  addWall(tube, std::make_shared<Cylinder>(0, Point{0, 5, 5}, 3, true), g);
+  fill(tube, g, 3, 1);
+  CHECK(std::fabs(double(tube.count(g)) - 3 * M_PI * 9 * 6) <= 2);
 }
 
 TEST_CASE(
@@ -187,6 +195,93 @@ TEST_CASE(
   CHECK(mv[2] == doctest::Approx(1));
   CHECK(mx[0] == doctest::Approx(3 + 0.1 * 2));
   CHECK(mx[2] == doctest::Approx(2.1));
+}
+
+TEST_CASE(
+    "image velocities: during the forces each wall particle moves as the flow mirrored at its "
+    "depth, and is back at the wall velocity after them") {
+  // no forces: the fluid keeps the linear profiles it is given, v_x = u + s h at height h above
+  // the surface, so the wall particle at depth d must get 2u - (u + s d) = u - s d (to half a
+  // depth band, 0.05, times s); a dense ideal gas gives each (cell, band) mean a dozen particles
+  for (double u : {0.0, 1.0}) {
+    CAPTURE(u);
+    Simulation sim = makeSim({8, 8, 12}, 1, 1e-4);
+    int f = addFluid(sim, DpdCoefficients::make(0, 0, 0, 1, 1));
+    auto wall = addWall(sim, std::make_shared<Channel>(2, 2, 10), f, {u, 0, 0});
+    REQUIRE(wall->images() != nullptr);
+    fill(sim, f, 30, 0);
+    const double s = 0.4;
+    auto x = sim.positions(f);
+    std::vector<double> v(x.size(), 0.0);
+    for (size_t k = 0; k < x.size() / 3; ++k)
+      v[3 * k] = u + s * std::min(x[3 * k + 2] - 2, 10 - x[3 * k + 2]);
+    sim.setVelocities(f, v);
+    const auto before = sim.positions(wall->species());
+    size_t mirrored = 0, within = 0, worstOff = 0;
+    double worst = 0;
+    sim.addHook(hemo::system::Stage::BeforeForces, 1, [&](Simulation& m) {
+      const auto& p = m.particles();
+      mirrored = within = 0;
+      for (size_t i = 0; i < p.size(); ++i) {
+        if (p.species[i] != wall->species()) continue;
+        const double d = wall->distance(&p.pos[3 * i]);
+        if (d >= 1) continue;
+        ++within;
+        const double* vi = &p.vel[3 * i];
+        if (vi[0] == u && vi[1] == 0 && vi[2] == 0) continue;  // an entry not sampled
+        ++mirrored;
+        const double off = std::fabs(vi[0] - (u - s * d));
+        if (off > worst) worst = off;
+        worstOff += off > 0.07 * s;
+        worstOff += std::fabs(vi[1]) > 1e-12 || std::fabs(vi[2]) > 1e-12;
+      }
+    });
+    sim.run(3);
+    CHECK(within > 300);
+    CHECK(double(mirrored) > 0.95 * double(within));
+    CHECK(worstOff == 0);
+    CHECK(worst < 0.07 * s);
+    // between the steps the wall is at rest again (or at u), where it was (or moved on by u t)
+    const auto after = sim.positions(wall->species());
+    double moved = 0;
+    for (size_t k = 0; k < after.size(); ++k) {
+      double d = after[k] - before[k] - (k % 3 == 0 ? 3e-4 * u : 0.0);
+      d -= 8 * std::round(d / 8);  // x and y are periodic (8)
+      moved = std::max(moved, std::fabs(d));
+    }
+    CHECK(moved < 1e-12);
+    const auto w = sim.velocities(wall->species());
+    size_t atRest = 0;
+    for (size_t k = 0; k < w.size() / 3; ++k) atRest += w[3 * k] == u && w[3 * k + 1] == 0 && w[3 * k + 2] == 0;
+    CHECK(atRest == w.size() / 3);
+    // the mean the wall keeps, at depth 0.55 near a surface point
+    std::array<double, 3> mean{};
+    const double probe[3] = {4, 4, 2.3};
+    REQUIRE(wall->images()->meanAt(*wall, probe, 0.55, mean));
+    CHECK(mean[0] == doctest::Approx(u + s * 0.55).epsilon(0.02));
+  }
+
+  // a plain frozen layer stays at rest during the forces
+  Simulation sim = makeSim({8, 8, 12}, 1, 1e-4);
+  int f = addFluid(sim, DpdCoefficients::make(0, 0, 0, 1, 1));
+  WallSetup w;
+  w.shape = std::make_shared<Channel>(2, 2, 10);
+  w.fluid = f;
+  w.density = 3;
+  w.equilibrate = 200;
+  w.imageVelocities = false;
+  auto wall = Wall::add(sim, w);
+  CHECK(wall->images() == nullptr);
+  fill(sim, f, 3, 1);
+  size_t moving = 0;
+  sim.addHook(hemo::system::Stage::BeforeForces, 1, [&](Simulation& m) {
+    const auto& p = m.particles();
+    for (size_t i = 0; i < p.size(); ++i)
+      if (p.species[i] == wall->species())
+        moving += p.vel[3 * i] != 0 || p.vel[3 * i + 1] != 0 || p.vel[3 * i + 2] != 0;
+  });
+  sim.run(3);
+  CHECK(moving == 0);
 }
 
 TEST_CASE("no fluid particle is inside any wall shape after any step") {

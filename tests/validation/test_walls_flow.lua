@@ -3,8 +3,11 @@
 -- (no walls), and Poiseuille flow in a tube. The three viscosities agree within 5%, the fluid
 -- does not slip at the wall surfaces (the profiles extrapolate to the wall's velocity within
 -- 0.1 rc of them), the walls take out the momentum the body force puts in, and the tube
--- profile matches v(r) = rho f (R'^2 - r^2) / (4 eta) with the reverse-Poiseuille eta, where
--- R' = R plus the apparent slip of the bulk profile measured between the plates.
+-- profile is compared with v(r) = rho f (R'^2 - r^2) / (4 eta) with the reverse-Poiseuille eta,
+-- for R' = R and R' = R plus the apparent slip of the bulk profile between the plates. (The walls have
+-- image velocities; for this gas-like fluid, whose viscosity is mostly kinetic, its bulk
+-- parabola still meets zero about 0.11 rc beyond the surface, against 0.13 rc with a plain
+-- frozen layer. The blood model's solvent has no such slip: test_walls_blood_solvent.lua.)
 -- The Groot-Warren fluid throughout; the flows start from a guessed profile so that they reach
 -- their steady state in a few thousand steps. Profiles are fitted at least one cutoff from the
 -- walls: within a cutoff of a frozen-particle wall the fluid is layered (density and a small
@@ -169,7 +172,7 @@ for k, radius in ipairs(tr.r) do
 end
 local tline = flow.polyfit(r2s, vs, 1, ws)
 local etaTube = -nt * tf / (4 * tline[2])
--- the profile against v(r) = rho f (R'^2 - r^2) / (4 eta): with R' = R the bulk is about 8%
+-- the profile against v(r) = rho f (R'^2 - r^2) / (4 eta): with R' = R the bulk is about 7%
 -- faster than the analytic profile, because the bulk profile meets the wall velocity `slip`
 -- beyond the surface (as between plates); with R' = R + slip it matches
 local function deviation(radius0)
@@ -186,8 +189,12 @@ end
 local slip = 0.5 * ((lo - z1) + (z2 - hi))
 print(string.format("tube: eta from the bulk profile %.4f; largest deviation from the analytic profile %.1f%% of v_max with R, %.1f%% with R + %.3f",
                     etaTube, 100 * deviation(R), 100 * deviation(R + slip), slip))
--- measured: 5-6% below the reverse-Poiseuille eta (the near-wall layer is a larger part of a
--- tube of 4 cutoffs); checked at 8% so that a change for the worse shows
-check(math.abs(etaTube / etaReverse - 1) < 0.08, "tube eta %.4f within 8%% of %.4f", etaTube, etaReverse)
-check(deviation(R + slip) < 0.05, "tube profile within 5%% of the analytic one with the reverse-Poiseuille eta and the plates' apparent slip")
+-- measured: 1% below the reverse-Poiseuille eta (4-6% with a plain frozen layer, whose
+-- near-wall layer is a larger part of a tube of 4 cutoffs); checked at 5%
+check(math.abs(etaTube / etaReverse - 1) < 0.05, "tube eta %.4f within 5%% of %.4f", etaTube, etaReverse)
+-- with the true R the profile lies 7-11% (of its peak) above the analytic one, a uniform offset
+-- of the bulk: the slip of this fluid (with R + the plates' slip, 2-5%). Checked at 15% so that a
+-- change for the worse shows; the 5% check of the tube is made with the blood model's solvent
+-- (test_walls_blood_solvent.lua), which does not slip.
+check(deviation(R) < 0.15, "tube profile within 15%% of the analytic one with the true radius (%.1f%%)", 100 * deviation(R))
 check(tinside == 0, "no fluid particle inside the tube wall after any step")

@@ -1,0 +1,163 @@
+#include "core/walls/image_velocity.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/system/simulation.hpp"
+#include "core/walls/wall.hpp"
+
+namespace hemo::walls {
+
+ImageVelocities::ImageVelocities(const system::Simulation& sim, Setup setup) : setup_(setup) {
+  cell_ = 2 * setup_.reach;
+  length_ = sim.box().lengths();
+  periodic_ = sim.box().periodicFlags();
+  for (int a = 0; a < 3; ++a)
+    cellsPerAxis_[a] = periodic_[a] ? std::max<int64_t>(1, int64_t(std::floor(length_[a] / cell_)))
+                                    : int64_t(std::ceil(length_[a] / cell_)) + 2;
+}
+
+int ImageVelocities::band(double depth) const {
+  return std::min(setup_.bands - 1, static_cast<int>(depth / setup_.reach * setup_.bands));
+}
+
+uint64_t ImageVelocities::cellKey(const Wall& wall, const double* x, double signedDistance,
+                                  Point* normal) const {
+  // the foot point on the surface: from x along the normal by the distance
+  Point w = wall.wrapped(x);
+  // the normal by forward differences from the distance known already (the foot need only
+  // fall in the right cell)
+  Point g{};
+  double norm2 = 0;
+  for (int a = 0; a < 3; ++a) {
+    Point q = w;
+    q[a] += 1e-6;
+    g[a] = (wall.shape().distance(q) - signedDistance) * 1e6;
+    norm2 += g[a] * g[a];
+  }
+  if (norm2 > 0)
+    for (double& c : g) c /= std::sqrt(norm2);
+  if (normal) *normal = g;
+  uint64_t key = 0;
+  for (int a = 0; a < 3; ++a) {
+    const double foot = w[a] - signedDistance * g[a];
+    int64_t c;
+    if (periodic_[a]) {
+      c = int64_t(std::floor(foot / length_[a] * double(cellsPerAxis_[a])));
+      c %= cellsPerAxis_[a];
+      if (c < 0) c += cellsPerAxis_[a];
+    } else {
+      c = std::clamp<int64_t>(int64_t(std::floor(foot / cell_)) + 1, 0, cellsPerAxis_[a] - 1);
+    }
+    key = key * uint64_t(cellsPerAxis_[a]) + uint64_t(c);
+  }
+  return key;
+}
+
+uint32_t ImageVelocities::entry(uint64_t key) {
+  auto it = cellBase_.find(key);
+  if (it != cellBase_.end()) return it->second;
+  const uint32_t base = static_cast<uint32_t>(samples_.size());
+  cellBase_.emplace(key, base);
+  const size_t entries = samples_.size() + setup_.bands;
+  mean_.resize(3 * entries, 0.0);
+  samples_.resize(entries, 0);
+  sum_.resize(3 * entries, 0.0);
+  count_.resize(entries, 0);
+  return base;
+}
+
+void ImageVelocities::rebuild(const system::Simulation& sim, const Wall& wall,
+                              const std::vector<uint32_t>& frozen, double margin) {
+  const system::Particles& p = sim.particles();
+  const double reach = setup_.reach + margin;
+  // the wall's particles first: the cells they mirror are the ones worth sampling
+  // (a resting wall's particles keep their entries: they are looked up by id; a moving wall's
+  // particles move through the cells)
+  const bool moving = setup_.velocity[0] != 0 || setup_.velocity[1] != 0 || setup_.velocity[2] != 0;
+  frozenEntry_.assign(frozen.size(), -1);
+  for (size_t k = 0; k < frozen.size(); ++k) {
+    const size_t i = frozen[k];
+    const uint32_t id = p.id[i];
+    if (!moving && id < entryById_.size() && entryById_[id] != kUnknown) {
+      frozenEntry_[k] = entryById_[id];
+      continue;
+    }
+    const double* x = &p.pos[3 * i];
+    const double d = wall.distance(x);
+    if (d > 0 && d < setup_.reach) frozenEntry_[k] = int64_t(entry(cellKey(wall, x, d))) + band(d);
+    if (!moving) {
+      if (id >= entryById_.size()) entryById_.resize(size_t(id) + 1, kUnknown);
+      entryById_[id] = frozenEntry_[k];
+    }
+  }
+  near_.clear();
+  nearBase_.clear();
+  nearPlane_.clear();
+  for (size_t i = 0; i < p.size(); ++i) {
+    if (p.species[i] != setup_.fluid) continue;
+    const double* x = &p.pos[3 * i];
+    const double d = wall.distance(x);
+    if (!(d > -reach && d <= 0)) continue;
+    Point g;
+    auto it = cellBase_.find(cellKey(wall, x, d, &g));
+    if (it == cellBase_.end()) continue;  // no wall particle mirrors this place
+    near_.push_back(static_cast<uint32_t>(i));
+    nearBase_.push_back(it->second);
+    // until the next rebuild the particle moves less than the margin: its depth is taken from
+    // the tangent plane, depth = -(d + g . (x - x_then)), which is exact for planes and off by
+    // under margin^2 / (2 R) for a surface of radius of curvature R
+    nearPlane_.insert(nearPlane_.end(), {g[0], g[1], g[2], d - (g[0] * x[0] + g[1] * x[1] + g[2] * x[2])});
+  }
+}
+
+void ImageVelocities::apply(system::Simulation& sim, const std::vector<uint32_t>& frozen) {
+  system::Particles& p = sim.particles();
+  std::fill(sum_.begin(), sum_.end(), 0.0);
+  std::fill(count_.begin(), count_.end(), 0u);
+  for (size_t k = 0; k < near_.size(); ++k) {
+    const size_t i = near_[k];
+    const double* x = &p.pos[3 * i];
+    const double* plane = &nearPlane_[4 * k];
+    const double depth = -(plane[3] + plane[0] * x[0] + plane[1] * x[1] + plane[2] * x[2]);
+    if (!(depth > 0 && depth < setup_.reach)) continue;
+    const size_t e = nearBase_[k] + band(depth);
+    for (int a = 0; a < 3; ++a) sum_[3 * e + a] += p.vel[3 * i + a];
+    ++count_[e];
+  }
+  const double rate = 1.0 / double(std::max<long>(1, setup_.memory));
+  for (size_t e = 0; e < count_.size(); ++e) {
+    if (count_[e] == 0) continue;
+    ++samples_[e];
+    const double w = std::max(rate, 1.0 / double(samples_[e]));
+    for (int a = 0; a < 3; ++a)
+      mean_[3 * e + a] += w * (sum_[3 * e + a] / count_[e] - mean_[3 * e + a]);
+  }
+  const auto& u = setup_.velocity;
+  for (size_t k = 0; k < frozen.size(); ++k) {
+    const int64_t e = frozenEntry_[k];
+    if (e < 0 || samples_[size_t(e)] == 0) continue;
+    double* v = &p.vel[3 * size_t(frozen[k])];
+    for (int a = 0; a < 3; ++a) v[a] = 2 * u[a] - mean_[3 * size_t(e) + a];
+  }
+}
+
+void ImageVelocities::restore(system::Simulation& sim, const std::vector<uint32_t>& frozen) const {
+  system::Particles& p = sim.particles();
+  const auto& u = setup_.velocity;
+  for (uint32_t i : frozen)
+    for (int a = 0; a < 3; ++a) p.vel[3 * size_t(i) + a] = u[a];
+}
+
+bool ImageVelocities::meanAt(const Wall& wall, const double* x, double depth,
+                             std::array<double, 3>& out) const {
+  if (!(depth > 0 && depth < setup_.reach)) return false;
+  auto it = cellBase_.find(cellKey(wall, x, wall.distance(x)));
+  if (it == cellBase_.end()) return false;
+  const size_t e = it->second + band(depth);
+  if (samples_[e] == 0) return false;
+  for (int a = 0; a < 3; ++a) out[a] = mean_[3 * e + a];
+  return true;
+}
+
+}  // namespace hemo::walls

@@ -107,7 +107,8 @@ void ImageVelocities::rebuild(const system::Simulation& sim, const Wall& wall,
     // until the next rebuild the particle moves less than the margin: its depth is taken from
     // the tangent plane, depth = -(d + g . (x - x_then)), which is exact for planes and off by
     // under margin^2 / (2 R) for a surface of radius of curvature R
-    nearPlane_.insert(nearPlane_.end(), {g[0], g[1], g[2], d - (g[0] * x[0] + g[1] * x[1] + g[2] * x[2])});
+    nearPlane_.insert(nearPlane_.end(),
+                      {g[0], g[1], g[2], d - (g[0] * x[0] + g[1] * x[1] + g[2] * x[2])});
   }
 }
 

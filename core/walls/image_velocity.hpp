@@ -35,11 +35,11 @@ class Wall;
 class ImageVelocities {
  public:
   struct Setup {
-    int fluid = 0;          // the species whose flow is mirrored
-    double reach = 1;       // the largest cutoff of the fluid's interactions with the wall
-    long memory = 100;      // steps of the running means
+    int fluid = 0;      // the species whose flow is mirrored
+    double reach = 1;   // the largest cutoff of the fluid's interactions with the wall
+    long memory = 100;  // steps of the running means
     std::array<double, 3> velocity{0, 0, 0};  // of the wall
-    int bands = 10;         // depth bands over the reach
+    int bands = 10;                           // depth bands over the reach
   };
   ImageVelocities(const system::Simulation& sim, Setup setup);
 
@@ -69,16 +69,16 @@ class ImageVelocities {
   std::array<bool, 3> periodic_{};
   std::array<int64_t, 3> cellsPerAxis_{};
   std::unordered_map<uint64_t, uint32_t> cellBase_;
-  std::vector<double> mean_;    // 3 per (cell, band) entry
-  std::vector<long> samples_;   // steps with particles in the entry
-  std::vector<double> sum_;     // scratch of a step: 3 per entry
+  std::vector<double> mean_;   // 3 per (cell, band) entry
+  std::vector<long> samples_;  // steps with particles in the entry
+  std::vector<double> sum_;    // scratch of a step: 3 per entry
   std::vector<uint32_t> count_;
-  std::vector<uint32_t> near_;       // fluid particles near the surface (since the last rebuild)
-  std::vector<uint32_t> nearBase_;   // and their cells' first entries
-  std::vector<double> nearPlane_;    // and the surface's tangent plane at them (4 each)
+  std::vector<uint32_t> near_;        // fluid particles near the surface (since the last rebuild)
+  std::vector<uint32_t> nearBase_;    // and their cells' first entries
+  std::vector<double> nearPlane_;     // and the surface's tangent plane at them (4 each)
   std::vector<int64_t> frozenEntry_;  // per wall particle: its mirror's entry, or -1
   static constexpr int64_t kUnknown = -2;
-  std::vector<int64_t> entryById_;    // a resting wall's particles' entries by particle id
+  std::vector<int64_t> entryById_;  // a resting wall's particles' entries by particle id
 };
 
 }  // namespace hemo::walls

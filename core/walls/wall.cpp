@@ -260,12 +260,10 @@ std::shared_ptr<Wall> Wall::add(system::Simulation& sim, WallSetup setup) {
   sim.addHook(system::Stage::AfterForces, 1,
               [w = wall.get()](system::Simulation& s) { w->accumulate(s); });
   if (wall->images_) {
-    sim.addHook(system::Stage::BeforeForces, 1, [w = wall.get()](system::Simulation& s) {
-      w->images_->apply(s, w->frozen_);
-    });
-    sim.addHook(system::Stage::AfterForces, 1, [w = wall.get()](system::Simulation& s) {
-      w->images_->restore(s, w->frozen_);
-    });
+    sim.addHook(system::Stage::BeforeForces, 1,
+                [w = wall.get()](system::Simulation& s) { w->images_->apply(s, w->frozen_); });
+    sim.addHook(system::Stage::AfterForces, 1,
+                [w = wall.get()](system::Simulation& s) { w->images_->restore(s, w->frozen_); });
   }
   return wall;
 }

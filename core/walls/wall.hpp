@@ -28,8 +28,10 @@ struct WallSetup {
   long equilibrate = 1000;  // steps of the periodic sample the layer is cut from
   double gammaFactor = 1;   // the wall-fluid dissipation as a multiple of the fluid's
   std::vector<int> bounce;  // species reflected at the surface (empty: every unfrozen one)
-  bool imageVelocities = true;  // wall particles mirror the flow in the pair forces (image_velocity.hpp)
-  long imageMemory = 100;       // steps of the running means of the mirrored flow
+  // wall particles mirror the flow in the pair forces (image_velocity.hpp), with running means
+  // over about imageMemory steps
+  bool imageVelocities = true;
+  long imageMemory = 100;
 };
 
 class Wall : public system::Boundary {

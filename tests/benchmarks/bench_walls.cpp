@@ -102,7 +102,8 @@ int main(int argc, char** argv) {
               n / b * 1e3);
   std::printf("  plain frozen walls:         %.3e fluid particle-steps/s (%.2f ms/step)\n", c,
               n / c * 1e3);
-  std::printf("  walls add %.1f%% to the cost of a fluid particle-step (plain frozen walls %.1f%%)\n",
-              100 * (a / b - 1), 100 * (a / c - 1));
+  std::printf(
+      "  walls add %.1f%% to the cost of a fluid particle-step (plain frozen walls %.1f%%)\n",
+      100 * (a / b - 1), 100 * (a / c - 1));
   return 0;
 }

@@ -252,7 +252,8 @@ TEST_CASE(
     CHECK(moved < 1e-12);
     const auto w = sim.velocities(wall->species());
     size_t atRest = 0;
-    for (size_t k = 0; k < w.size() / 3; ++k) atRest += w[3 * k] == u && w[3 * k + 1] == 0 && w[3 * k + 2] == 0;
+    for (size_t k = 0; k < w.size() / 3; ++k)
+      atRest += w[3 * k] == u && w[3 * k + 1] == 0 && w[3 * k + 2] == 0;
     CHECK(atRest == w.size() / 3);
     // the mean the wall keeps, at depth 0.55 near a surface point
     std::array<double, 3> mean{};

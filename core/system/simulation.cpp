@@ -142,6 +142,7 @@ void Simulation::fill(int s, Params p) {
       for (; k > 0; k /= base, f /= base) r += f * double(k % base);
       return r;
     };
+#pragma omp parallel for schedule(static) reduction(+ : free) num_threads(threads_)
     for (long long k = 1; k <= m; ++k) {
       const double point[3] = {radical(k, 2) * box_.length(0), radical(k, 3) * box_.length(1),
                                radical(k, 5) * box_.length(2)};

@@ -79,16 +79,22 @@ void ImageVelocities::rebuild(const system::Simulation& sim, const Wall& wall,
   for (size_t k = 0; k < frozen.size(); ++k) {
     const size_t i = frozen[k];
     const uint32_t id = p.id[i];
-    if (!moving && id < entryById_.size() && entryById_[id] != kUnknown) {
-      frozenEntry_[k] = entryById_[id];
+    // the wall's particles were added together: their ids are contiguous from the first
+    if (firstId_ > id) {
+      if (!entryById_.empty()) entryById_.insert(entryById_.begin(), size_t(firstId_ - id), kUnknown);
+      firstId_ = id;
+    }
+    const size_t slot = size_t(id - firstId_);
+    if (!moving && slot < entryById_.size() && entryById_[slot] != kUnknown) {
+      frozenEntry_[k] = entryById_[slot];
       continue;
     }
     const double* x = &p.pos[3 * i];
     const double d = wall.distance(x);
     if (d > 0 && d < setup_.reach) frozenEntry_[k] = int64_t(entry(cellKey(wall, x, d))) + band(d);
     if (!moving) {
-      if (id >= entryById_.size()) entryById_.resize(size_t(id) + 1, kUnknown);
-      entryById_[id] = frozenEntry_[k];
+      if (slot >= entryById_.size()) entryById_.resize(slot + 1, kUnknown);
+      entryById_[slot] = frozenEntry_[k];
     }
   }
   near_.clear();
@@ -114,6 +120,7 @@ void ImageVelocities::rebuild(const system::Simulation& sim, const Wall& wall,
 
 void ImageVelocities::apply(system::Simulation& sim, const std::vector<uint32_t>& frozen) {
   system::Particles& p = sim.particles();
+  applied_ = true;
   std::fill(sum_.begin(), sum_.end(), 0.0);
   std::fill(count_.begin(), count_.end(), 0u);
   for (size_t k = 0; k < near_.size(); ++k) {
@@ -143,11 +150,30 @@ void ImageVelocities::apply(system::Simulation& sim, const std::vector<uint32_t>
   }
 }
 
-void ImageVelocities::restore(system::Simulation& sim, const std::vector<uint32_t>& frozen) const {
+void ImageVelocities::restore(system::Simulation& sim, const std::vector<uint32_t>& frozen) {
   system::Particles& p = sim.particles();
   const auto& u = setup_.velocity;
   for (uint32_t i : frozen)
     for (int a = 0; a < 3; ++a) p.vel[3 * size_t(i) + a] = u[a];
+  applied_ = false;
+}
+
+void ImageVelocities::recover(system::Simulation& sim, const std::vector<uint32_t>& frozen,
+                              double dt, double* velocityHalf) {
+  if (!applied_) return;
+  // the last step stopped between apply and restore (an error in a force or a callback, caught
+  // by the caller): this drift moved the wall particles with their image velocities; take that
+  // back and put them at the wall velocity again
+  system::Particles& p = sim.particles();
+  const auto& u = setup_.velocity;
+  for (uint32_t i : frozen)
+    for (int a = 0; a < 3; ++a) {
+      const size_t k = 3 * size_t(i) + a;
+      p.pos[k] -= dt * (velocityHalf[k] - u[a]);
+      velocityHalf[k] = u[a];
+      p.vel[k] = u[a];
+    }
+  applied_ = false;
 }
 
 bool ImageVelocities::meanAt(const Wall& wall, const double* x, double depth,

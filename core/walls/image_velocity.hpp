@@ -50,7 +50,12 @@ class ImageVelocities {
   // Before the forces of a step: sample the fluid near the surface, give the wall particles
   // their image velocities. After the forces: back to the wall velocity.
   void apply(system::Simulation& sim, const std::vector<uint32_t>& frozen);
-  void restore(system::Simulation& sim, const std::vector<uint32_t>& frozen) const;
+  void restore(system::Simulation& sim, const std::vector<uint32_t>& frozen);
+  // At the drift of a step: if the last step ended between apply and restore (an error thrown
+  // by a force or a callback and caught), the wall particles drifted with their image velocities:
+  // they are put back where the wall velocity takes them.
+  void recover(system::Simulation& sim, const std::vector<uint32_t>& frozen, double dt,
+               double* velocityHalf);
 
   // The running mean of the fluid velocity at depth d near the surface point closest to x (for
   // tests and diagnostics); false where nothing has been sampled there.
@@ -78,7 +83,9 @@ class ImageVelocities {
   std::vector<double> nearPlane_;     // and the surface's tangent plane at them (4 each)
   std::vector<int64_t> frozenEntry_;  // per wall particle: its mirror's entry, or -1
   static constexpr int64_t kUnknown = -2;
-  std::vector<int64_t> entryById_;  // a resting wall's particles' entries by particle id
+  uint32_t firstId_ = UINT32_MAX;   // the smallest id of the wall's particles
+  std::vector<int64_t> entryById_;  // a resting wall's particles' entries by id - firstId_
+  bool applied_ = false;            // image velocities set and not yet restored
 };
 
 }  // namespace hemo::walls

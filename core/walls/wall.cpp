@@ -260,6 +260,8 @@ std::shared_ptr<Wall> Wall::add(system::Simulation& sim, WallSetup setup) {
   sim.addHook(system::Stage::AfterForces, 1,
               [w = wall.get()](system::Simulation& s) { w->accumulate(s); });
   if (wall->images_) {
+    // (a run's first force evaluation, when the forces were invalid, comes before any hook:
+    // that one sees the layer at the wall velocity)
     sim.addHook(system::Stage::BeforeForces, 1,
                 [w = wall.get()](system::Simulation& s) { w->images_->apply(s, w->frozen_); });
     sim.addHook(system::Stage::AfterForces, 1,
@@ -298,6 +300,7 @@ void Wall::afterRebuild(system::Simulation& sim) {
 }
 
 void Wall::afterDrift(system::Simulation& sim, Drift& drift) {
+  if (images_) images_->recover(sim, frozen_, drift.dt, drift.velocityHalf);
   system::Particles& p = sim.particles();
   const Shape& shape = *setup_.shape;
   const auto& u = setup_.velocity;

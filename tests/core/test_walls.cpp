@@ -202,10 +202,13 @@ TEST_CASE(
     "depth, and is back at the wall velocity after them") {
   // no forces: the fluid keeps the linear profiles it is given, v_x = u + s h at height h above
   // the surface, so the wall particle at depth d must get 2u - (u + s d) = u - s d (to half a
-  // depth band, 0.05, times s); a dense ideal gas gives each (cell, band) mean a dozen particles
+  // depth band, 0.05, times s); a dense ideal gas gives each (cell, band) mean a dozen particles.
+  // The particles move only along x, so the profile stays; the second run crosses several
+  // neighbour-list rebuilds (particles reordered, the resting wall's cached entries, the moving
+  // wall's particles through the cells).
   for (double u : {0.0, 1.0}) {
     CAPTURE(u);
-    Simulation sim = makeSim({8, 8, 12}, 1, 1e-4);
+    Simulation sim = makeSim({8, 8, 12}, 1, 0.01);
     int f = addFluid(sim, DpdCoefficients::make(0, 0, 0, 1, 1));
     auto wall = addWall(sim, std::make_shared<Channel>(2, 2, 10), f, {u, 0, 0});
     REQUIRE(wall->images() != nullptr);
@@ -217,10 +220,11 @@ TEST_CASE(
       v[3 * k] = u + s * std::min(x[3 * k + 2] - 2, 10 - x[3 * k + 2]);
     sim.setVelocities(f, v);
     const auto before = sim.positions(wall->species());
-    size_t mirrored = 0, within = 0, worstOff = 0;
+    size_t mirrored = 0, within = 0, worstOff = 0, fewest = SIZE_MAX;
     double worst = 0;
     sim.addHook(hemo::system::Stage::BeforeForces, 1, [&](Simulation& m) {
       const auto& p = m.particles();
+      if (within > 0) fewest = std::min(fewest, mirrored);
       mirrored = within = 0;
       for (size_t i = 0; i < p.size(); ++i) {
         if (p.species[i] != wall->species()) continue;
@@ -237,15 +241,20 @@ TEST_CASE(
       }
     });
     sim.run(3);
+    sim.setVelocities(f, v);  // the same profile again: a rebuild before the next run
+    const long steps = 60;
+    sim.run(steps);
     CHECK(within > 300);
     CHECK(double(mirrored) > 0.95 * double(within));
+    CHECK(double(fewest) > 0.95 * double(within));
     CHECK(worstOff == 0);
     CHECK(worst < 0.07 * s);
+    CHECK(sim.neighborList().buildCount() > 4);
     // between the steps the wall is at rest again (or at u), where it was (or moved on by u t)
     const auto after = sim.positions(wall->species());
     double moved = 0;
     for (size_t k = 0; k < after.size(); ++k) {
-      double d = after[k] - before[k] - (k % 3 == 0 ? 3e-4 * u : 0.0);
+      double d = after[k] - before[k] - (k % 3 == 0 ? (3 + steps) * 0.01 * u : 0.0);
       d -= 8 * std::round(d / 8);  // x and y are periodic (8)
       moved = std::max(moved, std::fabs(d));
     }
@@ -260,6 +269,31 @@ TEST_CASE(
     const double probe[3] = {4, 4, 2.3};
     REQUIRE(wall->images()->meanAt(*wall, probe, 0.55, mean));
     CHECK(mean[0] == doctest::Approx(u + s * 0.55).epsilon(0.02));
+  }
+
+  {
+    // a step that stops between the image velocities and their restoring (an error in a
+    // callback, caught): the next step's drift does not move the wall
+    Simulation sim = makeSim({8, 8, 12}, 1, 0.01);
+    int f = addFluid(sim);
+    auto wall = addWall(sim, std::make_shared<Channel>(2, 2, 10), f);
+    fill(sim, f, 3, 1);
+    sim.setBodyForce(f, {0.5, 0, 0});
+    sim.run(20);
+    const auto before = sim.positions(wall->species());
+    int id = sim.addHook(hemo::system::Stage::BeforeForces, 1,
+                         [](Simulation&) { throw hemo::Error("a failing callback"); });
+    CHECK(errorOf([&] { sim.run(1); }).find("a failing callback") != std::string::npos);
+    sim.removeHook(id);
+    sim.run(5);
+    const auto after = sim.positions(wall->species());
+    double moved = 0;
+    for (size_t k = 0; k < after.size(); ++k) moved = std::max(moved, std::fabs(after[k] - before[k]));
+    CHECK(moved < 1e-12);
+    size_t atRest = 0;
+    const auto w = sim.velocities(wall->species());
+    for (double c : w) atRest += c == 0;
+    CHECK(atRest == w.size());
   }
 
   // a plain frozen layer stays at rest during the forces

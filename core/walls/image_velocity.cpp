@@ -68,9 +68,9 @@ uint32_t ImageVelocities::entry(uint64_t key) {
 }
 
 void ImageVelocities::rebuild(const system::Simulation& sim, const Wall& wall,
-                              const std::vector<uint32_t>& frozen, double margin) {
+                              const std::vector<uint32_t>& frozen,
+                              const std::vector<std::pair<uint32_t, double>>& fluid) {
   const system::Particles& p = sim.particles();
-  const double reach = setup_.reach + margin;
   // the wall's particles first: the cells they mirror are the ones worth sampling
   // (a resting wall's particles keep their entries: they are looked up by id; a moving wall's
   // particles move through the cells)
@@ -81,7 +81,8 @@ void ImageVelocities::rebuild(const system::Simulation& sim, const Wall& wall,
     const uint32_t id = p.id[i];
     // the wall's particles were added together: their ids are contiguous from the first
     if (firstId_ > id) {
-      if (!entryById_.empty()) entryById_.insert(entryById_.begin(), size_t(firstId_ - id), kUnknown);
+      if (!entryById_.empty())
+        entryById_.insert(entryById_.begin(), size_t(firstId_ - id), kUnknown);
       firstId_ = id;
     }
     const size_t slot = size_t(id - firstId_);
@@ -97,25 +98,38 @@ void ImageVelocities::rebuild(const system::Simulation& sim, const Wall& wall,
       entryById_[slot] = frozenEntry_[k];
     }
   }
-  near_.clear();
-  nearBase_.clear();
-  nearPlane_.clear();
-  for (size_t i = 0; i < p.size(); ++i) {
-    if (p.species[i] != setup_.fluid) continue;
-    const double* x = &p.pos[3 * i];
-    const double d = wall.distance(x);
-    if (!(d > -reach && d <= 0)) continue;
+  // the fluid near the surface: its cell (looked up on all threads; the table is only read)
+  // and the tangent plane; until the next rebuild a particle moves less than the margin, so
+  // its depth is taken from that plane, depth = -(d + g . (x - x_then)): exact for planes, off
+  // by under margin^2 / (2 R) for a surface of radius of curvature R
+  const size_t m = fluid.size();
+  std::vector<int64_t> base(m, -1);
+  nearPlane_.resize(4 * m);
+#pragma omp parallel for schedule(static) num_threads(sim.threads())
+  for (size_t k = 0; k < m; ++k) {
+    const double* x = &p.pos[3 * size_t(fluid[k].first)];
+    const double d = fluid[k].second;
     Point g;
     auto it = cellBase_.find(cellKey(wall, x, d, &g));
     if (it == cellBase_.end()) continue;  // no wall particle mirrors this place
-    near_.push_back(static_cast<uint32_t>(i));
-    nearBase_.push_back(it->second);
-    // until the next rebuild the particle moves less than the margin: its depth is taken from
-    // the tangent plane, depth = -(d + g . (x - x_then)), which is exact for planes and off by
-    // under margin^2 / (2 R) for a surface of radius of curvature R
-    nearPlane_.insert(nearPlane_.end(),
-                      {g[0], g[1], g[2], d - (g[0] * x[0] + g[1] * x[1] + g[2] * x[2])});
+    base[k] = it->second;
+    double* plane = &nearPlane_[4 * k];
+    plane[0] = g[0];
+    plane[1] = g[1];
+    plane[2] = g[2];
+    plane[3] = d - (g[0] * x[0] + g[1] * x[1] + g[2] * x[2]);
   }
+  near_.clear();
+  nearBase_.clear();
+  size_t kept = 0;
+  for (size_t k = 0; k < m; ++k) {
+    if (base[k] < 0) continue;
+    near_.push_back(fluid[k].first);
+    nearBase_.push_back(static_cast<uint32_t>(base[k]));
+    for (int a = 0; a < 4; ++a) nearPlane_[4 * kept + a] = nearPlane_[4 * k + a];
+    ++kept;
+  }
+  nearPlane_.resize(4 * kept);
 }
 
 void ImageVelocities::apply(system::Simulation& sim, const std::vector<uint32_t>& frozen) {

@@ -22,6 +22,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 namespace hemo::system {
@@ -43,10 +44,11 @@ class ImageVelocities {
   };
   ImageVelocities(const system::Simulation& sim, Setup setup);
 
-  // At each neighbour-list rebuild: which fluid particles are near the surface, and which
-  // (cell, band) mean each wall particle mirrors. `frozen` are the wall's particles.
+  // At each neighbour-list rebuild: which (cell, band) mean each wall particle mirrors
+  // (`frozen` are the wall's particles), and where the fluid particles near the surface are
+  // (`fluid`: index and signed distance of those within the reach plus the rebuild margin).
   void rebuild(const system::Simulation& sim, const Wall& wall, const std::vector<uint32_t>& frozen,
-               double margin);
+               const std::vector<std::pair<uint32_t, double>>& fluid);
   // Before the forces of a step: sample the fluid near the surface, give the wall particles
   // their image velocities. After the forces: back to the wall velocity.
   void apply(system::Simulation& sim, const std::vector<uint32_t>& frozen);

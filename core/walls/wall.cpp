@@ -256,6 +256,7 @@ std::shared_ptr<Wall> Wall::add(system::Simulation& sim, WallSetup setup) {
     is.velocity = setup.velocity;
     wall->images_ = std::make_unique<ImageVelocities>(sim, is);
   }
+  wall->reach_ = reach;
   sim.addBoundary(wall);
   sim.addHook(system::Stage::AfterForces, 1,
               [w = wall.get()](system::Simulation& s) { w->accumulate(s); });
@@ -284,19 +285,33 @@ void Wall::afterRebuild(system::Simulation& sim) {
   candidates_.clear();
   frozen_.clear();
   const int threads = sim.threads();
+  // one distance per particle: bounce-back candidates, and the fluid that the image
+  // velocities sample (within the reach of the layer plus the margin)
+  const int imaged = images_ ? setup_.fluid : -1;
+  const double imageReach = reach_ + margin_;
   std::vector<std::vector<uint32_t>> near(threads);
+  std::vector<std::vector<std::pair<uint32_t, double>>> sampled(threads);
 #pragma omp parallel num_threads(threads)
   {
     auto& mine = near[omp_get_thread_num()];
+    auto& fluid = sampled[omp_get_thread_num()];
 #pragma omp for schedule(static)
-    for (size_t i = 0; i < n; ++i)
-      if (bounced_[p.species[i]] && distance(&p.pos[3 * i]) > -margin_)
-        mine.push_back(static_cast<uint32_t>(i));
+    for (size_t i = 0; i < n; ++i) {
+      const int s = p.species[i];
+      if (!bounced_[s] && s != imaged) continue;
+      const double d = distance(&p.pos[3 * i]);
+      if (bounced_[s] && d > -margin_) mine.push_back(static_cast<uint32_t>(i));
+      if (s == imaged && d > -imageReach && d <= 0) fluid.emplace_back(static_cast<uint32_t>(i), d);
+    }
   }
   for (auto& part : near) candidates_.insert(candidates_.end(), part.begin(), part.end());
   for (size_t i = 0; i < n; ++i)
     if (p.species[i] == species_) frozen_.push_back(static_cast<uint32_t>(i));
-  if (images_) images_->rebuild(sim, *this, frozen_, margin_);
+  if (images_) {
+    std::vector<std::pair<uint32_t, double>> fluid;
+    for (auto& part : sampled) fluid.insert(fluid.end(), part.begin(), part.end());
+    images_->rebuild(sim, *this, frozen_, fluid);
+  }
 }
 
 void Wall::afterDrift(system::Simulation& sim, Drift& drift) {

@@ -86,6 +86,7 @@ class Wall : public system::Boundary {
   std::vector<uint32_t> frozen_;      // this wall's particles (indices since the last rebuild)
   double margin_ = 0;
   std::unique_ptr<ImageVelocities> images_;
+  double reach_ = 0;  // the largest cutoff of the fluid's interactions
   std::array<double, 3> forceSum_{0, 0, 0}, impulse_{0, 0, 0};
   long samples_ = 0;
   long long bounces_ = 0;

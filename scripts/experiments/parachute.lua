@@ -77,7 +77,7 @@ if smoke then velocities, relaxSteps, sampleSteps = { 130 }, 1000, 200 end
 -- parachute has 0.13 and more
 local transitionExcess, onsetExcess = 0.1, 0.05
 -- |cos| of the angle between the eigenvector taken as axial and the tube axis, below which a run
--- is left out of the plot and the transition (the cell tilted: at 520 um/s it is 0.74-0.80)
+-- is left out of the plot and the transition (the cell tilted: at 390 um/s it is 0.73-0.81)
 local minimumAlignment = 0.9
 print(string.format("tube %g um, %d steps to relax and %d to sample per run", diameter, relaxSteps, sampleSteps))
 

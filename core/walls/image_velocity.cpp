@@ -25,18 +25,8 @@ uint64_t ImageVelocities::cellKey(const Wall& wall, const double* x, double sign
                                   Point* normal) const {
   // the foot point on the surface: from x along the normal by the distance
   Point w = wall.wrapped(x);
-  // the normal by forward differences from the distance known already (the foot need only
-  // fall in the right cell)
-  Point g{};
-  double norm2 = 0;
-  for (int a = 0; a < 3; ++a) {
-    Point q = w;
-    q[a] += 1e-6;
-    g[a] = (wall.shape().distance(q) - signedDistance) * 1e6;
-    norm2 += g[a] * g[a];
-  }
-  if (norm2 > 0)
-    for (double& c : g) c /= std::sqrt(norm2);
+  // (forward differences are enough: the foot need only fall in the right cell)
+  const Point g = wall.shape().forwardGradient(w, signedDistance);
   if (normal) *normal = g;
   uint64_t key = 0;
   for (int a = 0; a < 3; ++a) {

@@ -62,7 +62,6 @@ class ImageVelocities {
   // The running mean of the fluid velocity at depth d near the surface point closest to x (for
   // tests and diagnostics); false where nothing has been sampled there.
   bool meanAt(const Wall& wall, const double* x, double depth, std::array<double, 3>& out) const;
-  size_t cells() const { return cellBase_.size(); }
 
  private:
   uint64_t cellKey(const Wall& wall, const double* x, double signedDistance,

@@ -39,6 +39,20 @@ Point Shape::gradient(const Point& x, double h) const {
   return g;
 }
 
+Point Shape::forwardGradient(const Point& x, double distanceAtX, double h) const {
+  Point g{};
+  double norm2 = 0;
+  for (int a = 0; a < 3; ++a) {
+    Point up = x;
+    up[a] += h;
+    g[a] = (distance(up) - distanceAtX) / h;
+    norm2 += g[a] * g[a];
+  }
+  if (norm2 > 0)
+    for (double& c : g) c /= std::sqrt(norm2);
+  return g;
+}
+
 // ---------------------------------------------------------------- plane
 
 Plane::Plane(Point point, Point normal) : point_(point), normal_(normal) {

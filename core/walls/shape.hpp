@@ -18,6 +18,9 @@ class Shape {
   virtual std::string describe() const = 0;
   // Outward (into the wall) unit normal by central differences of the distance.
   Point gradient(const Point& x, double h = 1e-6) const;
+  // The same by forward differences from the distance at x, known already (three evaluations
+  // instead of six; less accurate across a kink of the shape).
+  Point forwardGradient(const Point& x, double distanceAtX, double h = 1e-6) const;
 };
 
 using ShapePtr = std::shared_ptr<const Shape>;

@@ -54,22 +54,37 @@ void NeighborList::build(const Box& box, Particles& p, double cutoff, double ski
     return std::clamp(c, 0, cells_[a] - 1);
   };
 
-  // counting sort by cell (stable, so the order is a pure function of the previous one)
-  std::vector<uint32_t> cellOf(n);
-  cellStart_.assign(cellCount + 1, 0);
+  // counting sort by cell (stable, so the order is a pure function of the previous one). With
+  // skipBoth, each cell keeps its flagged (frozen) particles after the others, so a frozen
+  // particle's search can stop at the end of each cell's unflagged part.
+  if (skipBoth)
+    skipped_ = *skipBoth;
+  else
+    skipped_.clear();
+  const uint8_t* skip = skipped_.empty() ? nullptr : skipped_.data();
+  const uint8_t* species = p.species.data();
+  const size_t stride = skip ? 2 : 1;
+  std::vector<uint32_t> binOf(n);
+  binStart_.assign(cellCount * stride + 1, 0);
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (size_t i = 0; i < n; ++i)
-    cellOf[i] = static_cast<uint32_t>(
-        (size_t(cellCoord(i, axisA)) * nB + cellCoord(i, axisB)) * nC + cellCoord(i, axisC));
-  for (size_t i = 0; i < n; ++i) ++cellStart_[size_t(cellOf[i]) + 1];
-  for (size_t c = 0; c < cellCount; ++c) cellStart_[c + 1] += cellStart_[c];
+    binOf[i] = static_cast<uint32_t>(
+        ((size_t(cellCoord(i, axisA)) * nB + cellCoord(i, axisB)) * nC + cellCoord(i, axisC)) *
+            stride +
+        (skip && skip[species[i]] ? 1 : 0));
+  for (size_t i = 0; i < n; ++i) ++binStart_[size_t(binOf[i]) + 1];
+  for (size_t b = 0; b < cellCount * stride; ++b) binStart_[b + 1] += binStart_[b];
   order_.resize(n);
   {
-    std::vector<uint32_t> fill(cellStart_.begin(), cellStart_.end() - 1);
-    for (size_t i = 0; i < n; ++i) order_[fill[cellOf[i]]++] = static_cast<uint32_t>(i);
+    std::vector<uint32_t> fill(binStart_.begin(), binStart_.end() - 1);
+    for (size_t i = 0; i < n; ++i) order_[fill[binOf[i]]++] = static_cast<uint32_t>(i);
   }
-  std::vector<uint32_t>().swap(cellOf);
+  std::vector<uint32_t>().swap(binOf);
   p.permute(order_, threads);
+  // a cell's particles, and the end of its unflagged ones
+  auto cellBegin = [&](size_t c) { return binStart_[c * stride]; };
+  auto cellEnd = [&](size_t c) { return binStart_[(c + 1) * stride]; };
+  auto unflaggedEnd = [&](size_t c) { return binStart_[c * stride + stride - 1]; };
 
   // slabs: one plane each, an even count (the last takes two planes when nA is odd)
   const int slabCount = (nA == 1) ? 1 : (nA % 2 == 0 ? nA : nA - 1);
@@ -78,8 +93,8 @@ void NeighborList::build(const Box& box, Particles& p, double cutoff, double ski
   slabs_.resize(slabCount);
   for (int s = 0; s < slabCount; ++s) {
     int firstPlane = s, endPlane = (s == slabCount - 1) ? nA : s + 1;
-    slabs_[s].begin = cellStart_[size_t(firstPlane) * nB * nC];
-    slabs_[s].end = cellStart_[size_t(endPlane) * nB * nC];
+    slabs_[s].begin = cellBegin(size_t(firstPlane) * nB * nC);
+    slabs_[s].end = cellBegin(size_t(endPlane) * nB * nC);
   }
 
   const std::vector<int> offA = axisOffsets(nA, box.periodic(axisA));
@@ -94,10 +109,6 @@ void NeighborList::build(const Box& box, Particles& p, double cutoff, double ski
   const bool smallBox = smallA || smallB || smallC;
   std::array<double, 3> length = box.lengths();
   maxRow_ = 0;
-  if (skipBoth) skipped_ = *skipBoth;
-  else skipped_.clear();
-  const uint8_t* skip = skipped_.empty() ? nullptr : skipped_.data();
-  const uint8_t* species = p.species.data();
 
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads) reduction(max : maxRow_)
   for (int s = 0; s < slabCount; ++s) {
@@ -154,14 +165,16 @@ void NeighborList::build(const Box& box, Particles& p, double cutoff, double ski
               }
             }
           }
-          for (uint32_t i = cellStart_[c]; i < cellStart_[c + 1]; ++i) {
+          const uint32_t frozenBegin = unflaggedEnd(c);
+          for (uint32_t i = cellBegin(c); i < cellEnd(c); ++i) {
             const double xi = p.pos[3 * i], yi = p.pos[3 * i + 1], zi = p.pos[3 * i + 2];
-            const bool skipI = skip && skip[species[i]];
+            // a frozen particle pairs only with the unflagged particles of each cell
+            const bool skipI = skip && i >= frozenBegin;
             const size_t rowBegin = used;
             for (int q = 0; q < nbCount; ++q) {
-              const uint32_t jBegin = nbSame[q] ? std::max(cellStart_[nbCell[q]], i + 1)
-                                                : cellStart_[nbCell[q]];
-              const uint32_t jEnd = cellStart_[nbCell[q] + 1];
+              const uint32_t jBegin =
+                  nbSame[q] ? std::max(cellBegin(nbCell[q]), i + 1) : cellBegin(nbCell[q]);
+              const uint32_t jEnd = skipI ? unflaggedEnd(nbCell[q]) : cellEnd(nbCell[q]);
               if (jBegin >= jEnd) continue;
               if (slab.neighbors.size() < used + (jEnd - jBegin)) {
                 // use the reserved capacity first, then grow by a quarter (memory per particle)
@@ -173,15 +186,14 @@ void NeighborList::build(const Box& box, Particles& p, double cutoff, double ski
               uint32_t* out = slab.neighbors.data();
               const double sx = nbShift[q][0] - xi, sy = nbShift[q][1] - yi, sz = nbShift[q][2] - zi;
               const uint32_t flag = nbFlag[q];
-              if (smallBox || skipI) {
-                // one cell stands for several images: take the nearest; and a frozen particle
-                // pairs only with particles that are not frozen
+              if (smallBox) {
+                // one cell stands for several images: take the nearest
                 for (uint32_t j = jBegin; j < jEnd; ++j) {
                   const double dx = box.minimumImage(0, p.pos[3 * j] - xi),
                                dy = box.minimumImage(1, p.pos[3 * j + 1] - yi),
                                dz = box.minimumImage(2, p.pos[3 * j + 2] - zi);
                   out[used] = j | flag;
-                  used += (dx * dx + dy * dy + dz * dz < reach2) && !(skipI && skip[species[j]]);
+                  used += (dx * dx + dy * dy + dz * dz < reach2);
                 }
                 continue;
               }
@@ -224,8 +236,8 @@ size_t NeighborList::pairCount() const {
 }
 
 size_t NeighborList::memoryBytes() const {
-  size_t bytes = reference_.capacity() * sizeof(float) + cellStart_.capacity() * 4 +
-                 order_.capacity() * 4;
+  size_t bytes =
+      reference_.capacity() * sizeof(float) + binStart_.capacity() * 4 + order_.capacity() * 4;
   for (const Slab& s : slabs_) bytes += (s.rowStart.capacity() + s.neighbors.capacity()) * 4;
   return bytes;
 }

@@ -1,6 +1,8 @@
 #pragma once
 // Cell-list neighbour search with a Verlet skin. At each build the particles are re-sorted by
 // cell (locality), and every pair closer than cutoff + skin is stored once (a half list).
+// Particles of skipped (frozen) species come after the others within each cell, so their
+// search covers only the unfrozen part of the neighbouring cells.
 //
 // Pairs are grouped in slabs of cell planes along the axis with the most cells. A pair is
 // stored with the slab of its lower plane (mod the periodic wrap), so a slab's pairs touch only
@@ -74,7 +76,7 @@ class NeighborList {
   std::vector<Slab> slabs_;
   std::vector<uint8_t> skipped_;
   std::vector<float> reference_;  // 3N positions at the last build
-  std::vector<uint32_t> cellStart_;
+  std::vector<uint32_t> binStart_;  // by cell (and, with skipBoth, unflagged/flagged part)
   std::vector<uint32_t> order_;
 };
 

@@ -94,6 +94,9 @@ int main(int argc, char** argv) {
     withWalls.push_back(fluidRate(*walled, steps));
   }
   const double a = median(without), b = median(withWalls), c = median(withPlainWalls);
+  auto buildsPerStep = [&](const Simulation& sim) {
+    return double(sim.neighborList().buildCount()) / double(sim.step());
+  };
   std::printf("%s: %.0f fluid + %zu wall particles, %d thread(s), %ld steps x %d\n", kind.c_str(),
               n, wall->particleCount(), threads, steps, repeats);
   std::printf("  periodic fluid, same count: %.3e fluid particle-steps/s (%.2f ms/step)\n", a,
@@ -105,5 +108,7 @@ int main(int argc, char** argv) {
   std::printf(
       "  walls add %.1f%% to the cost of a fluid particle-step (plain frozen walls %.1f%%)\n",
       100 * (a / b - 1), 100 * (a / c - 1));
+  std::printf("  neighbour-list builds per step: periodic %.3f, walls %.3f, plain walls %.3f\n",
+              buildsPerStep(*plain), buildsPerStep(*walled), buildsPerStep(*frozenOnly));
   return 0;
 }

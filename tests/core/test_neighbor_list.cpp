@@ -31,11 +31,14 @@ Particles randomParticles(const Box& box, size_t n, unsigned seed) {
   return p;
 }
 
-// pairs of ids closer than reach, by the minimum image
-std::set<std::pair<uint32_t, uint32_t>> bruteForce(const Box& box, const Particles& p, double reach) {
+// pairs of ids closer than reach, by the minimum image (without pairs of two species-1
+// particles when frozenPairs is false)
+std::set<std::pair<uint32_t, uint32_t>> bruteForce(const Box& box, const Particles& p, double reach,
+                                                   bool frozenPairs = true) {
   std::set<std::pair<uint32_t, uint32_t>> pairs;
   for (size_t i = 0; i < p.size(); ++i)
     for (size_t j = i + 1; j < p.size(); ++j) {
+      if (!frozenPairs && p.species[i] == 1 && p.species[j] == 1) continue;
       double r2 = 0;
       for (int a = 0; a < 3; ++a) {
         double d = box.minimumImage(a, p.pos[3 * i + a] - p.pos[3 * j + a]);
@@ -46,11 +49,17 @@ std::set<std::pair<uint32_t, uint32_t>> bruteForce(const Box& box, const Particl
   return pairs;
 }
 
-void compare(const Box& box, size_t n, double cutoff, double skin, int threads, unsigned seed) {
+// frozenEvery > 0: every frozenEvery-th particle is of species 1, whose pairs among themselves
+// are skipped (frozen wall particles)
+void compare(const Box& box, size_t n, double cutoff, double skin, int threads, unsigned seed,
+             int frozenEvery = 0) {
   Particles p = randomParticles(box, n, seed);
+  std::vector<uint8_t> skip{0, 1};
+  if (frozenEvery > 0)
+    for (size_t i = 0; i < n; ++i) p.species[i] = (i % frozenEvery == 0) ? 1 : 0;
   NeighborList list;
-  list.build(box, p, cutoff, skin, threads);
-  auto expected = bruteForce(box, p, cutoff + skin);
+  list.build(box, p, cutoff, skin, threads, frozenEvery > 0 ? &skip : nullptr);
+  auto expected = bruteForce(box, p, cutoff + skin, frozenEvery == 0);
   std::set<std::pair<uint32_t, uint32_t>> found;
   size_t stored = 0;
   list.forEachPair([&](uint32_t i, uint32_t j) {
@@ -97,6 +106,15 @@ TEST_CASE("small boxes: one and two cells wide, odd plane counts") {
   compare(Box({1.5, 6.6, 1.2}, {false, true, false}), 50, 1.0, 0.3, 1, 11);
   compare(Box({7.0, 7.0, 7.0}, {true, true, true}), 1000, 1.0, 0.3, 2, 12);  // 5 planes
   compare(Box({20, 3, 3}, {true, true, true}), 600, 1.0, 0.3, 2, 13);        // long thin
+}
+
+TEST_CASE("frozen particles pair with the others only") {
+  compare(Box({8, 9, 10}, {true, true, true}), 2000, 1.0, 0.3, 2, 21, 3);
+  compare(Box({8, 9, 10}, {true, false, true}), 2000, 1.0, 0.3, 1, 22, 2);
+  compare(Box({8, 9, 10}, {false, false, false}), 1500, 1.0, 0.3, 2, 23, 5);
+  compare(Box({2.7, 3.0, 2.9}, {true, true, true}), 80, 1.0, 0.3, 2, 24, 2);    // two cells
+  compare(Box({2.2, 2.1, 2.5}, {true, true, true}), 60, 1.0, 0.3, 1, 25, 3);    // one cell
+  compare(Box({7.0, 7.0, 7.0}, {true, true, true}), 1000, 1.0, 0.3, 2, 26, 1);  // all frozen
 }
 
 TEST_CASE("a periodic axis shorter than twice the cutoff is rejected") {

@@ -181,7 +181,8 @@ int shapeToString(lua_State* L) {
 // ---------------------------------------------------------------- walls
 
 // sim:add_wall{ shape = s, fluid = "solvent", density = 3, species = "wall", velocity = {...},
-//               thickness = rc, equilibrate = 1000, bounce = {...} }
+//               thickness = rc, equilibrate = 1000, bounce = {...}, gamma_factor = 1 or
+//               viscosity = eta, image_velocities = true, image_memory = 100 }
 int addWall(lua_State* L) {
   auto& sim = check<system::Simulation>(L, 1);
   Params p = toParams(L, 2, "add_wall", {"shape", "fluid", "bounce"});
@@ -207,7 +208,12 @@ int addWall(lua_State* L) {
   if (p.has("thickness") && !(setup.thickness > 0))
     fail("thickness must be > 0, got ", setup.thickness);
   setup.equilibrate = static_cast<long>(p.integer("equilibrate", 1000));
+  if (p.has("gamma_factor") && p.has("viscosity"))
+    fail("give gamma_factor or viscosity, not both (viscosity sets the gamma factor)");
   setup.gammaFactor = p.number("gamma_factor", 1.0);
+  setup.viscosity = p.number("viscosity", 0.0);
+  if (p.has("viscosity") && !(setup.viscosity > 0))
+    fail("viscosity must be > 0 (the fluid's shear viscosity), got ", setup.viscosity);
   setup.imageVelocities = p.boolean("image_velocities", true);
   setup.imageMemory = static_cast<long>(p.integer("image_memory", 100));
   p.checkAllUsed();
@@ -246,6 +252,11 @@ int wallCount(lua_State* L) {
   return 1;
 }
 
+int wallGammaFactor(lua_State* L) {
+  lua_pushnumber(L, wallSelf(L).gammaFactor());
+  return 1;
+}
+
 int wallSpecies(lua_State* L) {
   auto& w = check<WallRef>(L, 1);
   lua_pushstring(L, w->sim->species(w->wall->species()).name.c_str());
@@ -274,7 +285,8 @@ int wallToString(lua_State* L) {
   lua_pushstring(L, message("Wall '", w->sim->species(w->wall->species()).name,
                             "': ", w->wall->shape().describe(), ", ", w->wall->particleCount(),
                             " particles, ", w->wall->thickness(), " thick, ",
-                            w->wall->images() ? "image velocities" : "a plain frozen layer")
+                            w->wall->images() ? "image velocities" : "a plain frozen layer",
+                            ", gamma factor ", w->wall->gammaFactor())
                         .c_str());
   return 1;
 }
@@ -470,6 +482,7 @@ void openWalls(lua_State* L) {
                                          {"bounces", wrap<wallBounces>},
                                          {"count", wrap<wallCount>},
                                          {"species", wrap<wallSpecies>},
+                                         {"gamma_factor", wrap<wallGammaFactor>},
                                          {"distance", wrap<wallDistance>},
                                          {"inside", wrap<wallInside>},
                                          {nullptr, nullptr}};

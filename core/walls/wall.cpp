@@ -91,6 +91,17 @@ std::shared_ptr<Wall> Wall::add(system::Simulation& sim, WallSetup setup) {
   if (!self.active)
     fail("wall: the fluid '", fluid.name, "' has no dpd interaction with itself yet; add the ",
          "fluid's interactions before the wall (the wall copies them)");
+  if (!(setup.gammaFactor > 0) || !std::isfinite(setup.gammaFactor))
+    fail("wall: gamma_factor must be > 0, got ", setup.gammaFactor);
+  if (setup.viscosity != 0) {
+    if (!(setup.viscosity > 0) || !std::isfinite(setup.viscosity))
+      fail("wall: viscosity must be > 0 (the fluid's shear viscosity), got ", setup.viscosity);
+    if (!(self.gamma > 0))
+      fail("wall: viscosity needs a dissipative fluid, but '", fluid.name, "' has gamma = 0");
+    // the images carry only dissipative stress: raise the wall-fluid gamma so that it matches
+    // the fluid's whole viscosity (kinetic and conservative parts included)
+    setup.gammaFactor = setup.viscosity / self.dissipativeViscosity(setup.density);
+  }
   double reach = 0;
   for (int s = 0; s < sim.speciesCount(); ++s)
     if (dpd.get(setup.fluid, s).active) reach = std::max(reach, dpd.get(setup.fluid, s).rc);

@@ -27,6 +27,10 @@ struct WallSetup {
   double thickness = 0;     // 0: the largest cutoff of the fluid's interactions
   long equilibrate = 1000;  // steps of the periodic sample the layer is cut from
   double gammaFactor = 1;   // the wall-fluid dissipation as a multiple of the fluid's
+  // > 0: the fluid's shear viscosity, and gammaFactor = viscosity / the fluid's dissipative
+  // viscosity (DpdCoefficients::dissipativeViscosity), so that the image velocities' dissipative
+  // stress alone carries the fluid's whole viscous stress into the wall
+  double viscosity = 0;
   std::vector<int> bounce;  // species reflected at the surface (empty: every unfrozen one)
   // wall particles mirror the flow in the pair forces (image_velocity.hpp), with running means
   // over about imageMemory steps
@@ -46,6 +50,8 @@ class Wall : public system::Boundary {
   int species() const { return species_; }
   size_t particleCount() const { return frozenCount_; }
   double thickness() const { return setup_.thickness; }
+  // The wall-fluid dissipation as a multiple of the fluid's (given, or from the viscosity).
+  double gammaFactor() const { return setup_.gammaFactor; }
   const std::array<double, 3>& velocity() const { return setup_.velocity; }
   // Signed distance at a point of the box (periodic axes wrapped first).
   double distance(const double* x) const;

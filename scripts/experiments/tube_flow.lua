@@ -1,5 +1,6 @@
 -- Poiseuille flow in a tube (a cylindrical wall of frozen particles with bounce-back and image
--- velocities) driven by a body force, against the analytic profile
+-- velocities, given the fluid's viscosity so that its dissipation carries the whole viscous
+-- stress) driven by a body force, against the analytic profile
 -- v(r) = n f (R^2 - r^2) / (4 eta) with eta from the viscosity experiment.
 --
 --   hemodpd scripts/experiments/tube_flow.lua [output folder] [diameter] [viscosity.csv] [fluid]
@@ -62,10 +63,11 @@ local sim = hd.Simulation{ box = { 10, side, side }, dt = dt, seed = 22 }
 sim:add_species{ name = "fluid" }
 sim:add_interaction("dpd", "fluid", "fluid", dpd)
 local wall = sim:add_wall{ shape = hd.walls.cylinder{ axis = "x", center = { 0, c, c }, radius = R },
-                           fluid = "fluid", density = rho }
+                           fluid = "fluid", density = rho, viscosity = eta }
 sim:fill{ species = "fluid", density = rho, kBT = dpd.kBT }
 sim:set_body_force("fluid", { f, 0, 0 })
-print(string.format("%s in a tube of diameter %g: %d fluid and %d wall particles", fluidName, diameter, sim:count("fluid"), wall:count()))
+print(string.format("%s in a tube of diameter %g: %d fluid and %d wall particles (wall gamma factor %.3f)", fluidName,
+                    diameter, sim:count("fluid"), wall:count(), wall:gamma_factor()))
 -- from rest to steady flow: about 6 relaxation times rho R^2 / (5.78 eta)
 local relax = rho * R * R / (5.78 * eta)
 local started = os.clock()
@@ -82,21 +84,28 @@ for k, radius in ipairs(r.r) do
 end
 hd.write_csv(out .. "/profile.csv", { "r", "velocity", "analytic", "density", "count" }, rows)
 local vmax = n * f * R * R / (4 * eta)
-local worst = 0
+-- the worst bin, and the mean offset over the particles (in units of the analytic peak)
+local worst, offset, weight = 0, 0, 0
 for k, radius in ipairs(r.r) do
-  if radius < R - 0.5 * dpd.rc then worst = math.max(worst, math.abs(r.velocity_x[k] - analytic[k]) / vmax) end
+  if radius < R - 0.5 * dpd.rc then
+    local d = (r.velocity_x[k] - analytic[k]) / vmax
+    worst = math.max(worst, math.abs(d))
+    offset, weight = offset + d * r.count[k], weight + r.count[k]
+  end
 end
+offset = offset / weight
 local fx = wall:force()
 hd.write_csv(out .. "/summary.csv", { "quantity", "value" }, {
   { "fluid", fluidName }, { "diameter", diameter }, { "viscosity", eta }, { "body_force", f }, { "number_density", n },
   { "analytic_peak_velocity", vmax }, { "measured_centre_velocity", r.velocity_x[1] },
-  { "largest_deviation_of_vmax", worst },
+  { "largest_deviation_of_vmax", worst }, { "mean_deviation_of_vmax", offset },
+  { "wall_gamma_factor", wall:gamma_factor() },
   { "wall_force_over_body_force", fx / (f * sim:count("fluid")) },
 })
 hd.plot{ path = out .. "/profile.png", title = string.format("%s: Poiseuille flow in a tube of diameter %g", fluidName, diameter),
          xlabel = "r (model units)", ylabel = "v_x (model units)",
          series = { { name = "measured", x = r.r, y = r.velocity_x, points = true },
                     { name = "n f (R^2 - r^2) / (4 eta)", x = r.r, y = analytic } } }
-print(string.format("centre velocity %.4f (analytic %.4f), largest deviation %.1f%% of it; walls take %.3f of the body force; %.0f s",
-                    r.velocity_x[1], vmax, 100 * worst, fx / (f * sim:count("fluid")), os.clock() - started))
+print(string.format("centre velocity %.4f (analytic %.4f), largest deviation %.1f%% of it, %.1f%% on average; walls take %.3f of the body force; %.0f s",
+                    r.velocity_x[1], vmax, 100 * worst, 100 * offset, fx / (f * sim:count("fluid")), os.clock() - started))
 print("wrote " .. out .. "/profile.csv")

@@ -42,10 +42,15 @@ expectError("unknown key 'velocty'", sim.add_wall, sim, { shape = tube, fluid = 
 expectError("image_memory must be a positive number of steps", sim.add_wall, sim,
             { shape = tube, fluid = fluid, density = 3, image_memory = 0 })
 expectError("image_velocities", sim.add_wall, sim, { shape = tube, fluid = fluid, density = 3, image_velocities = "yes" })
+expectError("give gamma_factor or viscosity, not both", sim.add_wall, sim,
+            { shape = tube, fluid = fluid, density = 3, gamma_factor = 2, viscosity = 0.85 })
+expectError("viscosity must be > 0", sim.add_wall, sim, { shape = tube, fluid = fluid, density = 3, viscosity = -1 })
+expectError("gamma_factor must be > 0", sim.add_wall, sim, { shape = tube, fluid = fluid, density = 3, gamma_factor = 0 })
 
 local wall = sim:add_wall{ shape = tube, fluid = fluid, density = 3, equilibrate = 100 }
 assert(wall:species() == "wall")
 assert(tostring(wall):find("image velocities"), tostring(wall))
+assert(wall:gamma_factor() == 1)
 assert(wall:count() > 0.9 * 3 * math.pi * (16 - 9) * 6)
 sim:fill{ species = fluid, density = 3, kBT = 1 }
 assert(wall:inside() == 0)
@@ -71,6 +76,15 @@ rp:set_force(0.2)
 assert(rp:force() == 0.2)
 expectError("the flow and across axes must differ", hd.ReversePoiseuille, { sim = sim, species = fluid, force = 0.1, flow = "x", across = "x" })
 expectError("missing required key 'force'", hd.ReversePoiseuille, { sim = sim, species = fluid })
+-- viscosity sets the gamma factor: eta over Marsh's dissipative viscosity, which for
+-- w^D = (1 - r)^2 is 2 pi gamma rho^2 / 15 * B(5, 3) = 2 pi 4.5 9 / (15 105)
+local other = hd.Simulation{ box = { 6, 10, 10 }, seed = 2, threads = 1 }
+other:add_species{ name = "fluid" }
+other:add_interaction("dpd", "fluid", "fluid", { a = 25, gamma = 4.5, kBT = 1, rc = 1 })
+local viscous = other:add_wall{ shape = tube, fluid = "fluid", density = 3, equilibrate = 10, viscosity = 0.85 }
+local expected = 0.85 / (2 * math.pi * 4.5 * 9 / (15 * 105))
+assert(math.abs(viscous:gamma_factor() / expected - 1) < 1e-12, viscous:gamma_factor())
+assert(tostring(viscous):find("gamma factor 5.26"), tostring(viscous))
 print("walls from Lua: ok")
 
 -- walls in a scene

@@ -2,6 +2,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <tuple>
 
 #include "core/base/error.hpp"
 #include "core/base/rng.hpp"
@@ -29,6 +30,27 @@ TEST_CASE("pair force magnitude by hand, k = 1 and k = 0.25") {
   const double s = 1 - 0.9 / 1.5, w = std::pow(s, 0.3);
   CHECK(cb.force(0.9, -0.2, -1.1, 1 / std::sqrt(0.005), energy) ==
         doctest::Approx(4 * s + 30 * w * w * 0.2 - std::sqrt(2 * 30 * 0.0945) * w * 1.1 / std::sqrt(0.005)));
+}
+
+TEST_CASE("dissipative viscosity: the closed form against a numerical integral") {
+  // eta_D = 2 pi gamma rho^2 / 15 * int_0^rc (1 - r/rc)^(2k) r^4 dr, by the midpoint rule (the
+  // integrand's root singularity at rc for k = 0.25 is integrable; 2e5 points give 1e-7)
+  for (auto [gamma, rc, k] :
+       {std::tuple{4.5, 1.0, 1.0}, std::tuple{30.0, 1.5, 0.25}, std::tuple{10.0, 1.2, 0.5}}) {
+    const auto c = DpdCoefficients::make(25, gamma, 1, rc, k);
+    const int n = 200000;
+    double integral = 0;
+    for (int q = 0; q < n; ++q) {
+      const double r = (q + 0.5) / n * rc;
+      integral += std::pow(1 - r / rc, 2 * k) * std::pow(r, 4) * rc / n;
+    }
+    const double rho = 3;
+    CHECK(c.dissipativeViscosity(rho) ==
+          doctest::Approx(2 * M_PI * gamma * rho * rho / 15 * integral).epsilon(1e-6));
+  }
+  // Groot-Warren by hand: B(5, 3) = 1/105
+  CHECK(DpdCoefficients::make(25, 4.5, 1, 1, 1).dissipativeViscosity(3) ==
+        doctest::Approx(2 * M_PI * 4.5 * 9 / 15 / 105));
 }
 
 TEST_CASE("bad coefficients are rejected with the name of the parameter") {

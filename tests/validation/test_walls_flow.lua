@@ -1,17 +1,19 @@
--- Walls and flows, against analytic profiles: plane Poiseuille between frozen-particle walls,
--- Couette flow between moving walls (viscosity from the wall shear stress), reverse Poiseuille
--- (no walls), and Poiseuille flow in a tube. The three viscosities agree within 5%, the fluid
--- does not slip at the wall surfaces (the profiles extrapolate to the wall's velocity within
--- 0.1 rc of them), the walls take out the momentum the body force puts in, and the tube
--- profile is compared with v(r) = rho f (R'^2 - r^2) / (4 eta) with the reverse-Poiseuille eta,
--- for R' = R and R' = R plus the apparent slip of the bulk profile between the plates. (The walls have
--- image velocities; for this gas-like fluid, whose viscosity is mostly kinetic, its bulk
--- parabola still meets zero about 0.11 rc beyond the surface, against 0.13 rc with a plain
--- frozen layer. The blood model's solvent has no such slip: test_walls_blood_solvent.lua.)
+-- Walls and flows, against analytic profiles: reverse Poiseuille (no walls), plane Poiseuille
+-- between frozen-particle walls, Couette flow between moving walls (viscosity from the wall
+-- shear stress), and Poiseuille flow in a tube. The three viscosities agree within 5%, the fluid
+-- does not slip at the wall surfaces (the bulk parabola and the profile next to each wall reach
+-- the wall's velocity within 0.1 rc of it), the walls take out the momentum the body force puts
+-- in, and the tube profile lies within 5% of v(r) = rho f (R^2 - r^2) / (4 eta) with the
+-- reverse-Poiseuille eta.
+-- The walls have image velocities and are given the fluid's viscosity (from reverse
+-- Poiseuille, measured first), which raises their dissipation to eta / eta_D = 5.3 times the
+-- fluid's: this gas-like fluid's viscosity is mostly kinetic and conservative, which the images'
+-- dissipative stress does not carry. With the fluid's own gamma the bulk parabola meets zero
+-- 0.10-0.13 rc beyond the surfaces and the tube is 7-11% too fast.
 -- The Groot-Warren fluid throughout; the flows start from a guessed profile so that they reach
 -- their steady state in a few thousand steps. Profiles are fitted at least one cutoff from the
 -- walls: within a cutoff of a frozen-particle wall the fluid is layered (density and a small
--- extra drag) and the profile bends away from the bulk parabola by up to 3% of its peak.
+-- extra drag) and the profile bends away from the bulk parabola by a few % of its peak.
 local hd = require "hemodpd"
 local flow = require "hemodpd.flow"
 local seed = tonumber(arg and arg[1]) or 5
@@ -41,15 +43,35 @@ local function check(ok, ...)
   print("ok: " .. string.format(...))
 end
 
+-- ---------------------------------------------------------------- reverse Poiseuille
+local f, L = 0.05, 12
+local rp = fluidSim{ 10, 10, L }
+rp:fill{ species = "fluid", density = rho, kBT = 1 }
+hd.ReversePoiseuille{ sim = rp, species = "fluid", force = f, flow = "x", across = "z" }
+startFlow(rp, function(x)
+  local z = x[3] % L
+  local s = z < L / 2 and 1 or -1
+  local zz = z < L / 2 and z or z - L / 2
+  return { s * rho * f / (2 * guess) * zz * (L / 2 - zz), 0, 0 }
+end)
+rp:run(3000)
+local rprofile = hd.Profile{ sim = rp, species = "fluid", axis = "z", bins = 40, every = 5 }
+rp:run(steps)
+local etaReverse = flow.reverse_poiseuille_viscosity(rprofile:result(), "velocity_x", f, 1, L, 1)
+print(string.format("reverse Poiseuille: eta = %.4f", etaReverse))
+
 -- ---------------------------------------------------------------- plane Poiseuille
-local lo, hi, f = 2, 10, 0.05
-local sim = fluidSim{ 8, 8, 12 }
-local wall = sim:add_wall{ shape = hd.walls.channel{ axis = "z", lower = lo, upper = hi }, fluid = "fluid", density = rho }
+-- 12 cutoffs between the plates: in a channel of 8 the fit between 1 cutoff from the walls
+-- reaches into the near-wall layer and eta comes out 2-5% low
+local lo, hi = 2, 14
+local sim = fluidSim{ 8, 8, 16 }
+local wall = sim:add_wall{ shape = hd.walls.channel{ axis = "z", lower = lo, upper = hi }, fluid = "fluid", density = rho,
+                           viscosity = etaReverse }
 sim:fill{ species = "fluid", density = rho, kBT = 1 }
 sim:set_body_force("fluid", { f, 0, 0 })
 startFlow(sim, function(x) return { rho * f / (2 * guess) * (x[3] - lo) * (hi - x[3]), 0, 0 } end)
-sim:run(3000)
-local profile = hd.Profile{ sim = sim, species = "fluid", axis = "z", lower = lo, upper = hi, bins = 32, every = 5 }
+sim:run(5000)
+local profile = hd.Profile{ sim = sim, species = "fluid", axis = "z", lower = lo, upper = hi, bins = 48, every = 5 }
 wall:reset_force()
 local inside = 0
 sim:every(1, function() inside = inside + wall:inside() end)
@@ -75,8 +97,11 @@ local disc = math.sqrt(c[2] ^ 2 - 4 * c[1] * c[3])
 local z1, z2 = mid + (-c[2] + disc) / (2 * c[3]), mid + (-c[2] - disc) / (2 * c[3])
 if z1 > z2 then z1, z2 = z2, z1 end
 local dLow, dHigh = wallOffset(r, lo, 1, 0), wallOffset(r, hi, -1, 0)
-print(string.format("plane Poiseuille: eta = %.4f; the bulk parabola reaches zero %.3f and %.3f beyond the walls",
-                    etaPlane, lo - z1, z2 - hi))
+local slip = 0.5 * ((lo - z1) + (z2 - hi))
+print(string.format("plane Poiseuille: eta = %.4f; the bulk parabola reaches zero %.3f and %.3f beyond the walls (wall gamma factor %.2f)",
+                    etaPlane, lo - z1, z2 - hi, wall:gamma_factor()))
+-- measured 0.03-0.06 for seeds 5-8 (0.10-0.12 with the fluid's own gamma at the walls)
+check(math.abs(slip) < 0.1, "no slip: the bulk parabola reaches zero within 0.1 rc of the walls on average (%.3f)", slip)
 check(math.abs(dLow) < 0.1 and math.abs(dHigh) < 0.1,
       "no slip: the velocity next to the walls extrapolates to zero within 0.1 rc of them (%.3f, %.3f)", dLow, dHigh)
 local worstDensity = 0
@@ -91,11 +116,12 @@ check(inside == 0, "no fluid particle inside the wall after any of the steps")
 
 -- ---------------------------------------------------------------- Couette
 local U = 1
+lo, hi = 2, 10
 local couette = fluidSim{ 8, 8, 12 }
 local lower = couette:add_wall{ shape = hd.walls.plane{ point = { 0, 0, lo }, normal = { 0, 0, 1 } },
-                                fluid = "fluid", density = rho, velocity = { -U, 0, 0 } }
+                                fluid = "fluid", density = rho, velocity = { -U, 0, 0 }, viscosity = etaReverse }
 local upper = couette:add_wall{ shape = hd.walls.plane{ point = { 0, 0, hi }, normal = { 0, 0, -1 } },
-                                fluid = "fluid", density = rho, velocity = { U, 0, 0 } }
+                                fluid = "fluid", density = rho, velocity = { U, 0, 0 }, viscosity = etaReverse }
 couette:fill{ species = "fluid", density = rho, kBT = 1 }
 startFlow(couette, function(x) return { -U + 2 * U * (x[3] - lo) / (hi - lo), 0, 0 } end)
 couette:run(3000)
@@ -122,23 +148,6 @@ check(math.abs(0.5 * (cLow + cHigh)) < 0.1,
       "no slip at moving walls: the fluid reaches the wall velocity within 0.1 rc of them (%.3f, %.3f; mean %.3f)",
       cLow, cHigh, 0.5 * (cLow + cHigh))
 
--- ---------------------------------------------------------------- reverse Poiseuille
-local L = 12
-local rp = fluidSim{ 10, 10, L }
-rp:fill{ species = "fluid", density = rho, kBT = 1 }
-hd.ReversePoiseuille{ sim = rp, species = "fluid", force = f, flow = "x", across = "z" }
-startFlow(rp, function(x)
-  local z = x[3] % L
-  local s = z < L / 2 and 1 or -1
-  local zz = z < L / 2 and z or z - L / 2
-  return { s * rho * f / (2 * guess) * zz * (L / 2 - zz), 0, 0 }
-end)
-rp:run(3000)
-local rprofile = hd.Profile{ sim = rp, species = "fluid", axis = "z", bins = 40, every = 5 }
-rp:run(steps)
-local etaReverse = flow.reverse_poiseuille_viscosity(rprofile:result(), "velocity_x", f, 1, L, 1)
-print(string.format("reverse Poiseuille: eta = %.4f", etaReverse))
-
 for _, pair in ipairs{ { "plane Poiseuille", etaPlane, "reverse Poiseuille", etaReverse },
                        { "Couette", etaCouette, "reverse Poiseuille", etaReverse },
                        { "plane Poiseuille", etaPlane, "Couette", etaCouette } } do
@@ -147,18 +156,21 @@ for _, pair in ipairs{ { "plane Poiseuille", etaPlane, "reverse Poiseuille", eta
 end
 
 -- ---------------------------------------------------------------- tube Poiseuille
-local R, tf = 4, 0.05
-local tube = fluidSim{ 8, 11, 11 }
-local tw = tube:add_wall{ shape = hd.walls.cylinder{ axis = "x", center = { 0, 5.5, 5.5 }, radius = R },
-                          fluid = "fluid", density = rho }
+-- a tube of radius 6 cutoffs (in one of 4 the near-wall layer is a larger part of the flow: the
+-- bulk runs 3.4% above the analytic profile on average over seeds 5-10, 7.7% with the fluid's
+-- own gamma at the wall)
+local R, tf, C = 6, 0.05, 7.5
+local tube = fluidSim{ 8, 2 * C, 2 * C }
+local tw = tube:add_wall{ shape = hd.walls.cylinder{ axis = "x", center = { 0, C, C }, radius = R },
+                          fluid = "fluid", density = rho, viscosity = etaReverse }
 tube:fill{ species = "fluid", density = rho, kBT = 1 }
 tube:set_body_force("fluid", { tf, 0, 0 })
 startFlow(tube, function(x)
-  local r2 = (x[2] - 5.5) ^ 2 + (x[3] - 5.5) ^ 2
+  local r2 = (x[2] - C) ^ 2 + (x[3] - C) ^ 2
   return { rho * tf * (R * R - r2) / (4 * guess), 0, 0 }
 end)
 tube:run(3000)
-local tprofile = hd.Profile{ sim = tube, species = "fluid", radial = "x", center = { 0, 5.5, 5.5 }, upper = R, bins = 16, every = 5 }
+local tprofile = hd.Profile{ sim = tube, species = "fluid", radial = "x", center = { 0, C, C }, upper = R, bins = 24, every = 5 }
 local tinside = 0
 tube:every(1, function() tinside = tinside + tw:inside() end)
 tube:run(steps)
@@ -172,29 +184,23 @@ for k, radius in ipairs(tr.r) do
 end
 local tline = flow.polyfit(r2s, vs, 1, ws)
 local etaTube = -nt * tf / (4 * tline[2])
--- the profile against v(r) = rho f (R'^2 - r^2) / (4 eta): with R' = R the bulk is about 7%
--- faster than the analytic profile, because the bulk profile meets the wall velocity `slip`
--- beyond the surface (as between plates); with R' = R + slip it matches
-local function deviation(radius0)
-  local worst = 0
-  local vmax = nt * tf * radius0 * radius0 / (4 * etaReverse)
-  for k, radius in ipairs(tr.r) do
-    if radius < R - 0.5 then
-      local analytic = nt * tf * (radius0 * radius0 - radius * radius) / (4 * etaReverse)
-      worst = math.max(worst, math.abs(tr.velocity_x[k] - analytic) / vmax)
-    end
+-- the profile against v(r) = rho f (R^2 - r^2) / (4 eta), in units of its peak: the mean
+-- offset over the particles within R - 0.5 (systematic), and the worst bin (with the noise of a
+-- bin, about 1.5% of the peak, and of the whole tube's flow)
+local vmax = nt * tf * R * R / (4 * etaReverse)
+local worst, offset, weight = 0, 0, 0
+for k, radius in ipairs(tr.r) do
+  if radius < R - 0.5 then
+    local analytic = nt * tf * (R * R - radius * radius) / (4 * etaReverse)
+    local d = (tr.velocity_x[k] - analytic) / vmax
+    worst = math.max(worst, math.abs(d))
+    offset, weight = offset + d * tr.count[k], weight + tr.count[k]
   end
-  return worst
 end
-local slip = 0.5 * ((lo - z1) + (z2 - hi))
-print(string.format("tube: eta from the bulk profile %.4f; largest deviation from the analytic profile %.1f%% of v_max with R, %.1f%% with R + %.3f",
-                    etaTube, 100 * deviation(R), 100 * deviation(R + slip), slip))
--- measured: 1% below the reverse-Poiseuille eta (4-6% with a plain frozen layer, whose
--- near-wall layer is a larger part of a tube of 4 cutoffs); checked at 5%
+offset = offset / weight
+print(string.format("tube: eta from the bulk profile %.4f; the profile lies %.1f%% of v_max above the analytic one on average, %.1f%% in the worst bin",
+                    etaTube, 100 * offset, 100 * worst))
 check(math.abs(etaTube / etaReverse - 1) < 0.05, "tube eta %.4f within 5%% of %.4f", etaTube, etaReverse)
--- with the true R the profile lies 7-11% (of its peak) above the analytic one, a uniform offset
--- of the bulk: the slip of this fluid (with R + the plates' slip, 2-5%). Checked at 15% so that a
--- change for the worse shows; the 5% check of the tube is made with the blood model's solvent
--- (test_walls_blood_solvent.lua), which does not slip.
-check(deviation(R) < 0.15, "tube profile within 15%% of the analytic one with the true radius (%.1f%%)", 100 * deviation(R))
+check(math.abs(offset) < 0.05, "tube profile within 5%% of the analytic one on average (%.1f%%)", 100 * offset)
+check(worst < 0.08, "tube profile within 8%% of the analytic one in every bin (%.1f%%)", 100 * worst)
 check(tinside == 0, "no fluid particle inside the tube wall after any step")

@@ -1,6 +1,7 @@
 #include "core/forces/pair/dpd.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/base/error.hpp"
 #include "core/base/rng.hpp"
@@ -29,6 +30,11 @@ DpdCoefficients DpdCoefficients::make(double a, double gamma, double kBT, double
   c.weight = k == 1 ? Weight::Linear : k == 0.5 ? Weight::Sqrt : k == 0.25 ? Weight::QuarterRoot
                                                                             : Weight::Power;
   return c;
+}
+
+double DpdCoefficients::dissipativeViscosity(double density) const {
+  const double beta = 24 * std::tgamma(2 * k + 1) / std::tgamma(2 * k + 6);  // B(5, 2k + 1)
+  return 2 * M_PI * gamma * density * density * std::pow(rc, 5) / 15 * beta;
 }
 
 DpdCoefficients DpdCoefficients::fromParams(Params& p) {

@@ -23,6 +23,11 @@ struct DpdCoefficients {
   // Reads a, gamma, kBT, rc, k from a keyword table and checks them.
   static DpdCoefficients fromParams(Params& params);
   static DpdCoefficients make(double a, double gamma, double kBT, double rc, double k);
+  // The dissipative part of the shear viscosity of a fluid of these pairs at number density
+  // rho, for an uncorrelated structure (g(r) = 1; Marsh, Backx and Ernst 1997):
+  // eta_D = (2 pi gamma rho^2 / 15) int_0^rc w^D(r) r^4 dr with w^D = (w^R)^2 = (1 - r/rc)^(2k),
+  // = (2 pi gamma rho^2 rc^5 / 15) 4! Gamma(2k + 1) / Gamma(2k + 6).
+  double dissipativeViscosity(double density) const;
 
   // w^R for a weight kind known at compile time
   template <Weight W>

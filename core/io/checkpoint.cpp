@@ -64,6 +64,15 @@ void writeCheckpoint(const std::string& path, system::Simulation& sim) {
     writeArray(w, group.id, "image", q.image, 3);
     writeArray(w, group.id, "species", q.species, 1);
     writeArray(w, group.id, "id", q.id, 1);
+    // the boundaries' own state (walls: force sums, image-velocity means), in their order
+    Handle bounds(H5Gcreate2(file.id, "boundaries", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                  H5Gclose);
+    writeScalar<int64_t>(w, bounds.id, "count", static_cast<int64_t>(sim.boundaries().size()));
+    for (size_t k = 0; k < sim.boundaries().size(); ++k) {
+      const auto saved = sim.boundaries()[k]->checkpointState();
+      writeArray(w, bounds.id, ("integers_" + std::to_string(k)).c_str(), saved.integers, 1);
+      writeArray(w, bounds.id, ("reals_" + std::to_string(k)).c_str(), saved.reals, 1);
+    }
     if (H5Fflush(file.id, H5F_SCOPE_GLOBAL) < 0) fail("checkpoint: writing '", path, "' failed");
   });
 }
@@ -106,6 +115,40 @@ void readCheckpoint(const std::string& path, system::Simulation& sim) {
   q.image = readArray<int32_t>(w, group.id, "image", 3 * n);
   q.species = readArray<uint8_t>(w, group.id, "species", n);
   q.id = readArray<uint32_t>(w, group.id, "id", n);
+  // the boundaries' state (a checkpoint written before it was kept has none: the walls' image
+  // means then start afresh)
+  if (H5Lexists(file.id, "boundaries", H5P_DEFAULT) > 0) {
+    Handle bounds(H5Gopen2(file.id, "boundaries", H5P_DEFAULT), H5Gclose);
+    if (bounds.id < 0) fail(path, ": not a valid checkpoint (unreadable boundaries)");
+    const int64_t count = readScalar<int64_t>(w, bounds.id, "count");
+    if (count != static_cast<int64_t>(sim.boundaries().size()))
+      fail(path, ": the checkpoint has ", count, " walls (boundaries), the simulation ",
+           sim.boundaries().size(), " (rebuild the same set-up before restoring)");
+    std::vector<system::Boundary::SavedState> saved(sim.boundaries().size());
+    for (size_t k = 0; k < saved.size(); ++k) {
+      const std::string ints = "integers_" + std::to_string(k),
+                        reals = "reals_" + std::to_string(k);
+      const long long ni = arraySize(bounds.id, ints.c_str()),
+                      nr = arraySize(bounds.id, reals.c_str());
+      if (ni < 0 || nr < 0) fail(path, ": not a valid checkpoint (no state of wall ", k + 1, ")");
+      saved[k].integers = readArray<int64_t>(w, bounds.id, ints.c_str(), size_t(ni));
+      saved[k].reals = readArray<double>(w, bounds.id, reals.c_str(), size_t(nr));
+    }
+    // a state that a boundary refuses, or particles that the simulation refuses, leave the
+    // simulation as it was: the boundaries get their own state back
+    std::vector<system::Boundary::SavedState> before;
+    for (const auto& b : sim.boundaries()) before.push_back(b->checkpointState());
+    try {
+      for (size_t k = 0; k < saved.size(); ++k)
+        sim.boundaries()[k]->restoreCheckpointState(saved[k]);
+      sim.restoreState(st, std::move(q));
+    } catch (...) {
+      for (size_t k = 0; k < before.size(); ++k)
+        sim.boundaries()[k]->restoreCheckpointState(before[k]);
+      throw;
+    }
+    return;
+  }
   sim.restoreState(st, std::move(q));
 }
 

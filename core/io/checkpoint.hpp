@@ -1,9 +1,10 @@
 #pragma once
 // HDF5 checkpoints: everything needed to continue a run bitwise (particles in their internal
 // order with positions, velocities, forces, image counters, ids and species; step, time, seed,
-// counters; species; membrane populations), with a format version. The script rebuilds its
-// set-up (species, interactions, cells) and restores the state; a mismatch is a clear error,
-// and so is a truncated, corrupted or foreign file.
+// counters; species; membrane populations; each boundary's own state, e.g. a wall's image
+// means), with a format version. The script rebuilds its set-up (species, interactions, cells,
+// walls) and restores the state; a mismatch is a clear error, and so is a truncated, corrupted
+// or foreign file.
 #include <string>
 
 namespace hemo::system {

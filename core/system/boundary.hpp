@@ -20,11 +20,21 @@ class Boundary {
     double* velocityPredicted;     // the modified integrator's predicted velocity (else nullptr)
     std::vector<uint32_t>& moved;  // receives the index of every particle moved
   };
+  // What a checkpoint keeps of a boundary's own state (running means, counters), so that a
+  // restart continues as the run would have (empty: the particles are all there is).
+  struct SavedState {
+    std::vector<int64_t> integers;
+    std::vector<double> reals;
+  };
   virtual ~Boundary() = default;
   virtual void afterDrift(Simulation& sim, Drift& drift) = 0;
   virtual void afterRebuild(Simulation& sim) = 0;
   // True when a particle of `species` may not lie at x.
   virtual bool excludes(int species, const double* x) const = 0;
+  virtual SavedState checkpointState() const { return {}; }
+  // Called with what checkpointState gave, before the particles are restored; throws for a
+  // state this boundary cannot have written.
+  virtual void restoreCheckpointState(const SavedState&) {}
 };
 
 }  // namespace hemo::system

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/base/error.hpp"
 #include "core/system/simulation.hpp"
 #include "core/walls/wall.hpp"
 
@@ -177,6 +178,50 @@ void ImageVelocities::recover(system::Simulation& sim, const std::vector<uint32_
       velocityHalf[k] = u[a];
       p.vel[k] = u[a];
     }
+  applied_ = false;
+}
+
+void ImageVelocities::save(std::vector<int64_t>& integers, std::vector<double>& reals) const {
+  integers.push_back(static_cast<int64_t>(samples_.size()));
+  integers.push_back(static_cast<int64_t>(cellBase_.size()));
+  for (const auto& [key, base] : cellBase_) {
+    integers.push_back(static_cast<int64_t>(key));
+    integers.push_back(base);
+  }
+  integers.insert(integers.end(), samples_.begin(), samples_.end());
+  reals.insert(reals.end(), mean_.begin(), mean_.end());
+}
+
+void ImageVelocities::load(const std::vector<int64_t>& integers, size_t& at,
+                           const std::vector<double>& reals, size_t& realAt) {
+  auto bad = [] { fail("restore: the checkpoint's image velocities of a wall are malformed"); };
+  if (integers.size() < at + 2) bad();
+  const int64_t entries = integers[at], cells = integers[at + 1];
+  if (entries < 0 || cells < 0 || entries != cells * setup_.bands ||
+      integers.size() != at + 2 + 2 * size_t(cells) + size_t(entries) ||
+      reals.size() < realAt + 3 * size_t(entries))
+    bad();
+  at += 2;
+  std::unordered_map<uint64_t, uint32_t> bases;
+  for (int64_t c = 0; c < cells; ++c, at += 2) {
+    const int64_t base = integers[at + 1];
+    if (base < 0 || base + setup_.bands > entries || base % setup_.bands != 0) bad();
+    if (!bases.emplace(static_cast<uint64_t>(integers[at]), static_cast<uint32_t>(base)).second)
+      bad();
+  }
+  std::vector<long> samples(integers.begin() + at, integers.begin() + at + entries);
+  at += size_t(entries);
+  for (long s : samples)
+    if (s < 0) bad();
+  cellBase_.swap(bases);
+  samples_.swap(samples);
+  mean_.assign(reals.begin() + realAt, reals.begin() + realAt + 3 * entries);
+  realAt += 3 * size_t(entries);
+  sum_.assign(3 * size_t(entries), 0.0);
+  count_.assign(size_t(entries), 0);
+  // the cache of entries by id belongs to the table just replaced (the wall particles' entries
+  // are found again at the rebuild that follows the restore)
+  entryById_.clear();
   applied_ = false;
 }
 

@@ -63,6 +63,14 @@ class ImageVelocities {
   // tests and diagnostics); false where nothing has been sampled there.
   bool meanAt(const Wall& wall, const double* x, double depth, std::array<double, 3>& out) const;
 
+  // The running means for a checkpoint, appended: integers (entries E, cells K, K pairs of
+  // key and first entry, E sample counts) and reals (3 E means).
+  void save(std::vector<int64_t>& integers, std::vector<double>& reals) const;
+  // Reads what save wrote from integers[at] and reals[realAt] on, advancing both; throws for
+  // a malformed state. The next rebuild finds the entries again.
+  void load(const std::vector<int64_t>& integers, size_t& at, const std::vector<double>& reals,
+            size_t& realAt);
+
  private:
   uint64_t cellKey(const Wall& wall, const double* x, double signedDistance,
                    std::array<double, 3>* normal = nullptr) const;

@@ -395,6 +395,35 @@ void Wall::afterDrift(system::Simulation& sim, Drift& drift) {
   bounces_ += count;
 }
 
+system::Boundary::SavedState Wall::checkpointState() const {
+  SavedState s;
+  s.integers = {1, samples_, static_cast<int64_t>(bounces_), images_ ? 1 : 0};
+  s.reals = {forceSum_[0], forceSum_[1], forceSum_[2], impulse_[0], impulse_[1], impulse_[2]};
+  if (images_) images_->save(s.integers, s.reals);
+  return s;
+}
+
+void Wall::restoreCheckpointState(const SavedState& s) {
+  if (s.integers.size() < 4 || s.integers[0] != 1 || s.reals.size() < 6 || s.integers[1] < 0 ||
+      s.integers[2] < 0)
+    fail("restore: the checkpoint's state of a wall is malformed");
+  if ((s.integers[3] != 0) != bool(images_))
+    fail("restore: the checkpoint's wall ", images_ ? "has no" : "has", " image velocities, this ",
+         "simulation's wall ", images_ ? "has" : "has not", " (image_velocities differs)");
+  size_t at = 4, realAt = 6;
+  if (images_)
+    images_->load(s.integers, at, s.reals, realAt);
+  else if (s.integers.size() != 4)
+    fail("restore: the checkpoint's state of a wall is malformed");
+  if (realAt != s.reals.size()) fail("restore: the checkpoint's state of a wall is malformed");
+  samples_ = static_cast<long>(s.integers[1]);
+  bounces_ = s.integers[2];
+  for (int a = 0; a < 3; ++a) {
+    forceSum_[a] = s.reals[a];
+    impulse_[a] = s.reals[3 + a];
+  }
+}
+
 void Wall::accumulate(const system::Simulation& sim) {
   const double* f = sim.particles().force.data();
   double fx = 0, fy = 0, fz = 0;

@@ -76,6 +76,9 @@ class Wall : public system::Boundary {
   void afterDrift(system::Simulation& sim, Drift& drift) override;
   void afterRebuild(system::Simulation& sim) override;
   bool excludes(int species, const double* x) const override;
+  // the force sums, the bounce count and the image velocities' running means
+  SavedState checkpointState() const override;
+  void restoreCheckpointState(const SavedState& state) override;
 
  private:
   explicit Wall(WallSetup setup) : setup_(std::move(setup)) {}

@@ -1,6 +1,7 @@
 // HDF5 checkpoints: N + N steps through a checkpoint equal 2N steps bitwise (fluid and a
-// membrane), and every kind of bad file is a clear error.
+// membrane; a channel with image-velocity walls), and every kind of bad file is a clear error.
 #include <doctest/doctest.h>
+#include <hdf5.h>
 
 #include <filesystem>
 #include <fstream>
@@ -14,6 +15,7 @@
 #include "core/io/checkpoint.hpp"
 #include "core/mesh/generators.hpp"
 #include "core/system/simulation.hpp"
+#include "core/walls/wall.hpp"
 
 using namespace hemo;
 
@@ -74,6 +76,82 @@ TEST_CASE("N + N steps through a checkpoint equal 2N steps, bitwise") {
   io::readCheckpoint(path, *c);
   c->run(150);
   CHECK(c->positions(-1) == a->positions(-1));
+}
+
+namespace {
+// a Groot-Warren fluid between the plates of a wall with image velocities, driven along x
+std::unique_ptr<system::Simulation> channelSetUp(int threads, bool images = true) {
+  Params p;
+  p.set("box", std::vector<double>{6, 6, 8});
+  p.set("dt", 0.01);
+  p.set("seed", 9.0);
+  p.set("threads", double(threads));
+  auto sim = std::make_unique<system::Simulation>(p);
+  const int f = sim->addSpecies("fluid", 1);
+  sim->dpd().set(f, f, forces::DpdCoefficients::make(25, 4.5, 1, 1, 1));
+  walls::WallSetup w;
+  w.shape = std::make_shared<walls::Channel>(2, 1.5, 6.5);
+  w.fluid = f;
+  w.density = 3;
+  w.equilibrate = 100;
+  w.imageVelocities = images;
+  walls::Wall::add(*sim, w);
+  Params fill;
+  fill.set("density", 3.0);
+  fill.set("kBT", 1.0);
+  sim->fill(f, fill);
+  sim->setBodyForce(f, {0.1, 0, 0});
+  return sim;
+}
+
+std::array<double, 3> wallForce(system::Simulation& sim) {
+  return std::dynamic_pointer_cast<walls::Wall>(sim.boundaries()[0])->meanForce();
+}
+}  // namespace
+
+TEST_CASE("a channel with walls through a checkpoint equals the run, bitwise") {
+  // the walls' image-velocity means and force sums are in the checkpoint: without them the
+  // restarted run would mirror a flow it has not sampled and drift apart
+  const std::string path = dir() + "/walls.h5";
+  auto a = channelSetUp(2);
+  a->run(300);
+  io::writeCheckpoint(path, *a);
+  a->run(200);
+
+  auto b = channelSetUp(2);
+  io::readCheckpoint(path, *b);
+  b->run(200);
+  CHECK(b->positions(-1) == a->positions(-1));
+  CHECK(b->velocities(-1) == a->velocities(-1));
+  CHECK(wallForce(*b) == wallForce(*a));
+  auto c = channelSetUp(1);
+  io::readCheckpoint(path, *c);
+  c->run(200);
+  CHECK(c->positions(-1) == a->positions(-1));
+
+  // a wall without image velocities cannot take them, and is left as it was
+  auto plain = channelSetUp(1, false);
+  const auto before = plain->positions(-1);
+  CHECK_THROWS_WITH_AS(io::readCheckpoint(path, *plain),
+                       doctest::Contains("image_velocities differs"), Error);
+  CHECK(plain->positions(-1) == before);
+  CHECK(plain->step() == 0);
+
+  // a checkpoint without the walls' state (as written before it was kept) still restores:
+  // the means start afresh, so the run is no longer bitwise the same
+  const std::string old = dir() + "/walls_old.h5";
+  std::filesystem::copy_file(path, old, std::filesystem::copy_options::overwrite_existing);
+  {
+    hid_t file = H5Fopen(old.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    REQUIRE(file >= 0);
+    CHECK(H5Ldelete(file, "boundaries", H5P_DEFAULT) >= 0);
+    H5Fclose(file);
+  }
+  auto d = channelSetUp(1);
+  io::readCheckpoint(old, *d);
+  CHECK(d->step() == 300);
+  d->run(200);
+  CHECK(d->positions(-1) != a->positions(-1));
 }
 
 TEST_CASE("bad checkpoints: missing, truncated, corrupted, foreign, mismatched") {

@@ -70,6 +70,8 @@ void writeCheckpoint(const std::string& path, system::Simulation& sim) {
     writeScalar<int64_t>(w, bounds.id, "count", static_cast<int64_t>(sim.boundaries().size()));
     for (size_t k = 0; k < sim.boundaries().size(); ++k) {
       const auto saved = sim.boundaries()[k]->checkpointState();
+      writeText(w, bounds.id, ("signature_" + std::to_string(k)).c_str(),
+                sim.boundaries()[k]->checkpointSignature());
       writeArray(w, bounds.id, ("integers_" + std::to_string(k)).c_str(), saved.integers, 1);
       writeArray(w, bounds.id, ("reals_" + std::to_string(k)).c_str(), saved.reals, 1);
     }
@@ -115,41 +117,39 @@ void readCheckpoint(const std::string& path, system::Simulation& sim) {
   q.image = readArray<int32_t>(w, group.id, "image", 3 * n);
   q.species = readArray<uint8_t>(w, group.id, "species", n);
   q.id = readArray<uint32_t>(w, group.id, "id", n);
-  // the boundaries' state (a checkpoint written before it was kept has none: the walls' image
-  // means then start afresh)
+  // the boundaries' state: read and checked before anything changes (a checkpoint written
+  // before it was kept has none: the boundaries then keep their own)
+  std::vector<system::Boundary::SavedState> saved;
   if (H5Lexists(file.id, "boundaries", H5P_DEFAULT) > 0) {
     Handle bounds(H5Gopen2(file.id, "boundaries", H5P_DEFAULT), H5Gclose);
     if (bounds.id < 0) fail(path, ": not a valid checkpoint (unreadable boundaries)");
     const int64_t count = readScalar<int64_t>(w, bounds.id, "count");
     if (count != static_cast<int64_t>(sim.boundaries().size()))
-      fail(path, ": the checkpoint has ", count, " walls (boundaries), the simulation ",
-           sim.boundaries().size(), " (rebuild the same set-up before restoring)");
-    std::vector<system::Boundary::SavedState> saved(sim.boundaries().size());
+      fail(path, ": the checkpoint has ", count, " boundaries (walls, membrane bounce-back), ",
+           "the simulation ", sim.boundaries().size(),
+           " (rebuild the same set-up before restoring)");
+    saved.resize(sim.boundaries().size());
     for (size_t k = 0; k < saved.size(); ++k) {
-      const std::string ints = "integers_" + std::to_string(k),
-                        reals = "reals_" + std::to_string(k);
+      const system::Boundary& b = *sim.boundaries()[k];
+      const std::string key = std::to_string(k);
+      const std::string signature = readText(w, bounds.id, ("signature_" + key).c_str());
+      if (signature != b.checkpointSignature())
+        fail(path, ": boundary ", k + 1, " of the checkpoint is a ", signature,
+             ", the simulation's a ", b.checkpointSignature(),
+             " (add the same walls in the same order before restoring)");
+      const std::string ints = "integers_" + key, reals = "reals_" + key;
       const long long ni = arraySize(bounds.id, ints.c_str()),
                       nr = arraySize(bounds.id, reals.c_str());
-      if (ni < 0 || nr < 0) fail(path, ": not a valid checkpoint (no state of wall ", k + 1, ")");
+      if (ni < 0 || nr < 0)
+        fail(path, ": not a valid checkpoint (no state of boundary ", k + 1, ")");
       saved[k].integers = readArray<int64_t>(w, bounds.id, ints.c_str(), size_t(ni));
       saved[k].reals = readArray<double>(w, bounds.id, reals.c_str(), size_t(nr));
+      b.checkCheckpointState(saved[k]);
     }
-    // a state that a boundary refuses, or particles that the simulation refuses, leave the
-    // simulation as it was: the boundaries get their own state back
-    std::vector<system::Boundary::SavedState> before;
-    for (const auto& b : sim.boundaries()) before.push_back(b->checkpointState());
-    try {
-      for (size_t k = 0; k < saved.size(); ++k)
-        sim.boundaries()[k]->restoreCheckpointState(saved[k]);
-      sim.restoreState(st, std::move(q));
-    } catch (...) {
-      for (size_t k = 0; k < before.size(); ++k)
-        sim.boundaries()[k]->restoreCheckpointState(before[k]);
-      throw;
-    }
-    return;
   }
   sim.restoreState(st, std::move(q));
+  for (size_t k = 0; k < saved.size(); ++k)
+    sim.boundaries()[k]->restoreCheckpointState(sim, saved[k]);
 }
 
 }  // namespace hemo::io

@@ -3,6 +3,7 @@
 // after the drift of every step (bounce-back), hears of every neighbour-list rebuild (the
 // particle order changes then) and tells fill() where particles may not be placed.
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace hemo::system {
@@ -32,9 +33,13 @@ class Boundary {
   // True when a particle of `species` may not lie at x.
   virtual bool excludes(int species, const double* x) const = 0;
   virtual SavedState checkpointState() const { return {}; }
-  // Called with what checkpointState gave, before the particles are restored; throws for a
-  // state this boundary cannot have written.
-  virtual void restoreCheckpointState(const SavedState&) {}
+  // What the checkpoint compares before restoring (which kind of boundary, of what), and
+  // whether this boundary can take a saved state: throws, saying why, if not.
+  virtual std::string checkpointSignature() const { return ""; }
+  virtual void checkCheckpointState(const SavedState&) const {}
+  // Takes a state that checkCheckpointState accepted, after the particles are restored (and
+  // the neighbour list rebuilt), and refreshes what depends on it.
+  virtual void restoreCheckpointState(Simulation&, const SavedState&) {}
 };
 
 }  // namespace hemo::system

@@ -192,37 +192,49 @@ void ImageVelocities::save(std::vector<int64_t>& integers, std::vector<double>& 
   reals.insert(reals.end(), mean_.begin(), mean_.end());
 }
 
-void ImageVelocities::load(const std::vector<int64_t>& integers, size_t& at,
-                           const std::vector<double>& reals, size_t& realAt) {
+ImageVelocities::Table ImageVelocities::parse(const std::vector<int64_t>& integers, size_t& at,
+                                              const std::vector<double>& reals,
+                                              size_t& realAt) const {
   auto bad = [] { fail("restore: the checkpoint's image velocities of a wall are malformed"); };
-  if (integers.size() < at + 2) bad();
+  if (at > integers.size() || integers.size() - at < 2) bad();
   const int64_t entries = integers[at], cells = integers[at + 1];
-  if (entries < 0 || cells < 0 || entries != cells * setup_.bands ||
-      integers.size() != at + 2 + 2 * size_t(cells) + size_t(entries) ||
-      reals.size() < realAt + 3 * size_t(entries))
+  // sizes checked by division first, so that no product can overflow
+  const size_t left = integers.size() - at - 2;
+  if (entries < 0 || cells < 0 || size_t(cells) > left / 2 ||
+      entries != cells * int64_t(setup_.bands) || left != 2 * size_t(cells) + size_t(entries) ||
+      realAt > reals.size() || (reals.size() - realAt) / 3 < size_t(entries))
     bad();
   at += 2;
-  std::unordered_map<uint64_t, uint32_t> bases;
+  Table t;
+  // the cells' first entries are 0, bands, 2 bands, ... each once
+  std::vector<bool> taken(size_t(cells), false);
   for (int64_t c = 0; c < cells; ++c, at += 2) {
     const int64_t base = integers[at + 1];
-    if (base < 0 || base + setup_.bands > entries || base % setup_.bands != 0) bad();
-    if (!bases.emplace(static_cast<uint64_t>(integers[at]), static_cast<uint32_t>(base)).second)
+    if (base < 0 || base % setup_.bands != 0 || base / setup_.bands >= cells ||
+        taken[size_t(base / setup_.bands)])
+      bad();
+    taken[size_t(base / setup_.bands)] = true;
+    if (!t.cellBase.emplace(static_cast<uint64_t>(integers[at]), static_cast<uint32_t>(base))
+             .second)
       bad();
   }
-  std::vector<long> samples(integers.begin() + at, integers.begin() + at + entries);
+  t.samples.assign(integers.begin() + at, integers.begin() + at + entries);
   at += size_t(entries);
-  for (long s : samples)
+  for (long s : t.samples)
     if (s < 0) bad();
-  cellBase_.swap(bases);
-  samples_.swap(samples);
-  mean_.assign(reals.begin() + realAt, reals.begin() + realAt + 3 * entries);
+  t.mean.assign(reals.begin() + realAt, reals.begin() + realAt + 3 * entries);
   realAt += 3 * size_t(entries);
-  sum_.assign(3 * size_t(entries), 0.0);
-  count_.assign(size_t(entries), 0);
-  // the cache of entries by id belongs to the table just replaced (the wall particles' entries
-  // are found again at the rebuild that follows the restore)
+  return t;
+}
+
+void ImageVelocities::take(Table t) {
+  cellBase_.swap(t.cellBase);
+  samples_.swap(t.samples);
+  mean_.swap(t.mean);
+  sum_.assign(mean_.size(), 0.0);
+  count_.assign(samples_.size(), 0);
+  // the cache of entries by id belongs to the table just replaced
   entryById_.clear();
-  applied_ = false;
 }
 
 bool ImageVelocities::meanAt(const Wall& wall, const double* x, double depth,

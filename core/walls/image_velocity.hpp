@@ -66,10 +66,17 @@ class ImageVelocities {
   // The running means for a checkpoint, appended: integers (entries E, cells K, K pairs of
   // key and first entry, E sample counts) and reals (3 E means).
   void save(std::vector<int64_t>& integers, std::vector<double>& reals) const;
+  struct Table {
+    std::unordered_map<uint64_t, uint32_t> cellBase;
+    std::vector<long> samples;
+    std::vector<double> mean;
+  };
   // Reads what save wrote from integers[at] and reals[realAt] on, advancing both; throws for
-  // a malformed state. The next rebuild finds the entries again.
-  void load(const std::vector<int64_t>& integers, size_t& at, const std::vector<double>& reals,
-            size_t& realAt);
+  // a malformed state (and changes nothing).
+  Table parse(const std::vector<int64_t>& integers, size_t& at, const std::vector<double>& reals,
+              size_t& realAt) const;
+  // Takes a parsed table; the next rebuild finds the wall particles' entries in it.
+  void take(Table table);
 
  private:
   uint64_t cellKey(const Wall& wall, const double* x, double signedDistance,

@@ -94,6 +94,8 @@ std::shared_ptr<Wall> Wall::add(system::Simulation& sim, WallSetup setup) {
   if (!(setup.gammaFactor > 0) || !std::isfinite(setup.gammaFactor))
     fail("wall: gamma_factor must be > 0, got ", setup.gammaFactor);
   if (setup.viscosity != 0) {
+    if (setup.gammaFactor != 1)
+      fail("wall: give gamma_factor or viscosity, not both (viscosity sets the gamma factor)");
     if (!(setup.viscosity > 0) || !std::isfinite(setup.viscosity))
       fail("wall: viscosity must be > 0 (the fluid's shear viscosity), got ", setup.viscosity);
     if (!(self.gamma > 0))
@@ -403,25 +405,44 @@ system::Boundary::SavedState Wall::checkpointState() const {
   return s;
 }
 
-void Wall::restoreCheckpointState(const SavedState& s) {
+std::string Wall::checkpointSignature() const {
+  return message("wall of species ", species_, " (", frozenCount_, " particles, ",
+                 setup_.shape->describe(), ", ", images_ ? "image velocities" : "a plain layer",
+                 ")");
+}
+
+namespace {
+void badWallState() {
+  fail("restore: the checkpoint's state of a wall is malformed");
+}
+}  // namespace
+
+void Wall::checkCheckpointState(const SavedState& s) const {
   if (s.integers.size() < 4 || s.integers[0] != 1 || s.reals.size() < 6 || s.integers[1] < 0 ||
       s.integers[2] < 0)
-    fail("restore: the checkpoint's state of a wall is malformed");
+    badWallState();
   if ((s.integers[3] != 0) != bool(images_))
     fail("restore: the checkpoint's wall ", images_ ? "has no" : "has", " image velocities, this ",
          "simulation's wall ", images_ ? "has" : "has not", " (image_velocities differs)");
   size_t at = 4, realAt = 6;
-  if (images_)
-    images_->load(s.integers, at, s.reals, realAt);
-  else if (s.integers.size() != 4)
-    fail("restore: the checkpoint's state of a wall is malformed");
-  if (realAt != s.reals.size()) fail("restore: the checkpoint's state of a wall is malformed");
+  if (images_) images_->parse(s.integers, at, s.reals, realAt);
+  if (at != s.integers.size() || realAt != s.reals.size()) badWallState();
+}
+
+void Wall::restoreCheckpointState(system::Simulation& sim, const SavedState& s) {
+  checkCheckpointState(s);
+  if (images_) {
+    size_t at = 4, realAt = 6;
+    images_->take(images_->parse(s.integers, at, s.reals, realAt));
+  }
   samples_ = static_cast<long>(s.integers[1]);
   bounces_ = s.integers[2];
   for (int a = 0; a < 3; ++a) {
     forceSum_[a] = s.reals[a];
     impulse_[a] = s.reals[3 + a];
   }
+  // the wall particles' entries in the restored table, and the fluid near the surface
+  afterRebuild(sim);
 }
 
 void Wall::accumulate(const system::Simulation& sim) {

@@ -78,7 +78,9 @@ class Wall : public system::Boundary {
   bool excludes(int species, const double* x) const override;
   // the force sums, the bounce count and the image velocities' running means
   SavedState checkpointState() const override;
-  void restoreCheckpointState(const SavedState& state) override;
+  std::string checkpointSignature() const override;
+  void checkCheckpointState(const SavedState& state) const override;
+  void restoreCheckpointState(system::Simulation& sim, const SavedState& state) override;
 
  private:
   explicit Wall(WallSetup setup) : setup_(std::move(setup)) {}

@@ -80,7 +80,8 @@ TEST_CASE("N + N steps through a checkpoint equal 2N steps, bitwise") {
 
 namespace {
 // a Groot-Warren fluid between the plates of a wall with image velocities, driven along x
-std::unique_ptr<system::Simulation> channelSetUp(int threads, bool images = true) {
+std::unique_ptr<system::Simulation> channelSetUp(int threads, bool images = true,
+                                                 double wallVelocity = 0) {
   Params p;
   p.set("box", std::vector<double>{6, 6, 8});
   p.set("dt", 0.01);
@@ -95,6 +96,7 @@ std::unique_ptr<system::Simulation> channelSetUp(int threads, bool images = true
   w.density = 3;
   w.equilibrate = 100;
   w.imageVelocities = images;
+  w.velocity = {wallVelocity, 0, 0};
   walls::Wall::add(*sim, w);
   Params fill;
   fill.set("density", 3.0);
@@ -128,17 +130,57 @@ TEST_CASE("a channel with walls through a checkpoint equals the run, bitwise") {
   io::readCheckpoint(path, *c);
   c->run(200);
   CHECK(c->positions(-1) == a->positions(-1));
+  // a moving wall (its particles change cells, so their entries are not cached)
+  const std::string movingPath = dir() + "/moving_walls.h5";
+  auto m = channelSetUp(2, true, 0.5);
+  m->run(300);
+  io::writeCheckpoint(movingPath, *m);
+  m->run(200);
+  auto n = channelSetUp(1, true, 0.5);
+  io::readCheckpoint(movingPath, *n);
+  n->run(200);
+  CHECK(n->positions(-1) == m->positions(-1));
+  CHECK(wallForce(*n) == wallForce(*m));
 
-  // a wall without image velocities cannot take them, and is left as it was
+  // a wall without image velocities is another wall: an error, and nothing changes
   auto plain = channelSetUp(1, false);
   const auto before = plain->positions(-1);
   CHECK_THROWS_WITH_AS(io::readCheckpoint(path, *plain),
-                       doctest::Contains("image_velocities differs"), Error);
+                       doctest::Contains("add the same walls in the same order"), Error);
   CHECK(plain->positions(-1) == before);
   CHECK(plain->step() == 0);
 
-  // a checkpoint without the walls' state (as written before it was kept) still restores:
-  // the means start afresh, so the run is no longer bitwise the same
+  // a malformed wall state (the image table cut short): an error, and nothing changes
+  const std::string cut = dir() + "/walls_cut.h5";
+  std::filesystem::copy_file(path, cut, std::filesystem::copy_options::overwrite_existing);
+  {
+    hid_t file = H5Fopen(cut.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    REQUIRE(file >= 0);
+    hid_t group = H5Gopen2(file, "boundaries", H5P_DEFAULT);
+    CHECK(H5Ldelete(group, "integers_0", H5P_DEFAULT) >= 0);
+    const std::vector<int64_t> shortState{1, 0, 0, 1, 40, 4, 7};
+    hsize_t dims[1] = {shortState.size()};
+    hid_t space = H5Screate_simple(1, dims, nullptr);
+    hid_t set = H5Dcreate2(group, "integers_0", H5T_NATIVE_INT64, space, H5P_DEFAULT, H5P_DEFAULT,
+                           H5P_DEFAULT);
+    CHECK(H5Dwrite(set, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, shortState.data()) >= 0);
+    H5Dclose(set);
+    H5Sclose(space);
+    H5Gclose(group);
+    H5Fclose(file);
+  }
+  auto e = channelSetUp(1);
+  e->run(10);
+  const auto eBefore = e->positions(-1);
+  const auto eForce = wallForce(*e);
+  CHECK_THROWS_WITH_AS(io::readCheckpoint(cut, *e), doctest::Contains("malformed"), Error);
+  CHECK(e->positions(-1) == eBefore);
+  CHECK(e->step() == 10);
+  CHECK(wallForce(*e) == eForce);
+
+  // a checkpoint without the walls' state (as written before it was kept) still restores: the
+  // walls keep their own (no means yet in a set-up just rebuilt), so the run is no longer
+  // bitwise the same
   const std::string old = dir() + "/walls_old.h5";
   std::filesystem::copy_file(path, old, std::filesystem::copy_options::overwrite_existing);
   {

@@ -100,7 +100,7 @@ local dLow, dHigh = wallOffset(r, lo, 1, 0), wallOffset(r, hi, -1, 0)
 local slip = 0.5 * ((lo - z1) + (z2 - hi))
 print(string.format("plane Poiseuille: eta = %.4f; the bulk parabola reaches zero %.3f and %.3f beyond the walls (wall gamma factor %.2f)",
                     etaPlane, lo - z1, z2 - hi, wall:gamma_factor()))
--- measured 0.03-0.06 for seeds 5-8 (0.10-0.12 with the fluid's own gamma at the walls)
+-- measured 0.02-0.06 for seeds 5-8 (0.10-0.13 with the fluid's own gamma at the walls)
 check(math.abs(slip) < 0.1, "no slip: the bulk parabola reaches zero within 0.1 rc of the walls on average (%.3f)", slip)
 check(math.abs(dLow) < 0.1 and math.abs(dHigh) < 0.1,
       "no slip: the velocity next to the walls extrapolates to zero within 0.1 rc of them (%.3f, %.3f)", dLow, dHigh)

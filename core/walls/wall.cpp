@@ -417,24 +417,27 @@ void badWallState() {
 }
 }  // namespace
 
-void Wall::checkCheckpointState(const SavedState& s) const {
+ImageVelocities::Table Wall::parseCheckpointState(const SavedState& s) const {
   if (s.integers.size() < 4 || s.integers[0] != 1 || s.reals.size() < 6 || s.integers[1] < 0 ||
       s.integers[2] < 0)
     badWallState();
   if ((s.integers[3] != 0) != bool(images_))
     fail("restore: the checkpoint's wall ", images_ ? "has no" : "has", " image velocities, this ",
          "simulation's wall ", images_ ? "has" : "has not", " (image_velocities differs)");
-  size_t at = 4, realAt = 6;
-  if (images_) images_->parse(s.integers, at, s.reals, realAt);
+  size_t at = 4, realAt = 6;  // after the counters and the force sums
+  ImageVelocities::Table table;
+  if (images_) table = images_->parse(s.integers, at, s.reals, realAt);
   if (at != s.integers.size() || realAt != s.reals.size()) badWallState();
+  return table;
+}
+
+void Wall::checkCheckpointState(const SavedState& s) const {
+  parseCheckpointState(s);
 }
 
 void Wall::restoreCheckpointState(system::Simulation& sim, const SavedState& s) {
-  checkCheckpointState(s);
-  if (images_) {
-    size_t at = 4, realAt = 6;
-    images_->take(images_->parse(s.integers, at, s.reals, realAt));
-  }
+  ImageVelocities::Table table = parseCheckpointState(s);
+  if (images_) images_->take(std::move(table));
   samples_ = static_cast<long>(s.integers[1]);
   bounces_ = s.integers[2];
   for (int a = 0; a < 3; ++a) {

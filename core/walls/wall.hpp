@@ -85,6 +85,8 @@ class Wall : public system::Boundary {
  private:
   explicit Wall(WallSetup setup) : setup_(std::move(setup)) {}
   void wrap(const double* x, Point& out) const;
+  // The image table of a saved state, after checking the whole state (throws if malformed).
+  ImageVelocities::Table parseCheckpointState(const SavedState& s) const;
   void accumulate(const system::Simulation& sim);
 
   WallSetup setup_;

@@ -10,15 +10,13 @@
 #include "bindings/lua_helpers.hpp"
 #include "core/analysis/cell_shape.hpp"
 #include "core/base/units.hpp"
+#include "core/cells/cell_assembly.hpp"
 #include "core/cells/fluid_coupling.hpp"
 #include "core/cells/membrane_bounce.hpp"
 #include "core/cells/membrane_population.hpp"
 #include "core/cells/rbc_model.hpp"
 #include "core/forces/external/constant_force.hpp"
-#include "core/forces/membrane/area_volume_constraint.hpp"
-#include "core/forces/membrane/kantor_bending.hpp"
-#include "core/forces/membrane/membrane_viscosity.hpp"
-#include "core/forces/membrane/wlc_pow_spring.hpp"
+#include "core/forces/membrane/membrane_registry.hpp"
 #include "core/system/simulation.hpp"
 
 namespace hemo::lua {
@@ -155,95 +153,80 @@ double numberField(lua_State* L, int t, const char* key) {
 
 // ---------------------------------------------------------------- cells
 
-Eigen::Matrix3d rotation(double ax, double ay, double az, double angle) {
-  Eigen::Vector3d axis(ax, ay, az);
-  if (axis.norm() == 0) fail("a rotation axis must not be zero");
-  return Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
-}
-
 // sim:add_cells{ name, mesh, species, centers, rotations, parameters, stress_free, theta0, forces }
 int addCells(lua_State* L) {
   auto& sim = check<Simulation>(L, 1);
   if (!lua_istable(L, 2)) fail("expected a table of keyword arguments");
+  cells::CellSetup setup;
   lua_getfield(L, 2, "mesh");
-  auto m = check<mesh::TriangleMesh>(L, lua_gettop(L));
+  setup.mesh = *check<mesh::TriangleMesh>(L, lua_gettop(L));
   lua_pop(L, 1);
   lua_getfield(L, 2, "species");
   if (lua_isnil(L, -1)) fail("missing required key 'species'");
-  int species = speciesArgument(L, lua_gettop(L), *sim);
+  setup.species = speciesArgument(L, lua_gettop(L), *sim);
   lua_pop(L, 1);
   lua_getfield(L, 2, "centers");
   std::vector<double> centers = toPoints(L, lua_gettop(L), "centers");
   lua_pop(L, 1);
-  if (centers.empty()) fail("centers must list at least one cell centre");
-  std::vector<double> rotations;
+  for (size_t c = 0; c < centers.size() / 3; ++c)
+    setup.centers.emplace_back(centers[3 * c], centers[3 * c + 1], centers[3 * c + 2]);
   lua_getfield(L, 2, "rotations");
   if (!lua_isnil(L, -1)) {
     int t = lua_gettop(L);
     for (lua_Integer k = 1; k <= luaL_len(L, t); ++k) {
       lua_rawgeti(L, t, k);
+      double r[4];
       for (int a = 1; a <= 4; ++a) {
         lua_rawgeti(L, -1, a);
         if (lua_type(L, -1) != LUA_TNUMBER) fail("rotations[", k, "] must be {ax, ay, az, angle}");
-        rotations.push_back(lua_tonumber(L, -1));
+        r[a - 1] = lua_tonumber(L, -1);
         lua_pop(L, 1);
       }
       lua_pop(L, 1);
+      setup.rotations.push_back(cells::rotationAbout(r[0], r[1], r[2], r[3]));
     }
-    if (rotations.size() / 4 != centers.size() / 3) fail("rotations and centers differ in count");
   }
   lua_pop(L, 1);
   lua_getfield(L, 2, "parameters");
   if (!lua_istable(L, -1)) fail("missing required key 'parameters' (a table from hd.rbc_parameters)");
   const int pt = lua_gettop(L);
-  const double kBT = numberField(L, pt, "kBT"), mu0 = numberField(L, pt, "mu0");
-  const double x0 = numberField(L, pt, "x0"), n = numberField(L, pt, "n"), kb = numberField(L, pt, "kb");
-  const double ka = numberField(L, pt, "ka"), kd = numberField(L, pt, "kd"), kv = numberField(L, pt, "kv");
-  const double gammaT = numberField(L, pt, "gamma_T"), gammaC = numberField(L, pt, "gamma_C");
-  const double area0 = numberField(L, pt, "area0"), volume0 = numberField(L, pt, "volume0");
+  cells::RbcParameters& q = setup.parameters;
+  q.kBT = numberField(L, pt, "kBT");
+  q.mu0 = numberField(L, pt, "mu0");
+  q.x0 = numberField(L, pt, "x0");
+  q.n = numberField(L, pt, "n");
+  q.kb = numberField(L, pt, "kb");
+  q.ka = numberField(L, pt, "ka");
+  q.kd = numberField(L, pt, "kd");
+  q.kv = numberField(L, pt, "kv");
+  q.gammaT = numberField(L, pt, "gamma_T");
+  q.gammaC = numberField(L, pt, "gamma_C");
+  q.area0 = numberField(L, pt, "area0");
+  q.volume0 = numberField(L, pt, "volume0");
   lua_pop(L, 1);
   Params p = toParams(L, 2, "add_cells", {"mesh", "species", "centers", "rotations", "parameters"});
-  std::string name = p.string("name", "cells");
-  bool stressFree = p.boolean("stress_free", true);
-  double theta0 = p.number("theta0", 0.0);
-  std::string forceList = p.string("forces", "springs,bending,area_volume,viscosity");
+  setup.name = p.string("name", "cells");
+  setup.options.stressFree = p.boolean("stress_free", true);
+  setup.options.theta0 = p.number("theta0", 0.0);
+  setup.terms = forces::parseMembraneTerms(p.string("forces", "springs,bending,area_volume,viscosity"));
   p.checkAllUsed();
-
-  // everything that can fail comes before the simulation changes
-  std::string unknown = forceList;
-  for (const char* term : {"springs", "bending", "area_volume", "viscosity", ","})
-    for (size_t at; (at = unknown.find(term)) != std::string::npos;) unknown.erase(at, std::strlen(term));
-  if (unknown.find_first_not_of(' ') != std::string::npos)
-    fail("forces: unknown term in '", forceList, "' (terms: springs, bending, area_volume, viscosity)");
-  auto has = [&](const char* term) { return forceList.find(term) != std::string::npos; };
-  auto population = std::make_shared<cells::MembranePopulation>(name, *m, species);
-  population->setTargets(area0, volume0);
-  auto terms = std::make_unique<forces::MembraneTerms>(population);
-  if (has("springs"))
-    terms->add(std::make_unique<forces::WlcPowSpring>(population, forces::WlcPowParameters{kBT, mu0, x0, n, stressFree}));
-  if (has("bending")) terms->add(std::make_unique<forces::KantorBending>(population, kb, theta0, stressFree));
-  if (has("area_volume")) terms->add(std::make_unique<forces::AreaVolumeConstraint>(population, kd, ka, kv));
-  if (has("viscosity")) terms->add(std::make_unique<forces::MembraneViscosity>(population, gammaT, gammaC, kBT));
-  const auto& ref = m->vertices();
-  const mesh::Vec3 centroid = m->centroid();
-  std::vector<double> x;
-  for (size_t c = 0; c < centers.size() / 3; ++c) {
-    Eigen::Matrix3d R = rotations.empty() ? Eigen::Matrix3d::Identity()
-                                          : rotation(rotations[4 * c], rotations[4 * c + 1],
-                                                     rotations[4 * c + 2], rotations[4 * c + 3]);
-    const mesh::Vec3 at(centers[3 * c], centers[3 * c + 1], centers[3 * c + 2]);
-    for (const auto& r : ref) {
-      mesh::Vec3 y = at + R * (r - centroid);
-      x.insert(x.end(), {y.x(), y.y(), y.z()});
-    }
-  }
-  // one call: it checks every position before adding any
-  const uint32_t first = sim->addParticles(species, x, std::vector<double>(x.size(), 0.0));
-  for (size_t c = 0; c < centers.size() / 3; ++c)
-    population->addCell(first + static_cast<uint32_t>(c * ref.size()));
-  sim->addPopulation(population);
-  if (terms->size() > 0) sim->addForce(std::move(terms));
+  auto population = cells::addCells(*sim, setup);
   push(L, std::make_shared<CellsRef>(CellsRef{sim, population}));
+  return 1;
+}
+
+// hd.membrane_terms() -> { {name = ..., summary = ...}, ... } in the registry's order
+int membraneTerms(lua_State* L) {
+  const auto& entries = forces::membraneTermRegistry();
+  lua_createtable(L, static_cast<int>(entries.size()), 0);
+  for (size_t k = 0; k < entries.size(); ++k) {
+    lua_createtable(L, 0, 2);
+    lua_pushstring(L, entries[k].name);
+    lua_setfield(L, -2, "name");
+    lua_pushstring(L, entries[k].summary);
+    lua_setfield(L, -2, "summary");
+    lua_rawseti(L, -2, static_cast<lua_Integer>(k + 1));
+  }
   return 1;
 }
 
@@ -553,6 +536,7 @@ void openCells(lua_State* L) {
       {"Units", wrap<newUnits>},
       {"rbc_parameters", wrap<rbcParameters>},
       {"no_slip_gamma", wrap<noSlipGamma>},
+      {"membrane_terms", wrap<membraneTerms>},
       {nullptr, nullptr}};
   setFunctions(L, functions, "hemodpd.");
 }

@@ -8,6 +8,7 @@
 #include "core/analysis/msd.hpp"
 #include "core/analysis/rdf.hpp"
 #include "core/forces/pair/dpd.hpp"
+#include "core/forces/pair/pair_registry.hpp"
 #include "core/io/checkpoint.hpp"
 #include "core/system/simulation.hpp"
 
@@ -157,14 +158,28 @@ int addInteraction(lua_State* L) {
   Simulation& sim = self(L);
   std::string kind = checkString(L, 2, "interaction kind (argument #2)");
   int a = speciesArg(L, 3, sim), b = speciesArg(L, 4, sim);
-  // the registry of pair interactions: one line per kind
-  if (kind == "dpd") {
-    Params p = toParams(L, 5, "dpd");
-    sim.dpd().set(a, b, forces::DpdCoefficients::fromParams(p));
-  } else {
-    fail("unknown interaction '", kind, "' (known: dpd)");
-  }
+  // the kinds are those of the registry (core/forces/pair/pair_registry.cpp)
+  forces::pairForceEntry(kind);
+  Params p = toParams(L, 5, kind);
+  sim.pairForce(kind).setPair(a, b, p);
   return 0;
+}
+
+// hd.pair_forces() -> { {name = ..., summary = ..., keys = ...}, ... } in the registry's order
+int pairForces(lua_State* L) {
+  const auto& entries = forces::pairForceRegistry();
+  lua_createtable(L, static_cast<int>(entries.size()), 0);
+  for (size_t k = 0; k < entries.size(); ++k) {
+    lua_createtable(L, 0, 3);
+    lua_pushstring(L, entries[k].name);
+    lua_setfield(L, -2, "name");
+    lua_pushstring(L, entries[k].summary);
+    lua_setfield(L, -2, "summary");
+    lua_pushstring(L, entries[k].keys);
+    lua_setfield(L, -2, "keys");
+    lua_rawseti(L, -2, static_cast<lua_Integer>(k + 1));
+  }
+  return 1;
 }
 
 int setBodyForce(lua_State* L) {
@@ -617,7 +632,8 @@ void openSimulation(lua_State* L) {
   defineType<MsdRef>(L, msdMethods, wrap<msdToString>, nullptr, "Msd:");
 
   // hd.Simulation{...}
-  static const Function constructors[] = {{"Simulation", wrap<newSimulation>}, {nullptr, nullptr}};
+  static const Function constructors[] = {
+      {"Simulation", wrap<newSimulation>}, {"pair_forces", wrap<pairForces>}, {nullptr, nullptr}};
   setFunctions(L, constructors, "hemodpd.");
 }
 

@@ -2,8 +2,13 @@
 // Particle storage as structure of arrays. Positions, velocities and forces are interleaved
 // xyz (3 doubles per particle); the order of particles changes when they are re-sorted by
 // cell, the global id never does.
+//
+// Every per-particle array is declared once, in forEachField: resizing, re-sorting,
+// compaction, checkpoints and trajectories walk that list, so a new field is one member and
+// one line there.
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace hemo::system {
@@ -14,23 +19,52 @@ struct Species {
   bool frozen = false;  // wall particles: never integrated, moved only with their velocity
 };
 
+// What the code that walks the fields needs to know of one.
+struct FieldInfo {
+  const char* name;  // also its dataset name in checkpoints
+  int width;         // values per particle
+  bool saved;        // written to checkpoints (else derived again after a restore)
+  bool optional;     // empty unless in use (then every walk leaves it empty)
+};
+
 class Particles {
  public:
   size_t size() const { return id.size(); }
   void resize(size_t n);
   // Reorders every per-particle array: new index k takes old index order[k].
   void permute(const std::vector<uint32_t>& order, int threads = 1);
+  // Keeps the particles with keep[i] true, in order.
+  void compact(const std::vector<bool>& keep);
   // Rebuilds the id -> index table after a reorder or an insertion.
   void reindex(int threads = 1);
 
-  std::vector<double> pos;       // 3N: positions (wrapped at each neighbour-list rebuild)
-  std::vector<double> vel;       // 3N
-  std::vector<double> force;     // 3N
-  std::vector<double> velHalf;   // 3N, only for the modified velocity-Verlet with lambda != 1/2
-  std::vector<int32_t> image;    // 3N: periodic images crossed (unwrapped = pos + image L)
-  std::vector<uint8_t> species;  // N: index into the simulation's species table
-  std::vector<uint32_t> id;      // N: global id, stable for the particle's life
-  std::vector<uint32_t> indexOfId;  // by id: current index
+  std::vector<double> pos;          // 3N: positions (wrapped at each neighbour-list rebuild)
+  std::vector<double> vel;          // 3N
+  std::vector<double> force;        // 3N
+  std::vector<double> velHalf;      // 3N, only for the modified velocity-Verlet with lambda != 1/2
+  std::vector<int32_t> image;       // 3N: periodic images crossed (unwrapped = pos + image L)
+  std::vector<uint8_t> species;     // N: index into the simulation's species table
+  std::vector<uint32_t> id;         // N: global id, stable for the particle's life
+  std::vector<int32_t> body;        // N: the cell (or body) a particle belongs to, -1 for none
+  std::vector<uint32_t> indexOfId;  // by id: current index (not a per-particle field)
+
+  // Calls f(const FieldInfo&, std::vector<T>&) for every per-particle array.
+  template <typename F>
+  void forEachField(F&& f) {
+    f(FieldInfo{"position", 3, true, false}, pos);
+    f(FieldInfo{"velocity", 3, true, false}, vel);
+    f(FieldInfo{"force", 3, true, false}, force);
+    f(FieldInfo{"velocity_half", 3, false, true}, velHalf);
+    f(FieldInfo{"image", 3, true, false}, image);
+    f(FieldInfo{"species", 1, true, false}, species);
+    f(FieldInfo{"id", 1, true, false}, id);
+    f(FieldInfo{"body", 1, false, false}, body);
+  }
+  template <typename F>
+  void forEachField(F&& f) const {
+    const_cast<Particles*>(this)->forEachField(
+        [&](const FieldInfo& info, auto& array) { f(info, std::as_const(array)); });
+  }
 };
 
 }  // namespace hemo::system

@@ -9,6 +9,7 @@
 #include "core/base/error.hpp"
 #include "core/base/rng.hpp"
 #include "core/cells/membrane_population.hpp"
+#include "core/forces/pair/pair_registry.hpp"
 
 namespace hemo::system {
 
@@ -65,7 +66,7 @@ int Simulation::addSpecies(const std::string& name, double mass) {
   if (species_.size() >= 255) fail("add_species: at most 255 species");
   species_.push_back({name, mass});
   bodyForce_.push_back({0, 0, 0});
-  if (dpd_) dpd_->resize(speciesCount());
+  for (auto* pair : pairForces_) pair->resize(speciesCount());
   return speciesCount() - 1;
 }
 
@@ -204,21 +205,32 @@ uint32_t Simulation::addParticles(int s, const std::vector<double>& x, const std
     }
     particles_.species[k] = static_cast<uint8_t>(s);
     particles_.id[k] = nextId_++;
+    particles_.body[k] = -1;
   }
   particles_.reindex();
   invalidate();
   return nextId_ - static_cast<uint32_t>(n);
 }
 
-forces::DpdForce& Simulation::dpd() {
-  if (!dpd_) {
-    auto f = std::make_unique<forces::DpdForce>(speciesCount());
-    dpd_ = f.get();
-    forces_.push_back(std::move(f));
+forces::PairForce* Simulation::findPairForce(const std::string& kind) const {
+  for (auto* pair : pairForces_)
+    if (pair->name() == kind) return pair;
+  return nullptr;
+}
+
+forces::PairForce& Simulation::pairForce(const std::string& kind) {
+  forces::PairForce* pair = findPairForce(kind);
+  if (!pair) {
+    auto made = forces::pairForceEntry(kind).make(speciesCount());
+    pair = made.get();
+    pairForces_.push_back(pair);
+    forces_.push_back(std::move(made));
   }
   invalidate();
-  return *dpd_;
+  return *pair;
 }
+
+forces::DpdForce& Simulation::dpd() { return static_cast<forces::DpdForce&>(pairForce("dpd")); }
 
 void Simulation::addForce(std::unique_ptr<forces::Force> force) {
   forces_.push_back(std::move(force));
@@ -254,30 +266,28 @@ void Simulation::checkRemovable(int s) const {
 }
 
 void Simulation::compact(const std::vector<bool>& keep) {
-  Particles& p = particles_;
-  size_t k = 0;
-  for (size_t i = 0; i < p.size(); ++i) {
-    if (!keep[i]) continue;
-    if (k != i) {
-      for (int a = 0; a < 3; ++a) {
-        p.pos[3 * k + a] = p.pos[3 * i + a];
-        p.vel[3 * k + a] = p.vel[3 * i + a];
-        p.force[3 * k + a] = p.force[3 * i + a];
-        p.image[3 * k + a] = p.image[3 * i + a];
-        if (!p.velHalf.empty()) p.velHalf[3 * k + a] = p.velHalf[3 * i + a];
-      }
-      p.species[k] = p.species[i];
-      p.id[k] = p.id[i];
-    }
-    ++k;
-  }
-  p.resize(k);
-  p.reindex(threads_);
+  particles_.compact(keep);
+  particles_.reindex(threads_);
   invalidate();
 }
 
 void Simulation::addPopulation(std::shared_ptr<cells::MembranePopulation> population) {
   populations_.push_back(std::move(population));
+  assignBodies();
+}
+
+void Simulation::assignBodies() {
+  bodiesAssigned_ = 0;
+  for (const auto& p : populations_) bodiesAssigned_ += p->cellCount();
+  std::fill(particles_.body.begin(), particles_.body.end(), -1);
+  int32_t body = 0;
+  for (const auto& p : populations_)
+    for (int c = 0; c < p->cellCount(); ++c, ++body)
+      for (int v = 0; v < p->verticesPerCell(); ++v) {
+        const uint32_t id = p->firstId(c) + static_cast<uint32_t>(v);
+        if (id < particles_.indexOfId.size() && particles_.indexOfId[id] != UINT32_MAX)
+          particles_.body[particles_.indexOfId[id]] = body;
+      }
 }
 
 void Simulation::settleForCheckpoint() {
@@ -298,8 +308,10 @@ void Simulation::restoreState(const State& state, Particles particles) {
     if (particles.species[i] >= species_.size())
       fail("restore: particle ", particles.id[i], " has an unknown species index");
   particles.velHalf.clear();
+  particles.body.assign(particles.size(), -1);  // derived: numbered again from the populations
   particles.reindex();
   particles_ = std::move(particles);
+  assignBodies();
   step_ = state.step;
   time_ = state.time;
   fills_ = state.fills;
@@ -367,6 +379,9 @@ void Simulation::invalidate() {
 }
 
 void Simulation::rebuildNeighbors() {
+  long cells = 0;  // cells added to a population since it was added here get their numbers
+  for (const auto& p : populations_) cells += p->cellCount();
+  if (cells != bodiesAssigned_) assignBodies();
   double rc = pairCutoff();
   if (rc > 0) {
     frozenMask_.assign(species_.size(), 0);

@@ -11,6 +11,7 @@
 #include "core/base/params.hpp"
 #include "core/forces/force.hpp"
 #include "core/forces/pair/dpd.hpp"
+#include "core/forces/pair/pair_force.hpp"
 #include "core/system/boundary.hpp"
 #include "core/system/box.hpp"
 #include "core/system/neighbor_list.hpp"
@@ -51,12 +52,18 @@ class Simulation {
   // the first (the others follow consecutively).
   uint32_t addParticles(int species, const std::vector<double>& positions,
                         const std::vector<double>& velocities);
-  forces::DpdForce& dpd();
+  // The pair force of a registered kind (pair_registry.hpp), made on first use; pair forces
+  // are evaluated in the order they were first asked for.
+  forces::PairForce& pairForce(const std::string& kind);
+  forces::PairForce* findPairForce(const std::string& kind) const;  // nullptr if not made yet
+  const std::vector<forces::PairForce*>& pairForces() const { return pairForces_; }
+  forces::DpdForce& dpd();  // pairForce("dpd")
   void addForce(std::unique_ptr<forces::Force> force);
   void setBodyForce(int species, std::array<double, 3> f);
   std::array<double, 3> bodyForce(int species) const;
 
   // Membrane populations of this simulation (for output and checkpoints).
+  // Adding one numbers its cells: a vertex's `body` is its cell's index over all populations.
   void addPopulation(std::shared_ptr<cells::MembranePopulation> population);
   const std::vector<std::shared_ptr<cells::MembranePopulation>>& populations() const { return populations_; }
 
@@ -155,6 +162,7 @@ class Simulation {
   std::vector<uint32_t> indicesById(int species) const;
   void checkRemovable(int species) const;
   void compact(const std::vector<bool>& keep);
+  void assignBodies();
 
   Box box_;
   double dt_ = 0.01, lambda_ = 0.5, skin_ = 0.35, maxDisplacement_ = 0.5;
@@ -169,7 +177,7 @@ class Simulation {
   std::vector<std::array<double, 3>> bodyForce_;
   Particles particles_;
   NeighborList neighbors_;
-  forces::DpdForce* dpd_ = nullptr;
+  std::vector<forces::PairForce*> pairForces_;  // owned in forces_
   std::vector<std::unique_ptr<forces::Force>> forces_;
   bool forcesValid_ = false;
   uint64_t evaluations_ = 0;
@@ -177,6 +185,7 @@ class Simulation {
 
   std::vector<std::shared_ptr<cells::MembranePopulation>> populations_;
   std::vector<std::shared_ptr<Boundary>> boundaries_;
+  long bodiesAssigned_ = 0;  // cells numbered by assignBodies
   std::vector<uint8_t> frozenMask_;  // by species, for the neighbour list
   std::vector<HookEntry> hooks_;
   int nextHookId_ = 1;

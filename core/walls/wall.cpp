@@ -106,7 +106,8 @@ std::shared_ptr<Wall> Wall::add(system::Simulation& sim, WallSetup setup) {
   }
   double reach = 0;
   for (int s = 0; s < sim.speciesCount(); ++s)
-    if (dpd.get(setup.fluid, s).active) reach = std::max(reach, dpd.get(setup.fluid, s).rc);
+    for (const forces::PairForce* pair : sim.pairForces())
+      reach = std::max(reach, pair->pairCutoff(setup.fluid, s));
   if (setup.thickness == 0) setup.thickness = reach;
   if (!(setup.thickness > 0) || !std::isfinite(setup.thickness))
     fail("wall: thickness must be > 0, got ", setup.thickness);
@@ -171,10 +172,8 @@ std::shared_ptr<Wall> Wall::add(system::Simulation& sim, WallSetup setup) {
   sim.freezeSpecies(ws);
   for (int s = 0; s < sim.speciesCount(); ++s) {
     if (s == ws || sim.species(s).frozen) continue;
-    const forces::DpdCoefficients c = dpd.get(setup.fluid, s);
-    if (c.active)
-      dpd.set(ws, s,
-              forces::DpdCoefficients::make(c.a, c.gamma * setup.gammaFactor, c.kBT, c.rc, c.k));
+    for (forces::PairForce* pair : sim.pairForces())
+      pair->copyPair(setup.fluid, s, ws, s, setup.gammaFactor);
   }
   wall->species_ = ws;
 

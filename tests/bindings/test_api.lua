@@ -68,6 +68,15 @@ assert(fx == 0.5 and fy == 0 and fz == 0)
 sim:run(10)
 assert(sim:count(oil) == 2 and sim:count() == 1538)
 
+-- the registered pair forces, and the contact force from Lua
+local kinds = {}
+for _, f in ipairs(hd.pair_forces()) do kinds[f.name] = f.keys end
+assert(kinds.dpd and kinds.contact and kinds.contact:find("sigma"), "pair_forces")
+sim:add_interaction("contact", oil, oil, { epsilon = 1, sigma = 0.3 })
+local ok, err = pcall(sim.add_interaction, sim, "contact", oil, oil, { epsilon = 1, sigam = 0.3 })
+assert(not ok and tostring(err):find("unknown key 'sigam'"), tostring(err))
+sim:run(2)
+
 -- CSV output through a temporary file
 hd.write_csv("out_test_api/table.csv", {"r", "g"}, {{0.5, 1.25}, {1.0, 0.75}})
 local f = assert(io.open("out_test_api/table.csv"))

@@ -62,6 +62,13 @@ expect("shear modulus must be positive", function() hd.rbc_parameters{ units = u
 expect("missing required key 'parameters'", function() sim:add_cells{ mesh = cell, species = membrane, centers = {{1, 1, 1}} } end)
 expect("centers must list at least one", function() sim:add_cells{ mesh = cell, species = membrane, centers = {}, parameters = params } end)
 expect("unknown term", function() sim:add_cells{ mesh = cell, species = membrane, centers = {{5, 5, 5}}, parameters = params, forces = "springs,glue" } end)
+expect("(terms: springs, bending, area_volume, viscosity)", function() sim:add_cells{ mesh = cell, species = membrane, centers = {{5, 5, 5}}, parameters = params, forces = "spring" } end)
+expect("listed twice", function() sim:add_cells{ mesh = cell, species = membrane, centers = {{5, 5, 5}}, parameters = params, forces = "bending, bending" } end)
+-- a term is chosen by its exact name: 'bending' is not switched on by 'bending_x'
+expect("unknown term 'kantor_bending_x'", function() sim:add_cells{ mesh = cell, species = membrane, centers = {{5, 5, 5}}, parameters = params, forces = "springs,kantor_bending_x" } end)
+local termNames = {}
+for _, t in ipairs(hd.membrane_terms()) do termNames[#termNames + 1] = t.name; assert(#t.summary > 10) end
+assert(table.concat(termNames, ",") == "springs,bending,area_volume,viscosity", table.concat(termNames, ","))
 expect("no cell 3", function() cells:center(3) end)
 expect("fraction must be in (0, 1]", function() cells:select{ fraction = 2 } end)
 expect("axis must be 'x', 'y' or 'z'", function() cells:select{ axis = "w" } end)

@@ -35,7 +35,7 @@ local cases = {
   { "belongs to another simulation", function() sim:fill{ species = foreign, count = 5, kBT = 1 } end },
   { "no species named 'air'", function() sim:count("air") end },
   { "must be a species", function() sim:count(42) end },
-  { "unknown interaction 'lj' (known: dpd)", function() sim:add_interaction("lj", water, water, {}) end },
+  { "unknown interaction 'lj' (known: dpd, contact)", function() sim:add_interaction("lj", water, water, {}) end },
   { "dpd: missing required key 'gamma'", function() sim:add_interaction("dpd", water, water, { a = 25, kBT = 1 }) end },
   { "unknown key 'gama'", function() sim:add_interaction("dpd", water, water, { a = 25, gama = 4.5, gamma = 4.5, kBT = 1 }) end },
   { "gamma must be >= 0", function() sim:add_interaction("dpd", water, water, { a = 25, gamma = -4.5, kBT = 1 }) end },

@@ -5,6 +5,7 @@
 
 #include "core/base/error.hpp"
 #include "core/base/rng.hpp"
+#include "core/forces/pair/pair_loop.hpp"
 #include "core/system/box.hpp"
 #include "core/system/neighbor_list.hpp"
 #include "core/system/particles.hpp"
@@ -47,26 +48,18 @@ DpdCoefficients DpdCoefficients::fromParams(Params& p) {
   return make(a, gamma, kBT, rc, k);
 }
 
-void DpdForce::resize(int speciesCount) {
-  std::vector<DpdCoefficients> grown(size_t(speciesCount) * speciesCount);
-  for (int a = 0; a < std::min(species_, speciesCount); ++a)
-    for (int b = 0; b < std::min(species_, speciesCount); ++b)
-      grown[a * speciesCount + b] = table_[a * species_ + b];
-  table_.swap(grown);
-  species_ = speciesCount;
-}
-
-void DpdForce::set(int a, int b, const DpdCoefficients& c) {
-  if (a < 0 || b < 0 || a >= species_ || b >= species_) fail("dpd: species index out of range");
-  table_[a * species_ + b] = c;
-  table_[b * species_ + a] = c;
+void DpdForce::copyPair(int fromA, int fromB, int toA, int toB, double dissipationFactor) {
+  const DpdCoefficients& c = get(fromA, fromB);
+  if (!c.active) return;
+  set(toA, toB, DpdCoefficients::make(c.a, c.gamma * dissipationFactor, c.kBT, c.rc, c.k));
 }
 
 const DpdCoefficients* DpdForce::uniformCoefficients(const std::vector<uint8_t>& skipped) const {
   const DpdCoefficients* first = nullptr;
-  for (int a = 0; a < species_; ++a)
-    for (int b = a; b < species_; ++b) {
-      const DpdCoefficients& c = table_[a * species_ + b];
+  const int species = table_.species();
+  for (int a = 0; a < species; ++a)
+    for (int b = a; b < species; ++b) {
+      const DpdCoefficients& c = table_.get(a, b);
       if (!c.active) {
         // an inactive pair is fine only if the neighbour list never holds it
         const bool neverListed = size_t(a) < skipped.size() && size_t(b) < skipped.size() &&
@@ -82,12 +75,57 @@ const DpdCoefficients* DpdForce::uniformCoefficients(const std::vector<uint8_t>&
   return first;
 }
 
-double DpdForce::cutoff() const {
-  double rc = 0;
-  for (const auto& c : table_)
-    if (c.active) rc = std::max(rc, c.rc);
-  return rc;
+namespace {
+
+// eq. (16)-(19) for forEachPairInRange. Mode 0-3: every listed pair has the same coefficients,
+// of weight kind Mode (coefficients in registers, the weight fixed at compile time); 4: the
+// species-pair table.
+template <int Mode>
+struct DpdKernel {
+  static constexpr bool kUniform = Mode < 4;
+  static constexpr auto kWeight = static_cast<DpdCoefficients::Weight>(Mode < 4 ? Mode : 0);
+  const double* vel;
+  const uint8_t* species;
+  const uint32_t* id;
+  const DpdCoefficients* table;
+  DpdCoefficients uniform;
+  double uniformRc2;
+  int ns;
+  uint64_t key;
+  double noiseScale;
+
+  struct Row {
+    const DpdCoefficients* coefficients;
+    double vx, vy, vz;
+    uint32_t id;
+  };
+  Row row(uint32_t i) const {
+    return {kUniform ? table : table + species[i] * ns, vel[3 * i], vel[3 * i + 1], vel[3 * i + 2], id[i]};
+  }
+  double cutoff2(const Row& row, uint32_t j) const {
+    return kUniform ? uniformRc2 : row.coefficients[species[j]].rc2;
+  }
+  double force(const Row& row, uint32_t j, double r, double inverseR, double dx, double dy, double dz,
+               double& energy) const {
+    const DpdCoefficients& c = kUniform ? uniform : row.coefficients[species[j]];
+    const double vDotE = ((row.vx - vel[3 * j]) * dx + (row.vy - vel[3 * j + 1]) * dy +
+                          (row.vz - vel[3 * j + 2]) * dz) * inverseR;
+    const double xiNoise = pairNoise(key, row.id, id[j]);
+    return kUniform ? c.forceFixed<kWeight>(r, vDotE, xiNoise, noiseScale, energy)
+                    : c.force(r, vDotE, xiNoise, noiseScale, energy);
+  }
+};
+
+template <int Mode>
+void runDpd(ForceContext& ctx, const PairTable<DpdCoefficients>& table, const DpdCoefficients& uniform,
+            std::vector<double>& slabEnergy, std::vector<double>& slabVirial) {
+  DpdKernel<Mode> k{ctx.particles.vel.data(), ctx.particles.species.data(), ctx.particles.id.data(),
+                    table.data(), uniform, uniform.rc2, table.species(), ctx.noiseKey,
+                    1 / std::sqrt(ctx.dt)};
+  forEachPairInRange(ctx, k, slabEnergy, slabVirial);
 }
+
+}  // namespace
 
 void DpdForce::compute(ForceContext& ctx) {
   if (!ctx.neighbors.built() || cutoff() == 0) return;
@@ -95,117 +133,15 @@ void DpdForce::compute(ForceContext& ctx) {
   // coefficients in registers and the weight fixed at compile time
   const DpdCoefficients* common = uniformCoefficients(ctx.neighbors.skippedSpecies());
   if (common) {
-    uniform_ = *common;
-    switch (uniform_.weight) {
-      case DpdCoefficients::Weight::Linear: return kernel<0>(ctx);
-      case DpdCoefficients::Weight::Sqrt: return kernel<1>(ctx);
-      case DpdCoefficients::Weight::QuarterRoot: return kernel<2>(ctx);
-      default: return kernel<3>(ctx);
+    const DpdCoefficients uniform = *common;
+    switch (uniform.weight) {
+      case DpdCoefficients::Weight::Linear: return runDpd<0>(ctx, table_, uniform, slabEnergy_, slabVirial_);
+      case DpdCoefficients::Weight::Sqrt: return runDpd<1>(ctx, table_, uniform, slabEnergy_, slabVirial_);
+      case DpdCoefficients::Weight::QuarterRoot: return runDpd<2>(ctx, table_, uniform, slabEnergy_, slabVirial_);
+      default: return runDpd<3>(ctx, table_, uniform, slabEnergy_, slabVirial_);
     }
   }
-  kernel<4>(ctx);
-}
-
-template <int Mode>
-void DpdForce::kernel(ForceContext& ctx) {
-  const auto& slabs = ctx.neighbors.slabs();
-  const int slabCount = static_cast<int>(slabs.size());
-  slabEnergy_.assign(slabCount, 0);
-  slabVirial_.assign(slabCount, 0);
-  const system::Box& box = ctx.box;
-  const double* pos = ctx.particles.pos.data();
-  const double* vel = ctx.particles.vel.data();
-  double* force = ctx.particles.force.data();
-  const uint8_t* species = ctx.particles.species.data();
-  const uint32_t* id = ctx.particles.id.data();
-  const uint64_t key = ctx.noiseKey;
-  const double noiseScale = 1 / std::sqrt(ctx.dt);
-  const DpdCoefficients* table = table_.data();
-  // Mode 0-3: every particle pair has the same coefficients, of weight kind Mode; 4: table
-  constexpr bool kUniform = Mode < 4;
-  constexpr auto kWeight = static_cast<DpdCoefficients::Weight>(Mode < 4 ? Mode : 0);
-  const DpdCoefficients uniform = kUniform ? uniform_ : table_[0];
-  const double uniformRc2 = uniform.rc2;
-  const int ns = species_;
-  const double Lx = box.length(0), Ly = box.length(1), Lz = box.length(2);
-  const double ix = box.inversePeriod(0), iy = box.inversePeriod(1), iz = box.inversePeriod(2);
-
-  const uint32_t maxRow = ctx.neighbors.maxRow();
-  constexpr uint32_t kFlag = system::NeighborList::kMinimumImage;
-  constexpr uint32_t kMask = system::NeighborList::kIndexMask;
-
-  // even slabs, then odd slabs: a slab writes only into itself and the next one
-#pragma omp parallel num_threads(ctx.threads)
-  {
-    // per-thread scratch: the row's pairs within their cutoff
-    std::vector<uint32_t> near(maxRow + 1);
-    std::vector<double> nearD(4 * (maxRow + 1));
-    for (int phase = 0; phase < 2; ++phase) {
-#pragma omp for schedule(dynamic, 1)
-      for (int s = phase; s < slabCount; s += 2) {
-        const system::NeighborList::Slab& slab = slabs[s];
-        double energy = 0, virial = 0;
-        for (uint32_t i = slab.begin; i < slab.end; ++i) {
-          const uint32_t kBegin = slab.rowStart[i - slab.begin];
-          const uint32_t kEnd = slab.rowStart[i - slab.begin + 1];
-          const double xi = pos[3 * i], yi = pos[3 * i + 1], zi = pos[3 * i + 2];
-          const DpdCoefficients* row = kUniform ? table : table + species[i] * ns;
-          // pass 1: distances, keeping the pairs inside the cutoff (branch-free compaction)
-          uint32_t m = 0;
-          for (uint32_t k = kBegin; k < kEnd; ++k) {
-            const uint32_t entry = slab.neighbors[k], j = entry & kMask;
-            double dx = xi - pos[3 * j], dy = yi - pos[3 * j + 1], dz = zi - pos[3 * j + 2];
-            if (entry & kFlag) {
-              dx -= Lx * std::rint(dx * ix);
-              dy -= Ly * std::rint(dy * iy);
-              dz -= Lz * std::rint(dz * iz);
-            }
-            const double r2 = dx * dx + dy * dy + dz * dz;
-            near[m] = j;
-            nearD[4 * m] = dx;
-            nearD[4 * m + 1] = dy;
-            nearD[4 * m + 2] = dz;
-            nearD[4 * m + 3] = r2;
-            m += (r2 < (kUniform ? uniformRc2 : row[species[j]].rc2));
-          }
-          // pass 2: the forces of eq. (16)-(19) on the pairs in range
-          const double vxi = vel[3 * i], vyi = vel[3 * i + 1], vzi = vel[3 * i + 2];
-          const uint32_t idi = id[i];
-          double fxi = 0, fyi = 0, fzi = 0;
-          for (uint32_t q = 0; q < m; ++q) {
-            const uint32_t j = near[q];
-            const DpdCoefficients& c = kUniform ? uniform : row[species[j]];
-            const double dx = nearD[4 * q], dy = nearD[4 * q + 1], dz = nearD[4 * q + 2];
-            const double r = std::sqrt(nearD[4 * q + 3]), inverseR = 1 / r;
-            const double vDotE = ((vxi - vel[3 * j]) * dx + (vyi - vel[3 * j + 1]) * dy +
-                                  (vzi - vel[3 * j + 2]) * dz) * inverseR;
-            const double xiNoise = pairNoise(key, idi, id[j]);
-            const double f =
-                kUniform ? c.forceFixed<kWeight>(r, vDotE, xiNoise, noiseScale, energy)
-                         : c.force(r, vDotE, xiNoise, noiseScale, energy);
-            virial += f * r;
-            const double fr = f * inverseR;
-            const double fx = fr * dx, fy = fr * dy, fz = fr * dz;
-            fxi += fx;
-            fyi += fy;
-            fzi += fz;
-            force[3 * j] -= fx;
-            force[3 * j + 1] -= fy;
-            force[3 * j + 2] -= fz;
-          }
-          force[3 * i] += fxi;
-          force[3 * i + 1] += fyi;
-          force[3 * i + 2] += fzi;
-        }
-        slabEnergy_[s] = energy;
-        slabVirial_[s] = virial;
-      }
-    }
-  }
-  for (int s = 0; s < slabCount; ++s) {
-    ctx.energy += slabEnergy_[s];
-    ctx.virial += slabVirial_[s];
-  }
+  runDpd<4>(ctx, table_, table_.get(0, 0), slabEnergy_, slabVirial_);
 }
 
 }  // namespace hemo::forces

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "core/base/params.hpp"
-#include "core/forces/force.hpp"
+#include "core/forces/pair/pair_force.hpp"
 
 namespace hemo::forces {
 
@@ -58,29 +58,27 @@ struct DpdCoefficients {
   }
 };
 
-class DpdForce : public Force {
+class DpdForce : public PairForce {
  public:
   explicit DpdForce(int speciesCount = 0) { resize(speciesCount); }
   std::string name() const override { return "dpd"; }
-  double cutoff() const override;
+  double cutoff() const override { return table_.cutoff(); }
   void compute(ForceContext& ctx) override;
 
-  void resize(int speciesCount);
-  void set(int speciesA, int speciesB, const DpdCoefficients& c);
-  const DpdCoefficients& get(int speciesA, int speciesB) const {
-    return table_[speciesA * species_ + speciesB];
-  }
+  void resize(int speciesCount) override { table_.resize(speciesCount); }
+  void setPair(int a, int b, Params& params) override { set(a, b, DpdCoefficients::fromParams(params)); }
+  bool active(int a, int b) const override { return get(a, b).active; }
+  double pairCutoff(int a, int b) const override { return get(a, b).active ? get(a, b).rc : 0; }
+  void copyPair(int fromA, int fromB, int toA, int toB, double dissipationFactor) override;
+
+  void set(int speciesA, int speciesB, const DpdCoefficients& c) { table_.set(speciesA, speciesB, c, "dpd"); }
+  const DpdCoefficients& get(int speciesA, int speciesB) const { return table_.get(speciesA, speciesB); }
 
  private:
-  template <int Mode>
-  void kernel(ForceContext& ctx);
   // The coefficients every pair the neighbour list can hold shares, or nullptr.
   const DpdCoefficients* uniformCoefficients(const std::vector<uint8_t>& skipped) const;
 
-  int species_ = 0;
-  std::vector<DpdCoefficients> table_;
-  DpdCoefficients uniform_;
-  std::vector<double> slabEnergy_, slabVirial_;
+  PairTable<DpdCoefficients> table_;
 };
 
 }  // namespace hemo::forces

@@ -1,0 +1,35 @@
+#pragma once
+// The registry of membrane terms: one line per term in membrane_registry.cpp, chosen by exact
+// name (sim:add_cells{forces = "springs,bending"}), listed by hd.membrane_terms().
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/cells/rbc_model.hpp"
+#include "core/forces/membrane/membrane_force.hpp"
+
+namespace hemo::forces {
+
+// What add_cells passes to every term besides the cell model's parameters.
+struct MembraneTermOptions {
+  bool stressFree = true;  // springs (and, today, bending) take their reference from the mesh
+  double theta0 = 0;       // the spontaneous angle of eq. (5) when not stress-free
+};
+
+struct MembraneTermEntry {
+  const char* name;
+  const char* summary;  // one line: what it is, which equation, which parameters it reads
+  std::unique_ptr<MembraneForce> (*make)(
+      std::shared_ptr<const cells::MembranePopulation> population,
+      const cells::RbcParameters& parameters, const MembraneTermOptions& options);
+};
+
+const std::vector<MembraneTermEntry>& membraneTermRegistry();
+// The entry of that exact name; an unknown name is an error that lists the known ones.
+const MembraneTermEntry& membraneTermEntry(const std::string& name);
+// "springs, bending" -> {"springs", "bending"}: comma-separated exact names (spaces and empty
+// items ignored), each checked against the registry, none twice; returned in the registry's
+// order, the order in which the terms' forces are summed.
+std::vector<std::string> parseMembraneTerms(const std::string& list);
+
+}  // namespace hemo::forces

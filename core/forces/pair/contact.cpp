@@ -1,0 +1,79 @@
+#include "core/forces/pair/contact.hpp"
+
+#include <cmath>
+
+#include "core/base/error.hpp"
+#include "core/forces/pair/pair_loop.hpp"
+
+namespace hemo::forces {
+
+ContactCoefficients ContactCoefficients::make(double epsilon, double sigma, bool sameCell) {
+  if (!(epsilon > 0) || !std::isfinite(epsilon))
+    fail("contact: epsilon must be > 0, got ", epsilon);
+  if (!(sigma > 0) || !std::isfinite(sigma)) fail("contact: sigma must be > 0, got ", sigma);
+  ContactCoefficients c;
+  c.active = true;
+  c.epsilon = epsilon;
+  c.sigma = sigma;
+  c.sigma2 = sigma * sigma;
+  c.rc = std::pow(2.0, 1.0 / 6.0) * sigma;  // the minimum of the full Lennard-Jones potential
+  c.rc2 = c.rc * c.rc;
+  c.sameCell = sameCell;
+  return c;
+}
+
+ContactCoefficients ContactCoefficients::fromParams(Params& p) {
+  if (p.context().empty()) p.setContext("contact");
+  const double epsilon = p.number("epsilon"), sigma = p.number("sigma");
+  const bool sameCell = p.boolean("same_cell", false);
+  p.checkAllUsed();
+  return make(epsilon, sigma, sameCell);
+}
+
+double ContactCoefficients::energy(double r) const {
+  const double s2 = sigma2 / (r * r), s6 = s2 * s2 * s2;
+  return 4 * epsilon * (s6 * s6 - s6) + epsilon;
+}
+
+double ContactCoefficients::force(double r) const {
+  const double s2 = sigma2 / (r * r), s6 = s2 * s2 * s2;
+  return 24 * epsilon * (2 * s6 * s6 - s6) / r;
+}
+
+namespace {
+
+struct ContactKernel {
+  const uint8_t* species;
+  const int32_t* body;
+  const ContactCoefficients* table;
+  int ns;
+
+  struct Row {
+    const ContactCoefficients* coefficients;
+    int32_t body;
+  };
+  Row row(uint32_t i) const { return {table + species[i] * ns, body[i]}; }
+  // a pair within one cell is out of range (a cutoff of 0) unless same_cell
+  double cutoff2(const Row& row, uint32_t j) const {
+    const ContactCoefficients& c = row.coefficients[species[j]];
+    return (row.body < 0 || row.body != body[j] || c.sameCell) ? c.rc2 : 0.0;
+  }
+  double force(const Row& row, uint32_t j, double, double inverseR, double, double, double,
+               double& energy) const {
+    const ContactCoefficients& c = row.coefficients[species[j]];
+    const double s2 = c.sigma2 * inverseR * inverseR, s6 = s2 * s2 * s2;
+    energy += 4 * c.epsilon * (s6 * s6 - s6) + c.epsilon;
+    return 24 * c.epsilon * (2 * s6 * s6 - s6) * inverseR;
+  }
+};
+
+}  // namespace
+
+void ContactForce::compute(ForceContext& ctx) {
+  if (!ctx.neighbors.built() || cutoff() == 0) return;
+  ContactKernel k{ctx.particles.species.data(), ctx.particles.body.data(), table_.data(),
+                  table_.species()};
+  forEachPairInRange(ctx, k, slabEnergy_, slabVirial_);
+}
+
+}  // namespace hemo::forces

@@ -1,0 +1,54 @@
+#pragma once
+// A short-range contact repulsion that keeps cell membranes apart in dense suspensions, between
+// the membranes of different cells and between membranes and walls. The chapter's cells meet
+// only through DPD, which is soft enough for membranes to pass through each other when cells
+// crowd; this adds the purely repulsive Lennard-Jones (Weeks-Chandler-Andersen) form that
+// Fedosov and co-workers use between red cells and walls in their blood-flow simulations:
+//   U(r) = 4 eps [(sigma / r)^12 - (sigma / r)^6] + eps   for r < rc = 2^(1/6) sigma, 0 beyond,
+//   F(r) = -dU/dr = (24 eps / r) [2 (sigma / r)^12 - (sigma / r)^6]   (repulsive, F(rc) = 0).
+// Two vertices of the same cell (the same `body`) do not interact unless same_cell = true: the
+// membrane's own terms hold a cell together.
+#include <string>
+
+#include "core/forces/pair/pair_force.hpp"
+
+namespace hemo::forces {
+
+struct ContactCoefficients {
+  bool active = false;
+  double epsilon = 0, sigma = 0, sigma2 = 0, rc = 0, rc2 = 0;
+  bool sameCell = false;
+
+  // Keys: epsilon (energy), sigma (length), same_cell = false.
+  static ContactCoefficients fromParams(Params& params);
+  static ContactCoefficients make(double epsilon, double sigma, bool sameCell = false);
+  // U and the magnitude of -dU/dr at r < rc.
+  double energy(double r) const;
+  double force(double r) const;
+};
+
+class ContactForce : public PairForce {
+ public:
+  explicit ContactForce(int speciesCount = 0) { resize(speciesCount); }
+  std::string name() const override { return "contact"; }
+  double cutoff() const override { return table_.cutoff(); }
+  void compute(ForceContext& ctx) override;
+
+  void resize(int speciesCount) override { table_.resize(speciesCount); }
+  void setPair(int a, int b, Params& params) override {
+    set(a, b, ContactCoefficients::fromParams(params));
+  }
+  bool active(int a, int b) const override { return get(a, b).active; }
+  double pairCutoff(int a, int b) const override { return get(a, b).active ? get(a, b).rc : 0; }
+  void copyPair(int fromA, int fromB, int toA, int toB, double) override {
+    if (get(fromA, fromB).active) set(toA, toB, get(fromA, fromB));
+  }
+
+  void set(int a, int b, const ContactCoefficients& c) { table_.set(a, b, c, "contact"); }
+  const ContactCoefficients& get(int a, int b) const { return table_.get(a, b); }
+
+ private:
+  PairTable<ContactCoefficients> table_;
+};
+
+}  // namespace hemo::forces

@@ -1,0 +1,37 @@
+#include "core/forces/pair/pair_registry.hpp"
+
+#include "core/base/error.hpp"
+#include "core/forces/pair/contact.hpp"
+#include "core/forces/pair/dpd.hpp"
+
+namespace hemo::forces {
+
+namespace {
+template <typename T>
+std::unique_ptr<PairForce> makePair(int speciesCount) {
+  return std::make_unique<T>(speciesCount);
+}
+}  // namespace
+
+const std::vector<PairForceEntry>& pairForceRegistry() {
+  static const std::vector<PairForceEntry> entries = {
+      {"dpd", "the DPD pair force of eq. (16)-(19): conservative, dissipative and random parts",
+       "a, gamma, kBT, rc = 1, k = 1", makePair<DpdForce>},
+      {"contact",
+       "short-range repulsion between membranes of different cells and walls (WCA, cut at 2^(1/6) "
+       "sigma)",
+       "epsilon, sigma, same_cell = false", makePair<ContactForce>},
+  };
+  return entries;
+}
+
+const PairForceEntry& pairForceEntry(const std::string& name) {
+  std::string known;
+  for (const auto& e : pairForceRegistry()) {
+    if (name == e.name) return e;
+    known += (known.empty() ? "" : ", ") + std::string(e.name);
+  }
+  fail("unknown interaction '", name, "' (known: ", known, ")");
+}
+
+}  // namespace hemo::forces

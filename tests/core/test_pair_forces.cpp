@@ -1,0 +1,169 @@
+// The pair-force registry and the contact force: force against -dU/dr, zero beyond its range,
+// only between the species it is given, never within one cell unless asked; the wall copy.
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "core/base/error.hpp"
+#include "core/cells/cell_assembly.hpp"
+#include "core/forces/pair/contact.hpp"
+#include "core/forces/pair/pair_registry.hpp"
+#include "core/mesh/generators.hpp"
+#include "core/system/simulation.hpp"
+
+using hemo::Params;
+using hemo::forces::ContactCoefficients;
+using hemo::system::Simulation;
+
+namespace {
+
+Simulation makeBox(double side = 10) {
+  Params p("test");
+  p.set("box", std::vector<double>{side, side, side});
+  p.set("threads", 1.0);
+  return Simulation(p);
+}
+
+Params contactParams(double epsilon, double sigma) {
+  Params p("contact");
+  p.set("epsilon", epsilon);
+  p.set("sigma", sigma);
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("the registry lists dpd and contact; an unknown kind names the known ones") {
+  const auto& entries = hemo::forces::pairForceRegistry();
+  REQUIRE(entries.size() >= 2);
+  CHECK(std::string(entries[0].name) == "dpd");
+  CHECK(std::string(hemo::forces::pairForceEntry("contact").name) == "contact");
+  CHECK_THROWS_WITH_AS(hemo::forces::pairForceEntry("lj"), doctest::Contains("known: dpd, contact"),
+                       hemo::Error);
+  Simulation sim = makeBox();
+  sim.addSpecies("a", 1);
+  CHECK(sim.findPairForce("contact") == nullptr);
+  CHECK(sim.pairForce("contact").name() == "contact");
+  CHECK(&sim.pairForce("contact") == sim.findPairForce("contact"));
+  CHECK(sim.pairForces().size() == 1);
+}
+
+TEST_CASE("contact: U and F by hand, F = -dU/dr, continuous at the cutoff") {
+  const auto c = ContactCoefficients::make(2.0, 0.5);
+  CHECK(c.rc == doctest::Approx(0.5 * std::pow(2.0, 1.0 / 6.0)));
+  // at r = sigma: U = eps (4 (1 - 1) + 1), F = 24 eps (2 - 1) / sigma
+  CHECK(c.energy(0.5) == doctest::Approx(2.0));
+  CHECK(c.force(0.5) == doctest::Approx(24 * 2.0 / 0.5));
+  CHECK(c.energy(c.rc) == doctest::Approx(0).epsilon(1e-12));
+  CHECK(std::abs(c.force(c.rc)) < 1e-9);
+  for (double r : {0.4, 0.45, 0.5, 0.53, 0.55}) {
+    const double h = 1e-6;
+    CHECK(c.force(r) ==
+          doctest::Approx(-(c.energy(r + h) - c.energy(r - h)) / (2 * h)).epsilon(1e-6));
+  }
+  Params bad = contactParams(1, 0.5);
+  bad.set("sigam", 1.0);
+  CHECK_THROWS_WITH_AS(ContactCoefficients::fromParams(bad), doctest::Contains("sigam"),
+                       hemo::Error);
+  CHECK_THROWS_WITH_AS(ContactCoefficients::make(-1, 0.5), doctest::Contains("epsilon"),
+                       hemo::Error);
+  CHECK_THROWS_WITH_AS(ContactCoefficients::make(1, 0), doctest::Contains("sigma"), hemo::Error);
+}
+
+TEST_CASE("contact in a simulation: the force on a pair, its energy and virial; zero beyond rc") {
+  const double epsilon = 1.5, sigma = 0.4;
+  const auto c = ContactCoefficients::make(epsilon, sigma);
+  for (double r : {0.36, 0.42, 0.449, 0.46, 0.8}) {
+    Simulation sim = makeBox();
+    const int a = sim.addSpecies("a", 1), b = sim.addSpecies("b", 1);
+    Params p = contactParams(epsilon, sigma);
+    sim.pairForce("contact").setPair(a, b, p);
+    // along a skew direction, across the periodic boundary
+    const double e[3] = {2 / 3.0, -1 / 3.0, 2 / 3.0};
+    sim.addParticles(a, {9.9, 5, 0.05}, {0, 0, 0});
+    sim.addParticles(b, {9.9 + r * e[0], 5 + r * e[1], 0.05 + r * e[2]}, {0, 0, 0});
+    sim.prepare();
+    const double expected = r < c.rc ? c.force(r) : 0;
+    const auto& q = sim.particles();
+    for (size_t i = 0; i < 2; ++i) {
+      const double sign = q.species[i] == a ? -1 : 1;  // repulsive: a is pushed along -e
+      for (int k = 0; k < 3; ++k)
+        CHECK(q.force[3 * i + k] == doctest::Approx(sign * expected * e[k]).epsilon(1e-10));
+    }
+    CHECK(sim.potentialEnergy() == doctest::Approx(r < c.rc ? c.energy(r) : 0).epsilon(1e-10));
+    CHECK(sim.virial() == doctest::Approx(expected * r).epsilon(1e-10));
+  }
+}
+
+TEST_CASE("contact acts only between the species it is given") {
+  Simulation sim = makeBox();
+  const int a = sim.addSpecies("a", 1), b = sim.addSpecies("b", 1);
+  Params p = contactParams(1, 0.5);
+  sim.pairForce("contact").setPair(a, b, p);
+  sim.addParticles(a, {1, 1, 1, 1.4, 1, 1}, std::vector<double>(6, 0.0));  // a-a at 0.4: no force
+  sim.addParticles(b, {5, 5, 5, 5.4, 5, 5}, std::vector<double>(6, 0.0));  // b-b at 0.4: no force
+  sim.prepare();
+  for (double f : sim.particles().force) CHECK(f == 0);
+  CHECK(sim.potentialEnergy() == 0);
+}
+
+TEST_CASE("contact between cells: vertices of one cell do not repel each other unless same_cell") {
+  for (bool sameCell : {false, true}) {
+    Simulation sim = makeBox(20);
+    const int m = sim.addSpecies("membrane", 1);
+    hemo::cells::CellSetup setup;
+    setup.mesh = hemo::mesh::icosphere(1, 1.0);  // 42 vertices, edges about 0.6
+    setup.species = m;
+    setup.terms = {};
+    // two cells 2.3 apart: their closest vertices 0.3 apart
+    setup.centers = {{5, 5, 5}, {7.3, 5, 5}};
+    hemo::cells::addCells(sim, setup);
+    Params p = contactParams(0.1, 0.5);
+    p.set("same_cell", sameCell);
+    sim.pairForce("contact").setPair(m, m, p);
+    sim.prepare();
+    // brute force over all pairs with the bodies as the simulation numbered them
+    const auto& q = sim.particles();
+    REQUIRE(q.body.size() == 84);
+    const auto c = hemo::forces::ContactCoefficients::make(0.1, 0.5, sameCell);
+    std::vector<double> expected(3 * q.size(), 0.0);
+    int across = 0, within = 0;
+    for (size_t i = 0; i < q.size(); ++i)
+      for (size_t j = i + 1; j < q.size(); ++j) {
+        double d[3], r2 = 0;
+        for (int k = 0; k < 3; ++k) {
+          d[k] = q.pos[3 * i + k] - q.pos[3 * j + k];
+          r2 += d[k] * d[k];
+        }
+        const double r = std::sqrt(r2);
+        if (r >= c.rc) continue;
+        if (q.body[i] == q.body[j]) {
+          ++within;
+          if (!sameCell) continue;
+        } else {
+          ++across;
+        }
+        for (int k = 0; k < 3; ++k) {
+          expected[3 * i + k] += c.force(r) * d[k] / r;
+          expected[3 * j + k] -= c.force(r) * d[k] / r;
+        }
+      }
+    CHECK(across > 0);
+    CHECK(within > 0);
+    for (size_t k = 0; k < expected.size(); ++k)
+      CHECK(q.force[k] == doctest::Approx(expected[k]).epsilon(1e-9));
+  }
+}
+
+TEST_CASE("the contact pair of a species-pair goes with its copy (as walls copy their fluid's)") {
+  Simulation sim = makeBox();
+  const int a = sim.addSpecies("a", 1), b = sim.addSpecies("b", 1), w = sim.addSpecies("w", 1);
+  Params p = contactParams(1, 0.5);
+  auto& contact = static_cast<hemo::forces::ContactForce&>(sim.pairForce("contact"));
+  contact.setPair(a, b, p);
+  contact.copyPair(a, b, w, b, 5.0);
+  CHECK(contact.active(w, b));
+  CHECK(contact.get(b, w).sigma == 0.5);
+  CHECK(!contact.active(w, a));
+  CHECK(contact.pairCutoff(a, a) == 0);
+}

@@ -23,9 +23,22 @@ const char* typeName<system::Simulation>();
 // Argument `index` as a species of sim (a Species handle or a name).
 int speciesArgument(lua_State* L, int index, const system::Simulation& sim);
 // The list of species under `key` of the keyword table at `table` (empty when absent).
-std::vector<int> speciesListField(lua_State* L, int table, const char* key, const system::Simulation& sim);
+std::vector<int> speciesListField(lua_State* L, int table, const char* key,
+                                  const system::Simulation& sim);
 
 // Argument `index` as a wall of sim (from sim:add_wall): its shape.
-std::shared_ptr<const walls::Shape> wallShapeArgument(lua_State* L, int index, const system::Simulation& sim);
+std::shared_ptr<const walls::Shape> wallShapeArgument(lua_State* L, int index,
+                                                      const system::Simulation& sim);
+
+// obj:remove() for a handle whose attachment (every = n) is a component of its simulation:
+// detaches it (true), or false when it was not attached or is detached already.
+template <typename Ref>
+int removeAttachment(lua_State* L) {
+  auto& ref = check<Ref>(L, 1);
+  const bool removed = ref->component != 0 && ref->sim->removeComponent(ref->component);
+  ref->component = 0;
+  lua_pushboolean(L, removed);
+  return 1;
+}
 
 }  // namespace hemo::lua

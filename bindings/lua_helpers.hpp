@@ -26,6 +26,20 @@ void push(lua_State* L, std::shared_ptr<T> p) {
   luaL_setmetatable(L, typeName<T>());
 }
 
+// What the value at index i is, for error messages: a hemodpd object by its type ("Species"),
+// anything else by its Lua type ("number").
+inline std::string valueTypeName(lua_State* L, int i) {
+  std::string name = luaL_typename(L, i);
+  const int kind = luaL_getmetafield(L, i, "__name");  // pushes the field unless it is nil
+  if (kind == LUA_TNIL) return name;
+  if (kind == LUA_TSTRING) {
+    name = lua_tostring(L, -1);
+    if (name.rfind("hemodpd.", 0) == 0) name = name.substr(8);
+  }
+  lua_pop(L, 1);
+  return name;
+}
+
 // The shared_ptr in argument i, or a Lua error naming the expected type.
 template <typename T>
 std::shared_ptr<T>& check(lua_State* L, int i) {
@@ -33,7 +47,7 @@ std::shared_ptr<T>& check(lua_State* L, int i) {
   if (!block) {
     std::string expected = typeName<T>();
     expected = expected.substr(expected.find('.') + 1);
-    fail("argument #", i, " must be a ", expected, ", got ", luaL_typename(L, i));
+    fail("argument #", i, " must be a ", expected, ", got ", valueTypeName(L, i));
   }
   auto& p = *static_cast<std::shared_ptr<T>*>(block);
   if (!p) fail("argument #", i, " is a released object");
@@ -113,6 +127,30 @@ void defineType(lua_State* L, const Function* methods, lua_CFunction toString,
   }
   lua_setfield(L, -2, "__index");
   lua_pop(L, 1);
+}
+
+// The object of type T under `key` of the keyword table at `table`. A missing key is an error
+// ("missing required key 'sim'") unless `required` is false (then nullptr); a value of another
+// type is an error that names the key, the type expected and the type given.
+template <typename T>
+std::shared_ptr<T> objectField(lua_State* L, int table, const char* key, bool required = true) {
+  if (!lua_istable(L, table)) fail("expected a table of keyword arguments, got ", luaL_typename(L, table));
+  lua_getfield(L, table, key);
+  if (lua_isnil(L, -1)) {
+    lua_pop(L, 1);
+    if (required) fail("missing required key '", key, "'");
+    return nullptr;
+  }
+  void* block = luaL_testudata(L, -1, typeName<T>());
+  if (!block) {
+    std::string expected = typeName<T>(), given = valueTypeName(L, -1);
+    lua_pop(L, 1);
+    fail("'", key, "' must be a ", expected.substr(expected.find('.') + 1), ", got a ", given);
+  }
+  std::shared_ptr<T> p = *static_cast<std::shared_ptr<T>*>(block);
+  lua_pop(L, 1);
+  if (!p) fail("'", key, "' is a released object");
+  return p;
 }
 
 // A keyword table as Params; keys in `skip` are left for the caller. Non-table -> error.

@@ -95,12 +95,8 @@ void setField(lua_State* L, const char* name, double value) {
 
 // hd.rbc_parameters{ units = u, mesh = m, shear_modulus = 6.3e-6, ... } -> table (model units)
 int rbcParameters(lua_State* L) {
-  lua_getfield(L, 1, "units");
-  auto units = check<Units>(L, lua_gettop(L));
-  lua_pop(L, 1);
-  lua_getfield(L, 1, "mesh");
-  auto m = check<mesh::TriangleMesh>(L, lua_gettop(L));
-  lua_pop(L, 1);
+  auto units = objectField<Units>(L, 1, "units");
+  auto m = objectField<mesh::TriangleMesh>(L, 1, "mesh");
   Params p = toParams(L, 1, "rbc_parameters", {"units", "mesh"});
   cells::RbcProperties q;
   q.temperatureK = p.number("temperature", q.temperatureK);
@@ -158,9 +154,7 @@ int addCells(lua_State* L) {
   auto& sim = check<Simulation>(L, 1);
   if (!lua_istable(L, 2)) fail("expected a table of keyword arguments");
   cells::CellSetup setup;
-  lua_getfield(L, 2, "mesh");
-  setup.mesh = *check<mesh::TriangleMesh>(L, lua_gettop(L));
-  lua_pop(L, 1);
+  setup.mesh = *objectField<mesh::TriangleMesh>(L, 2, "mesh");
   lua_getfield(L, 2, "species");
   if (lua_isnil(L, -1)) fail("missing required key 'species'");
   setup.species = speciesArgument(L, lua_gettop(L), *sim);

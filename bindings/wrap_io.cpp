@@ -14,6 +14,7 @@ namespace hemo::lua {
 struct VtuRef {
   std::shared_ptr<system::Simulation> sim;
   std::shared_ptr<io::VtuSeries> series;
+  int component = 0;  // the periodic writing (every = n), 0 if none
 };
 template <>
 const char* typeName<VtuRef>() { return "hemodpd.VtuWriter"; }
@@ -22,6 +23,7 @@ const char* typeName<VtuRef>() { return "hemodpd.VtuWriter"; }
 struct TrajectoryRef {
   std::shared_ptr<system::Simulation> sim;
   std::shared_ptr<io::TrajectoryWriter> writer;
+  int component = 0;  // the periodic writing (every = n), 0 if none
 };
 template <>
 const char* typeName<TrajectoryRef>() { return "hemodpd.Trajectory"; }
@@ -79,9 +81,7 @@ std::shared_ptr<const cells::MembranePopulation> cellsField(lua_State* L, int ta
 //               every = n }
 int newVtuWriter(lua_State* L) {
   if (!lua_istable(L, 1)) fail("expected a table of keyword arguments");
-  lua_getfield(L, 1, "sim");
-  auto sim = check<system::Simulation>(L, lua_gettop(L));
-  lua_pop(L, 1);
+  auto sim = objectField<system::Simulation>(L, 1, "sim");
   auto membranes = cellsField(L, 1, sim);
   std::vector<int> species = speciesListField(L, 1, "species", *sim);
   if (membranes && !species.empty()) fail("give either 'species' or 'cells', not both");
@@ -92,10 +92,12 @@ int newVtuWriter(lua_State* L) {
   p.checkAllUsed();
   if (every < 0) fail("every must not be negative, got ", every);
   auto series = std::make_shared<io::VtuSeries>(folder, name, species, membranes);
-  if (every > 0) {
-    sim->addHook(system::Stage::EndOfStep, every, [series](system::Simulation& s) { series->write(s); });
-  }
-  push(L, std::make_shared<VtuRef>(VtuRef{sim, series}));
+  int component = 0;
+  if (every > 0)
+    component = sim->addHook(system::Stage::EndOfStep, every,
+                             [series](system::Simulation& s) { series->write(s); },
+                             system::order::kWriters, "vtu " + name);
+  push(L, std::make_shared<VtuRef>(VtuRef{sim, series, component}));
   return 1;
 }
 
@@ -126,9 +128,7 @@ int vtuToString(lua_State* L) {
 //                fields = {"velocity", ...}, every = n }
 int newTrajectory(lua_State* L) {
   if (!lua_istable(L, 1)) fail("expected a table of keyword arguments");
-  lua_getfield(L, 1, "sim");
-  auto sim = check<system::Simulation>(L, lua_gettop(L));
-  lua_pop(L, 1);
+  auto sim = objectField<system::Simulation>(L, 1, "sim");
   auto membranes = cellsField(L, 1, sim);
   std::vector<int> species = speciesListField(L, 1, "species", *sim);
   if (membranes && !species.empty()) fail("give either 'species' or 'cells', not both");
@@ -152,10 +152,12 @@ int newTrajectory(lua_State* L) {
   p.checkAllUsed();
   if (every < 0) fail("every must not be negative, got ", every);
   auto writer = std::make_shared<io::TrajectoryWriter>(path, *sim, fields, species, membranes);
-  if (every > 0) {
-    sim->addHook(system::Stage::EndOfStep, every, [writer](system::Simulation& s) { writer->write(s); });
-  }
-  push(L, std::make_shared<TrajectoryRef>(TrajectoryRef{sim, writer}));
+  int component = 0;
+  if (every > 0)
+    component = sim->addHook(system::Stage::EndOfStep, every,
+                             [writer](system::Simulation& s) { writer->write(s); },
+                             system::order::kWriters, "trajectory " + path);
+  push(L, std::make_shared<TrajectoryRef>(TrajectoryRef{sim, writer, component}));
   return 1;
 }
 
@@ -279,12 +281,15 @@ int versions(lua_State* L) {
 
 void openIo(lua_State* L) {
   static const Function vtuMethods[] = {
-      {"write", wrap<vtuWrite>}, {"frames", wrap<vtuFrames>}, {"pvd", wrap<vtuPvd>}, {nullptr, nullptr}};
+      {"write", wrap<vtuWrite>}, {"frames", wrap<vtuFrames>},
+      {"pvd", wrap<vtuPvd>},     {"remove", wrap<removeAttachment<VtuRef>>},
+      {nullptr, nullptr}};
   defineType<VtuRef>(L, vtuMethods, wrap<vtuToString>, nullptr, "VtuWriter:");
   static const Function trajectoryMethods[] = {{"write", wrap<trajectoryWrite>},
                                                {"frames", wrap<trajectoryFrames>},
                                                {"path", wrap<trajectoryPath>},
                                                {"xdmf", wrap<trajectoryXdmf>},
+                                               {"remove", wrap<removeAttachment<TrajectoryRef>>},
                                                {nullptr, nullptr}};
   defineType<TrajectoryRef>(L, trajectoryMethods, wrap<trajectoryToString>, nullptr, "Trajectory:");
   static const Function fileMethods[] = {{"frames", wrap<fileFrames>},   {"frame", wrap<fileReadFrame>},

@@ -32,9 +32,7 @@ std::vector<double> numberList(lua_State* L, int t, const char* key, const std::
 //           title, zoom, particle_fraction, color_by, color, color_range, follow, wall_opacity }
 int newScene(lua_State* L) {
   if (!lua_istable(L, 1)) fail("expected a table of keyword arguments");
-  lua_getfield(L, 1, "sim");
-  auto sim = check<system::Simulation>(L, lua_gettop(L));
-  lua_pop(L, 1);
+  auto sim = objectField<system::Simulation>(L, 1, "sim");
   std::vector<std::shared_ptr<const cells::MembranePopulation>> membranes;
   lua_getfield(L, 1, "cells");
   const int ct = lua_gettop(L);

@@ -1,7 +1,9 @@
 // Lua bindings of the simulation: hd.Simulation, species, callbacks, running, observables.
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 
 #include "bindings/lua_helpers.hpp"
@@ -231,12 +233,27 @@ int every(lua_State* L) {
   if (n < 1) fail("the period must be a positive number of steps, got ", n);
   if (!lua_isfunction(L, 3)) fail("argument #3 must be a function, got ", luaL_typename(L, 3));
   system::Stage stage = system::Stage::EndOfStep;
-  if (!lua_isnoneornil(L, 4)) stage = system::stageFromName(checkString(L, 4, "the stage"));
+  long long order = system::order::kCallbacks;
+  std::string name = "callback";
+  if (lua_istable(L, 4)) {
+    // {stage = "end_of_step", order = 500, name = "callback"}
+    Params p = toParams(L, 4, "every");
+    stage = system::stageFromName(p.string("stage", "end_of_step"));
+    order = p.integer("order", order);
+    name = p.string("name", name);
+    p.checkAllUsed();
+    if (name.empty()) fail("every: name must not be empty");
+  } else if (!lua_isnoneornil(L, 4)) {
+    stage = system::stageFromName(checkString(L, 4, "the stage"));
+  }
   auto callback = std::make_shared<LuaCallback>(L, 3);
   std::weak_ptr<Simulation> weak = sim;
-  int id = sim->addHook(stage, n, [callback, weak](Simulation&) {
-    if (auto s = weak.lock()) callback->call(s);
-  });
+  int id = sim->addHook(
+      stage, n,
+      [callback, weak](Simulation&) {
+        if (auto s = weak.lock()) callback->call(s);
+      },
+      static_cast<int>(order), name);
   push(L, std::make_shared<HookRef>(HookRef{sim, id}));
   return 1;
 }
@@ -254,6 +271,49 @@ int hookToString(lua_State* L) {
   auto& h = check<HookRef>(L, 1);
   lua_pushfstring(L, "Callback %d (%s)", h->id, h->attached ? "attached" : "removed");
   return 1;
+}
+
+// ---------------------------------------------------------------- timings
+
+std::vector<system::TimingRecord> sortedTimings(const Simulation& sim) {
+  auto t = sim.timings();
+  std::stable_sort(t.begin(), t.end(), [](const auto& a, const auto& b) { return a.seconds > b.seconds; });
+  return t;
+}
+
+// sim:timings() -> { {name, stage, seconds, calls}, ... }, the most expensive first
+int timings(lua_State* L) {
+  const auto t = sortedTimings(self(L));
+  lua_createtable(L, static_cast<int>(t.size()), 0);
+  for (size_t k = 0; k < t.size(); ++k) {
+    lua_createtable(L, 0, 4);
+    lua_pushstring(L, t[k].name.c_str());
+    lua_setfield(L, -2, "name");
+    lua_pushstring(L, t[k].stage.c_str());
+    lua_setfield(L, -2, "stage");
+    lua_pushnumber(L, t[k].seconds);
+    lua_setfield(L, -2, "seconds");
+    lua_pushinteger(L, t[k].calls);
+    lua_setfield(L, -2, "calls");
+    lua_rawseti(L, -2, static_cast<lua_Integer>(k + 1));
+  }
+  return 1;
+}
+
+int resetTimings(lua_State* L) {
+  self(L).resetTimings();
+  return 0;
+}
+
+// "dpd 61%, integrator 12%, wall 9%": the largest parts of the step time so far
+std::string topTimings(const Simulation& sim, int count) {
+  const auto t = sortedTimings(sim);
+  double total = 0;
+  for (const auto& r : t) total += r.seconds;
+  std::string out;
+  for (int k = 0; k < count && k < static_cast<int>(t.size()) && total > 0; ++k)
+    out += message(k ? ", " : "", t[k].name, " ", static_cast<int>(std::lround(100 * t[k].seconds / total)), "%");
+  return out;
 }
 
 // ---------------------------------------------------------------- running
@@ -295,9 +355,9 @@ int run(lua_State* L) {
       double elapsed = std::chrono::duration<double>(now - start).count();
       double rate = elapsed > 0 ? done / elapsed : 0;
       int width = 30, filled = static_cast<int>(width * double(done) / total);
-      std::fprintf(stderr, "\r[%-*s] %ld/%ld steps  %.0f steps/s  %.0f s left ", width,
+      std::fprintf(stderr, "\r[%-*s] %ld/%ld steps  %.0f steps/s  %.0f s left  %s ", width,
                    std::string(filled, '#').c_str(), done, total, rate,
-                   rate > 0 ? (total - done) / rate : 0.0);
+                   rate > 0 ? (total - done) / rate : 0.0, topTimings(sim, 3).c_str());
       lineOpen = done != total;
       if (!lineOpen) std::fprintf(stderr, "\n");
       std::fflush(stderr);
@@ -514,7 +574,7 @@ int checkpointEvery(lua_State* L) {
       std::remove(written->front().c_str());
       written->erase(written->begin());
     }
-  });
+  }, system::order::kWriters, "checkpoint_every");
   push(L, std::make_shared<HookRef>(HookRef{sim, id}));
   return 1;
 }
@@ -591,6 +651,8 @@ void openSimulation(lua_State* L) {
       {"body_force", wrap<bodyForce>},
       {"every", wrap<every>},
       {"run", wrap<run>},
+      {"timings", wrap<timings>},
+      {"reset_timings", wrap<resetTimings>},
       {"count", wrap<count>},
       {"positions", wrap<positions>},
       {"unwrapped_positions", wrap<unwrappedPositions>},

@@ -25,6 +25,7 @@ struct DriverRef {
 struct ProfileRef {
   std::shared_ptr<system::Simulation> sim;
   std::shared_ptr<analysis::FlowProfile> profile;
+  int component = 0;  // the periodic sampling (every = n), 0 if none
 };
 template <>
 const char* typeName<ShapeRef>() {
@@ -296,9 +297,7 @@ int wallToString(lua_State* L) {
 // hd.ReversePoiseuille{ sim = sim, species = "solvent", force = 0.05, flow = "x", across = "z" }
 int newReversePoiseuille(lua_State* L) {
   Params p = toParams(L, 1, "ReversePoiseuille", {"sim", "species"});
-  lua_getfield(L, 1, "sim");
-  auto sim = check<system::Simulation>(L, lua_gettop(L));
-  lua_pop(L, 1);
+  auto sim = objectField<system::Simulation>(L, 1, "sim");
   lua_getfield(L, 1, "species");
   if (lua_isnil(L, -1)) fail("missing required key 'species'");
   int s = speciesArgument(L, lua_gettop(L), *sim);
@@ -342,9 +341,7 @@ int driverToString(lua_State* L) {
 //             lower = 0, upper = L, bins = 50, every = 10 }
 int newProfile(lua_State* L) {
   Params p = toParams(L, 1, "Profile", {"sim", "species"});
-  lua_getfield(L, 1, "sim");
-  auto sim = check<system::Simulation>(L, lua_gettop(L));
-  lua_pop(L, 1);
+  auto sim = objectField<system::Simulation>(L, 1, "sim");
   lua_getfield(L, 1, "species");
   if (lua_isnil(L, -1)) fail("missing required key 'species'");
   analysis::FlowProfile::Setup setup;
@@ -370,10 +367,12 @@ int newProfile(lua_State* L) {
   if (every < 0) fail("every must not be negative, got ", every);
   setup.bins = static_cast<int>(std::min<long long>(bins, 1000000));
   auto profile = std::make_shared<analysis::FlowProfile>(*sim, setup);
+  int component = 0;
   if (every > 0)
-    sim->addHook(system::Stage::EndOfStep, every,
-                 [profile](system::Simulation& s) { profile->sample(s); });
-  push(L, std::make_shared<ProfileRef>(ProfileRef{sim, profile}));
+    component = sim->addHook(system::Stage::EndOfStep, every,
+                             [profile](system::Simulation& s) { profile->sample(s); },
+                             system::order::kAnalysis, "profile");
+  push(L, std::make_shared<ProfileRef>(ProfileRef{sim, profile, component}));
   return 1;
 }
 
@@ -493,7 +492,8 @@ void openWalls(lua_State* L) {
   static const Function profileMethods[] = {
       {"sample", wrap<profileSample>},      {"reset", wrap<profileReset>},
       {"samples", wrap<profileSamples>},    {"result", wrap<profileResult>},
-      {"write_csv", wrap<profileWriteCsv>}, {nullptr, nullptr}};
+      {"write_csv", wrap<profileWriteCsv>}, {"remove", wrap<removeAttachment<ProfileRef>>},
+      {nullptr, nullptr}};
   defineType<ProfileRef>(L, profileMethods, wrap<profileToString>, nullptr, "Profile:");
 
   static const Function shapes[] = {{"plane", wrap<plane>},       {"channel", wrap<channel>},

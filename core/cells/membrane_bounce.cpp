@@ -99,6 +99,8 @@ MembraneBounce::MembraneBounce(std::shared_ptr<const MembranePopulation> populat
   binSize_ = std::max(2 * stats.mean, 1e-6);
 }
 
+std::string MembraneBounce::name() const { return "bounce_back " + population_->name(); }
+
 void MembraneBounce::afterRebuild(system::Simulation& sim) {
   const auto& p = sim.particles();
   const auto& box = sim.box();

@@ -22,6 +22,8 @@
 #include <memory>
 #include <vector>
 
+#include <string>
+
 #include "core/system/boundary.hpp"
 
 namespace hemo::cells {
@@ -31,6 +33,7 @@ class MembranePopulation;
 class MembraneBounce : public system::Boundary {
  public:
   MembraneBounce(std::shared_ptr<const MembranePopulation> population, std::vector<int> species);
+  std::string name() const override;
   void afterDrift(system::Simulation& sim, Drift& drift) override;
   void afterRebuild(system::Simulation& sim) override;
   bool excludes(int, const double*) const override { return false; }

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <sstream>
 #include <cstring>
+#include <type_traits>
 
 #include "core/base/atomic_file.hpp"
 #include "core/base/error.hpp"
@@ -34,6 +35,16 @@ std::string populationSignature(const system::Simulation& sim) {
   return out.str();
 }
 
+// The components other than boundaries (kept under "boundaries") that keep a state: those
+// with a signature, in order of addition.
+std::vector<std::shared_ptr<system::Component>> statefulComponents(const system::Simulation& sim) {
+  std::vector<std::shared_ptr<system::Component>> out;
+  for (auto& c : sim.components())
+    if (!dynamic_cast<const system::Boundary*>(c.get()) && !c->checkpointSignature().empty())
+      out.push_back(c);
+  return out;
+}
+
 }  // namespace
 
 void writeCheckpoint(const std::string& path, system::Simulation& sim) {
@@ -57,13 +68,10 @@ void writeCheckpoint(const std::string& path, system::Simulation& sim) {
     writeText(w, root.id, "species", speciesSignature(sim));
     writeText(w, root.id, "populations", populationSignature(sim));
     Handle group(H5Gcreate2(file.id, "particles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
-    const auto& q = sim.particles();
-    writeArray(w, group.id, "position", q.pos, 3);
-    writeArray(w, group.id, "velocity", q.vel, 3);
-    writeArray(w, group.id, "force", q.force, 3);
-    writeArray(w, group.id, "image", q.image, 3);
-    writeArray(w, group.id, "species", q.species, 1);
-    writeArray(w, group.id, "id", q.id, 1);
+    // every saved per-particle field, under its own name
+    sim.particles().forEachField([&](const system::FieldInfo& f, const auto& array) {
+      if (f.saved) writeArray(w, group.id, f.name, array, f.width);
+    });
     // the boundaries' own state (walls: force sums, image-velocity means), in their order
     Handle bounds(H5Gcreate2(file.id, "boundaries", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
                   H5Gclose);
@@ -74,6 +82,18 @@ void writeCheckpoint(const std::string& path, system::Simulation& sim) {
                 sim.boundaries()[k]->checkpointSignature());
       writeArray(w, bounds.id, ("integers_" + std::to_string(k)).c_str(), saved.integers, 1);
       writeArray(w, bounds.id, ("reals_" + std::to_string(k)).c_str(), saved.reals, 1);
+    }
+    // the other components' state (bond kinetics, rigid bodies), each under its name
+    const auto stateful = statefulComponents(sim);
+    Handle comps(H5Gcreate2(file.id, "components", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+    writeScalar<int64_t>(w, comps.id, "count", static_cast<int64_t>(stateful.size()));
+    for (size_t k = 0; k < stateful.size(); ++k) {
+      const auto saved = stateful[k]->checkpointState();
+      const std::string key = std::to_string(k);
+      writeText(w, comps.id, ("name_" + key).c_str(), stateful[k]->name());
+      writeText(w, comps.id, ("signature_" + key).c_str(), stateful[k]->checkpointSignature());
+      writeArray(w, comps.id, ("integers_" + key).c_str(), saved.integers, 1);
+      writeArray(w, comps.id, ("reals_" + key).c_str(), saved.reals, 1);
     }
     if (H5Fflush(file.id, H5F_SCOPE_GLOBAL) < 0) fail("checkpoint: writing '", path, "' failed");
   });
@@ -111,12 +131,10 @@ void readCheckpoint(const std::string& path, system::Simulation& sim) {
   st.energy = readScalar<double>(w, root.id, "energy");
   st.virial = readScalar<double>(w, root.id, "virial");
   system::Particles q;
-  q.pos = readArray<double>(w, group.id, "position", 3 * n);
-  q.vel = readArray<double>(w, group.id, "velocity", 3 * n);
-  q.force = readArray<double>(w, group.id, "force", 3 * n);
-  q.image = readArray<int32_t>(w, group.id, "image", 3 * n);
-  q.species = readArray<uint8_t>(w, group.id, "species", n);
-  q.id = readArray<uint32_t>(w, group.id, "id", n);
+  q.forEachField([&](const system::FieldInfo& f, auto& array) {
+    using T = typename std::decay_t<decltype(array)>::value_type;
+    if (f.saved) array = readArray<T>(w, group.id, f.name, f.width * n);
+  });
   // the boundaries' state: read and checked before anything changes (a checkpoint written
   // before it was kept has none: the boundaries then keep their own)
   std::vector<system::Boundary::SavedState> saved;
@@ -147,9 +165,38 @@ void readCheckpoint(const std::string& path, system::Simulation& sim) {
       b.checkCheckpointState(saved[k]);
     }
   }
+  // the other components' state, checked the same way (files without the group have none)
+  const auto stateful = statefulComponents(sim);
+  std::vector<system::ComponentState> others(stateful.size());
+  if (H5Lexists(file.id, "components", H5P_DEFAULT) > 0) {
+    Handle comps(H5Gopen2(file.id, "components", H5P_DEFAULT), H5Gclose);
+    if (comps.id < 0) fail(path, ": not a valid checkpoint (unreadable components)");
+    const int64_t count = readScalar<int64_t>(w, comps.id, "count");
+    if (count != static_cast<int64_t>(stateful.size()))
+      fail(path, ": the checkpoint has the state of ", count, " components, the simulation has ",
+           stateful.size(), " that keep state (rebuild the same set-up before restoring)");
+    for (size_t k = 0; k < stateful.size(); ++k) {
+      const std::string key = std::to_string(k);
+      const std::string name = readText(w, comps.id, ("name_" + key).c_str());
+      const std::string signature = readText(w, comps.id, ("signature_" + key).c_str());
+      if (name != stateful[k]->name() || signature != stateful[k]->checkpointSignature())
+        fail(path, ": component ", k + 1, " of the checkpoint is '", name, "' (", signature,
+             "), the simulation's '", stateful[k]->name(), "' (", stateful[k]->checkpointSignature(), ")");
+      const std::string ints = "integers_" + key, reals = "reals_" + key;
+      const long long ni = arraySize(comps.id, ints.c_str()), nr = arraySize(comps.id, reals.c_str());
+      if (ni < 0 || nr < 0) fail(path, ": not a valid checkpoint (no state of component '", name, "')");
+      others[k].integers = readArray<int64_t>(w, comps.id, ints.c_str(), size_t(ni));
+      others[k].reals = readArray<double>(w, comps.id, reals.c_str(), size_t(nr));
+      stateful[k]->checkCheckpointState(others[k]);
+    }
+  } else if (!stateful.empty()) {
+    fail(path, ": the checkpoint has no component state, the simulation has ", stateful.size(),
+         " components that keep state (first: '", stateful[0]->name(), "')");
+  }
   sim.restoreState(st, std::move(q));
   for (size_t k = 0; k < saved.size(); ++k)
     sim.boundaries()[k]->restoreCheckpointState(sim, saved[k]);
+  for (size_t k = 0; k < stateful.size(); ++k) stateful[k]->restoreCheckpointState(sim, others[k]);
 }
 
 }  // namespace hemo::io

@@ -1,9 +1,11 @@
 #pragma once
 // The simulation: box, species, particles, forces, the integrator and the run loop with its
-// named stages. Everything that happens during a run plugs into a stage with a period.
+// named stages. Everything else that happens during a run is a component (component.hpp): it
+// plugs into stages with an order and a period, hears of rebuilds, keeps its checkpoint state.
 #include <array>
 #include <atomic>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -14,6 +16,8 @@
 #include "core/forces/pair/pair_force.hpp"
 #include "core/system/boundary.hpp"
 #include "core/system/box.hpp"
+#include "core/system/component.hpp"
+#include "core/system/component_list.hpp"
 #include "core/system/neighbor_list.hpp"
 #include "core/system/particles.hpp"
 
@@ -22,11 +26,6 @@ class MembranePopulation;
 }
 
 namespace hemo::system {
-
-// The stages of one step, in the order they run.
-enum class Stage { BeforeForces, AfterForces, EndOfStep };
-Stage stageFromName(const std::string& name);
-const char* stageName(Stage s);
 
 class Simulation {
  public:
@@ -67,7 +66,7 @@ class Simulation {
   void addPopulation(std::shared_ptr<cells::MembranePopulation> population);
   const std::vector<std::shared_ptr<cells::MembranePopulation>>& populations() const { return populations_; }
 
-  // Boundaries (walls): applied after every drift, told of every neighbour-list rebuild.
+  // Boundaries (walls): applied after every drift in the order added; also components.
   void addBoundary(std::shared_ptr<Boundary> boundary);
   const std::vector<std::shared_ptr<Boundary>>& boundaries() const { return boundaries_; }
   // Removes the particles for which `remove(index)` is true (not allowed for particles of a
@@ -91,9 +90,19 @@ class Simulation {
   // the stored forces are taken as current.
   void restoreState(const State& state, Particles particles);
 
-  // --- hooks
-  int addHook(Stage stage, long every, Hook hook);
-  bool removeHook(int id);
+  // --- components (their ids are shared with hooks)
+  int addComponent(std::shared_ptr<Component> component);
+  bool removeComponent(int id) { return components_.remove(id); }
+  std::vector<std::shared_ptr<Component>> components() const { return components_.all(); }
+  // A function at a stage every `every` steps: a Callback component named `name`.
+  int addHook(Stage stage, long every, Hook hook, int order = order::kCallbacks,
+              const std::string& name = "callback");
+  bool removeHook(int id) { return removeComponent(id); }
+
+  // --- timings: seconds per part of the step (integrator, neighbour list, each force, each
+  // boundary's bounce-back, each component at each stage) since the last reset
+  std::vector<TimingRecord> timings() const;
+  void resetTimings();
 
   // --- running
   struct RunControl {
@@ -145,14 +154,9 @@ class Simulation {
   double virial() const { return virial_; }
 
  private:
-  struct HookEntry {
-    int id;
-    Stage stage;
-    long every;
-    Hook hook;
-    bool removed = false;
-  };
-  void runHooks(Stage stage);
+  void runStage(Stage stage) { components_.run(stage, *this, step_); }
+  void addTime(const std::string& name, const char* stage, double seconds);
+  [[noreturn]] void reportBlowUp(size_t n) const;
   // startFromBodyForce: the force array already holds the body forces (set by the drift)
   void computeForces(uint64_t noiseStep, bool startFromBodyForce = false);
   void rebuildNeighbors();
@@ -187,9 +191,9 @@ class Simulation {
   std::vector<std::shared_ptr<Boundary>> boundaries_;
   long bodiesAssigned_ = 0;  // cells numbered by assignBodies
   std::vector<uint8_t> frozenMask_;  // by species, for the neighbour list
-  std::vector<HookEntry> hooks_;
-  int nextHookId_ = 1;
-  bool inHooks_ = false;
+  ComponentList components_;
+  // the integrator's, the neighbour list's, the forces' and the bounce-backs' time
+  std::map<std::pair<std::string, std::string>, std::pair<double, long>> coreTimes_;
   bool midStep_ = false;  // between the drift and the final kick
 };
 

@@ -176,6 +176,7 @@ std::shared_ptr<Wall> Wall::add(system::Simulation& sim, WallSetup setup) {
       pair->copyPair(setup.fluid, s, ws, s, setup.gammaFactor);
   }
   wall->species_ = ws;
+  wall->speciesName_ = name;
 
   // an equilibrated periodic sample of the fluid, tiled over the box, kept in the layer
   std::array<int, 3> tiles{};
@@ -270,17 +271,26 @@ std::shared_ptr<Wall> Wall::add(system::Simulation& sim, WallSetup setup) {
   }
   wall->reach_ = reach;
   sim.addBoundary(wall);
-  sim.addHook(system::Stage::AfterForces, 1,
-              [w = wall.get()](system::Simulation& s) { w->accumulate(s); });
-  if (wall->images_) {
-    // (a run's first force evaluation, when the forces were invalid, comes before any hook:
-    // that one sees the layer at the wall velocity)
-    sim.addHook(system::Stage::BeforeForces, 1,
-                [w = wall.get()](system::Simulation& s) { w->images_->apply(s, w->frozen_); });
-    sim.addHook(system::Stage::AfterForces, 1,
-                [w = wall.get()](system::Simulation& s) { w->images_->restore(s, w->frozen_); });
-  }
   return wall;
+}
+
+std::string Wall::name() const { return "wall " + speciesName_; }
+
+std::vector<system::Component::Slot> Wall::slots() const {
+  // (a run's first force evaluation, when the forces were invalid, comes before any stage: that
+  // one sees the layer at the wall velocity)
+  std::vector<Slot> s{{system::Stage::AfterForces, system::order::kWalls}};
+  if (images_) s.push_back({system::Stage::BeforeForces, system::order::kWalls});
+  return s;
+}
+
+void Wall::act(system::Stage stage, system::Simulation& sim) {
+  if (stage == system::Stage::BeforeForces) {
+    images_->apply(sim, frozen_);
+  } else if (stage == system::Stage::AfterForces) {
+    accumulate(sim);
+    if (images_) images_->restore(sim, frozen_);
+  }
 }
 
 bool Wall::excludes(int species, const double* x) const {

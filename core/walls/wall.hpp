@@ -72,6 +72,10 @@ class Wall : public system::Boundary {
   // Particles reflected since the last reset.
   long long bounces() const { return bounces_; }
 
+  // Component: named by its species; image velocities before the forces, force sums after
+  std::string name() const override;
+  std::vector<Slot> slots() const override;
+  void act(system::Stage stage, system::Simulation& sim) override;
   // Boundary
   void afterDrift(system::Simulation& sim, Drift& drift) override;
   void afterRebuild(system::Simulation& sim) override;
@@ -91,6 +95,7 @@ class Wall : public system::Boundary {
 
   WallSetup setup_;
   int species_ = -1;
+  std::string speciesName_;
   size_t frozenCount_ = 0;
   std::array<double, 3> boxLength_{};
   std::array<bool, 3> periodic_{};

@@ -28,6 +28,7 @@
 -- quick: the healthy cell at four velocities (about 8 minutes on 2 cores); the full sweep (seven
 -- velocities for k_c and twice and four times k_c: about 45 minutes on 2 cores, 75 on one).
 local hd = require "hemodpd"
+local fluids = require "hemodpd.fluids"
 
 local out = arg and arg[1] or "out/parachute"
 local mode = arg and arg[2]
@@ -36,8 +37,8 @@ local quick = mode == "quick" or smoke
 
 -- ---------------------------------------------------------------- units and parameters
 local kBT, rho = 0.0945, 3
-local solvent = { a = 4, gamma = 30, kBT = kBT, rc = 1.5, k = 0.25 }
-local etaModel, etaPlasma = 64.9, 1.2e-3  -- model units; Pa s
+local solvent = fluids.dpd(fluids.blood_solvent, { kBT = kBT })
+local etaModel, etaPlasma = fluids.blood_solvent.viscosity, 1.2e-3  -- model units; Pa s
 local probe = hd.Units{ length_um = 1, model_length = 1, temperature = 310, model_kBT = kBT, time = 1 }
 -- a model viscosity of 1 Pa s with a time unit of 1 s is probe:to_model(1, "Pa s"); with a time
 -- unit T it is that over T
@@ -94,9 +95,7 @@ local function run(kc, velocityUm, movie)
   local plasma = sim:add_species{ name = "plasma" }
   local cytosol = sim:add_species{ name = "cytosol" }
   local membrane = sim:add_species{ name = "membrane" }
-  for _, a in ipairs{ plasma, cytosol } do
-    for _, b in ipairs{ plasma, cytosol } do sim:add_interaction("dpd", a, b, solvent) end
-  end
+  fluids.interact(sim, { plasma, cytosol }, solvent)
   local c = side / 2
   local tube = sim:add_wall{ shape = hd.walls.cylinder{ axis = "x", center = { 0, c, c }, radius = R },
                             fluid = plasma, density = rho }
@@ -104,13 +103,8 @@ local function run(kc, velocityUm, movie)
   local cells = sim:add_cells{ name = "rbc", mesh = cell, species = membrane, parameters = params,
                                centers = { { length / 2, c, c } }, rotations = { { 0, 1, 0, math.pi / 2 } },
                                forces = membraneTerms }
-  sim:fill{ species = plasma, density = rho, kBT = kBT }
-  cells:split_inside{ from = plasma, to = cytosol }
-  local g = hd.no_slip_gamma{ viscosity = etaModel, density = rho, cells = cells, rc = solvent.rc, k = solvent.k }
-  for _, f in ipairs{ plasma, cytosol } do
-    sim:add_interaction("dpd", f, membrane, { a = 0, gamma = g, kBT = kBT, rc = solvent.rc, k = solvent.k })
-  end
-  cells:bounce_back{ species = { plasma, cytosol } }
+  fluids.cells_in_fluid{ sim = sim, cells = cells, outer = plasma, inner = cytosol, membrane = membrane,
+                         kBT = kBT, density = rho, viscosity = etaModel }
   local rest = axialEigenvalue(cells)
   -- Poiseuille: mean velocity n f R^2 / (8 eta)
   local vModel = units:to_model(velocityUm * 1e-6, "m/s")

@@ -14,6 +14,7 @@
 --   summary.csv   quantity,value
 local hd = require "hemodpd"
 local flow = require "hemodpd.flow"
+local recipes = require "hemodpd.fluids"
 
 local out = arg and arg[1] or "out/tube_flow"
 local diameter = tonumber(arg and arg[2]) or 10
@@ -21,9 +22,9 @@ local viscosityFile = arg and arg[3] or "out/viscosity/viscosity.csv"
 local fluidName = arg and arg[4] or "blood_solvent"
 -- the fluids of scripts/experiments/viscosity.lua; f gives a peak velocity about the thermal one
 local fluids = {
-  groot_warren = { dpd = { a = 25, gamma = 4.5, kBT = 1, rc = 1, k = 1 }, dt = 0.01, force = 0.04,
+  groot_warren = { dpd = recipes.groot_warren.dpd, dt = 0.01, force = 0.04,
                    rp_force = 0.05, rp_box = { 10, 10, 12 } },
-  blood_solvent = { dpd = { a = 4, gamma = 30, kBT = 0.0945, rc = 1.5, k = 0.25 }, dt = 0.005,
+  blood_solvent = { dpd = recipes.blood_solvent.dpd, dt = 0.005,
                     force = 1.0, rp_force = 0.3, rp_box = { 10, 10, 20 } },
 }
 local fluid = fluids[fluidName]

@@ -13,6 +13,7 @@
 --   profile_<fluid>.png           the profile with the fit
 local hd = require "hemodpd"
 local flow = require "hemodpd.flow"
+local recipes = require "hemodpd.fluids"
 
 local out = arg and arg[1] or "out/viscosity"
 local quick = arg and arg[2] == "quick"
@@ -22,10 +23,10 @@ local quick = arg and arg[2] == "quick"
 -- under one for the far more viscous blood solvent.
 local fluids = {
   { name = "groot_warren", label = "Groot-Warren fluid",
-    dpd = { a = 25, gamma = 4.5, kBT = 1, rc = 1, k = 1 }, density = 3, dt = 0.01,
+    dpd = recipes.groot_warren.dpd, density = 3, dt = 0.01,
     box = { 10, 10, 20 }, force = 0.05, equilibrate = 20000, blocks = 10, block_steps = 2000 },
   { name = "blood_solvent", label = "blood model solvent",
-    dpd = { a = 4, gamma = 30, kBT = 0.0945, rc = 1.5, k = 0.25 }, density = 3, dt = 0.005,
+    dpd = recipes.blood_solvent.dpd, density = 3, dt = 0.005,
     box = { 10, 10, 20 }, force = 0.3, equilibrate = 2000, blocks = 10, block_steps = 2000 },
 }
 if quick then

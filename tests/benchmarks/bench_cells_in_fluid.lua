@@ -10,12 +10,13 @@
 -- particles as the tube's fluid and vertices together. Prints particle-steps per second (wall
 -- particles not counted) and the ratio.
 local hd = require "hemodpd"
+local fluids = require "hemodpd.fluids"
 local threads = tonumber(arg and arg[1]) or 2
 local steps = tonumber(arg and arg[2]) or 300
 local repeats = tonumber(arg and arg[3]) or 3
 
 local kBT, rho = 0.0945, 3
-local solvent = { a = 4, gamma = 30, kBT = kBT, rc = 1.5, k = 0.25 }
+local solvent = fluids.blood_solvent.dpd
 local units = hd.Units{ length_um = 1, model_length = 1, temperature = 310, model_kBT = kBT, time = 1e-2 }
 local cell = hd.mesh.biconcave{ vertices = 500, diameter = 7.82 }
 local params = hd.rbc_parameters{ units = units, mesh = cell }
@@ -27,21 +28,13 @@ local function cellsInTube()
   local plasma = sim:add_species{ name = "plasma" }
   local cytosol = sim:add_species{ name = "cytosol" }
   local membrane = sim:add_species{ name = "membrane" }
-  for _, a in ipairs{ plasma, cytosol } do
-    for _, b in ipairs{ plasma, cytosol } do sim:add_interaction("dpd", a, b, solvent) end
-  end
+  fluids.interact(sim, { plasma, cytosol }, solvent)
   sim:add_wall{ shape = hd.walls.cylinder{ axis = "x", center = { 0, c, c }, radius = 5 }, fluid = plasma, density = rho }
   local cells = sim:add_cells{ name = "rbc", mesh = cell, species = membrane, parameters = params,
                                centers = { { 5, c, c }, { 16, c, c }, { 27, c, c } },
                                rotations = { { 0, 1, 0, math.pi / 2 }, { 0, 1, 0, math.pi / 2 }, { 0, 1, 0, math.pi / 2 } } }
-  sim:fill{ species = plasma, density = rho, kBT = kBT }
-  cells:split_inside{ from = plasma, to = cytosol }
-  local g = hd.no_slip_gamma{ viscosity = 64.9, density = rho, cells = cells, rc = 1.5, k = 0.25 }
-  for _, f in ipairs{ plasma, cytosol } do
-    sim:add_interaction("dpd", f, membrane, { a = 0, gamma = g, kBT = kBT, rc = 1.5, k = 0.25 })
-    sim:set_body_force(f, { 0.05, 0, 0 })
-  end
-  cells:bounce_back{ species = { plasma, cytosol } }
+  fluids.cells_in_fluid{ sim = sim, cells = cells, outer = plasma, inner = cytosol, membrane = membrane }
+  for _, f in ipairs{ plasma, cytosol } do sim:set_body_force(f, { 0.05, 0, 0 }) end
   return sim, sim:count(plasma) + sim:count(cytosol) + sim:count(membrane)
 end
 

@@ -77,6 +77,33 @@ local ok, err = pcall(sim.add_interaction, sim, "contact", oil, oil, { epsilon =
 assert(not ok and tostring(err):find("unknown key 'sigam'"), tostring(err))
 sim:run(2)
 
+-- callbacks with an order and a name; timings per part of the step
+local order = {}
+local second = sim:every(1, function() order[#order + 1] = "second" end, { stage = "end_of_step", order = 600, name = "second" })
+local first = sim:every(1, function() order[#order + 1] = "first" end, { order = 100, name = "first" })
+sim:reset_timings()
+sim:run(3)
+assert(table.concat(order, ",") == "first,second,first,second,first,second", table.concat(order, ","))
+assert(second:remove() and first:remove() and not first:remove())
+local seen = {}
+for _, t in ipairs(sim:timings()) do seen[t.name .. "@" .. t.stage] = t end
+assert(seen["dpd@forces"] and seen["dpd@forces"].calls == 3 and seen["dpd@forces"].seconds > 0, "dpd timing")
+assert(seen["integrator@integrate"].calls == 6, "integrator timing")
+assert(seen["first@end_of_step"].calls == 3, "callback timing")
+local t = sim:timings()
+for k = 2, #t do assert(t[k - 1].seconds >= t[k].seconds, "timings sorted") end
+ok, err = pcall(sim.every, sim, 1, function() end, { stage = "after_forces", ordr = 1 })
+assert(not ok and tostring(err):find("unknown key 'ordr'"), tostring(err))
+ok, err = pcall(sim.every, sim, 1, function() end, { stage = "later" })
+assert(not ok and tostring(err):find("unknown stage 'later'"), tostring(err))
+-- a writer attached with every = n detaches
+local writer = hd.VtuWriter{ sim = sim, folder = "out_test_api/vtu", species = { oil }, every = 1 }
+sim:run(2)
+assert(writer:frames() == 2)
+assert(writer:remove() and not writer:remove())
+sim:run(2)
+assert(writer:frames() == 2, "detached writer wrote")
+
 -- CSV output through a temporary file
 hd.write_csv("out_test_api/table.csv", {"r", "g"}, {{0.5, 1.25}, {1.0, 0.75}})
 local f = assert(io.open("out_test_api/table.csv"))

@@ -1,6 +1,7 @@
 -- Cells in fluid from Lua: the inner fluid split off, bounce-back on the membranes, and the
 -- inside test; and their errors.
 local hd = require "hemodpd"
+local fluids = require "hemodpd.fluids"
 
 local units = hd.Units{ length_um = 1, model_length = 1, temperature = 310, model_kBT = 0.0945, time = 1e-2 }
 local cell = hd.mesh.biconcave{ vertices = 300, relax = 100 }
@@ -21,9 +22,8 @@ assert(cells:inside(1, { 7, 7, 7.3 }) and not cells:inside(1, { 7, 7, 7.5 }), "t
 assert(cells:inside(1, { 9.5, 7, 8.15 }) and not cells:inside(1, { 9.5, 7, 8.35 }), "the rim")
 assert(cells:inside(1, { 9.5 - 14, 7, 8.15 + 14 }), "any periodic image")
 
-local fluid = { a = 4, gamma = 30, kBT = 0.0945, rc = 1.5, k = 0.25 }
+fluids.interact(sim, { plasma, cytosol }, fluids.blood_solvent)
 for _, a in ipairs{ plasma, cytosol } do
-  for _, b in ipairs{ plasma, cytosol } do sim:add_interaction("dpd", a, b, fluid) end
   sim:add_interaction("dpd", a, membrane, { a = 0, gamma = 20, kBT = 0.0945, rc = 1.5, k = 0.25 })
 end
 local bounce = cells:bounce_back{ species = { plasma, cytosol } }
@@ -50,4 +50,11 @@ expect("membrane's own species", function() cells:split_inside{ from = membrane,
 expect("give the fluid species", function() cells:bounce_back{} end)
 expect("unknown key 'speces'", function() cells:bounce_back{ species = { plasma }, speces = 1 } end)
 expect("no cell 2", function() cells:inside(2, { 1, 1, 1 }) end)
+-- the recipes of share/lua/hemodpd/fluids.lua
+assert(fluids.blood_solvent.viscosity == 64.9 and fluids.blood_solvent.dpd.k == 0.25)
+assert(fluids.dpd(fluids.blood_solvent, { kBT = 0.1 }).kBT == 0.1 and fluids.blood_solvent.dpd.kBT == 0.0945)
+expect("cells_in_fluid: unknown key 'inenr'", function()
+  fluids.cells_in_fluid{ sim = sim, cells = cells, outer = plasma, inenr = cytosol, membrane = membrane } end)
+expect("cells_in_fluid: missing required key 'inner'", function()
+  fluids.cells_in_fluid{ sim = sim, cells = cells, outer = plasma, membrane = membrane } end)
 print("cells in fluid ok")

@@ -54,6 +54,10 @@ local cases = {
   { "missing required key 'rmax'", function() sim:rdf{} end },
   { "the force must be a table of 3 numbers", function() sim:set_body_force(water, {1, 2}) end },
   { "write_csv: row 1 has 1 cells, the header has 2", function() hd.write_csv("out_misuse/x.csv", {"a", "b"}, {{1}}) end },
+  { "hemodpd.VtuWriter: missing required key 'sim'", function() hd.VtuWriter{ folder = "out_misuse/vtu" } end },
+  { "hemodpd.Trajectory: 'sim' must be a Simulation, got a number", function() hd.Trajectory{ sim = 5 } end },
+  { "hemodpd.Scene: 'sim' must be a Simulation, got a Species", function() hd.Scene{ sim = water } end },
+  { "hemodpd.VtuWriter: expected a table of keyword arguments", function() hd.VtuWriter(5) end },
 }
 for _, case in ipairs(cases) do expect(case[1], case[2]) end
 

@@ -10,10 +10,11 @@
 -- by itself (to 0.87 of half the shear rate in this set-up).
 local hd = require "hemodpd"
 local flow = require "hemodpd.flow"
+local fluids = require "hemodpd.fluids"
 local seed = tonumber(arg and arg[1]) or 8
 
-local kBT, eta, rho = 0.0945, 64.9, 3
-local solvent = { a = 4, gamma = 30, kBT = kBT, rc = 1.5, k = 0.25 }
+local kBT, eta, rho = 0.0945, fluids.blood_solvent.viscosity, 3
+local solvent = fluids.blood_solvent.dpd
 local units = hd.Units{ length_um = 1, model_length = 1, temperature = 310, model_kBT = kBT, time = 1e-2 }
 local sphere = hd.mesh.icosphere{ subdivisions = 3, radius = 3 }
 local params = hd.rbc_parameters{ units = units, mesh = sphere }
@@ -25,22 +26,15 @@ local function rotation(gamma, steps)
   local plasma = sim:add_species{ name = "plasma" }
   local cytosol = sim:add_species{ name = "cytosol" }
   local membrane = sim:add_species{ name = "membrane" }
-  for _, a in ipairs{ plasma, cytosol } do
-    for _, b in ipairs{ plasma, cytosol } do sim:add_interaction("dpd", a, b, solvent) end
-  end
+  fluids.interact(sim, { plasma, cytosol }, solvent)
   sim:add_wall{ shape = hd.walls.plane{ point = { 0, 0, lo }, normal = { 0, 0, 1 } }, fluid = plasma,
                 density = rho, velocity = { -U, 0, 0 } }
   sim:add_wall{ shape = hd.walls.plane{ point = { 0, 0, hi }, normal = { 0, 0, -1 } }, fluid = plasma,
                 density = rho, velocity = { U, 0, 0 } }
   local cells = sim:add_cells{ name = "cell", mesh = sphere, species = membrane, parameters = params,
                                centers = { { L / 2, L / 2, (lo + hi) / 2 } }, forces = "springs,bending,area_volume" }
-  sim:fill{ species = plasma, density = rho, kBT = kBT }
-  cells:split_inside{ from = plasma, to = cytosol }
-  if gamma == "no_slip" then gamma = hd.no_slip_gamma{ viscosity = eta, density = rho, cells = cells, rc = 1.5, k = 0.25 } end
-  for _, a in ipairs{ plasma, cytosol } do
-    sim:add_interaction("dpd", a, membrane, { a = 0, gamma = gamma, kBT = kBT, rc = 1.5, k = 0.25 })
-  end
-  cells:bounce_back{ species = { plasma, cytosol } }
+  gamma = fluids.cells_in_fluid{ sim = sim, cells = cells, outer = plasma, inner = cytosol, membrane = membrane,
+                                 gamma = gamma }.gamma
   local x, v = sim:positions(plasma), sim:velocities(plasma)
   for k = 1, #x do v[k][1] = v[k][1] - U + 2 * U * (x[k][3] - lo) / (hi - lo) end
   sim:set_velocities(plasma, v)

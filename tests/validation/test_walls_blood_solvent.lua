@@ -8,8 +8,9 @@
 -- units beyond the surfaces with image velocities, 0.29-0.34 without.
 local hd = require "hemodpd"
 local flow = require "hemodpd.flow"
+local fluids = require "hemodpd.fluids"
 local seed = tonumber(arg and arg[1]) or 5
-local solvent = { a = 4, gamma = 30, kBT = 0.0945, rc = 1.5, k = 0.25 }
+local solvent = fluids.blood_solvent.dpd
 local rc, rho, dt = solvent.rc, 3, 0.005
 
 local function check(ok, ...)
@@ -52,7 +53,7 @@ if z1 > z2 then z1, z2 = z2, z1 end
 local slipLow, slipHigh = lo - z1, z2 - hi
 print(string.format("plane Poiseuille: eta = %.2f (reverse Poiseuille: 64.9 +- 0.3); the bulk parabola meets zero %.3f and %.3f beyond the walls",
                     eta, slipLow, slipHigh))
-check(math.abs(eta / 64.9 - 1) < 0.05, "eta from plane Poiseuille %.2f within 5%% of the reverse-Poiseuille 64.9", eta)
+check(math.abs(eta / fluids.blood_solvent.viscosity - 1) < 0.05, "eta from plane Poiseuille %.2f within 5%% of the reverse-Poiseuille %.1f", eta, fluids.blood_solvent.viscosity)
 check(math.abs(0.5 * (slipLow + slipHigh)) < 0.1 * rc and math.abs(slipLow) < 0.15 * rc and math.abs(slipHigh) < 0.15 * rc,
       "no slip: the bulk parabola meets zero within 0.1 rc of the walls on average (%.3f and %.3f; rc = %g)", slipLow, slipHigh, rc)
 local fx = wall:force()

@@ -1,0 +1,128 @@
+#include <algorithm>
+#include <cmath>
+
+#include "core/base/error.hpp"
+#include "core/system/simulation.hpp"
+
+namespace hemo::system {
+
+// ---------------------------------------------------------------- state
+
+size_t Simulation::count(int s) const {
+  checkSpecies(s, "count");
+  if (s < 0) return particles_.size();
+  return static_cast<size_t>(std::count(particles_.species.begin(), particles_.species.end(), s));
+}
+
+std::vector<uint32_t> Simulation::indicesById(int s) const {
+  checkSpecies(s, "positions");
+  std::vector<uint32_t> out;
+  out.reserve(s < 0 ? particles_.size() : count(s));
+  for (uint32_t k : particles_.indexOfId)
+    if (k != UINT32_MAX && (s < 0 || particles_.species[k] == s)) out.push_back(k);
+  return out;
+}
+
+std::vector<double> Simulation::positions(int s, bool unwrapped) const {
+  std::vector<uint32_t> idx = indicesById(s);
+  std::vector<double> out(3 * idx.size());
+  for (size_t i = 0; i < idx.size(); ++i)
+    for (int a = 0; a < 3; ++a) {
+      double x = particles_.pos[3 * size_t(idx[i]) + a];
+      int image = particles_.image[3 * size_t(idx[i]) + a];
+      if (unwrapped) {
+        x += image * box_.length(a);
+      } else {
+        box_.wrap(a, x, image);
+      }
+      out[3 * i + a] = x;
+    }
+  return out;
+}
+
+std::vector<double> Simulation::velocities(int s) const {
+  std::vector<uint32_t> idx = indicesById(s);
+  std::vector<double> out(3 * idx.size());
+  for (size_t i = 0; i < idx.size(); ++i)
+    for (int a = 0; a < 3; ++a) out[3 * i + a] = particles_.vel[3 * size_t(idx[i]) + a];
+  return out;
+}
+
+std::vector<uint32_t> Simulation::ids(int s) const {
+  std::vector<uint32_t> idx = indicesById(s), out(idx.size());
+  for (size_t i = 0; i < idx.size(); ++i) out[i] = particles_.id[idx[i]];
+  return out;
+}
+
+void Simulation::setPositions(int s, const std::vector<double>& xyz) {
+  std::vector<uint32_t> idx = indicesById(s);
+  if (xyz.size() != 3 * idx.size())
+    fail("set_positions: expected ", idx.size(), " positions, got ", xyz.size() / 3);
+  for (size_t i = 0; i < idx.size(); ++i)
+    for (int a = 0; a < 3; ++a) {
+      double x = xyz[3 * i + a];
+      if (!std::isfinite(x)) fail("set_positions: position ", i + 1, " is not finite");
+      if (!box_.periodic(a) && (x < 0 || x > box_.length(a)))
+        fail("set_positions: position ", i + 1, " lies outside the box along the bounded axis ",
+             "xyz"[a]);
+      particles_.pos[3 * size_t(idx[i]) + a] = x;
+      particles_.image[3 * size_t(idx[i]) + a] = 0;
+      box_.wrap(a, particles_.pos[3 * size_t(idx[i]) + a],
+                particles_.image[3 * size_t(idx[i]) + a]);
+    }
+  invalidate();
+}
+
+void Simulation::setVelocities(int s, const std::vector<double>& xyz) {
+  std::vector<uint32_t> idx = indicesById(s);
+  if (xyz.size() != 3 * idx.size())
+    fail("set_velocities: expected ", idx.size(), " velocities, got ", xyz.size() / 3);
+  for (size_t i = 0; i < idx.size(); ++i)
+    for (int a = 0; a < 3; ++a) {
+      if (!std::isfinite(xyz[3 * i + a]))
+        fail("set_velocities: velocity ", i + 1, " is not finite");
+      particles_.vel[3 * size_t(idx[i]) + a] = xyz[3 * i + a];
+    }
+  invalidate();
+}
+
+// ---------------------------------------------------------------- observables
+
+double Simulation::kineticEnergy(int s) const {
+  checkSpecies(s, "kinetic_energy");
+  double e = 0;
+  for (size_t i = 0; i < particles_.size(); ++i) {
+    if (s >= 0 ? particles_.species[i] != s : species_[particles_.species[i]].frozen) continue;
+    const double* v = &particles_.vel[3 * i];
+    e += 0.5 * species_[particles_.species[i]].mass * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  }
+  return e;
+}
+
+double Simulation::temperature(int s) const {
+  size_t n = count(s);
+  if (s < 0)
+    for (size_t k = 0; k < species_.size(); ++k)
+      if (species_[k].frozen) n -= count(static_cast<int>(k));
+  if (n == 0) return 0;
+  bool allPeriodic = box_.periodic(0) && box_.periodic(1) && box_.periodic(2) && !anyFrozen();
+  double dof = (s < 0 && allPeriodic && n > 1) ? 3.0 * n - 3 : 3.0 * n;
+  return 2 * kineticEnergy(s) / dof;
+}
+
+double Simulation::pressure() const {
+  return (2 * kineticEnergy() + virial_) / (3 * box_.volume());
+}
+
+std::array<double, 3> Simulation::momentum(int s) const {
+  checkSpecies(s, "momentum");
+  std::array<double, 3> p{0, 0, 0};
+  for (size_t i = 0; i < particles_.size(); ++i) {
+    if (s >= 0 ? particles_.species[i] != s : species_[particles_.species[i]].frozen) continue;
+    double m = species_[particles_.species[i]].mass;
+    for (int a = 0; a < 3; ++a) p[a] += m * particles_.vel[3 * i + a];
+  }
+  return p;
+}
+
+}  // namespace hemo::system

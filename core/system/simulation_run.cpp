@@ -1,0 +1,128 @@
+// The run loop: one step is the integrator's half kick and drift, the boundaries' bounce-back,
+// the before_forces components, the forces, the after_forces components, the final half kick
+// (with the blow-up watch) and the end_of_step components.
+#include <cmath>
+
+#include "core/base/error.hpp"
+#include "core/system/integrator.hpp"
+#include "core/system/simulation.hpp"
+
+namespace hemo::system {
+
+void Simulation::run(long steps, const RunControl& control) {
+  if (steps < 0) fail("run: the number of steps must not be negative, got ", steps);
+  if (midStep_)
+    fail("run: cannot start a run from inside a step (a before_forces or after_forces callback)");
+  const VelocityVerlet integrator(dt_, lambda_);
+  const bool modified = integrator.modified();
+  const double limit2 = maxDisplacement_ * maxDisplacement_ / (dt_ * dt_);
+  std::vector<double> inverseMass;
+  std::vector<uint32_t> moved;
+  std::vector<double> before;  // positions at the start of the drift, for the boundaries
+  struct MidStep {             // cleared however the step ends
+    bool& flag;
+    ~MidStep() { flag = false; }
+  } midStepGuard{midStep_};
+
+  for (long done = 0; done < steps; ++done) {
+    if (control.interrupt && control.interrupt->load())
+      throw Interrupted(message("run interrupted at step ", step_, " (", done, " of ", steps,
+                                " steps done); the simulation is intact"));
+    // end_of_step callbacks may add species or particles: take the sizes afresh
+    const size_t n = particles_.size();
+    if (inverseMass.size() != species_.size()) {
+      inverseMass.resize(species_.size());
+      for (size_t s = 0; s < species_.size(); ++s)
+        inverseMass[s] = species_[s].frozen ? 0 : 1 / species_[s].mass;
+    }
+    if (modified && particles_.velHalf.size() != 3 * n) particles_.velHalf.resize(3 * n);
+    prepare();
+    auto arrays = [&] {
+      return IntegratorArrays{particles_.pos.data(),
+                              particles_.vel.data(),
+                              modified ? particles_.velHalf.data() : particles_.vel.data(),
+                              particles_.force.data(),
+                              particles_.species.data(),
+                              inverseMass.data(),
+                              bodyForce_.data()};
+    };
+    const bool check = neighbors_.built() && neighbors_.reference().size() == 3 * n;
+    const double threshold2 = neighbors_.rebuildThreshold2();
+
+    if (!boundaries_.empty()) before.assign(particles_.pos.begin(), particles_.pos.end());
+    StopWatch watch;
+    IntegratorArrays a = arrays();
+    bool rebuild = integrator.kickAndDrift(a, 0, n, check ? neighbors_.reference().data() : nullptr,
+                                           threshold2, threads_);
+    addTime("integrator", "integrate", watch.lap());
+    if (!boundaries_.empty()) {
+      // bounce-back: the boundaries move particles that ended inside them
+      moved.clear();
+      Boundary::Drift drift{dt_, before.data(), a.vHalf, modified ? a.v : nullptr, moved};
+      for (const auto& b : boundaries_) {
+        b->afterDrift(*this, drift);
+        addTime(b->name(), "after_drift", watch.lap());
+      }
+      if (check) {
+        const float* ref = neighbors_.reference().data();
+        for (uint32_t i : moved) {
+          double d2 = 0;
+          for (int k = 0; k < 3; ++k) {
+            const double d = a.x[3 * size_t(i) + k] - ref[3 * size_t(i) + k];
+            d2 += d * d;
+          }
+          if (d2 > threshold2) rebuild = true;
+        }
+      }
+    }
+    if (rebuild || !check) neighbors_.invalidate();
+    midStep_ = true;  // until the final kick, particles and species must not change
+
+    runStage(Stage::BeforeForces);  // a component that changes the state invalidates the forces
+    const bool reset = forcesValid_;
+    if (!neighbors_.built()) rebuildNeighbors();
+    computeForces(static_cast<uint64_t>(step_ + 1), reset);
+    runStage(Stage::AfterForces);
+
+    // final half kick, and a watch for blow-ups
+    watch.lap();
+    const size_t bad = integrator.finalKick(arrays(), 0, n, limit2, threads_);
+    addTime("integrator", "integrate", watch.lap());
+    midStep_ = false;
+    ++step_;
+    time_ += dt_;
+    if (bad < n) reportBlowUp(n);
+    runStage(Stage::EndOfStep);
+    if (control.progress && control.progressEvery > 0 &&
+        ((done + 1) % control.progressEvery == 0 || done + 1 == steps))
+      control.progress(done + 1, steps);
+  }
+}
+
+void Simulation::reportBlowUp(size_t n) const {
+  // name the worst particle: a non-finite one first, else the fastest
+  const double* x = particles_.pos.data();
+  const double* v = particles_.vel.data();
+  double worst = -1;
+  size_t bad = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const double* vi = &v[3 * i];
+    double v2 = vi[0] * vi[0] + vi[1] * vi[1] + vi[2] * vi[2];
+    bool finite = std::isfinite(v2 + x[3 * i] + x[3 * i + 1] + x[3 * i + 2]);
+    double score = finite ? v2 : HUGE_VAL;
+    if (score > worst) {
+      worst = score;
+      bad = i;
+    }
+  }
+  const double* vb = &v[3 * bad];
+  double speed = std::sqrt(vb[0] * vb[0] + vb[1] * vb[1] + vb[2] * vb[2]);
+  const char* what =
+      std::isfinite(speed) ? "a runaway velocity" : "a non-finite velocity or position";
+  fail("run stopped at step ", step_, ": particle ", particles_.id[bad], " (species '",
+       species_[particles_.species[bad]].name, "') has ", what, ", |v| = ", speed,
+       ", so |v| dt = ", speed * dt_, " exceeds max_displacement = ", maxDisplacement_,
+       "; reduce dt or check the forces");
+}
+
+}  // namespace hemo::system

@@ -22,6 +22,8 @@ template <>
 const char* typeName<system::Simulation>();
 // Argument `index` as a species of sim (a Species handle or a name).
 int speciesArgument(lua_State* L, int index, const system::Simulation& sim);
+// The same, or -1 (every species) when the argument is absent or nil.
+int speciesArgumentOrAll(lua_State* L, int index, const system::Simulation& sim);
 // The list of species under `key` of the keyword table at `table` (empty when absent).
 std::vector<int> speciesListField(lua_State* L, int table, const char* key,
                                   const system::Simulation& sim);

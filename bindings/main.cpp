@@ -72,25 +72,31 @@ void reportError(lua_State* L) {
 
 }  // namespace hemo::app
 
-int main(int argc, char** argv) {
-  using namespace hemo::app;
-  std::vector<std::string> chunks;
+namespace hemo::app {
+namespace {
+
+struct Options {
+  std::vector<std::string> chunks;  // -e
   bool interactive = false, version = false;
-  int script = 0;
+  int script = 0;  // argv index of the script, 0 if none
+};
+
+// Reads the options; returns an exit code when the program should end at once (-h, a bad one).
+int parseOptions(int argc, char** argv, Options& o) {
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--") == 0) {
-      if (i + 1 < argc) script = i + 1;
+      if (i + 1 < argc) o.script = i + 1;
       break;
     } else if (std::strcmp(argv[i], "-e") == 0) {
       if (i + 1 >= argc) {
         std::fprintf(stderr, "hemodpd: '-e' needs an argument\n");
         return 1;
       }
-      chunks.push_back(argv[++i]);
+      o.chunks.push_back(argv[++i]);
     } else if (std::strcmp(argv[i], "-i") == 0) {
-      interactive = true;
+      o.interactive = true;
     } else if (std::strcmp(argv[i], "-v") == 0 || std::strcmp(argv[i], "--version") == 0) {
-      version = true;
+      o.version = true;
     } else if (std::strcmp(argv[i], "-h") == 0 || std::strcmp(argv[i], "--help") == 0) {
       usage(argv[0]);
       return 0;
@@ -99,16 +105,16 @@ int main(int argc, char** argv) {
       usage(argv[0]);
       return 1;
     } else {
-      script = i;
+      o.script = i;
       break;
     }
   }
+  return -1;
+}
 
-  lua_State* L = luaL_newstate();
-  if (!L) {
-    std::fprintf(stderr, "hemodpd: cannot create a Lua state (out of memory)\n");
-    return 1;
-  }
+// The standard libraries, hemodpd as a preloaded module, share/lua on the search path, and arg
+// as in the standalone lua (arg[0] the script, arg[1..] its arguments).
+void setUpState(lua_State* L, int argc, char** argv, int script) {
   luaL_openlibs(L);
   luaL_getsubtable(L, LUA_REGISTRYINDEX, LUA_PRELOAD_TABLE);
   lua_pushcfunction(L, luaopen_hemodpd);
@@ -120,8 +126,6 @@ int main(int argc, char** argv) {
   lua_pushfstring(L, "%s/lua/?.lua;%s", HEMODPD_SHARE_DIR, lua_tostring(L, -1));
   lua_setfield(L, -3, "path");
   lua_pop(L, 2);
-
-  // arg as in the standalone lua: arg[0] the script, arg[1..] its arguments
   lua_createtable(L, argc, 1);
   int first = script ? script : argc;
   for (int i = 0; i < argc; ++i) {
@@ -129,12 +133,36 @@ int main(int argc, char** argv) {
     lua_rawseti(L, -2, i - first);
   }
   lua_setglobal(L, "arg");
+}
 
-  int status = LUA_OK;
-  if (version) {
-    luaL_dostring(L, "print(require('hemodpd').versions())");
+// Runs the script at argv[script] ("-": standard input) with its arguments.
+int runScript(lua_State* L, int argc, char** argv, int script) {
+  const char* path = std::strcmp(argv[script], "-") == 0 ? nullptr : argv[script];
+  int status = luaL_loadfile(L, path);
+  if (status == LUA_OK) {
+    int nargs = argc - script - 1;
+    for (int i = script + 1; i < argc; ++i) lua_pushstring(L, argv[i]);
+    status = protectedRun(L, nargs, 0);
   }
-  for (const auto& chunk : chunks) {
+  return status;
+}
+
+}  // namespace
+}  // namespace hemo::app
+
+int main(int argc, char** argv) {
+  using namespace hemo::app;
+  Options o;
+  if (int code = parseOptions(argc, argv, o); code >= 0) return code;
+  lua_State* L = luaL_newstate();
+  if (!L) {
+    std::fprintf(stderr, "hemodpd: cannot create a Lua state (out of memory)\n");
+    return 1;
+  }
+  setUpState(L, argc, argv, o.script);
+  int status = LUA_OK;
+  if (o.version) luaL_dostring(L, "print(require('hemodpd').versions())");
+  for (const auto& chunk : o.chunks) {
     status = luaL_loadbuffer(L, chunk.data(), chunk.size(), "=(command line)");
     if (status == LUA_OK) status = protectedRun(L, 0, 0);
     if (status != LUA_OK) {
@@ -143,23 +171,17 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
-  if (script) {
-    const char* path = std::strcmp(argv[script], "-") == 0 ? nullptr : argv[script];
-    status = luaL_loadfile(L, path);
-    if (status == LUA_OK) {
-      int nargs = argc - script - 1;
-      for (int i = script + 1; i < argc; ++i) lua_pushstring(L, argv[i]);
-      status = protectedRun(L, nargs, 0);
-    }
+  if (o.script) {
+    status = runScript(L, argc, argv, o.script);
     if (status != LUA_OK) {
       reportError(L);
-      if (!interactive) {
+      if (!o.interactive) {
         lua_close(L);
         return 1;
       }
     }
   }
-  if (interactive || (!script && chunks.empty() && !version)) runRepl(L);
+  if (o.interactive || (!o.script && o.chunks.empty() && !o.version)) runRepl(L);
   lua_close(L);
   return status == LUA_OK ? 0 : 1;
 }

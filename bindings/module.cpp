@@ -10,6 +10,10 @@ void openMesh(lua_State* L);
 void openCells(lua_State* L);
 void openRender(lua_State* L);
 void openWalls(lua_State* L);
+void openRun(lua_State* L);
+void openFlow(lua_State* L);
+void openCellModels(lua_State* L);
+void openAnalysis(lua_State* L);
 }  // namespace hemo::lua
 
 extern "C" int luaopen_hemodpd(lua_State* L) {
@@ -20,6 +24,10 @@ extern "C" int luaopen_hemodpd(lua_State* L) {
   hemo::lua::openCells(L);
   hemo::lua::openRender(L);
   hemo::lua::openWalls(L);
+  hemo::lua::openRun(L);
+  hemo::lua::openFlow(L);
+  hemo::lua::openCellModels(L);
+  hemo::lua::openAnalysis(L);
   lua_pushstring(L, HEMODPD_VERSION);
   lua_setfield(L, -2, "version");
   return 1;

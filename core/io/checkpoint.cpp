@@ -45,6 +45,68 @@ std::vector<std::shared_ptr<system::Component>> statefulComponents(const system:
   return out;
 }
 
+std::vector<std::shared_ptr<system::Component>> boundaryList(const system::Simulation& sim) {
+  return {sim.boundaries().begin(), sim.boundaries().end()};
+}
+
+// The own state of each component of `list` in group `name`: count, then for each k its
+// signature_k (and name_k when `named`), integers_k and reals_k.
+void writeStates(const Where& w, hid_t file, const char* name,
+                 const std::vector<std::shared_ptr<system::Component>>& list, bool named) {
+  Handle group(H5Gcreate2(file, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+  writeScalar<int64_t>(w, group.id, "count", static_cast<int64_t>(list.size()));
+  for (size_t k = 0; k < list.size(); ++k) {
+    const auto saved = list[k]->checkpointState();
+    const std::string key = std::to_string(k);
+    if (named) writeText(w, group.id, ("name_" + key).c_str(), list[k]->name());
+    writeText(w, group.id, ("signature_" + key).c_str(), list[k]->checkpointSignature());
+    writeArray(w, group.id, ("integers_" + key).c_str(), saved.integers, 1);
+    writeArray(w, group.id, ("reals_" + key).c_str(), saved.reals, 1);
+  }
+}
+
+// Reads the states that writeStates wrote and has each component check its own; nothing changes
+// here. An absent group: the boundaries (named = false) keep their own state (older files), a
+// component that keeps state is an error.
+std::vector<system::ComponentState> readStates(const Where& w, hid_t file, const char* name,
+                                               const std::vector<std::shared_ptr<system::Component>>& list,
+                                               bool named) {
+  const std::string& path = w.path;
+  const char* what = named ? "components that keep state" : "boundaries (walls, membrane bounce-back)";
+  if (H5Lexists(file, name, H5P_DEFAULT) <= 0) {
+    if (named && !list.empty())
+      fail(path, ": the checkpoint has no component state, the simulation has ", list.size(),
+           " components that keep state (first: '", list[0]->name(), "')");
+    return {};
+  }
+  Handle group(H5Gopen2(file, name, H5P_DEFAULT), H5Gclose);
+  if (group.id < 0) fail(path, ": not a valid checkpoint (unreadable ", name, ")");
+  const int64_t count = readScalar<int64_t>(w, group.id, "count");
+  if (count != static_cast<int64_t>(list.size()))
+    fail(path, ": the checkpoint has ", count, " ", what, ", the simulation ", list.size(),
+         " (rebuild the same set-up before restoring)");
+  std::vector<system::ComponentState> states(list.size());
+  for (size_t k = 0; k < list.size(); ++k) {
+    const system::Component& c = *list[k];
+    const std::string key = std::to_string(k);
+    const std::string stored = named ? readText(w, group.id, ("name_" + key).c_str()) : c.name();
+    const std::string signature = readText(w, group.id, ("signature_" + key).c_str());
+    if (stored != c.name() || signature != c.checkpointSignature())
+      fail(path, ": ", named ? "component " : "boundary ", k + 1, " of the checkpoint is a ",
+           signature, named ? " named '" + stored + "'" : "", ", the simulation's a ",
+           c.checkpointSignature(), named ? " named '" + c.name() + "'" : "",
+           named ? " (add the same components in the same order before restoring)"
+                 : " (add the same walls in the same order before restoring)");
+    const std::string ints = "integers_" + key, reals = "reals_" + key;
+    const long long ni = arraySize(group.id, ints.c_str()), nr = arraySize(group.id, reals.c_str());
+    if (ni < 0 || nr < 0) fail(path, ": not a valid checkpoint (no state of ", named ? "component '" + c.name() + "'" : "boundary " + std::to_string(k + 1), ")");
+    states[k].integers = readArray<int64_t>(w, group.id, ints.c_str(), size_t(ni));
+    states[k].reals = readArray<double>(w, group.id, reals.c_str(), size_t(nr));
+    c.checkCheckpointState(states[k]);
+  }
+  return states;
+}
+
 }  // namespace
 
 void writeCheckpoint(const std::string& path, system::Simulation& sim) {
@@ -72,29 +134,10 @@ void writeCheckpoint(const std::string& path, system::Simulation& sim) {
     sim.particles().forEachField([&](const system::FieldInfo& f, const auto& array) {
       if (f.saved) writeArray(w, group.id, f.name, array, f.width);
     });
-    // the boundaries' own state (walls: force sums, image-velocity means), in their order
-    Handle bounds(H5Gcreate2(file.id, "boundaries", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                  H5Gclose);
-    writeScalar<int64_t>(w, bounds.id, "count", static_cast<int64_t>(sim.boundaries().size()));
-    for (size_t k = 0; k < sim.boundaries().size(); ++k) {
-      const auto saved = sim.boundaries()[k]->checkpointState();
-      writeText(w, bounds.id, ("signature_" + std::to_string(k)).c_str(),
-                sim.boundaries()[k]->checkpointSignature());
-      writeArray(w, bounds.id, ("integers_" + std::to_string(k)).c_str(), saved.integers, 1);
-      writeArray(w, bounds.id, ("reals_" + std::to_string(k)).c_str(), saved.reals, 1);
-    }
-    // the other components' state (bond kinetics, rigid bodies), each under its name
-    const auto stateful = statefulComponents(sim);
-    Handle comps(H5Gcreate2(file.id, "components", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
-    writeScalar<int64_t>(w, comps.id, "count", static_cast<int64_t>(stateful.size()));
-    for (size_t k = 0; k < stateful.size(); ++k) {
-      const auto saved = stateful[k]->checkpointState();
-      const std::string key = std::to_string(k);
-      writeText(w, comps.id, ("name_" + key).c_str(), stateful[k]->name());
-      writeText(w, comps.id, ("signature_" + key).c_str(), stateful[k]->checkpointSignature());
-      writeArray(w, comps.id, ("integers_" + key).c_str(), saved.integers, 1);
-      writeArray(w, comps.id, ("reals_" + key).c_str(), saved.reals, 1);
-    }
+    // the boundaries' own state (walls: force sums, image-velocity means), in their order; the
+    // other components' (bond kinetics, rigid bodies), each with its name
+    writeStates(w, file.id, "boundaries", boundaryList(sim), false);
+    writeStates(w, file.id, "components", statefulComponents(sim), true);
     if (H5Fflush(file.id, H5F_SCOPE_GLOBAL) < 0) fail("checkpoint: writing '", path, "' failed");
   });
 }
@@ -135,68 +178,14 @@ void readCheckpoint(const std::string& path, system::Simulation& sim) {
     using T = typename std::decay_t<decltype(array)>::value_type;
     if (f.saved) array = readArray<T>(w, group.id, f.name, f.width * n);
   });
-  // the boundaries' state: read and checked before anything changes (a checkpoint written
-  // before it was kept has none: the boundaries then keep their own)
-  std::vector<system::Boundary::SavedState> saved;
-  if (H5Lexists(file.id, "boundaries", H5P_DEFAULT) > 0) {
-    Handle bounds(H5Gopen2(file.id, "boundaries", H5P_DEFAULT), H5Gclose);
-    if (bounds.id < 0) fail(path, ": not a valid checkpoint (unreadable boundaries)");
-    const int64_t count = readScalar<int64_t>(w, bounds.id, "count");
-    if (count != static_cast<int64_t>(sim.boundaries().size()))
-      fail(path, ": the checkpoint has ", count, " boundaries (walls, membrane bounce-back), ",
-           "the simulation ", sim.boundaries().size(),
-           " (rebuild the same set-up before restoring)");
-    saved.resize(sim.boundaries().size());
-    for (size_t k = 0; k < saved.size(); ++k) {
-      const system::Boundary& b = *sim.boundaries()[k];
-      const std::string key = std::to_string(k);
-      const std::string signature = readText(w, bounds.id, ("signature_" + key).c_str());
-      if (signature != b.checkpointSignature())
-        fail(path, ": boundary ", k + 1, " of the checkpoint is a ", signature,
-             ", the simulation's a ", b.checkpointSignature(),
-             " (add the same walls in the same order before restoring)");
-      const std::string ints = "integers_" + key, reals = "reals_" + key;
-      const long long ni = arraySize(bounds.id, ints.c_str()),
-                      nr = arraySize(bounds.id, reals.c_str());
-      if (ni < 0 || nr < 0)
-        fail(path, ": not a valid checkpoint (no state of boundary ", k + 1, ")");
-      saved[k].integers = readArray<int64_t>(w, bounds.id, ints.c_str(), size_t(ni));
-      saved[k].reals = readArray<double>(w, bounds.id, reals.c_str(), size_t(nr));
-      b.checkCheckpointState(saved[k]);
-    }
-  }
-  // the other components' state, checked the same way (files without the group have none)
-  const auto stateful = statefulComponents(sim);
-  std::vector<system::ComponentState> others(stateful.size());
-  if (H5Lexists(file.id, "components", H5P_DEFAULT) > 0) {
-    Handle comps(H5Gopen2(file.id, "components", H5P_DEFAULT), H5Gclose);
-    if (comps.id < 0) fail(path, ": not a valid checkpoint (unreadable components)");
-    const int64_t count = readScalar<int64_t>(w, comps.id, "count");
-    if (count != static_cast<int64_t>(stateful.size()))
-      fail(path, ": the checkpoint has the state of ", count, " components, the simulation has ",
-           stateful.size(), " that keep state (rebuild the same set-up before restoring)");
-    for (size_t k = 0; k < stateful.size(); ++k) {
-      const std::string key = std::to_string(k);
-      const std::string name = readText(w, comps.id, ("name_" + key).c_str());
-      const std::string signature = readText(w, comps.id, ("signature_" + key).c_str());
-      if (name != stateful[k]->name() || signature != stateful[k]->checkpointSignature())
-        fail(path, ": component ", k + 1, " of the checkpoint is '", name, "' (", signature,
-             "), the simulation's '", stateful[k]->name(), "' (", stateful[k]->checkpointSignature(), ")");
-      const std::string ints = "integers_" + key, reals = "reals_" + key;
-      const long long ni = arraySize(comps.id, ints.c_str()), nr = arraySize(comps.id, reals.c_str());
-      if (ni < 0 || nr < 0) fail(path, ": not a valid checkpoint (no state of component '", name, "')");
-      others[k].integers = readArray<int64_t>(w, comps.id, ints.c_str(), size_t(ni));
-      others[k].reals = readArray<double>(w, comps.id, reals.c_str(), size_t(nr));
-      stateful[k]->checkCheckpointState(others[k]);
-    }
-  } else if (!stateful.empty()) {
-    fail(path, ": the checkpoint has no component state, the simulation has ", stateful.size(),
-         " components that keep state (first: '", stateful[0]->name(), "')");
-  }
+  // the boundaries' and the other components' state: read and checked before anything changes
+  // (a checkpoint written before the boundaries' state was kept has none: they keep their own)
+  const auto bounds = boundaryList(sim), stateful = statefulComponents(sim);
+  const auto saved = readStates(w, file.id, "boundaries", bounds, false);
+  const auto others = readStates(w, file.id, "components", stateful, true);
   sim.restoreState(st, std::move(q));
-  for (size_t k = 0; k < saved.size(); ++k)
-    sim.boundaries()[k]->restoreCheckpointState(sim, saved[k]);
-  for (size_t k = 0; k < stateful.size(); ++k) stateful[k]->restoreCheckpointState(sim, others[k]);
+  for (size_t k = 0; k < saved.size(); ++k) bounds[k]->restoreCheckpointState(sim, saved[k]);
+  for (size_t k = 0; k < others.size(); ++k) stateful[k]->restoreCheckpointState(sim, others[k]);
 }
 
 }  // namespace hemo::io

@@ -75,7 +75,7 @@ TrajectoryWriter::TrajectoryWriter(std::string path, const system::Simulation& s
     trianglesPerCell_ = static_cast<long long>(membranes_->mesh().triangles().size());
   } else if (species_.empty()) {
     for (int s = 0; s < sim.speciesCount(); ++s)
-      if (!sim.species(s).frozen) species_.push_back(s);
+      if (sim.species(s).counted) species_.push_back(s);
   }
   std::vector<std::string> names;
   if (membranes_) names.push_back(sim.species(membranes_->species()).name);

@@ -9,10 +9,16 @@ namespace hemo::system {
 
 namespace {
 // The distinct neighbour offsets along one axis of n cells (no cell visited twice).
-std::vector<int> axisOffsets(int n, bool periodic) {
-  if (n == 1) return {0};
-  if (n == 2 && periodic) return {0, 1};
-  return {-1, 0, 1};
+struct Offsets {
+  int value[3];
+  int count;
+  const int* begin() const { return value; }
+  const int* end() const { return value + count; }
+};
+Offsets axisOffsets(int n, bool periodic) {
+  if (n == 1) return {{0, 0, 0}, 1};
+  if (n == 2 && periodic) return {{0, 1, 0}, 2};
+  return {{-1, 0, 1}, 3};
 }
 }  // namespace
 
@@ -28,10 +34,37 @@ void NeighborList::build(const Box& box, Particles& p, double cutoff, double ski
            " on a periodic axis: make the box at least ", 2 * cutoff, " long there");
   cutoff_ = cutoff;
   skin_ = skin;
-  const double reach = cutoff + skin, reach2 = reach * reach;
   threshold2_ = 0.25 * skin * skin * (1 - 1e-4);
   const size_t n = p.size();
+  sortByCell(box, p, threads, skipBoth);
+  // slabs: one plane each, an even count (the last takes two planes when nA is odd)
+  const int nA = cells_[axes_[0]], nB = cells_[axes_[1]], nC = cells_[axes_[2]];
+  const int slabCount = (nA == 1) ? 1 : (nA % 2 == 0 ? nA : nA - 1);
+  slabOfPlane_.resize(nA);
+  for (int plane = 0; plane < nA; ++plane) slabOfPlane_[plane] = std::min(plane, slabCount - 1);
+  slabs_.resize(slabCount);
+  for (int s = 0; s < slabCount; ++s) {
+    int firstPlane = s, endPlane = (s == slabCount - 1) ? nA : s + 1;
+    slabs_[s].begin = cellBegin(size_t(firstPlane) * nB * nC);
+    slabs_[s].end = cellBegin(size_t(endPlane) * nB * nC);
+  }
+  maxRow_ = 0;
+  uint32_t maxRow = 0;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads) reduction(max : maxRow)
+  for (int s = 0; s < slabCount; ++s) maxRow = std::max(maxRow, buildSlab(s, box, p));
+  maxRow_ = maxRow;
 
+  reference_.resize(3 * n);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (size_t k = 0; k < 3 * n; ++k) reference_[k] = static_cast<float>(p.pos[k]);
+  built_ = true;
+  ++builds_;
+}
+
+void NeighborList::sortByCell(const Box& box, Particles& p, int threads,
+                              const std::vector<uint8_t>* skipBoth) {
+  const double reach = cutoff_ + skin_;
+  const size_t n = p.size();
   // wrap into the box (the integrator lets positions drift out between builds)
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (size_t i = 0; i < n; ++i)
@@ -47,8 +80,9 @@ void NeighborList::build(const Box& box, Particles& p, double cutoff, double ski
   for (int a : {1, 0})
     if (cells_[a] > cells_[axisA]) axisA = a;
   const int axisB = (axisA + 1) % 3, axisC = (axisA + 2) % 3;
-  const int nA = cells_[axisA], nB = cells_[axisB], nC = cells_[axisC];
-  const size_t cellCount = size_t(nA) * nB * nC;
+  axes_ = {axisA, axisB, axisC};
+  const int nB = cells_[axisB], nC = cells_[axisC];
+  const size_t cellCount = size_t(cells_[axisA]) * nB * nC;
   auto cellCoord = [&](size_t i, int a) {
     int c = static_cast<int>(p.pos[3 * i + a] * inverseCell[a]);
     return std::clamp(c, 0, cells_[a] - 1);
@@ -63,7 +97,8 @@ void NeighborList::build(const Box& box, Particles& p, double cutoff, double ski
     skipped_.clear();
   const uint8_t* skip = skipped_.empty() ? nullptr : skipped_.data();
   const uint8_t* species = p.species.data();
-  const size_t stride = skip ? 2 : 1;
+  stride_ = skip ? 2 : 1;
+  const size_t stride = stride_;
   std::vector<uint32_t> binOf(n);
   binStart_.assign(cellCount * stride + 1, 0);
 #pragma omp parallel for schedule(static) num_threads(threads)
@@ -81,142 +116,125 @@ void NeighborList::build(const Box& box, Particles& p, double cutoff, double ski
   }
   std::vector<uint32_t>().swap(binOf);
   p.permute(order_, threads);
-  // a cell's particles, and the end of its unflagged ones
-  auto cellBegin = [&](size_t c) { return binStart_[c * stride]; };
-  auto cellEnd = [&](size_t c) { return binStart_[(c + 1) * stride]; };
-  auto unflaggedEnd = [&](size_t c) { return binStart_[c * stride + stride - 1]; };
+}
 
-  // slabs: one plane each, an even count (the last takes two planes when nA is odd)
-  const int slabCount = (nA == 1) ? 1 : (nA % 2 == 0 ? nA : nA - 1);
-  std::vector<int> slabOfPlane(nA);
-  for (int plane = 0; plane < nA; ++plane) slabOfPlane[plane] = std::min(plane, slabCount - 1);
-  slabs_.resize(slabCount);
-  for (int s = 0; s < slabCount; ++s) {
-    int firstPlane = s, endPlane = (s == slabCount - 1) ? nA : s + 1;
-    slabs_[s].begin = cellBegin(size_t(firstPlane) * nB * nC);
-    slabs_[s].end = cellBegin(size_t(endPlane) * nB * nC);
-  }
-
-  const std::vector<int> offA = axisOffsets(nA, box.periodic(axisA));
-  const std::vector<int> offB = axisOffsets(nB, box.periodic(axisB));
-  const std::vector<int> offC = axisOffsets(nC, box.periodic(axisC));
-  const double expectedPairs = double(n) * n / box.volume() * 4.18879 * reach2 * reach / 2;
-
+int NeighborList::neighbourCells(const Box& box, int s, int pa, int pb, int pc,
+                                 NeighbourCell* out) const {
+  const int axisA = axes_[0], axisB = axes_[1], axisC = axes_[2];
+  const int nA = cells_[axisA], nB = cells_[axisB], nC = cells_[axisC];
+  const int slabCount = static_cast<int>(slabs_.size());
   // an axis with fewer than 3 cells on a periodic axis reaches a cell both directly and
   // through the wrap: pairs there always take the minimum image
-  const bool smallA = box.periodic(axisA) && nA < 3, smallB = box.periodic(axisB) && nB < 3,
-             smallC = box.periodic(axisC) && nC < 3;
-  const bool smallBox = smallA || smallB || smallC;
-  std::array<double, 3> length = box.lengths();
-  maxRow_ = 0;
+  const bool small = (box.periodic(axisA) && nA < 3) || (box.periodic(axisB) && nB < 3) ||
+                     (box.periodic(axisC) && nC < 3);
+  int count = 0;
+  for (int da : axisOffsets(nA, box.periodic(axisA))) {
+    int qa = pa + da, wa = 0;
+    if (qa < 0 || qa >= nA) {
+      if (!box.periodic(axisA)) continue;
+      wa = qa < 0 ? -1 : 1;
+      qa -= wa * nA;
+    }
+    const int sj = slabOfPlane_[qa];
+    const bool same = sj == s;
+    if (!same && !(slabCount == 2 ? s == 0 : sj == (s + 1) % slabCount)) continue;
+    for (int db : axisOffsets(nB, box.periodic(axisB))) {
+      int qb = pb + db, wb = 0;
+      if (qb < 0 || qb >= nB) {
+        if (!box.periodic(axisB)) continue;
+        wb = qb < 0 ? -1 : 1;
+        qb -= wb * nB;
+      }
+      for (int dc : axisOffsets(nC, box.periodic(axisC))) {
+        int qc = pc + dc, wc = 0;
+        if (qc < 0 || qc >= nC) {
+          if (!box.periodic(axisC)) continue;
+          wc = qc < 0 ? -1 : 1;
+          qc -= wc * nC;
+        }
+        NeighbourCell& nb = out[count++];
+        nb.cell = (size_t(qa) * nB + qb) * nC + qc;
+        nb.same = same;
+        nb.flag = (wa || wb || wc || small) ? kMinimumImage : 0;
+        double shift[3] = {0, 0, 0};
+        shift[axisA] = wa * box.length(axisA);
+        shift[axisB] = wb * box.length(axisB);
+        shift[axisC] = wc * box.length(axisC);
+        for (int a = 0; a < 3; ++a) nb.shift[a] = shift[a];
+      }
+    }
+  }
+  return count;
+}
 
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads) reduction(max : maxRow_)
-  for (int s = 0; s < slabCount; ++s) {
-    Slab& slab = slabs_[s];
-    slab.rowStart.assign(slab.end - slab.begin + 1, 0);
-    size_t used = 0;
-    int firstPlane = s, endPlane = (s == slabCount - 1) ? nA : s + 1;
-    slab.neighbors.reserve(static_cast<size_t>(expectedPairs * (endPlane - firstPlane) / nA * 1.1) + 64);
-    for (int pa = firstPlane; pa < endPlane; ++pa)
-      for (int pb = 0; pb < nB; ++pb)
-        for (int pc = 0; pc < nC; ++pc) {
-          const size_t c = (size_t(pa) * nB + pb) * nC + pc;
-          // the distinct neighbour cells of c that this slab owns pairs with, each with the
-          // periodic shift of its image and whether its pairs need the minimum image
-          size_t nbCell[27];
-          bool nbSame[27];
-          uint32_t nbFlag[27];
-          double nbShift[27][3];
-          int nbCount = 0;
-          for (int da : offA) {
-            int qa = pa + da, wa = 0;
-            if (qa < 0 || qa >= nA) {
-              if (!box.periodic(axisA)) continue;
-              wa = qa < 0 ? -1 : 1;
-              qa -= wa * nA;
+uint32_t NeighborList::buildSlab(int s, const Box& box, const Particles& p) {
+  const int axisA = axes_[0], axisB = axes_[1], axisC = axes_[2];
+  const int nA = cells_[axisA], nB = cells_[axisB], nC = cells_[axisC];
+  const int slabCount = static_cast<int>(slabs_.size());
+  const double reach = cutoff_ + skin_, reach2 = reach * reach;
+  const size_t n = p.size();
+  const double expectedPairs = double(n) * n / box.volume() * 4.18879 * reach2 * reach / 2;
+  const bool smallBox = (box.periodic(axisA) && nA < 3) || (box.periodic(axisB) && nB < 3) ||
+                        (box.periodic(axisC) && nC < 3);
+  const uint8_t* skip = skipped_.empty() ? nullptr : skipped_.data();
+  uint32_t maxRow = 0;
+  Slab& slab = slabs_[s];
+  slab.rowStart.assign(slab.end - slab.begin + 1, 0);
+  size_t used = 0;
+  int firstPlane = s, endPlane = (s == slabCount - 1) ? nA : s + 1;
+  slab.neighbors.reserve(static_cast<size_t>(expectedPairs * (endPlane - firstPlane) / nA * 1.1) + 64);
+  for (int pa = firstPlane; pa < endPlane; ++pa)
+    for (int pb = 0; pb < nB; ++pb)
+      for (int pc = 0; pc < nC; ++pc) {
+        const size_t c = (size_t(pa) * nB + pb) * nC + pc;
+        // the distinct neighbour cells of c that this slab owns pairs with
+        NeighbourCell nb[27];
+        const int nbCount = neighbourCells(box, s, pa, pb, pc, nb);
+        const uint32_t frozenBegin = unflaggedEnd(c);
+        for (uint32_t i = cellBegin(c); i < cellEnd(c); ++i) {
+          const double xi = p.pos[3 * i], yi = p.pos[3 * i + 1], zi = p.pos[3 * i + 2];
+          // a frozen particle pairs only with the unflagged particles of each cell
+          const bool skipI = skip && i >= frozenBegin;
+          const size_t rowBegin = used;
+          for (int q = 0; q < nbCount; ++q) {
+            const uint32_t jBegin = nb[q].same ? std::max(cellBegin(nb[q].cell), i + 1) : cellBegin(nb[q].cell);
+            const uint32_t jEnd = skipI ? unflaggedEnd(nb[q].cell) : cellEnd(nb[q].cell);
+            if (jBegin >= jEnd) continue;
+            if (slab.neighbors.size() < used + (jEnd - jBegin)) {
+              // use the reserved capacity first, then grow by a quarter (memory per particle)
+              size_t need = used + (jEnd - jBegin) + 64;
+              if (need > slab.neighbors.capacity())
+                slab.neighbors.reserve(std::max(need, slab.neighbors.capacity() * 5 / 4));
+              slab.neighbors.resize(slab.neighbors.capacity());
             }
-            const int sj = slabOfPlane[qa];
-            const bool same = sj == s;
-            if (!same && !(slabCount == 2 ? s == 0 : sj == (s + 1) % slabCount)) continue;
-            for (int db : offB) {
-              int qb = pb + db, wb = 0;
-              if (qb < 0 || qb >= nB) {
-                if (!box.periodic(axisB)) continue;
-                wb = qb < 0 ? -1 : 1;
-                qb -= wb * nB;
-              }
-              for (int dc : offC) {
-                int qc = pc + dc, wc = 0;
-                if (qc < 0 || qc >= nC) {
-                  if (!box.periodic(axisC)) continue;
-                  wc = qc < 0 ? -1 : 1;
-                  qc -= wc * nC;
-                }
-                nbCell[nbCount] = (size_t(qa) * nB + qb) * nC + qc;
-                nbSame[nbCount] = same;
-                const bool wrapped = wa || wb || wc || smallA || smallB || smallC;
-                nbFlag[nbCount] = wrapped ? kMinimumImage : 0;
-                double shift[3] = {0, 0, 0};
-                shift[axisA] = wa * length[axisA];
-                shift[axisB] = wb * length[axisB];
-                shift[axisC] = wc * length[axisC];
-                for (int a = 0; a < 3; ++a) nbShift[nbCount][a] = shift[a];
-                ++nbCount;
-              }
-            }
-          }
-          const uint32_t frozenBegin = unflaggedEnd(c);
-          for (uint32_t i = cellBegin(c); i < cellEnd(c); ++i) {
-            const double xi = p.pos[3 * i], yi = p.pos[3 * i + 1], zi = p.pos[3 * i + 2];
-            // a frozen particle pairs only with the unflagged particles of each cell
-            const bool skipI = skip && i >= frozenBegin;
-            const size_t rowBegin = used;
-            for (int q = 0; q < nbCount; ++q) {
-              const uint32_t jBegin =
-                  nbSame[q] ? std::max(cellBegin(nbCell[q]), i + 1) : cellBegin(nbCell[q]);
-              const uint32_t jEnd = skipI ? unflaggedEnd(nbCell[q]) : cellEnd(nbCell[q]);
-              if (jBegin >= jEnd) continue;
-              if (slab.neighbors.size() < used + (jEnd - jBegin)) {
-                // use the reserved capacity first, then grow by a quarter (memory per particle)
-                size_t need = used + (jEnd - jBegin) + 64;
-                if (need > slab.neighbors.capacity())
-                  slab.neighbors.reserve(std::max(need, slab.neighbors.capacity() * 5 / 4));
-                slab.neighbors.resize(slab.neighbors.capacity());
-              }
-              uint32_t* out = slab.neighbors.data();
-              const double sx = nbShift[q][0] - xi, sy = nbShift[q][1] - yi, sz = nbShift[q][2] - zi;
-              const uint32_t flag = nbFlag[q];
-              if (smallBox) {
-                // one cell stands for several images: take the nearest
-                for (uint32_t j = jBegin; j < jEnd; ++j) {
-                  const double dx = box.minimumImage(0, p.pos[3 * j] - xi),
-                               dy = box.minimumImage(1, p.pos[3 * j + 1] - yi),
-                               dz = box.minimumImage(2, p.pos[3 * j + 2] - zi);
-                  out[used] = j | flag;
-                  used += (dx * dx + dy * dy + dz * dz < reach2);
-                }
-                continue;
-              }
-              // positions are wrapped here, so the image is the cell's shift: no rounding
+            uint32_t* out = slab.neighbors.data();
+            const double sx = nb[q].shift[0] - xi, sy = nb[q].shift[1] - yi, sz = nb[q].shift[2] - zi;
+            const uint32_t flag = nb[q].flag;
+            if (smallBox) {
+              // one cell stands for several images: take the nearest
               for (uint32_t j = jBegin; j < jEnd; ++j) {
-                const double dx = p.pos[3 * j] + sx, dy = p.pos[3 * j + 1] + sy,
-                             dz = p.pos[3 * j + 2] + sz;
+                const double dx = box.minimumImage(0, p.pos[3 * j] - xi),
+                             dy = box.minimumImage(1, p.pos[3 * j + 1] - yi),
+                             dz = box.minimumImage(2, p.pos[3 * j + 2] - zi);
                 out[used] = j | flag;
                 used += (dx * dx + dy * dy + dz * dz < reach2);
               }
+              continue;
             }
-            slab.rowStart[i - slab.begin + 1] = static_cast<uint32_t>(used);
-            maxRow_ = std::max(maxRow_, static_cast<uint32_t>(used - rowBegin));
+            // positions are wrapped here, so the image is the cell's shift: no rounding
+            for (uint32_t j = jBegin; j < jEnd; ++j) {
+              const double dx = p.pos[3 * j] + sx, dy = p.pos[3 * j + 1] + sy,
+                           dz = p.pos[3 * j + 2] + sz;
+              out[used] = j | flag;
+              used += (dx * dx + dy * dy + dz * dz < reach2);
+            }
           }
+          slab.rowStart[i - slab.begin + 1] = static_cast<uint32_t>(used);
+          maxRow = std::max(maxRow, static_cast<uint32_t>(used - rowBegin));
         }
-    slab.neighbors.resize(used);
-  }
-
-  reference_.resize(3 * n);
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (size_t k = 0; k < 3 * n; ++k) reference_[k] = static_cast<float>(p.pos[k]);
-  built_ = true;
-  ++builds_;
+      }
+  slab.neighbors.resize(used);
+  return maxRow;
 }
 
 bool NeighborList::needsRebuild(const Particles& p) const {

@@ -75,6 +75,28 @@ class NeighborList {
   std::array<int, 3> cells_{1, 1, 1};
   std::vector<Slab> slabs_;
   std::vector<uint8_t> skipped_;
+  // one neighbour cell of a cell: its index, whether it lies in the same slab, the periodic
+  // shift of its image and the minimum-image flag of its pairs
+  struct NeighbourCell {
+    size_t cell;
+    bool same;
+    uint32_t flag;
+    double shift[3];
+  };
+  // Wraps the positions, bins them in cells and re-sorts the particles by cell.
+  void sortByCell(const Box& box, Particles& p, int threads, const std::vector<uint8_t>* skipBoth);
+  // The distinct neighbour cells of cell (pa, pb, pc) that slab s owns pairs with; returns the count.
+  int neighbourCells(const Box& box, int s, int pa, int pb, int pc, NeighbourCell* out) const;
+  // Lists the pairs of slab s; returns its longest row.
+  uint32_t buildSlab(int s, const Box& box, const Particles& p);
+  // a cell's particles, and the end of its unflagged ones
+  uint32_t cellBegin(size_t c) const { return binStart_[c * stride_]; }
+  uint32_t cellEnd(size_t c) const { return binStart_[(c + 1) * stride_]; }
+  uint32_t unflaggedEnd(size_t c) const { return binStart_[c * stride_ + stride_ - 1]; }
+
+  std::array<int, 3> axes_{2, 0, 1};  // the slab axis, then the other two
+  size_t stride_ = 1;                 // bins per cell (2 with skipBoth)
+  std::vector<int> slabOfPlane_;
   std::vector<float> reference_;  // 3N positions at the last build
   std::vector<uint32_t> binStart_;  // by cell (and, with skipBoth, unflagged/flagged part)
   std::vector<uint32_t> order_;

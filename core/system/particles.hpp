@@ -16,7 +16,12 @@ namespace hemo::system {
 struct Species {
   std::string name;
   double mass = 1;
-  bool frozen = false;  // wall particles: never integrated, moved only with their velocity
+  bool frozen = false;  // a wall species: every flag below off (Simulation::freezeSpecies)
+  // one flag per thing a wall species does not do
+  bool integrated = true;              // kicked by the forces (else it drifts with its velocity)
+  bool pairsAmongThemselves = true;    // pairs of two of its particles are listed
+  bool counted = true;                 // in the all-species observables (temperature, momentum)
+  bool bounced = true;                 // kept out of walls that do not name their species
 };
 
 // What the code that walks the fields needs to know of one.

@@ -61,7 +61,9 @@ void Simulation::freezeSpecies(int s) {
   checkNotMidStep("freeze");
   for (const auto& p : populations_)
     if (p->species() == s) fail("freeze: species '", species_[s].name, "' holds cell membranes");
-  species_[s].frozen = true;
+  Species& sp = species_[s];
+  sp.frozen = true;
+  sp.integrated = sp.pairsAmongThemselves = sp.counted = sp.bounced = false;
   bodyForce_[s] = {0, 0, 0};
   invalidate();
 }
@@ -69,6 +71,31 @@ void Simulation::freezeSpecies(int s) {
 bool Simulation::anyFrozen() const {
   for (const auto& sp : species_)
     if (sp.frozen) return true;
+  return false;
+}
+
+void Simulation::setSpeciesFlags(int s, bool integrated, bool paired, bool counted, bool bounced) {
+  checkSpecies(s, "species flags");
+  if (s < 0) fail("species flags: a species is required");
+  checkNotMidStep("species flags");
+  Species& sp = species_[s];
+  sp.integrated = integrated;
+  sp.pairsAmongThemselves = paired;
+  sp.counted = counted;
+  sp.bounced = bounced;
+  if (!integrated) bodyForce_[s] = {0, 0, 0};
+  invalidate();
+}
+
+bool Simulation::anyUnpaired() const {
+  for (const auto& sp : species_)
+    if (!sp.pairsAmongThemselves) return true;
+  return false;
+}
+
+bool Simulation::anyNotIntegrated() const {
+  for (const auto& sp : species_)
+    if (!sp.integrated) return true;
   return false;
 }
 
@@ -143,7 +170,7 @@ void Simulation::addForce(std::unique_ptr<forces::Force> force) {
 
 void Simulation::setBodyForce(int s, std::array<double, 3> f) {
   checkSpecies(s, "body_force");
-  if (s >= 0 && species_[s].frozen)
+  if (s >= 0 && !species_[s].integrated)
     fail("body_force: species '", species_[s].name, "' is frozen (a wall): it feels no force");
   for (double c : f)
     if (!std::isfinite(c)) fail("body_force: components must be finite numbers");
@@ -277,8 +304,8 @@ void Simulation::rebuildNeighbors() {
   if (rc > 0) {
     StopWatch watch;
     frozenMask_.assign(species_.size(), 0);
-    for (size_t k = 0; k < species_.size(); ++k) frozenMask_[k] = species_[k].frozen;
-    neighbors_.build(box_, particles_, rc, skin_, threads_, anyFrozen() ? &frozenMask_ : nullptr);
+    for (size_t k = 0; k < species_.size(); ++k) frozenMask_[k] = !species_[k].pairsAmongThemselves;
+    neighbors_.build(box_, particles_, rc, skin_, threads_, anyUnpaired() ? &frozenMask_ : nullptr);
     addTime("neighbor_list", "rebuild", watch.lap());
   }
   components_.afterRebuild(*this);

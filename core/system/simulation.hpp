@@ -18,6 +18,7 @@
 #include "core/system/box.hpp"
 #include "core/system/component.hpp"
 #include "core/system/component_list.hpp"
+#include "core/system/integrator.hpp"
 #include "core/system/neighbor_list.hpp"
 #include "core/system/particles.hpp"
 
@@ -40,9 +41,15 @@ class Simulation {
   const Species& species(int s) const { return species_.at(s); }
   int findSpecies(const std::string& name) const;  // -1 if none
   // Makes a species frozen (wall particles): its particles keep their velocity, move with it
-  // and feel no force; pairs of two frozen particles are never listed.
+  // and feel no force; pairs of two frozen particles are never listed; they are left out of the
+  // all-species observables and of walls (each of these is its own flag of Species).
   void freezeSpecies(int species);
+  // Sets the four flags of a species one by one (a rigid body's particles are not integrated
+  // by the integrator but are counted; a tracer may be left out of walls).
+  void setSpeciesFlags(int species, bool integrated, bool pairsAmongThemselves, bool counted, bool bounced);
   bool anyFrozen() const;
+  bool anyUnpaired() const;      // a species whose particles do not pair among themselves
+  bool anyNotIntegrated() const;  // a species the integrator does not kick (momentum not kept)
   // Random positions in the box outside every boundary's excluded region (density counts the
   // free volume), Maxwell velocities at kBT (net momentum of the new particles
   // removed). Keys: density or count, kBT.
@@ -157,11 +164,18 @@ class Simulation {
   void runStage(Stage stage) { components_.run(stage, *this, step_); }
   void addTime(const std::string& name, const char* stage, double seconds);
   [[noreturn]] void reportBlowUp(size_t n) const;
+  // The boundaries' bounce-back after the drift; true when a moved particle needs a rebuild.
+  bool bounceBack(const IntegratorArrays& a, const std::vector<double>& before,
+                  std::vector<uint32_t>& moved, bool modified, bool check);
   // startFromBodyForce: the force array already holds the body forces (set by the drift)
   void computeForces(uint64_t noiseStep, bool startFromBodyForce = false);
   void rebuildNeighbors();
   double pairCutoff() const;
   void checkSpecies(int s, const char* what) const;
+  // whether a boundary keeps species s from the point; of m Halton points of the box, how many
+  // are free for species s
+  bool excludedFor(int s, const double* point) const;
+  long long freePoints(int s, long long m) const;
   void checkNotMidStep(const char* what) const;
   std::vector<uint32_t> indicesById(int species) const;
   void checkRemovable(int species) const;

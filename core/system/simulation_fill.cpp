@@ -9,6 +9,30 @@
 namespace hemo::system {
 
 // Random positions outside every boundary's excluded region, Maxwell velocities.
+bool Simulation::excludedFor(int s, const double* point) const {
+  for (const auto& b : boundaries_)
+    if (b->excludes(s, point)) return true;
+  return false;
+}
+
+long long Simulation::freePoints(int s, long long m) const {
+  // the free fraction of the box from a Halton sequence (bases 2, 3, 5: an error near 1/M rather
+  // than the 1/sqrt(M) of random points)
+  auto radical = [](long long k, int base) {
+    double r = 0, f = 1.0 / base;
+    for (; k > 0; k /= base, f /= base) r += f * double(k % base);
+    return r;
+  };
+  long long free = 0;
+#pragma omp parallel for schedule(static) reduction(+ : free) num_threads(threads_)
+  for (long long k = 1; k <= m; ++k) {
+    const double point[3] = {radical(k, 2) * box_.length(0), radical(k, 3) * box_.length(1),
+                             radical(k, 5) * box_.length(2)};
+    if (!excludedFor(s, point)) ++free;
+  }
+  return free;
+}
+
 void Simulation::fill(int s, Params p) {
   if (p.context().empty()) p.setContext("fill");
   checkSpecies(s, "fill");
@@ -41,28 +65,12 @@ void Simulation::fill(int s, Params p) {
   x.reserve(3 * n);
   v.reserve(3 * n);
   double mean[3] = {0, 0, 0};
-  auto excluded = [&](const double* point) {
-    for (const auto& b : boundaries_)
-      if (b->excludes(s, point)) return true;
-    return false;
-  };
+  auto excluded = [&](const double* point) { return excludedFor(s, point); };
   if (hasDensity && !boundaries_.empty() && n > 0) {
-    // the density is that of the free volume: its fraction of the box from a Halton sequence
-    // (bases 2, 3, 5: an error near 1/M rather than the 1/sqrt(M) of random points), then
-    // exactly density x free volume particles, drawn below as for a count
+    // the density is that of the free volume, then exactly density x free volume particles,
+    // drawn below as for a count
     const long long m = std::max<long long>(20000, 4 * n);
-    long long free = 0;
-    auto radical = [](long long k, int base) {
-      double r = 0, f = 1.0 / base;
-      for (; k > 0; k /= base, f /= base) r += f * double(k % base);
-      return r;
-    };
-#pragma omp parallel for schedule(static) reduction(+ : free) num_threads(threads_)
-    for (long long k = 1; k <= m; ++k) {
-      const double point[3] = {radical(k, 2) * box_.length(0), radical(k, 3) * box_.length(1),
-                               radical(k, 5) * box_.length(2)};
-      if (!excluded(point)) ++free;
-    }
+    const long long free = freePoints(s, m);
     if (free == 0) fail("fill: the boundaries leave no free volume in the box");
     n = std::llround(density * box_.volume() * double(free) / double(m));
     hasCount = true;

@@ -92,7 +92,7 @@ double Simulation::kineticEnergy(int s) const {
   checkSpecies(s, "kinetic_energy");
   double e = 0;
   for (size_t i = 0; i < particles_.size(); ++i) {
-    if (s >= 0 ? particles_.species[i] != s : species_[particles_.species[i]].frozen) continue;
+    if (s >= 0 ? particles_.species[i] != s : !species_[particles_.species[i]].counted) continue;
     const double* v = &particles_.vel[3 * i];
     e += 0.5 * species_[particles_.species[i]].mass * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
   }
@@ -103,9 +103,9 @@ double Simulation::temperature(int s) const {
   size_t n = count(s);
   if (s < 0)
     for (size_t k = 0; k < species_.size(); ++k)
-      if (species_[k].frozen) n -= count(static_cast<int>(k));
+      if (!species_[k].counted) n -= count(static_cast<int>(k));
   if (n == 0) return 0;
-  bool allPeriodic = box_.periodic(0) && box_.periodic(1) && box_.periodic(2) && !anyFrozen();
+  bool allPeriodic = box_.periodic(0) && box_.periodic(1) && box_.periodic(2) && !anyNotIntegrated();
   double dof = (s < 0 && allPeriodic && n > 1) ? 3.0 * n - 3 : 3.0 * n;
   return 2 * kineticEnergy(s) / dof;
 }
@@ -118,7 +118,7 @@ std::array<double, 3> Simulation::momentum(int s) const {
   checkSpecies(s, "momentum");
   std::array<double, 3> p{0, 0, 0};
   for (size_t i = 0; i < particles_.size(); ++i) {
-    if (s >= 0 ? particles_.species[i] != s : species_[particles_.species[i]].frozen) continue;
+    if (s >= 0 ? particles_.species[i] != s : !species_[particles_.species[i]].counted) continue;
     double m = species_[particles_.species[i]].mass;
     for (int a = 0; a < 3; ++a) p[a] += m * particles_.vel[3 * i + a];
   }

@@ -33,7 +33,7 @@ void Simulation::run(long steps, const RunControl& control) {
     if (inverseMass.size() != species_.size()) {
       inverseMass.resize(species_.size());
       for (size_t s = 0; s < species_.size(); ++s)
-        inverseMass[s] = species_[s].frozen ? 0 : 1 / species_[s].mass;
+        inverseMass[s] = species_[s].integrated ? 1 / species_[s].mass : 0;
     }
     if (modified && particles_.velHalf.size() != 3 * n) particles_.velHalf.resize(3 * n);
     prepare();
@@ -55,26 +55,7 @@ void Simulation::run(long steps, const RunControl& control) {
     bool rebuild = integrator.kickAndDrift(a, 0, n, check ? neighbors_.reference().data() : nullptr,
                                            threshold2, threads_);
     addTime("integrator", "integrate", watch.lap());
-    if (!boundaries_.empty()) {
-      // bounce-back: the boundaries move particles that ended inside them
-      moved.clear();
-      Boundary::Drift drift{dt_, before.data(), a.vHalf, modified ? a.v : nullptr, moved};
-      for (const auto& b : boundaries_) {
-        b->afterDrift(*this, drift);
-        addTime(b->name(), "after_drift", watch.lap());
-      }
-      if (check) {
-        const float* ref = neighbors_.reference().data();
-        for (uint32_t i : moved) {
-          double d2 = 0;
-          for (int k = 0; k < 3; ++k) {
-            const double d = a.x[3 * size_t(i) + k] - ref[3 * size_t(i) + k];
-            d2 += d * d;
-          }
-          if (d2 > threshold2) rebuild = true;
-        }
-      }
-    }
+    if (!boundaries_.empty() && bounceBack(a, before, moved, modified, check)) rebuild = true;
     if (rebuild || !check) neighbors_.invalidate();
     midStep_ = true;  // until the final kick, particles and species must not change
 
@@ -97,6 +78,31 @@ void Simulation::run(long steps, const RunControl& control) {
         ((done + 1) % control.progressEvery == 0 || done + 1 == steps))
       control.progress(done + 1, steps);
   }
+}
+
+bool Simulation::bounceBack(const IntegratorArrays& a, const std::vector<double>& before,
+                            std::vector<uint32_t>& moved, bool modified, bool check) {
+  // the boundaries move particles that ended inside them, each from where it started the step
+  StopWatch watch;
+  moved.clear();
+  Boundary::Drift drift{dt_, before.data(), a.vHalf, modified ? a.v : nullptr, moved};
+  for (const auto& b : boundaries_) {
+    b->afterDrift(*this, drift);
+    addTime(b->name(), "after_drift", watch.lap());
+  }
+  if (!check) return false;
+  // a moved particle may now be further than half the skin from where the list saw it
+  const float* ref = neighbors_.reference().data();
+  const double threshold2 = neighbors_.rebuildThreshold2();
+  for (uint32_t i : moved) {
+    double d2 = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double d = a.x[3 * size_t(i) + k] - ref[3 * size_t(i) + k];
+      d2 += d * d;
+    }
+    if (d2 > threshold2) return true;
+  }
+  return false;
 }
 
 void Simulation::reportBlowUp(size_t n) const {

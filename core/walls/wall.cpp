@@ -56,27 +56,21 @@ void checkFits(const Shape& shape, const system::Box& box, double thickness) {
            box.length(a), " long");
   }
 }
-}  // namespace
 
-double Wall::distance(const double* x) const {
-  Point p;
-  wrap(x, p);
-  return setup_.shape->distance(p);
-}
+struct CheckedSetup {
+  system::Species fluid;  // a copy: species are added later
+  forces::DpdCoefficients self;
+  double reach;
+};
 
-void Wall::wrap(const double* x, Point& out) const {
-  for (int a = 0; a < 3; ++a) {
-    double c = x[a];
-    if (periodic_[a]) c -= boxLength_[a] * std::floor(c / boxLength_[a]);
-    out[a] = c;
-  }
-}
-
-std::shared_ptr<Wall> Wall::add(system::Simulation& sim, WallSetup setup) {
+// The checks of a wall's set-up, before anything changes: returns the fluid's own DPD pair (the
+// layer is a sample of that fluid) and the reach of its interactions; sets the gamma factor
+// from the viscosity, the thickness from the reach.
+CheckedSetup checkSetup(system::Simulation& sim, WallSetup& setup) {
   if (!setup.shape) fail("wall: a shape is required");
   if (setup.fluid < 0 || setup.fluid >= sim.speciesCount())
     fail("wall: 'fluid' must name a species");
-  const system::Species fluid = sim.species(setup.fluid);  // a copy: species are added below
+  const system::Species fluid = sim.species(setup.fluid);
   if (fluid.frozen) fail("wall: the fluid '", fluid.name, "' is itself a wall species");
   if (!(setup.density > 0) || !std::isfinite(setup.density))
     fail("wall: density must be > 0 (the fluid's number density), got ", setup.density);
@@ -120,16 +114,18 @@ std::shared_ptr<Wall> Wall::add(system::Simulation& sim, WallSetup setup) {
       fail("wall: a wall may move only along periodic axes (velocity along ", kAxis[a], ")");
   checkFits(*setup.shape, box, setup.thickness);
 
-  std::shared_ptr<Wall> wall(new Wall(setup));
-  wall->boxLength_ = box.lengths();
-  wall->periodic_ = box.periodicFlags();
-  const Shape& shape = *setup.shape;
+  return {fluid, self, reach};
+}
 
+// A scan of the box: is there fluid, is there wall, does a moving wall move along itself;
+// returns the volume the layer takes.
+double scanBox(const system::Box& box, const WallSetup& setup, double rc) {
+  const Shape& shape = *setup.shape;
   // a scan of the box: is there fluid, is there wall, does a moving wall move along itself, and
   // what volume does the layer take?
   double layerVolume = 0;
   {
-    const double spacing = std::max(0.25 * self.rc, std::cbrt(box.volume() / 2.0e6));
+    const double spacing = std::max(0.25 * rc, std::cbrt(box.volume() / 2.0e6));
     std::array<int, 3> n{};
     for (int a = 0; a < 3; ++a)
       n[a] = std::max(2, static_cast<int>(std::ceil(box.length(a) / spacing)));
@@ -161,24 +157,36 @@ std::shared_ptr<Wall> Wall::add(system::Simulation& sim, WallSetup setup) {
            "): a wall may move only along its own surface");
   }
 
-  // the frozen species, with the fluid's interactions (frozen pairs are never listed)
-  std::string name = setup.species;
+  return layerVolume;
+}
+
+// The wall's frozen species, with the fluid's pair forces (frozen pairs are never listed);
+// `name` receives its name.
+int addWallSpecies(system::Simulation& sim, const WallSetup& setup, double mass, std::string& name) {
+  name = setup.species;
   if (name.empty()) {
     name = "wall";
     for (int k = 2; sim.findSpecies(name) >= 0; ++k) name = "wall" + std::to_string(k);
   }
   if (sim.findSpecies(name) >= 0) fail("wall: a species named '", name, "' exists already");
-  const int ws = sim.addSpecies(name, fluid.mass);
+  const int ws = sim.addSpecies(name, mass);
   sim.freezeSpecies(ws);
   for (int s = 0; s < sim.speciesCount(); ++s) {
     if (s == ws || sim.species(s).frozen) continue;
     for (forces::PairForce* pair : sim.pairForces())
       pair->copyPair(setup.fluid, s, ws, s, setup.gammaFactor);
   }
-  wall->species_ = ws;
-  wall->speciesName_ = name;
 
-  // an equilibrated periodic sample of the fluid, tiled over the box, kept in the layer
+  return ws;
+}
+
+// An equilibrated periodic sample of the fluid, tiled over the box, kept in the layer: the
+// positions of the wall particles.
+std::vector<double> sampleLayer(const system::Simulation& sim, const WallSetup& setup,
+                                const forces::DpdCoefficients& self, double mass, int ws,
+                                double layerVolume) {
+  const system::Box& box = sim.box();
+  const Shape& shape = *setup.shape;
   std::array<int, 3> tiles{};
   const std::array<double, 3> side = sampleSides(box, self.rc, tiles);
   Params sp("wall sample");
@@ -187,7 +195,7 @@ std::shared_ptr<Wall> Wall::add(system::Simulation& sim, WallSetup setup) {
   sp.set("seed", static_cast<double>(mix64(sim.seed() * 0x9e3779b97f4a7c15ULL + ws) >> 12));
   sp.set("threads", static_cast<double>(sim.threads()));
   system::Simulation sample(sp);
-  sample.addSpecies("fluid", fluid.mass);
+  sample.addSpecies("fluid", mass);
   sample.dpd().set(0, 0, self);
   Params fill("wall sample fill");
   fill.set("density", setup.density);
@@ -235,17 +243,47 @@ std::shared_ptr<Wall> Wall::add(system::Simulation& sim, WallSetup setup) {
       best = shift;
     }
   }
-  std::vector<double> positions, velocities;
+  std::vector<double> positions;
   cut(best, &positions);
-  for (size_t q = 0; q < positions.size() / 3; ++q)
-    velocities.insert(velocities.end(), setup.velocity.begin(), setup.velocity.end());
   if (positions.empty())
     fail("wall: the ", shape.describe(), " leaves no room for wall particles in the box");
+  return positions;
+}
+
+}  // namespace
+
+double Wall::distance(const double* x) const {
+  Point p;
+  wrap(x, p);
+  return setup_.shape->distance(p);
+}
+
+void Wall::wrap(const double* x, Point& out) const {
+  for (int a = 0; a < 3; ++a) {
+    double c = x[a];
+    if (periodic_[a]) c -= boxLength_[a] * std::floor(c / boxLength_[a]);
+    out[a] = c;
+  }
+}
+
+std::shared_ptr<Wall> Wall::add(system::Simulation& sim, WallSetup setup) {
+  const CheckedSetup checked = checkSetup(sim, setup);
+  const double reach = checked.reach;
+  const double layerVolume = scanBox(sim.box(), setup, checked.self.rc);
+  std::shared_ptr<Wall> wall(new Wall(setup));
+  wall->boxLength_ = sim.box().lengths();
+  wall->periodic_ = sim.box().periodicFlags();
+  const int ws = addWallSpecies(sim, setup, checked.fluid.mass, wall->speciesName_);
+  wall->species_ = ws;
+  const std::vector<double> positions = sampleLayer(sim, setup, checked.self, checked.fluid.mass, ws, layerVolume);
+  std::vector<double> velocities;
+  for (size_t q = 0; q < positions.size() / 3; ++q)
+    velocities.insert(velocities.end(), setup.velocity.begin(), setup.velocity.end());
 
   // fluid already inside the wall goes; then the layer is added
   wall->bounced_.assign(256, 0);
   if (setup.bounce.empty()) {
-    for (int s = 0; s < sim.speciesCount(); ++s) wall->bounced_[s] = !sim.species(s).frozen;
+    for (int s = 0; s < sim.speciesCount(); ++s) wall->bounced_[s] = sim.species(s).bounced;
   } else {
     for (int s : setup.bounce) {
       if (s < 0 || s >= sim.speciesCount() || sim.species(s).frozen)
@@ -303,7 +341,7 @@ void Wall::afterRebuild(system::Simulation& sim) {
   const size_t n = p.size();
   // species added after the wall are bounced too, unless the wall was told which to bounce
   if (setup_.bounce.empty())
-    for (int s = 0; s < sim.speciesCount(); ++s) bounced_[s] = !sim.species(s).frozen;
+    for (int s = 0; s < sim.speciesCount(); ++s) bounced_[s] = sim.species(s).bounced;
   candidates_.clear();
   frozen_.clear();
   const int threads = sim.threads();

@@ -12,11 +12,8 @@
 #include <vector>
 
 #include "core/base/units.hpp"
+#include "core/cells/cell_assembly.hpp"
 #include "core/cells/rbc_model.hpp"
-#include "core/forces/membrane/area_volume_constraint.hpp"
-#include "core/forces/membrane/kantor_bending.hpp"
-#include "core/forces/membrane/membrane_viscosity.hpp"
-#include "core/forces/membrane/wlc_pow_spring.hpp"
 #include "core/mesh/generators.hpp"
 #include "core/system/simulation.hpp"
 
@@ -66,22 +63,15 @@ int main(int argc, char** argv) {
   auto mesh = mesh::biconcave(500);
   Units units = Units::fromScales(1e-6, 1, 310, 0.0945, 1e-2);
   auto q = cells::rbcParameters(cells::RbcProperties{}, units, mesh);
-  auto pop = std::make_shared<cells::MembranePopulation>("rbc", mesh, s);
+  cells::CellSetup setup;  // as sim:add_cells does: the four terms evaluated together
+  setup.name = "rbc";
+  setup.mesh = mesh;
+  setup.species = s;
+  setup.parameters = q;
   for (int i = 0; i < 5; ++i)
     for (int j = 0; j < 5; ++j)
-      for (int k = 0; k < 4; ++k) {
-        std::vector<double> x, v(3 * 500, 0.0);
-        for (const auto& r : mesh.vertices())
-          x.insert(x.end(), {r.x() + 12 * i + 6, r.y() + 12 * j + 6, r.z() + 12 * k + 6});
-        pop->addCell(cells.addParticles(s, x, v));
-      }
-  // as sim:add_cells does: the four terms evaluated together
-  auto terms = std::make_unique<forces::MembraneTerms>(pop);
-  terms->add(std::make_unique<forces::WlcPowSpring>(pop, forces::WlcPowParameters{q.kBT, q.mu0, q.x0, q.n}));
-  terms->add(std::make_unique<forces::KantorBending>(pop, q.kb, 0, true));
-  terms->add(std::make_unique<forces::AreaVolumeConstraint>(pop, q.kd, q.ka, q.kv));
-  terms->add(std::make_unique<forces::MembraneViscosity>(pop, q.gammaT, q.gammaC, q.kBT));
-  cells.addForce(std::move(terms));
+      for (int k = 0; k < 4; ++k) setup.centers.emplace_back(12 * i + 6, 12 * j + 6, 12 * k + 6);
+  cells::addCells(cells, setup);
   cells.run(50);
 
   std::vector<double> fluidRate, membraneRate;

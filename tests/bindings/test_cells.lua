@@ -66,6 +66,12 @@ expect("(terms: springs, bending, area_volume, viscosity)", function() sim:add_c
 expect("listed twice", function() sim:add_cells{ mesh = cell, species = membrane, centers = {{5, 5, 5}}, parameters = params, forces = "bending, bending" } end)
 -- a term is chosen by its exact name: 'bending' is not switched on by 'bending_x'
 expect("unknown term 'kantor_bending_x'", function() sim:add_cells{ mesh = cell, species = membrane, centers = {{5, 5, 5}}, parameters = params, forces = "springs,kantor_bending_x" } end)
+local models = hd.cell_models()
+assert(models[1].name == "rbc" and models[1].terms == "springs,bending,area_volume,viscosity")
+assert(params.model == "rbc" and params.terms == models[1].terms)
+expect("unknown cell model 'wbc' (models: rbc)", function() hd.rbc_parameters{ units = units, mesh = cell, model = "wbc" } end)
+local same = hd.rbc_parameters{ units = units, mesh = cell, model = "rbc" }
+assert(same.mu0 == params.mu0 and same.kb == params.kb)
 local termNames = {}
 for _, t in ipairs(hd.membrane_terms()) do termNames[#termNames + 1] = t.name; assert(#t.summary > 10) end
 assert(table.concat(termNames, ",") == "springs,bending,area_volume,viscosity", table.concat(termNames, ","))

@@ -176,3 +176,37 @@ TEST_CASE("particles added by an end_of_step hook join the run; mid-step additio
   CHECK_THROWS_WITH_AS(sim.run(5), doctest::Contains("not allowed in the middle of a step"),
                        hemo::Error);
 }
+
+TEST_CASE("the four species flags act one by one") {
+  Params p("test");
+  p.set("box", std::vector<double>{6, 6, 6});
+  p.set("threads", 1.0);
+  Simulation sim(p);
+  const int a = sim.addSpecies("a", 1), b = sim.addSpecies("b", 1);
+  sim.dpd().set(a, a, DpdCoefficients::make(25, 4.5, 1, 1, 1));
+  sim.dpd().set(a, b, DpdCoefficients::make(25, 4.5, 1, 1, 1));
+  sim.dpd().set(b, b, DpdCoefficients::make(25, 4.5, 1, 1, 1));
+  // two b particles 0.5 apart, one a far away
+  sim.addParticles(b, {1, 1, 1, 1.5, 1, 1}, {0.1, 0, 0, -0.1, 0, 0});
+  sim.addParticles(a, {4, 4, 4}, {0, 0.3, 0});
+  // b not integrated but paired among themselves: it keeps its velocity, its pair is listed
+  sim.setSpeciesFlags(b, false, true, true, true);
+  sim.run(3);
+  CHECK(sim.neighborList().pairCount() >= 1);
+  const auto v = sim.velocities(b);
+  CHECK(v[0] == 0.1);
+  CHECK(v[3] == -0.1);
+  // b not counted: the temperature and momentum are a's alone (3N dof: momentum not conserved)
+  sim.setSpeciesFlags(b, false, true, false, true);
+  CHECK(sim.temperature() == doctest::Approx(sim.temperature(a)));
+  CHECK(sim.momentum()[0] == doctest::Approx(sim.momentum(a)[0]));
+  // b not paired among themselves: the b-b pair goes from the list
+  sim.setSpeciesFlags(b, false, false, false, true);
+  sim.prepare();
+  size_t bb = 0;
+  sim.neighborList().forEachPair([&](uint32_t i, uint32_t j) {
+    bb += sim.particles().species[i] == b && sim.particles().species[j] == b;
+  });
+  CHECK(bb == 0);
+  CHECK_THROWS_WITH_AS(sim.setSpeciesFlags(7, true, true, true, true), doctest::Contains("no species"), hemo::Error);
+}

@@ -1,0 +1,124 @@
+// Lua bindings of analysis on a running simulation: sim:rdf, sim:track_msd, sim:neighbor_stats.
+#include "bindings/handles.hpp"
+#include "bindings/lua_helpers.hpp"
+#include "core/analysis/msd.hpp"
+#include "core/analysis/rdf.hpp"
+#include "core/system/simulation.hpp"
+
+namespace hemo::lua {
+
+using system::Simulation;
+
+struct MsdRef {
+  std::shared_ptr<Simulation> sim;
+  analysis::MsdTracker tracker;
+};
+template <>
+const char* typeName<MsdRef>() { return "hemodpd.Msd"; }
+
+namespace {
+
+Simulation& self(lua_State* L) { return *check<Simulation>(L, 1); }
+
+int rdf(lua_State* L) {
+  Simulation& sim = self(L);
+  int a = -1, b = -1;
+  if (lua_istable(L, 2)) {
+    lua_getfield(L, 2, "a");
+    if (!lua_isnil(L, -1)) a = speciesArgument(L, lua_gettop(L), sim);
+    lua_pop(L, 1);
+    lua_getfield(L, 2, "b");
+    if (!lua_isnil(L, -1)) b = speciesArgument(L, lua_gettop(L), sim);
+    else b = a;
+    lua_pop(L, 1);
+  }
+  Params p = toParams(L, 2, "rdf", {"a", "b"});
+  double rMax = p.number("rmax");
+  long long bins = p.integer("bins", 100);
+  p.checkAllUsed();
+  if (bins < 1 || bins > 100000) fail("bins must be between 1 and 100000, got ", bins);
+  analysis::Rdf g = analysis::radialDistribution(sim, a, b, rMax, static_cast<int>(bins));
+  lua_createtable(L, 0, 2);
+  for (auto [name, values] : {std::pair{"r", &g.r}, std::pair{"g", &g.g}}) {
+    lua_createtable(L, static_cast<int>(values->size()), 0);
+    for (size_t k = 0; k < values->size(); ++k) {
+      lua_pushnumber(L, (*values)[k]);
+      lua_rawseti(L, -2, static_cast<lua_Integer>(k + 1));
+    }
+    lua_setfield(L, -2, name);
+  }
+  return 1;
+}
+
+int trackMsd(lua_State* L) {
+  auto& sim = check<Simulation>(L, 1);
+  int s = speciesArgumentOrAll(L, 2, *sim);
+  push(L, std::make_shared<MsdRef>(MsdRef{sim, analysis::MsdTracker(*sim, s)}));
+  return 1;
+}
+
+int msdValue(lua_State* L) {
+  auto& m = check<MsdRef>(L, 1);
+  lua_pushnumber(L, m->tracker.value(*m->sim));
+  return 1;
+}
+
+int msdReset(lua_State* L) {
+  auto& m = check<MsdRef>(L, 1);
+  m->tracker.reset(*m->sim);
+  return 0;
+}
+
+int msdElapsed(lua_State* L) {
+  auto& m = check<MsdRef>(L, 1);
+  lua_pushnumber(L, m->sim->time() - m->tracker.referenceTime());
+  return 1;
+}
+
+int msdToString(lua_State* L) {
+  auto& m = check<MsdRef>(L, 1);
+  lua_pushfstring(L, "Msd (since t = %f)", m->tracker.referenceTime());
+  return 1;
+}
+
+int neighborStats(lua_State* L) {
+  Simulation& sim = self(L);
+  sim.prepare();
+  const auto& nl = sim.neighborList();
+  lua_createtable(L, 0, 5);
+  lua_pushinteger(L, static_cast<lua_Integer>(nl.pairCount()));
+  lua_setfield(L, -2, "pairs");
+  lua_pushinteger(L, nl.buildCount());
+  lua_setfield(L, -2, "builds");
+  lua_pushinteger(L, static_cast<lua_Integer>(nl.slabs().size()));
+  lua_setfield(L, -2, "slabs");
+  lua_pushnumber(L, nl.skin());
+  lua_setfield(L, -2, "skin");
+  lua_createtable(L, 3, 0);
+  for (int a = 0; a < 3; ++a) {
+    lua_pushinteger(L, nl.cellsPerAxis()[a]);
+    lua_rawseti(L, -2, a + 1);
+  }
+  lua_setfield(L, -2, "cells");
+  return 1;
+}
+
+}  // namespace
+
+const Function* analysisMethods() {
+  static const Function methods[] = {{"rdf", wrap<rdf>},
+                                     {"track_msd", wrap<trackMsd>},
+                                     {"neighbor_stats", wrap<neighborStats>},
+                                     {nullptr, nullptr}};
+  return methods;
+}
+
+void openAnalysis(lua_State* L) {
+  static const Function msdMethods[] = {{"value", wrap<msdValue>},
+                                        {"reset", wrap<msdReset>},
+                                        {"elapsed", wrap<msdElapsed>},
+                                        {nullptr, nullptr}};
+  defineType<MsdRef>(L, msdMethods, wrap<msdToString>, nullptr, "Msd:");
+}
+
+}  // namespace hemo::lua

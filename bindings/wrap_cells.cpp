@@ -71,8 +71,12 @@ int addCells(lua_State* L) {
   lua_getfield(L, 2, "rotations");
   if (!lua_isnil(L, -1)) {
     int t = lua_gettop(L);
+    if (!lua_istable(L, t)) fail("rotations must be a table of {ax, ay, az, angle}");
+    if (static_cast<size_t>(luaL_len(L, t)) != setup.centers.size())
+      fail("rotations and centers differ in count");
     for (lua_Integer k = 1; k <= luaL_len(L, t); ++k) {
       lua_rawgeti(L, t, k);
+      if (!lua_istable(L, -1)) fail("rotations[", k, "] must be {ax, ay, az, angle}");
       double r[4];
       for (int a = 1; a <= 4; ++a) {
         lua_rawgeti(L, -1, a);

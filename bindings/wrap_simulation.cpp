@@ -146,7 +146,9 @@ int addInteraction(lua_State* L) {
   std::string kind = checkString(L, 2, "interaction kind (argument #2)");
   int a = speciesArg(L, 3, sim), b = speciesArg(L, 4, sim);
   // the kinds are those of the registry (core/forces/pair/pair_registry.cpp)
-  forces::pairForceEntry(kind);
+  // the coefficients are checked on a scratch force first: a bad call leaves no force behind
+  Params check = toParams(L, 5, kind);
+  forces::pairForceEntry(kind).make(sim.speciesCount())->setPair(a, b, check);
   Params p = toParams(L, 5, kind);
   sim.pairForce(kind).setPair(a, b, p);
   return 0;

@@ -18,14 +18,17 @@ std::shared_ptr<MembranePopulation> addCells(system::Simulation& sim, const Cell
   if (setup.centers.empty()) fail("centers must list at least one cell centre");
   if (!setup.rotations.empty() && setup.rotations.size() != setup.centers.size())
     fail("rotations and centers differ in count");
-  for (const auto& term : setup.terms) forces::membraneTermEntry(term);
+  // each term once, in the registry's order (the order their forces are summed)
+  std::string list;
+  for (const auto& term : setup.terms) list += term + ",";
+  const std::vector<std::string> terms = forces::parseMembraneTerms(list);
   auto population = std::make_shared<MembranePopulation>(setup.name, setup.mesh, setup.species);
   // targets of 0: the mesh's own area and volume
   if (setup.parameters.area0 != 0 || setup.parameters.volume0 != 0)
     population->setTargets(setup.parameters.area0, setup.parameters.volume0);
-  auto terms = std::make_unique<forces::MembraneTerms>(population);
-  for (const auto& term : setup.terms)
-    terms->add(forces::membraneTermEntry(term).make(population, setup.parameters, setup.options));
+  auto force = std::make_unique<forces::MembraneTerms>(population);
+  for (const auto& term : terms)
+    force->add(forces::membraneTermEntry(term).make(population, setup.parameters, setup.options));
 
   const auto& ref = setup.mesh.vertices();
   const Vec3 centroid = setup.mesh.centroid();
@@ -44,7 +47,7 @@ std::shared_ptr<MembranePopulation> addCells(system::Simulation& sim, const Cell
   for (size_t c = 0; c < setup.centers.size(); ++c)
     population->addCell(first + static_cast<uint32_t>(c * ref.size()));
   sim.addPopulation(population);
-  if (terms->size() > 0) sim.addForce(std::move(terms));
+  if (force->size() > 0) sim.addForce(std::move(force));
   return population;
 }
 

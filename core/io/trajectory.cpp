@@ -75,7 +75,7 @@ TrajectoryWriter::TrajectoryWriter(std::string path, const system::Simulation& s
     trianglesPerCell_ = static_cast<long long>(membranes_->mesh().triangles().size());
   } else if (species_.empty()) {
     for (int s = 0; s < sim.speciesCount(); ++s)
-      if (sim.species(s).counted) species_.push_back(s);
+      if (!sim.species(s).frozen) species_.push_back(s);
   }
   std::vector<std::string> names;
   if (membranes_) names.push_back(sim.species(membranes_->species()).name);
@@ -98,24 +98,22 @@ TrajectoryWriter::TrajectoryWriter(std::string path, const system::Simulation& s
   writeXdmf();
 }
 
-void TrajectoryWriter::write(const system::Simulation& sim) {
+TrajectoryWriter::Rows TrajectoryWriter::frameRows(const system::Simulation& sim) const {
   const auto& p = sim.particles();
   const auto& box = sim.box();
-  // the rows of this frame: particle indices, and per row the position to store
-  std::vector<uint32_t> rows;
-  std::vector<double> position;
-  std::vector<int32_t> cellId;
-  long long cells = 0;
+  Rows out;
+  std::vector<uint32_t>& rows = out.index;
+  std::vector<double>& position = out.position;
   if (membranes_) {
-    cells = membranes_->cellCount();
+    out.cells = membranes_->cellCount();
     std::vector<mesh::Vec3> x;
     std::vector<uint32_t> index;
-    for (int c = 0; c < cells; ++c) {
+    for (int c = 0; c < out.cells; ++c) {
       membranes_->gather(c, box, p, x, nullptr, index);
       for (size_t k = 0; k < x.size(); ++k) {
         rows.push_back(index[k]);
         position.insert(position.end(), {x[k].x(), x[k].y(), x[k].z()});
-        cellId.push_back(c);
+        out.cellId.push_back(c);
       }
     }
   } else {
@@ -132,6 +130,17 @@ void TrajectoryWriter::write(const system::Simulation& sim) {
         position[3 * r + a] = x;
       }
   }
+  return out;
+}
+
+void TrajectoryWriter::write(const system::Simulation& sim) {
+  const auto& p = sim.particles();
+  const auto& box = sim.box();
+  const Rows collected = frameRows(sim);
+  const std::vector<uint32_t>& rows = collected.index;
+  const std::vector<double>& position = collected.position;
+  const std::vector<int32_t>& cellId = collected.cellId;
+  const long long cells = collected.cells;
   const size_t n = rows.size();
   const long long frame = frames();
   const Where w{kKind, path_};

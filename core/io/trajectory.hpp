@@ -20,6 +20,7 @@
 // The file is created (through a temporary name) when the writer is made; each frame is
 // appended and flushed, and the sidecar is rewritten through a temporary name listing the frames
 // complete so far.
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -51,6 +52,15 @@ class TrajectoryWriter {
   const std::vector<std::string>& fields() const { return fields_; }
 
  private:
+  // The rows of one frame: particle indices, each row's stored position, and for cells each
+  // row's cell.
+  struct Rows {
+    std::vector<uint32_t> index;
+    std::vector<double> position;
+    std::vector<int32_t> cellId;
+    long long cells = 0;
+  };
+  Rows frameRows(const system::Simulation& sim) const;
   void writeXdmf() const;
   std::string path_;
   std::vector<std::string> fields_;

@@ -69,8 +69,20 @@ void ComponentList::compact() {
   entries_.erase(
       std::remove_if(entries_.begin(), entries_.end(), [](const auto& e) { return e->removed; }),
       entries_.end());
+  for (auto& list : byStage_) list.clear();  // (a removed callback's function is released now)
   sorted_ = false;
 }
+
+// Counts a running pass; the last one to end compacts the list if something was removed.
+struct ComponentList::PassGuard {
+  ComponentList& list;
+  explicit PassGuard(ComponentList& l) : list(l) { ++list.depth_; }
+  ~PassGuard() {
+    if (--list.depth_ == 0 && std::any_of(list.entries_.begin(), list.entries_.end(),
+                                          [](const auto& e) { return e->removed; }))
+      list.compact();
+  }
+};
 
 void ComponentList::run(Stage stage, Simulation& sim, long step) {
   if (!sorted_) {
@@ -94,15 +106,7 @@ void ComponentList::run(Stage stage, Simulation& sim, long step) {
   if (byStage_[s].empty()) return;
   // a snapshot: components added during this pass wait for the next one
   const std::vector<std::shared_ptr<Entry>> pass = byStage_[s];
-  struct Depth {
-    ComponentList& list;
-    explicit Depth(ComponentList& l) : list(l) { ++list.depth_; }
-    ~Depth() {
-      if (--list.depth_ == 0 && std::any_of(list.entries_.begin(), list.entries_.end(),
-                                            [](const auto& e) { return e->removed; }))
-        list.compact();
-    }
-  } depth(*this);
+  PassGuard depth(*this);
   for (const auto& e : pass) {
     if (e->removed || step % e->every != 0) continue;
     StopWatch watch;
@@ -120,14 +124,22 @@ void ComponentList::run(Stage stage, Simulation& sim, long step) {
 }
 
 void ComponentList::afterRebuild(Simulation& sim) {
-  for (size_t k = 0; k < entries_.size(); ++k) {
-    Entry& e = *entries_[k];
+  PassGuard depth(*this);  // a removal during the notices waits for the end
+  const std::vector<std::shared_ptr<Entry>> pass = entries_;
+  for (const auto& entry : pass) {
+    Entry& e = *entry;
     if (e.removed) continue;
     StopWatch watch;
     e.component->afterRebuild(sim);
     e.seconds[kStageCount] += watch.lap();
     ++e.calls[kStageCount];
   }
+}
+
+std::shared_ptr<Component> ComponentList::find(int id) const {
+  for (const auto& e : entries_)
+    if (e->id == id && !e->removed) return e->component;
+  return nullptr;
 }
 
 std::vector<std::shared_ptr<Component>> ComponentList::all() const {

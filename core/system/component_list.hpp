@@ -61,6 +61,8 @@ class ComponentList {
   void afterRebuild(Simulation& sim);
   // The live components, in order of addition.
   std::vector<std::shared_ptr<Component>> all() const;
+  // The live component of that id, or null.
+  std::shared_ptr<Component> find(int id) const;
   std::vector<TimingRecord> timings() const;
   void resetTimings();
 
@@ -75,6 +77,7 @@ class ComponentList {
     double seconds[kStageCount + 1] = {};  // the stages, then the rebuild notices
     long calls[kStageCount + 1] = {};
   };
+  struct PassGuard;
   void retire(const Entry& e);
   void compact();
 

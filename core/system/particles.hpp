@@ -19,7 +19,9 @@ struct Species {
   bool frozen = false;  // a wall species: every flag below off (Simulation::freezeSpecies)
   // one flag per thing a wall species does not do
   bool integrated = true;              // kicked by the forces (else it drifts with its velocity)
-  bool pairsAmongThemselves = true;    // pairs of two of its particles are listed
+  // false: no pair of two particles whose species both have it false is listed (all such
+  // species share it, as every wall species does); their pairs with the others are kept
+  bool pairsAmongThemselves = true;
   bool counted = true;                 // in the all-species observables (temperature, momentum)
   bool bounced = true;                 // kept out of walls that do not name their species
 };

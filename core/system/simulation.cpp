@@ -64,6 +64,7 @@ void Simulation::freezeSpecies(int s) {
   Species& sp = species_[s];
   sp.frozen = true;
   sp.integrated = sp.pairsAmongThemselves = sp.counted = sp.bounced = false;
+  ++speciesVersion_;
   bodyForce_[s] = {0, 0, 0};
   invalidate();
 }
@@ -83,7 +84,9 @@ void Simulation::setSpeciesFlags(int s, bool integrated, bool paired, bool count
   sp.pairsAmongThemselves = paired;
   sp.counted = counted;
   sp.bounced = bounced;
+  sp.frozen = !integrated && !paired && !counted && !bounced;
   if (!integrated) bodyForce_[s] = {0, 0, 0};
+  ++speciesVersion_;
   invalidate();
 }
 
@@ -185,8 +188,8 @@ std::array<double, 3> Simulation::bodyForce(int s) const {
 
 void Simulation::addBoundary(std::shared_ptr<Boundary> boundary) {
   checkNotMidStep("add a wall");
-  boundaries_.push_back(boundary);
-  addComponent(std::move(boundary));
+  addComponent(boundary);  // first: if it throws, the boundary is in neither list
+  boundaries_.push_back(std::move(boundary));
   invalidate();
 }
 
@@ -259,6 +262,12 @@ void Simulation::restoreState(const State& state, Particles particles) {
 
 int Simulation::addComponent(std::shared_ptr<Component> component) {
   return components_.add(std::move(component));
+}
+
+bool Simulation::removeComponent(int id) {
+  if (auto c = components_.find(id); c && std::dynamic_pointer_cast<Boundary>(c))
+    fail("remove: '", c->name(), "' is a wall or bounce-back; boundaries stay for the whole run");
+  return components_.remove(id);
 }
 
 int Simulation::addHook(Stage stage, long every, Hook hook, int order, const std::string& name) {

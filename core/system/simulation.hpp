@@ -38,6 +38,7 @@ class Simulation {
   // --- set-up
   int addSpecies(const std::string& name, double mass);
   int speciesCount() const { return static_cast<int>(species_.size()); }
+  long speciesVersion() const { return speciesVersion_; }
   const Species& species(int s) const { return species_.at(s); }
   int findSpecies(const std::string& name) const;  // -1 if none
   // Makes a species frozen (wall particles): its particles keep their velocity, move with it
@@ -99,7 +100,8 @@ class Simulation {
 
   // --- components (their ids are shared with hooks)
   int addComponent(std::shared_ptr<Component> component);
-  bool removeComponent(int id) { return components_.remove(id); }
+  // False when no component has that id (any more); a boundary cannot be removed.
+  bool removeComponent(int id);
   std::vector<std::shared_ptr<Component>> components() const { return components_.all(); }
   // A function at a stage every `every` steps: a Callback component named `name`.
   int addHook(Stage stage, long every, Hook hook, int order = order::kCallbacks,
@@ -204,6 +206,7 @@ class Simulation {
   std::vector<std::shared_ptr<cells::MembranePopulation>> populations_;
   std::vector<std::shared_ptr<Boundary>> boundaries_;
   long bodiesAssigned_ = 0;  // cells numbered by assignBodies
+  long speciesVersion_ = 0;  // counts changes of the species' flags (the run's masses follow)
   std::vector<uint8_t> frozenMask_;  // by species, for the neighbour list
   ComponentList components_;
   // the integrator's, the neighbour list's, the forces' and the bounce-backs' time

@@ -17,6 +17,7 @@ void Simulation::run(long steps, const RunControl& control) {
   const bool modified = integrator.modified();
   const double limit2 = maxDisplacement_ * maxDisplacement_ / (dt_ * dt_);
   std::vector<double> inverseMass;
+  long massesOf = -1;  // the species version the inverse masses were taken at
   std::vector<uint32_t> moved;
   std::vector<double> before;  // positions at the start of the drift, for the boundaries
   struct MidStep {             // cleared however the step ends
@@ -30,7 +31,8 @@ void Simulation::run(long steps, const RunControl& control) {
                                 " steps done); the simulation is intact"));
     // end_of_step callbacks may add species or particles: take the sizes afresh
     const size_t n = particles_.size();
-    if (inverseMass.size() != species_.size()) {
+    if (inverseMass.size() != species_.size() || massesOf != speciesVersion_) {
+      massesOf = speciesVersion_;
       inverseMass.resize(species_.size());
       for (size_t s = 0; s < species_.size(); ++s)
         inverseMass[s] = species_[s].integrated ? 1 / species_[s].mass : 0;

@@ -113,6 +113,9 @@ CheckedSetup checkSetup(system::Simulation& sim, WallSetup& setup) {
     if (setup.velocity[a] != 0 && !box.periodic(a))
       fail("wall: a wall may move only along periodic axes (velocity along ", kAxis[a], ")");
   checkFits(*setup.shape, box, setup.thickness);
+  for (int s : setup.bounce)
+    if (s < 0 || s >= sim.speciesCount() || sim.species(s).frozen)
+      fail("wall: bounce lists an unknown or frozen species");
 
   return {fluid, self, reach};
 }
@@ -285,11 +288,7 @@ std::shared_ptr<Wall> Wall::add(system::Simulation& sim, WallSetup setup) {
   if (setup.bounce.empty()) {
     for (int s = 0; s < sim.speciesCount(); ++s) wall->bounced_[s] = sim.species(s).bounced;
   } else {
-    for (int s : setup.bounce) {
-      if (s < 0 || s >= sim.speciesCount() || sim.species(s).frozen)
-        fail("wall: bounce lists an unknown or frozen species");
-      wall->bounced_[s] = 1;
-    }
+    for (int s : setup.bounce) wall->bounced_[s] = 1;  // checked by checkSetup
   }
   system::Particles& particles = sim.particles();
   sim.removeParticles([&](size_t i) {

@@ -72,6 +72,16 @@ assert(sim:count(oil) == 2 and sim:count() == 1538)
 local kinds = {}
 for _, f in ipairs(hd.pair_forces()) do kinds[f.name] = f.keys end
 assert(kinds.dpd and kinds.contact and kinds.contact:find("sigma"), "pair_forces")
+-- a bad contact call on a fresh simulation leaves no contact force behind
+do
+  local other = hd.Simulation{ box = { 4, 4, 4 }, threads = 1 }
+  local w = other:add_species{ name = "w" }
+  other:add_interaction("dpd", w, w, { a = 25, gamma = 4.5, kBT = 1 })
+  other:add_particles(w, { { 1, 1, 1 }, { 1.5, 1, 1 } })
+  assert(not pcall(other.add_interaction, other, "contact", w, w, { epsilon = -1, sigma = 0.3 }))
+  other:run(1)
+  for _, t in ipairs(other:timings()) do assert(t.name ~= "contact", "a failed add_interaction left a contact force") end
+end
 sim:add_interaction("contact", oil, oil, { epsilon = 1, sigma = 0.3 })
 local ok, err = pcall(sim.add_interaction, sim, "contact", oil, oil, { epsilon = 1, sigam = 0.3 })
 assert(not ok and tostring(err):find("unknown key 'sigam'"), tostring(err))

@@ -72,6 +72,8 @@ assert(params.model == "rbc" and params.terms == models[1].terms)
 expect("unknown cell model 'wbc' (models: rbc)", function() hd.rbc_parameters{ units = units, mesh = cell, model = "wbc" } end)
 local same = hd.rbc_parameters{ units = units, mesh = cell, model = "rbc" }
 assert(same.mu0 == params.mu0 and same.kb == params.kb)
+expect("rotations and centers differ in count", function() sim:add_cells{ mesh = cell, species = membrane, centers = {{5, 5, 5}}, parameters = params, rotations = {} } end)
+expect("rotations[1] must be {ax, ay, az, angle}", function() sim:add_cells{ mesh = cell, species = membrane, centers = {{5, 5, 5}}, parameters = params, rotations = { 5 } } end)
 local termNames = {}
 for _, t in ipairs(hd.membrane_terms()) do termNames[#termNames + 1] = t.name; assert(#t.summary > 10) end
 assert(table.concat(termNames, ",") == "springs,bending,area_volume,viscosity", table.concat(termNames, ","))

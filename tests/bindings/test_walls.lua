@@ -47,6 +47,16 @@ expectError("give gamma_factor or viscosity, not both", sim.add_wall, sim,
 expectError("viscosity must be > 0", sim.add_wall, sim, { shape = tube, fluid = fluid, density = 3, viscosity = -1 })
 expectError("gamma_factor must be > 0", sim.add_wall, sim, { shape = tube, fluid = fluid, density = 3, gamma_factor = 0 })
 
+-- a bounce list naming a wall species fails before anything changes (no species left behind)
+do
+  local probe = hd.Simulation{ box = { 6, 10, 10 }, seed = 2, threads = 1 }
+  local f = probe:add_species{ name = "f" }
+  probe:add_interaction("dpd", f, f, { a = 25, gamma = 4.5, kBT = 1, rc = 1 })
+  probe:add_wall{ shape = tube, fluid = f, density = 3, equilibrate = 5 }
+  expectError("bounce lists an unknown or frozen species", probe.add_wall, probe,
+              { shape = hd.walls.channel{ axis = "z", lower = 1, upper = 9 }, fluid = f, density = 3, bounce = { "wall" } })
+  assert(probe:species("wall2") == nil, "a failed add_wall left its species")
+end
 local wall = sim:add_wall{ shape = tube, fluid = fluid, density = 3, equilibrate = 100 }
 assert(wall:species() == "wall")
 assert(tostring(wall):find("image velocities"), tostring(wall))

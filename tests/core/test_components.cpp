@@ -170,3 +170,22 @@ TEST_CASE(
                        hemo::Error);
   std::filesystem::remove(path);
 }
+
+TEST_CASE("a boundary cannot be removed; a hook's id removes it once") {
+  Simulation sim = fluid();
+  struct Fence : hemo::system::Boundary {
+    std::string name() const override { return "fence"; }
+    void afterDrift(Simulation&, Drift&) override {}
+    void afterRebuild(Simulation&) override {}
+    bool excludes(int, const double*) const override { return false; }
+  };
+  sim.addBoundary(std::make_shared<Fence>());
+  const auto all = sim.components();
+  REQUIRE(all.size() == 1);
+  // the boundary's id is the first one given out
+  CHECK_THROWS_WITH_AS(sim.removeComponent(1), doctest::Contains("'fence' is a wall or bounce-back"), hemo::Error);
+  const int id = sim.addHook(Stage::EndOfStep, 1, [](Simulation&) {});
+  CHECK(sim.removeHook(id));
+  CHECK(!sim.removeHook(id));
+  sim.run(2);
+}

@@ -117,14 +117,20 @@ TEST_CASE("contact between cells: vertices of one cell do not repel each other u
     setup.terms = {};
     // two cells 2.3 apart: their closest vertices 0.3 apart
     setup.centers = {{5, 5, 5}, {7.3, 5, 5}};
-    hemo::cells::addCells(sim, setup);
+    const auto pop = hemo::cells::addCells(sim, setup);
     Params p = contactParams(0.1, 0.5);
     p.set("same_cell", sameCell);
     sim.pairForce("contact").setPair(m, m, p);
     sim.prepare();
-    // brute force over all pairs with the bodies as the simulation numbered them
+    // brute force over all pairs, each vertex's cell from the population's id ranges
     const auto& q = sim.particles();
     REQUIRE(q.body.size() == 84);
+    auto cellOf = [&](size_t i) {
+      for (int c = 0; c < pop->cellCount(); ++c)
+        if (q.id[i] >= pop->firstId(c) && q.id[i] < pop->firstId(c) + 42u) return c;
+      return -1;
+    };
+    for (size_t i = 0; i < q.size(); ++i) CHECK(q.body[i] == cellOf(i));
     const auto c = hemo::forces::ContactCoefficients::make(0.1, 0.5, sameCell);
     std::vector<double> expected(3 * q.size(), 0.0);
     int across = 0, within = 0;
@@ -137,7 +143,7 @@ TEST_CASE("contact between cells: vertices of one cell do not repel each other u
         }
         const double r = std::sqrt(r2);
         if (r >= c.rc) continue;
-        if (q.body[i] == q.body[j]) {
+        if (cellOf(i) == cellOf(j)) {
           ++within;
           if (!sameCell) continue;
         } else {

@@ -208,5 +208,8 @@ TEST_CASE("the four species flags act one by one") {
     bb += sim.particles().species[i] == b && sim.particles().species[j] == b;
   });
   CHECK(bb == 0);
+  CHECK(!sim.species(b).frozen);
+  sim.setSpeciesFlags(b, false, false, false, false);  // all four off: a wall species
+  CHECK(sim.species(b).frozen);
   CHECK_THROWS_WITH_AS(sim.setSpeciesFlags(7, true, true, true, true), doctest::Contains("no species"), hemo::Error);
 }

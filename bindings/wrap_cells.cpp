@@ -313,9 +313,6 @@ int cellsSplitInside(lua_State* L) {
   const int from = requiredSpecies(L, 2, "from", *c.sim), to = requiredSpecies(L, 2, "to", *c.sim);
   Params p = toParams(L, 2, "split_inside", {"from", "to"});
   p.checkAllUsed();
-  if (from == to) fail("split_inside: 'from' and 'to' are the same species");
-  if (c.sim->species(to).frozen || c.sim->species(from).frozen)
-    fail("split_inside: wall species cannot be split");
   lua_pushinteger(L, static_cast<lua_Integer>(cells::splitInside(*c.sim, *c.population, from, to)));
   return 1;
 }
@@ -327,14 +324,7 @@ int cellsBounceBack(lua_State* L) {
   std::vector<int> species = speciesListField(L, 2, "species", *c.sim);
   Params p = toParams(L, 2, "bounce_back", {"species"});
   p.checkAllUsed();
-  if (species.empty()) fail("bounce_back: give the fluid species to keep off the membranes, species = {...}");
-  for (const auto& b : c.sim->boundaries()) {
-    auto other = std::dynamic_pointer_cast<cells::MembraneBounce>(b);
-    if (other && &other->population() == c.population.get())
-      fail("bounce_back: these cells already bounce fluid back (one bounce_back per population)");
-  }
-  auto bounce = std::make_shared<cells::MembraneBounce>(c.population, species);
-  c.sim->addBoundary(bounce);
+  auto bounce = cells::addBounceBack(*c.sim, c.population, species);
   push(L, std::make_shared<BounceRef>(BounceRef{c.sim, bounce}));
   return 1;
 }

@@ -133,48 +133,45 @@ void MembraneBounce::afterRebuild(system::Simulation& sim) {
   }
 }
 
-void MembraneBounce::afterDrift(system::Simulation& sim, Drift& drift) {
-  auto& p = sim.particles();
-  const auto& box = sim.box();
-  const auto& triangles = population_->mesh().triangles();
-  const int cells = std::min<int>(population_->cellCount(), static_cast<int>(candidates_.size()));
-  double* vh = drift.velocityHalf;
-  double* vp = drift.velocityPredicted;
-  struct Meeting {
-    uint32_t particle;
-    int cell, triangle;
-    SweptHit hit;
-  };
-  std::vector<Meeting> meetings;
-  std::vector<std::vector<Vec3>> newX(cells), oldX(cells);
-  std::vector<std::vector<uint32_t>> vertexIndex(cells);
-  std::vector<Vec3> origins(cells);  // each cell's frame: the centre of the box it sweeps
-  for (int c = 0; c < cells; ++c) {
-    if (candidates_[c].empty()) continue;
-    auto& xn = newX[c];
-    auto& xo = oldX[c];
-    auto& index = vertexIndex[c];
-    population_->gather(c, box, p, xn, nullptr, index);
-    xo.resize(xn.size());
-    for (size_t k = 0; k < xn.size(); ++k)
-      for (int a = 0; a < 3; ++a) {
-        // the same image as the gathered vertex: the displacement of this step
-        const size_t at = 3 * size_t(index[k]) + a;
-        xo[k][a] = xn[k][a] - (p.pos[at] - drift.positionBefore[at]);
-      }
-    // triangles binned by the box they sweep during the step
-    Vec3 lo = xn[0].cwiseMin(xo[0]), hi = xn[0].cwiseMax(xo[0]);
+namespace {
+
+struct Meeting {
+  uint32_t particle;
+  int cell, triangle;
+  SweptHit hit;
+};
+
+// One cell during the step: its vertices where they are (as gathered) and where they were, their
+// particle indices, and its frame (the centre of the box it sweeps).
+struct CellPath {
+  std::vector<Vec3> now, before;
+  std::vector<uint32_t> index;
+  Vec3 origin;
+};
+
+// A cell's triangles binned on a grid over the box they sweep during the step.
+struct SweptBins {
+  Vec3 lo, hi;
+  int dims[3];
+  std::vector<int> start, members;
+
+  int bin(int a, double v) const {
+    return std::clamp(int((v - lo[a]) / (hi[a] - lo[a] + 1e-300) * dims[a]), 0, dims[a] - 1);
+  }
+  size_t flat(int i, int j, int k) const { return (size_t(i) * dims[1] + j) * dims[2] + k; }
+
+  void build(const std::vector<std::array<int, 3>>& triangles, const CellPath& cell, double binSize) {
+    const auto& xn = cell.now;
+    const auto& xo = cell.before;
+    lo = xn[0].cwiseMin(xo[0]);
+    hi = xn[0].cwiseMax(xo[0]);
     for (size_t k = 0; k < xn.size(); ++k) {
       lo = lo.cwiseMin(xn[k]).cwiseMin(xo[k]);
       hi = hi.cwiseMax(xn[k]).cwiseMax(xo[k]);
     }
-    int dims[3];
-    for (int a = 0; a < 3; ++a) dims[a] = std::clamp(int((hi[a] - lo[a]) / binSize_) + 1, 1, 128);
-    auto binOf = [&](int a, double v) {
-      return std::clamp(int((v - lo[a]) / (hi[a] - lo[a] + 1e-300) * dims[a]), 0, dims[a] - 1);
-    };
+    for (int a = 0; a < 3; ++a) dims[a] = std::clamp(int((hi[a] - lo[a]) / binSize) + 1, 1, 128);
     const size_t bins = size_t(dims[0]) * dims[1] * dims[2];
-    std::vector<int> start(bins + 1, 0), members;
+    start.assign(bins + 1, 0);
     std::vector<std::array<int, 6>> range(triangles.size());
     for (size_t t = 0; t < triangles.size(); ++t) {
       Vec3 tl = xo[triangles[t][0]], th = tl;
@@ -183,12 +180,12 @@ void MembraneBounce::afterDrift(system::Simulation& sim, Drift& drift) {
         th = th.cwiseMax(xo[triangles[t][v]]).cwiseMax(xn[triangles[t][v]]);
       }
       for (int a = 0; a < 3; ++a) {
-        range[t][a] = binOf(a, tl[a]);
-        range[t][3 + a] = binOf(a, th[a]);
+        range[t][a] = bin(a, tl[a]);
+        range[t][3 + a] = bin(a, th[a]);
       }
       for (int i = range[t][0]; i <= range[t][3]; ++i)
         for (int j = range[t][1]; j <= range[t][4]; ++j)
-          for (int k = range[t][2]; k <= range[t][5]; ++k) ++start[(size_t(i) * dims[1] + j) * dims[2] + k + 1];
+          for (int k = range[t][2]; k <= range[t][5]; ++k) ++start[flat(i, j, k) + 1];
     }
     for (size_t b = 0; b < bins; ++b) start[b + 1] += start[b];
     members.resize(start[bins]);
@@ -197,44 +194,80 @@ void MembraneBounce::afterDrift(system::Simulation& sim, Drift& drift) {
       for (int i = range[t][0]; i <= range[t][3]; ++i)
         for (int j = range[t][1]; j <= range[t][4]; ++j)
           for (int k = range[t][2]; k <= range[t][5]; ++k)
-            members[fill[(size_t(i) * dims[1] + j) * dims[2] + k]++] = static_cast<int>(t);
+            members[fill[flat(i, j, k)]++] = static_cast<int>(t);
+  }
+};
+
+// The earliest meeting of particle i with a triangle of cell c during the step (triangle -1 if
+// none).
+Meeting earliestMeeting(uint32_t i, int c, const system::Box& box, const system::Particles& p,
+                        const double* positionBefore, const CellPath& cell, const SweptBins& bins,
+                        const std::vector<std::array<int, 3>>& triangles) {
+  const auto& xn = cell.now;
+  const auto& xo = cell.before;
+  const Vec3& origin = cell.origin;
+  // the particle's path in the frame of the gathered cell
+  Vec3 pn, dp;
+  for (int a = 0; a < 3; ++a) {
+    pn[a] = origin[a] + box.minimumImage(a, p.pos[3 * size_t(i) + a] - origin[a]);
+    dp[a] = p.pos[3 * size_t(i) + a] - positionBefore[3 * size_t(i) + a];
+  }
+  const Vec3 po = pn - dp;
+  const Vec3 pl = po.cwiseMin(pn), ph = po.cwiseMax(pn);
+  Meeting best{i, c, -1, {2, 0, 0, 0, 0}};
+  if ((pl.array() > bins.hi.array()).any() || (ph.array() < bins.lo.array()).any()) return best;
+  int b0[3], b1[3];
+  for (int a = 0; a < 3; ++a) {
+    b0[a] = bins.bin(a, pl[a]);
+    b1[a] = bins.bin(a, ph[a]);
+  }
+  for (int bi = b0[0]; bi <= b1[0]; ++bi)
+    for (int bj = b0[1]; bj <= b1[1]; ++bj)
+      for (int bk = b0[2]; bk <= b1[2]; ++bk) {
+        const size_t b = bins.flat(bi, bj, bk);
+        for (int m = bins.start[b]; m < bins.start[b + 1]; ++m) {
+          const int t = bins.members[m];
+          const auto& tri = triangles[t];
+          const Vec3 da = xn[tri[0]] - xo[tri[0]], db = xn[tri[1]] - xo[tri[1]], dc = xn[tri[2]] - xo[tri[2]];
+          SweptHit hit;
+          if (sweptTriangleHit(po.data(), dp.data(), xo[tri[0]].data(), da.data(), xo[tri[1]].data(), db.data(),
+                               xo[tri[2]].data(), dc.data(), hit) &&
+              hit.t < best.hit.t)
+            best = {i, c, t, hit};
+        }
+      }
+  return best;
+}
+
+}  // namespace
+
+void MembraneBounce::afterDrift(system::Simulation& sim, Drift& drift) {
+  auto& p = sim.particles();
+  const auto& box = sim.box();
+  const auto& triangles = population_->mesh().triangles();
+  const int cells = std::min<int>(population_->cellCount(), static_cast<int>(candidates_.size()));
+  std::vector<Meeting> meetings;
+  std::vector<CellPath> paths(cells);
+  SweptBins bins;
+  for (int c = 0; c < cells; ++c) {
+    if (candidates_[c].empty()) continue;
+    CellPath& cell = paths[c];
+    population_->gather(c, box, p, cell.now, nullptr, cell.index);
+    cell.before.resize(cell.now.size());
+    for (size_t k = 0; k < cell.now.size(); ++k)
+      for (int a = 0; a < 3; ++a) {
+        // the same image as the gathered vertex: the displacement of this step
+        const size_t at = 3 * size_t(cell.index[k]) + a;
+        cell.before[k][a] = cell.now[k][a] - (p.pos[at] - drift.positionBefore[at]);
+      }
+    bins.build(triangles, cell, binSize_);
+    cell.origin = 0.5 * (bins.lo + bins.hi);
     const auto& list = candidates_[c];
-    const Vec3 origin = origins[c] = 0.5 * (lo + hi);
     const int threads = list.size() > 2048 ? sim.threads() : 1;
     std::vector<std::vector<Meeting>> found(threads);
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (size_t q = 0; q < list.size(); ++q) {
-      const uint32_t i = list[q];
-      // the particle's path in the frame of the gathered cell
-      Vec3 pn, dp;
-      for (int a = 0; a < 3; ++a) {
-        pn[a] = origin[a] + box.minimumImage(a, p.pos[3 * size_t(i) + a] - origin[a]);
-        dp[a] = p.pos[3 * size_t(i) + a] - drift.positionBefore[3 * size_t(i) + a];
-      }
-      const Vec3 po = pn - dp;
-      const Vec3 pl = po.cwiseMin(pn), ph = po.cwiseMax(pn);
-      if ((pl.array() > hi.array()).any() || (ph.array() < lo.array()).any()) continue;
-      int b0[3], b1[3];
-      for (int a = 0; a < 3; ++a) {
-        b0[a] = binOf(a, pl[a]);
-        b1[a] = binOf(a, ph[a]);
-      }
-      Meeting best{i, c, -1, {2, 0, 0, 0, 0}};
-      for (int bi = b0[0]; bi <= b1[0]; ++bi)
-        for (int bj = b0[1]; bj <= b1[1]; ++bj)
-          for (int bk = b0[2]; bk <= b1[2]; ++bk) {
-            const size_t b = (size_t(bi) * dims[1] + bj) * dims[2] + bk;
-            for (int m = start[b]; m < start[b + 1]; ++m) {
-              const int t = members[m];
-              const auto& tri = triangles[t];
-              const Vec3 da = xn[tri[0]] - xo[tri[0]], db = xn[tri[1]] - xo[tri[1]], dc = xn[tri[2]] - xo[tri[2]];
-              SweptHit hit;
-              if (sweptTriangleHit(po.data(), dp.data(), xo[tri[0]].data(), da.data(), xo[tri[1]].data(), db.data(),
-                                   xo[tri[2]].data(), dc.data(), hit) &&
-                  hit.t < best.hit.t)
-                best = {i, c, t, hit};
-            }
-          }
+      const Meeting best = earliestMeeting(list[q], c, box, p, drift.positionBefore, cell, bins, triangles);
       if (best.triangle >= 0) {
 #ifdef _OPENMP
         found[omp_get_thread_num()].push_back(best);
@@ -250,54 +283,64 @@ void MembraneBounce::afterDrift(system::Simulation& sim, Drift& drift) {
   std::sort(meetings.begin(), meetings.end(), [](const Meeting& a, const Meeting& b) {
     return a.particle != b.particle ? a.particle < b.particle : a.hit.t < b.hit.t;
   });
-  const double vertexMass = sim.species(population_->species()).mass;
   uint32_t last = UINT32_MAX;
   for (const Meeting& m : meetings) {
     if (m.particle == last) continue;  // a later meeting of a particle already bounced
     last = m.particle;
-    const auto& tri = triangles[m.triangle];
-    const auto& xn = newX[m.cell];
-    const double w[3] = {m.hit.wa, m.hit.wb, m.hit.wc};
-    const size_t i = m.particle;
-    const double mass = sim.species(p.species[i]).mass;
-    // the velocity of the triangle's point where they met - from the vertices' present velocities,
-    // which earlier bounces of this step may have changed - and the side the particle came from
-    Vec3 U = Vec3::Zero();
-    for (int v = 0; v < 3; ++v)
-      for (int a = 0; a < 3; ++a) U[a] += w[v] * vh[3 * size_t(vertexIndex[m.cell][tri[v]]) + a];
-    Vec3 pn;
-    for (int a = 0; a < 3; ++a) pn[a] = origins[m.cell][a] + box.minimumImage(a, p.pos[3 * i + a] - origins[m.cell][a]);
-    const double side = m.hit.side;  // of the triangle's plane, just before they met
-    // the end of the step: on the triangle where it is then (weights kept a little inside it),
-    // a hair off its surface on the particle's side
-    double wc[3], total = 0;
-    for (int v = 0; v < 3; ++v) total += (wc[v] = std::max(w[v], 1e-6));
-    Vec3 onTriangle = Vec3::Zero();
-    for (int v = 0; v < 3; ++v) onTriangle += (wc[v] / total) * xn[tri[v]];
-    const Vec3 normalNew = (xn[tri[1]] - xn[tri[0]]).cross(xn[tri[2]] - xn[tri[0]]).normalized();
-    const Vec3 end = onTriangle + side * kOffset * normalNew;
-    // an elastic collision of the particle with the point of the triangle it met, whose mass is
-    // M = 1 / sum(w_v^2 / m_v) when an impulse J moves vertex v by w_v J / m_v: the relative
-    // velocity reverses, J = 2 mu (v - U) with mu = m M / (m + M), and momentum and kinetic
-    // energy are conserved (v' = 2U - v for an infinitely heavy membrane)
-    double inverseM = 0;
-    for (int v = 0; v < 3; ++v) inverseM += w[v] * w[v] / vertexMass;
-    const double mu = mass / (1 + mass * inverseM);
-    for (int a = 0; a < 3; ++a) {
-      const size_t k = 3 * i + a;
-      const double J = 2 * mu * (vh[k] - U[a]);  // the momentum the particle gives up
-      p.pos[k] += end[a] - pn[a];
-      vh[k] -= J / mass;
-      if (vp) vp[k] -= J / mass;
-      for (int v = 0; v < 3; ++v) {
-        const size_t kv = 3 * size_t(vertexIndex[m.cell][tri[v]]) + a;
-        vh[kv] += w[v] * J / vertexMass;
-        if (vp) vp[kv] += w[v] * J / vertexMass;
-      }
-    }
-    drift.moved.push_back(static_cast<uint32_t>(i));
-    ++bounces_;
+    const CellPath& cell = paths[m.cell];
+    bounce(sim, drift, m.particle, triangles[m.triangle], cell.now, cell.index, cell.origin, m.hit);
   }
+}
+
+void MembraneBounce::bounce(system::Simulation& sim, Drift& drift, uint32_t particle,
+                            const std::array<int, 3>& tri, const std::vector<Vec3>& xn,
+                            const std::vector<uint32_t>& vertexIndex, const Vec3& origin,
+                            const SweptHit& hit) {
+  auto& p = sim.particles();
+  const auto& box = sim.box();
+  double* vh = drift.velocityHalf;
+  double* vp = drift.velocityPredicted;
+  const double vertexMass = sim.species(population_->species()).mass;
+  const double w[3] = {hit.wa, hit.wb, hit.wc};
+  const size_t i = particle;
+  const double mass = sim.species(p.species[i]).mass;
+  // the velocity of the triangle's point where they met - from the vertices' present velocities,
+  // which earlier bounces of this step may have changed - and the side the particle came from
+  Vec3 U = Vec3::Zero();
+  for (int v = 0; v < 3; ++v)
+    for (int a = 0; a < 3; ++a) U[a] += w[v] * vh[3 * size_t(vertexIndex[tri[v]]) + a];
+  Vec3 pn;
+  for (int a = 0; a < 3; ++a) pn[a] = origin[a] + box.minimumImage(a, p.pos[3 * i + a] - origin[a]);
+  const double side = hit.side;  // of the triangle's plane, just before they met
+  // the end of the step: on the triangle where it is then (weights kept a little inside it),
+  // a hair off its surface on the particle's side
+  double wc[3], total = 0;
+  for (int v = 0; v < 3; ++v) total += (wc[v] = std::max(w[v], 1e-6));
+  Vec3 onTriangle = Vec3::Zero();
+  for (int v = 0; v < 3; ++v) onTriangle += (wc[v] / total) * xn[tri[v]];
+  const Vec3 normalNew = (xn[tri[1]] - xn[tri[0]]).cross(xn[tri[2]] - xn[tri[0]]).normalized();
+  const Vec3 end = onTriangle + side * kOffset * normalNew;
+  // an elastic collision of the particle with the point of the triangle it met, whose mass is
+  // M = 1 / sum(w_v^2 / m_v) when an impulse J moves vertex v by w_v J / m_v: the relative
+  // velocity reverses, J = 2 mu (v - U) with mu = m M / (m + M), and momentum and kinetic
+  // energy are conserved (v' = 2U - v for an infinitely heavy membrane)
+  double inverseM = 0;
+  for (int v = 0; v < 3; ++v) inverseM += w[v] * w[v] / vertexMass;
+  const double mu = mass / (1 + mass * inverseM);
+  for (int a = 0; a < 3; ++a) {
+    const size_t k = 3 * i + a;
+    const double J = 2 * mu * (vh[k] - U[a]);  // the momentum the particle gives up
+    p.pos[k] += end[a] - pn[a];
+    vh[k] -= J / mass;
+    if (vp) vp[k] -= J / mass;
+    for (int v = 0; v < 3; ++v) {
+      const size_t kv = 3 * size_t(vertexIndex[tri[v]]) + a;
+      vh[kv] += w[v] * J / vertexMass;
+      if (vp) vp[kv] += w[v] * J / vertexMass;
+    }
+  }
+  drift.moved.push_back(static_cast<uint32_t>(i));
+  ++bounces_;
 }
 
 bool insideCell(const system::Simulation& sim, const MembranePopulation& population, int cell, const double* x) {
@@ -311,11 +354,30 @@ bool insideCell(const system::Simulation& sim, const MembranePopulation& populat
   return test.inside(q);
 }
 
+std::shared_ptr<MembraneBounce> addBounceBack(system::Simulation& sim,
+                                              std::shared_ptr<const MembranePopulation> population,
+                                              std::vector<int> species) {
+  if (species.empty())
+    fail("bounce_back: give the fluid species to keep off the membranes, species = {...}");
+  for (int s : species)
+    if (s < 0 || s >= sim.speciesCount()) fail("bounce_back: no species with index ", s);
+  for (const auto& b : sim.boundaries()) {
+    auto other = std::dynamic_pointer_cast<MembraneBounce>(b);
+    if (other && &other->population() == population.get())
+      fail("bounce_back: these cells already bounce fluid back (one bounce_back per population)");
+  }
+  auto bounce = std::make_shared<MembraneBounce>(std::move(population), std::move(species));
+  sim.addBoundary(bounce);
+  return bounce;
+}
+
 size_t splitInside(system::Simulation& sim, const MembranePopulation& population, int from, int to) {
   if (from < 0 || from >= sim.speciesCount() || to < 0 || to >= sim.speciesCount())
-    fail("split inside cells: no such species");
+    fail("split_inside: no such species");
+  if (from == to) fail("split_inside: 'from' and 'to' are the same species");
+  if (sim.species(to).frozen || sim.species(from).frozen) fail("split_inside: wall species cannot be split");
   if (from == population.species() || to == population.species())
-    fail("split inside cells: the membrane's own species cannot be split");
+    fail("split_inside: the membrane's own species cannot be split");
   auto& p = sim.particles();
   std::vector<Vec3> v;
   std::vector<uint32_t> index;

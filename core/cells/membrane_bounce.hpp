@@ -19,16 +19,19 @@
 // they nor the vertices move further than that); each step the triangles are binned on a grid
 // over the space they sweep, and a candidate tests only the triangles of the bins its path
 // touches.
+#include <array>
 #include <memory>
+#include <string>
 #include <vector>
 
-#include <string>
-
+#include "core/mesh/triangle_mesh.hpp"
 #include "core/system/boundary.hpp"
 
 namespace hemo::cells {
 
 class MembranePopulation;
+struct SweptHit;
+using mesh::Vec3;
 
 class MembraneBounce : public system::Boundary {
  public:
@@ -43,6 +46,11 @@ class MembraneBounce : public system::Boundary {
   const MembranePopulation& population() const { return *population_; }
 
  private:
+  // The collision of particle `particle` with triangle `tri` of a cell whose vertices are now at
+  // xn (particle indices vertexIndex, frame origin) at the meeting `hit`.
+  void bounce(system::Simulation& sim, Drift& drift, uint32_t particle, const std::array<int, 3>& tri,
+              const std::vector<Vec3>& xn, const std::vector<uint32_t>& vertexIndex, const Vec3& origin,
+              const SweptHit& hit);
   std::shared_ptr<const MembranePopulation> population_;
   std::vector<int> species_;
   std::vector<std::vector<uint32_t>> candidates_;  // per cell, particle indices
@@ -50,6 +58,11 @@ class MembraneBounce : public system::Boundary {
   long long bounces_ = 0;
 };
 
+// Bounce-back of the listed fluid species on the population's membranes, added to the simulation
+// (one per population; the species list must not be empty).
+std::shared_ptr<MembraneBounce> addBounceBack(system::Simulation& sim,
+                                              std::shared_ptr<const MembranePopulation> population,
+                                              std::vector<int> species);
 // The particles of species `from` inside any cell of the population become species `to`;
 // returns how many did. Cells must be closed meshes smaller than half the box.
 size_t splitInside(system::Simulation& sim, const MembranePopulation& population, int from, int to);

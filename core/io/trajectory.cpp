@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <sstream>
+#include <type_traits>
 
 #include "core/base/atomic_file.hpp"
 #include "core/base/error.hpp"
@@ -28,8 +29,48 @@ std::string frameName(long long k) {
 
 std::string trianglesName(long long cells) { return "topology/triangles_" + std::to_string(cells); }
 
-bool isVector(const std::string& field) {
-  return field == "position" || field == "unwrapped" || field == "velocity" || field == "force";
+// What a trajectory stores of a field: values per row, and its XDMF number type and precision.
+struct FieldKind {
+  std::string name;
+  int width;
+  const char* type;
+  int precision;
+};
+
+// Every field a trajectory can hold: the position (wrapped, or the cell's gathered vertices) and
+// the unwrapped one, the particles' traced fields (system::Particles::forEachField), cell_id.
+const std::vector<FieldKind>& fieldKinds() {
+  static const std::vector<FieldKind> kinds = [] {
+    std::vector<FieldKind> out{{"position", 3, "Float", 8}, {"unwrapped", 3, "Float", 8}};
+    system::Particles{}.forEachField([&](const system::FieldInfo& f, const auto& array) {
+      using T = typename std::decay_t<decltype(array)>::value_type;
+      if (!f.traced) return;
+      if constexpr (std::is_floating_point_v<T>) out.push_back({f.name, f.width, "Float", 8});
+      else if constexpr (std::is_same_v<T, uint32_t>) out.push_back({f.name, f.width, "UInt", 4});
+      else out.push_back({f.name, f.width, "Int", 4});  // smaller integers are stored as int32
+    });
+    out.push_back({"cell_id", 1, "Int", 4});
+    return out;
+  }();
+  return kinds;
+}
+
+const FieldKind& fieldKind(const std::string& field) {
+  for (const auto& k : fieldKinds())
+    if (k.name == field) return k;
+  fail("trajectory: unknown field '", field, "'");
+}
+
+bool isVector(const std::string& field) { return fieldKind(field).width == 3; }
+
+// The rows' values of a traced particle field (an integer type narrower than 32 bits as int32).
+template <typename T>
+auto rowValues(const std::vector<T>& array, int width, const std::vector<uint32_t>& rows) {
+  using Stored = std::conditional_t<std::is_floating_point_v<T> || std::is_same_v<T, uint32_t>, T, int32_t>;
+  std::vector<Stored> v(width * rows.size());
+  for (size_t r = 0; r < rows.size(); ++r)
+    for (int a = 0; a < width; ++a) v[width * r + a] = static_cast<Stored>(array[width * size_t(rows[r]) + a]);
+  return v;
 }
 
 std::string join(const std::vector<std::string>& items) {
@@ -50,8 +91,11 @@ std::vector<std::string> split(const std::string& text) {
 }  // namespace
 
 const std::vector<std::string>& trajectoryFields() {
-  static const std::vector<std::string> fields{"position", "unwrapped", "velocity", "force",
-                                               "species",  "id",        "cell_id"};
+  static const std::vector<std::string> fields = [] {
+    std::vector<std::string> out;
+    for (const auto& k : fieldKinds()) out.push_back(k.name);
+    return out;
+  }();
   return fields;
 }
 
@@ -169,26 +213,22 @@ void TrajectoryWriter::write(const system::Simulation& sim) {
     for (const auto& f : fields_) {
       if (f == "position") {
         writeArray(w, group.id, "position", position, 3);
-      } else if (isVector(f)) {
+      } else if (f == "unwrapped") {
         std::vector<double> v(3 * n);
         for (size_t r = 0; r < n; ++r)
           for (int a = 0; a < 3; ++a) {
             const size_t at = 3 * size_t(rows[r]) + a;
-            v[3 * r + a] = f == "velocity" ? p.vel[at]
-                           : f == "force"  ? p.force[at]
-                                           : p.pos[at] + p.image[at] * box.length(a);
+            v[3 * r + a] = p.pos[at] + p.image[at] * box.length(a);
           }
-        writeArray(w, group.id, f.c_str(), v, 3);
-      } else if (f == "species") {
-        std::vector<int32_t> v(n);
-        for (size_t r = 0; r < n; ++r) v[r] = p.species[rows[r]];
-        writeArray(w, group.id, "species", v, 1);
-      } else if (f == "id") {
-        std::vector<uint32_t> v(n);
-        for (size_t r = 0; r < n; ++r) v[r] = p.id[rows[r]];
-        writeArray(w, group.id, "id", v, 1);
+        writeArray(w, group.id, "unwrapped", v, 3);
       } else if (f == "cell_id") {
         writeArray(w, group.id, "cell_id", cellId, 1);
+      } else {
+        // a traced particle field, by its name in the field list
+        p.forEachField([&](const system::FieldInfo& info, const auto& array) {
+          if (info.traced && f == info.name)
+            writeArray(w, group.id, f.c_str(), rowValues(array, info.width, rows), info.width);
+        });
       }
     }
     // the triangles of `cells` cells, written once for each cell count the run goes through
@@ -249,8 +289,8 @@ void TrajectoryWriter::writeXdmf() const {
       const bool vec = isVector(f);
       out << "        <Attribute Name=\"" << f << "\" AttributeType=\"" << (vec ? "Vector" : "Scalar")
           << "\" Center=\"Node\">\n";
-      if (vec) item(std::to_string(n) + " 3", "Float", 8, frame + "/" + f);
-      else item(std::to_string(n), f == "id" ? "UInt" : "Int", 4, frame + "/" + f);
+      const FieldKind& kind = fieldKind(f);
+      item(std::to_string(n) + (vec ? " 3" : ""), kind.type, kind.precision, frame + "/" + f);
       out << "        </Attribute>\n";
     }
     out << "      </Grid>\n";

@@ -24,58 +24,65 @@ struct HullFace {
 
 }  // namespace
 
-std::vector<std::array<int, 3>> sphereHull(const std::vector<Vec3>& p) {
-  const int n = static_cast<int>(p.size());
-  if (n < 4) fail("hull: need at least 4 points, got ", n);
-  // a first tetrahedron of well separated points
-  int i0 = 0, i1 = 0, i2 = 0, i3 = 0;
-  for (int i = 0; i < n; ++i)
-    if ((p[i] - p[i0]).squaredNorm() > (p[i1] - p[i0]).squaredNorm()) i1 = i;
-  double best = -1;
-  for (int i = 0; i < n; ++i) {
-    double d = (p[i] - p[i0]).cross(p[i1] - p[i0]).squaredNorm();
-    if (d > best) best = d, i2 = i;
-  }
-  best = -1;
-  for (int i = 0; i < n; ++i) {
-    double d = std::abs(orient(p[i0], p[i1], p[i2], p[i]));
-    if (d > best) best = d, i3 = i;
-  }
-  if (best <= 0) fail("hull: the points are coplanar");
-  if (orient(p[i0], p[i1], p[i2], p[i3]) > 0) std::swap(i1, i2);  // i3 below face (i0, i1, i2)
+namespace {
+
+// The hull under construction: its faces (dead ones kept, so indices stay valid).
+struct Hull {
+  const std::vector<Vec3>& p;
   std::vector<HullFace> faces;
-  auto addFace = [&](int a, int b, int c) {
+  int stamp = 0;
+
+  int addFace(int a, int b, int c) {
     HullFace f;
     f.v[0] = a, f.v[1] = b, f.v[2] = c;
     f.nb[0] = f.nb[1] = f.nb[2] = -1;
     faces.push_back(f);
     return static_cast<int>(faces.size()) - 1;
-  };
-  addFace(i0, i1, i2);
-  addFace(i0, i3, i1);
-  addFace(i1, i3, i2);
-  addFace(i2, i3, i0);
-  // neighbours of the tetrahedron by matching reversed edges
-  for (int f = 0; f < 4; ++f)
-    for (int k = 0; k < 3; ++k)
-      for (int g = 0; g < 4; ++g)
-        for (int m = 0; m < 3; ++m)
-          if (faces[f].v[k] == faces[g].v[(m + 1) % 3] && faces[f].v[(k + 1) % 3] == faces[g].v[m])
-            faces[f].nb[k] = g;
+  }
+  bool visible(int f, const Vec3& x) const {
+    return orient(p[faces[f].v[0]], p[faces[f].v[1]], p[faces[f].v[2]], x) > 0;
+  }
 
-  std::vector<int> startsAt(n, -1), endsAt(n, -1), stack, visible;
-  int last = 0, stamp = 0;
-  for (int q = 0; q < n; ++q) {
-    if (q == i0 || q == i1 || q == i2 || q == i3) continue;
+  // A first tetrahedron of well separated points; returns its vertices.
+  std::array<int, 4> start() {
+    const int n = static_cast<int>(p.size());
+    int i0 = 0, i1 = 0, i2 = 0, i3 = 0;
+    for (int i = 0; i < n; ++i)
+      if ((p[i] - p[i0]).squaredNorm() > (p[i1] - p[i0]).squaredNorm()) i1 = i;
+    double best = -1;
+    for (int i = 0; i < n; ++i) {
+      double d = (p[i] - p[i0]).cross(p[i1] - p[i0]).squaredNorm();
+      if (d > best) best = d, i2 = i;
+    }
+    best = -1;
+    for (int i = 0; i < n; ++i) {
+      double d = std::abs(orient(p[i0], p[i1], p[i2], p[i]));
+      if (d > best) best = d, i3 = i;
+    }
+    if (best <= 0) fail("hull: the points are coplanar");
+    if (orient(p[i0], p[i1], p[i2], p[i3]) > 0) std::swap(i1, i2);  // i3 below face (i0, i1, i2)
+    addFace(i0, i1, i2);
+    addFace(i0, i3, i1);
+    addFace(i1, i3, i2);
+    addFace(i2, i3, i0);
+    // neighbours of the tetrahedron by matching reversed edges
+    for (int f = 0; f < 4; ++f)
+      for (int k = 0; k < 3; ++k)
+        for (int g = 0; g < 4; ++g)
+          for (int m = 0; m < 3; ++m)
+            if (faces[f].v[k] == faces[g].v[(m + 1) % 3] && faces[f].v[(k + 1) % 3] == faces[g].v[m])
+              faces[f].nb[k] = g;
+    return {i0, i1, i2, i3};
+  }
+
+  // A live face that point q sees: a walk towards it from `last`, then a scan.
+  int visibleFace(int q, int last) const {
+    const int n = static_cast<int>(p.size());
     const Vec3& x = p[q];
-    auto isVisible = [&](int f) {
-      return orient(p[faces[f].v[0]], p[faces[f].v[1]], p[faces[f].v[2]], x) > 0;
-    };
-    // walk towards the point, then fall back to a scan
     int f = last;
     if (!faces[f].alive) f = 0;
     while (!faces[f].alive) ++f;
-    for (int steps = 0; steps < n && !isVisible(f); ++steps) {
+    for (int steps = 0; steps < n && !visible(f, x); ++steps) {
       auto distance = [&](int g) {
         return (p[faces[g].v[0]] + p[faces[g].v[1]] + p[faces[g].v[2]] - 3 * x).squaredNorm();
       };
@@ -85,32 +92,38 @@ std::vector<std::array<int, 3>> sphereHull(const std::vector<Vec3>& p) {
       if (next == f) break;
       f = next;
     }
-    if (!isVisible(f)) {
+    if (!visible(f, x)) {
       f = -1;
       for (int g = 0; g < static_cast<int>(faces.size()) && f < 0; ++g)
-        if (faces[g].alive && isVisible(g)) f = g;
+        if (faces[g].alive && visible(g, x)) f = g;
       if (f < 0) fail("hull: point ", q, " is inside the hull (the points are not on a sphere)");
     }
-    // the visible region
+    return f;
+  }
+
+  // Adds point q, seen from face f: the visible region goes, a cone of new faces closes the
+  // horizon; returns one of the new faces.
+  int addPoint(int q, int f, std::vector<int>& startsAt, std::vector<int>& endsAt,
+               std::vector<int>& stack, std::vector<int>& seen) {
+    const Vec3& x = p[q];
     ++stamp;
-    visible.clear();
+    seen.clear();
     stack.assign(1, f);
     faces[f].stamp = stamp;
     while (!stack.empty()) {
       int g = stack.back();
       stack.pop_back();
-      visible.push_back(g);
+      seen.push_back(g);
       for (int k = 0; k < 3; ++k) {
         int h = faces[g].nb[k];
-        if (faces[h].stamp != stamp && isVisible(h)) {
+        if (faces[h].stamp != stamp && visible(h, x)) {
           faces[h].stamp = stamp;
           stack.push_back(h);
         }
       }
     }
-    // a cone of new faces on the horizon
     std::vector<int> created;
-    for (int g : visible)
+    for (int g : seen)
       for (int k = 0; k < 3; ++k) {
         int h = faces[g].nb[k];
         if (faces[h].stamp == stamp) continue;
@@ -128,11 +141,26 @@ std::vector<std::array<int, 3>> sphereHull(const std::vector<Vec3>& p) {
       faces[nf].nb[2] = endsAt[faces[nf].v[0]];    // edge q -> a meets the face ending at a
     }
     for (int nf : created) startsAt[faces[nf].v[0]] = endsAt[faces[nf].v[1]] = -1;
-    for (int g : visible) faces[g].alive = false;
-    last = created.front();
+    for (int g : seen) faces[g].alive = false;
+    return created.front();
+  }
+};
+
+}  // namespace
+
+std::vector<std::array<int, 3>> sphereHull(const std::vector<Vec3>& p) {
+  const int n = static_cast<int>(p.size());
+  if (n < 4) fail("hull: need at least 4 points, got ", n);
+  Hull hull{p, {}, 0};
+  const std::array<int, 4> first = hull.start();
+  std::vector<int> startsAt(n, -1), endsAt(n, -1), stack, visible;
+  int last = 0;
+  for (int q = 0; q < n; ++q) {
+    if (q == first[0] || q == first[1] || q == first[2] || q == first[3]) continue;
+    last = hull.addPoint(q, hull.visibleFace(q, last), startsAt, endsAt, stack, visible);
   }
   std::vector<std::array<int, 3>> out;
-  for (const auto& f : faces)
+  for (const auto& f : hull.faces)
     if (f.alive) out.push_back({f.v[0], f.v[1], f.v[2]});
   return out;
 }

@@ -204,19 +204,12 @@ class PlyBody {
 
 }  // namespace
 
-TriangleMesh readPly(const std::string& path) {
-  std::ifstream in = openInput(path);
-  std::string line;
-  int lineNumber = 0;
-  auto nextLine = [&]() {
-    if (!std::getline(in, line)) fail(path, ": unexpected end of file in the PLY header after line ", lineNumber);
-    ++lineNumber;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-  };
-  nextLine();
-  if (line != "ply") fail(path, ":1: not a PLY file (first line '", line.substr(0, 20), "', expected 'ply')");
+// The PLY header after its first line: the format (0 ascii, 1 little-endian, 2 big-endian) and
+// the elements with their properties. `nextLine` reads the next header line into `line`.
+template <typename NextLine>
+int readPlyHeader(const std::string& path, std::string& line, int& lineNumber, NextLine nextLine,
+                  std::vector<Element>& elements) {
   int format = -1;
-  std::vector<Element> elements;
   while (true) {
     nextLine();
     std::istringstream words(line);
@@ -254,6 +247,22 @@ TriangleMesh readPly(const std::string& path) {
       fail(where, ": unknown PLY header keyword '", word, "'");
     }
   }
+  return format;
+}
+
+TriangleMesh readPly(const std::string& path) {
+  std::ifstream in = openInput(path);
+  std::string line;
+  int lineNumber = 0;
+  auto nextLine = [&]() {
+    if (!std::getline(in, line)) fail(path, ": unexpected end of file in the PLY header after line ", lineNumber);
+    ++lineNumber;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+  };
+  nextLine();
+  if (line != "ply") fail(path, ":1: not a PLY file (first line '", line.substr(0, 20), "', expected 'ply')");
+  std::vector<Element> elements;
+  const int format = readPlyHeader(path, line, lineNumber, nextLine, elements);
   if (format < 0) fail(path, ": the PLY header has no format line");
   PlyBody body(in, path, format, lineNumber);
   std::vector<Vec3> v;

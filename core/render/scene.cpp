@@ -136,6 +136,29 @@ void Scene::frame(const std::string& path) const {
   ensureDisplay();
   vtkNew<vtkRenderer> renderer;
   renderer->SetBackground(1, 1, 1);
+  addCellActors(renderer);
+  addWallActors(renderer);
+  addParticleActors(renderer);
+  if (!options_.title.empty()) {
+    vtkNew<vtkTextActor> text;
+    text->SetInput(options_.title.c_str());
+    text->GetTextProperty()->SetColor(0, 0, 0);
+    text->GetTextProperty()->SetFontSize(std::max(12, options_.height / 30));
+    text->SetDisplayPosition(10, options_.height - options_.height / 20 - 10);
+    renderer->AddViewProp(text);
+  }
+  placeCamera(renderer);
+  vtkNew<vtkRenderWindow> window;
+  window->SetOffScreenRendering(1);
+  window->AddRenderer(renderer);
+  window->SetSize(options_.width, options_.height);
+  window->Render();
+  savePng(window, path);
+}
+
+
+// The cells as shaded surfaces, coloured by cell, by a field or in one colour.
+void Scene::addCellActors(vtkRenderer* renderer) const {
   const auto& p = sim_->particles();
   int colour = 0;
   for (const auto& pop : membranes_) {
@@ -206,8 +229,11 @@ void Scene::frame(const std::string& path) const {
     renderer->AddActor(actor);
     colour += n;
   }
+}
+
+// The walls as translucent grey surfaces.
+void Scene::addWallActors(vtkRenderer* renderer) const {
   for (const auto& triangles : wallSurfaces_) {
-    // walls: translucent grey surfaces
     vtkNew<vtkPoints> points;
     vtkNew<vtkCellArray> cells;
     for (size_t k = 0; k + 9 <= triangles.size(); k += 9) {
@@ -229,6 +255,11 @@ void Scene::frame(const std::string& path) const {
     actor->GetProperty()->SetOpacity(options_.wallOpacity);
     renderer->AddActor(actor);
   }
+}
+
+// A fixed random subset of the chosen species' particles as points.
+void Scene::addParticleActors(vtkRenderer* renderer) const {
+  const auto& p = sim_->particles();
   if (!species_.empty() && options_.particleFraction > 0) {
     vtkNew<vtkPoints> points;
     vtkNew<vtkCellArray> vertices;
@@ -259,14 +290,11 @@ void Scene::frame(const std::string& path) const {
     actor->GetProperty()->SetOpacity(0.5);
     renderer->AddActor(actor);
   }
-  if (!options_.title.empty()) {
-    vtkNew<vtkTextActor> text;
-    text->SetInput(options_.title.c_str());
-    text->GetTextProperty()->SetColor(0, 0, 0);
-    text->GetTextProperty()->SetFontSize(std::max(12, options_.height / 30));
-    text->SetDisplayPosition(10, options_.height - options_.height / 20 - 10);
-    renderer->AddViewProp(text);
-  }
+}
+
+// The camera along the chosen view, or following a cell.
+void Scene::placeCamera(vtkRenderer* renderer) const {
+  const auto& p = sim_->particles();
   renderer->ResetCamera();
   vtkCamera* camera = renderer->GetActiveCamera();
   const double* focal = camera->GetFocalPoint();
@@ -306,12 +334,6 @@ void Scene::frame(const std::string& path) const {
   }
   renderer->ResetCameraClippingRange();
   camera->Zoom(options_.zoom);
-  vtkNew<vtkRenderWindow> window;
-  window->SetOffScreenRendering(1);
-  window->AddRenderer(renderer);
-  window->SetSize(options_.width, options_.height);
-  window->Render();
-  savePng(window, path);
 }
 
 void plotXY(const std::string& path, const std::vector<PlotSeries>& series, const PlotOptions& o) {

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+class vtkRenderer;
+
 namespace hemo::system {
 class Simulation;
 }
@@ -45,6 +47,10 @@ class Scene {
   SceneOptions& options() { return options_; }
 
  private:
+  void addCellActors(vtkRenderer* renderer) const;
+  void addWallActors(vtkRenderer* renderer) const;
+  void addParticleActors(vtkRenderer* renderer) const;
+  void placeCamera(vtkRenderer* renderer) const;
   std::shared_ptr<const system::Simulation> sim_;
   std::vector<std::shared_ptr<const cells::MembranePopulation>> membranes_;
   std::vector<int> species_;

@@ -32,6 +32,7 @@ struct FieldInfo {
   int width;         // values per particle
   bool saved;        // written to checkpoints (else derived again after a restore)
   bool optional;     // empty unless in use (then every walk leaves it empty)
+  bool traced;       // offered to trajectories (hd.Trajectory{fields = {...}})
 };
 
 class Particles {
@@ -58,14 +59,15 @@ class Particles {
   // Calls f(const FieldInfo&, std::vector<T>&) for every per-particle array.
   template <typename F>
   void forEachField(F&& f) {
-    f(FieldInfo{"position", 3, true, false}, pos);
-    f(FieldInfo{"velocity", 3, true, false}, vel);
-    f(FieldInfo{"force", 3, true, false}, force);
-    f(FieldInfo{"velocity_half", 3, false, true}, velHalf);
-    f(FieldInfo{"image", 3, true, false}, image);
-    f(FieldInfo{"species", 1, true, false}, species);
-    f(FieldInfo{"id", 1, true, false}, id);
-    f(FieldInfo{"body", 1, false, false}, body);
+    // (a trajectory's position is the wrapped one, or the cell's gathered vertices: its own)
+    f(FieldInfo{"position", 3, true, false, false}, pos);
+    f(FieldInfo{"velocity", 3, true, false, true}, vel);
+    f(FieldInfo{"force", 3, true, false, true}, force);
+    f(FieldInfo{"velocity_half", 3, false, true, false}, velHalf);
+    f(FieldInfo{"image", 3, true, false, false}, image);
+    f(FieldInfo{"species", 1, true, false, true}, species);
+    f(FieldInfo{"id", 1, true, false, true}, id);
+    f(FieldInfo{"body", 1, false, false, true}, body);
   }
   template <typename F>
   void forEachField(F&& f) const {

@@ -7,11 +7,8 @@
 #include <fstream>
 
 #include "core/base/error.hpp"
+#include "core/cells/cell_assembly.hpp"
 #include "core/cells/membrane_population.hpp"
-#include "core/forces/membrane/area_volume_constraint.hpp"
-#include "core/forces/membrane/kantor_bending.hpp"
-#include "core/forces/membrane/membrane_viscosity.hpp"
-#include "core/forces/membrane/wlc_pow_spring.hpp"
 #include "core/io/checkpoint.hpp"
 #include "core/mesh/generators.hpp"
 #include "core/system/simulation.hpp"
@@ -43,15 +40,24 @@ std::unique_ptr<system::Simulation> setUp(int threads, int extraSpecies = 0) {
   sim->dpd().set(w, w, forces::DpdCoefficients::make(4, 30, 0.1, 1.0, 0.25));
   sim->dpd().set(w, m, forces::DpdCoefficients::make(4, 10, 0.1, 1.0, 0.25));
   auto cell = mesh::biconcave(100, mesh::BiconcaveShape{3.0}, 30);
-  auto pop = std::make_shared<cells::MembranePopulation>("rbc", cell, m);
-  std::vector<double> x, v(3 * 100, 0.0);
-  for (const auto& r : cell.vertices()) x.insert(x.end(), {r.x() + 5, r.y() + 5, r.z() + 5});
-  pop->addCell(sim->addParticles(m, x, v));
-  sim->addPopulation(pop);
-  sim->addForce(std::make_unique<forces::WlcPowSpring>(pop, forces::WlcPowParameters{0.1, 20, 1 / 2.2, 2}));
-  sim->addForce(std::make_unique<forces::KantorBending>(pop, 1.0, 0, true));
-  sim->addForce(std::make_unique<forces::AreaVolumeConstraint>(pop, 50, 500, 500));
-  sim->addForce(std::make_unique<forces::MembraneViscosity>(pop, 3, 1, 0.1));
+  // one cell with all four membrane terms (as sim:add_cells makes it)
+  cells::CellSetup setup;
+  setup.name = "rbc";
+  setup.mesh = cell;
+  setup.species = m;
+  setup.centers = {cell.centroid() + cells::Vec3(5, 5, 5)};
+  cells::RbcParameters& q = setup.parameters;
+  q.kBT = 0.1;
+  q.mu0 = 20;
+  q.x0 = 1 / 2.2;
+  q.n = 2;
+  q.kb = 1.0;
+  q.kd = 50;
+  q.ka = 500;
+  q.kv = 500;
+  q.gammaT = 3;
+  q.gammaC = 1;
+  cells::addCells(*sim, setup);
   return sim;
 }
 }  // namespace

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "core/base/error.hpp"
+#include "core/cells/cell_assembly.hpp"
 #include "core/cells/fluid_coupling.hpp"
 #include "core/cells/membrane_bounce.hpp"
 #include "core/cells/membrane_population.hpp"
@@ -103,14 +104,13 @@ CellInFluid cellInFluid(int threads, double lambda = 0.5, bool floor = false) {
     walls::Wall::add(*s.sim, w);
   }
   auto sphere = mesh::icosphere(3, 2.5);  // 642 vertices
-  s.pop = std::make_shared<cells::MembranePopulation>("cell", sphere, s.membrane);
-  std::vector<double> x, v;
-  for (const auto& r : sphere.vertices()) {
-    x.insert(x.end(), {r.x() + 5, r.y() + 5, r.z() + 5});
-    v.insert(v.end(), {0, 0, 0});
-  }
-  s.pop->addCell(s.sim->addParticles(s.membrane, x, v));
-  s.sim->addPopulation(s.pop);
+  cells::CellSetup cell;  // its forces are added below, one by one
+  cell.name = "cell";
+  cell.mesh = sphere;
+  cell.species = s.membrane;
+  cell.terms = {};
+  cell.centers = {sphere.centroid() + Vec3(5, 5, 5)};
+  s.pop = cells::addCells(*s.sim, cell);
   Params fill;
   fill.set("density", 3.0);
   fill.set("kBT", 1.0);
@@ -173,14 +173,16 @@ TEST_CASE("one particle bounces off a moving cell: an elastic, no-slip collision
   system::Simulation sim(p);
   const int fluid = sim.addSpecies("fluid", 1), membrane = sim.addSpecies("membrane", 2);
   auto sphere = mesh::icosphere(2, 2.0);
-  auto pop = std::make_shared<cells::MembranePopulation>("cell", sphere, membrane);
-  std::vector<double> x, v;
-  for (const auto& r : sphere.vertices()) {
-    x.insert(x.end(), {r.x() + 6, r.y() + 6, r.z() + 6});
-    v.insert(v.end(), {0.5, 0, 0});  // the cell moves along +x at 0.5
-  }
-  pop->addCell(sim.addParticles(membrane, x, v));
-  sim.addPopulation(pop);
+  cells::CellSetup cell;
+  cell.name = "cell";
+  cell.mesh = sphere;
+  cell.species = membrane;
+  cell.terms = {};
+  cell.centers = {sphere.centroid() + Vec3(6, 6, 6)};
+  auto pop = cells::addCells(sim, cell);
+  std::vector<double> v;
+  for (size_t k = 0; k < sphere.vertices().size(); ++k) v.insert(v.end(), {0.5, 0, 0});
+  sim.setVelocities(membrane, v);  // the cell moves along +x at 0.5
   // a particle just outside the cell's -x side flying at it: the faces there lie between radius
   // 2 cos(0.2) = 1.96 and 2, so the path from x = 3.97 to 4.07 crosses them
   sim.addParticles(fluid, {6 - 2.0 - 0.03, 6, 6}, {10, 0, 0});
@@ -301,4 +303,26 @@ TEST_CASE("a cell pressed onto a wall: both bounce-backs in one step, no particl
   CHECK(lowest < 2.3);
   CHECK(lowest > 2.2 - 1e-9);
   MESSAGE("lowest vertex at z = ", lowest, " (the wall at 2.2), ", s.bounce->bounces(), " bounces");
+}
+
+TEST_CASE("split_inside and bounce_back check their arguments in core") {
+  Params p("test");
+  p.set("box", std::vector<double>{12, 12, 12});
+  p.set("threads", 1.0);
+  system::Simulation sim(p);
+  const int outer = sim.addSpecies("outer", 1), inner = sim.addSpecies("inner", 1);
+  const int membrane = sim.addSpecies("membrane", 1);
+  cells::CellSetup setup;
+  setup.mesh = mesh::icosphere(2, 2.0);
+  setup.species = membrane;
+  setup.terms = {};
+  setup.centers = {{6, 6, 6}};
+  auto pop = cells::addCells(sim, setup);
+  CHECK_THROWS_WITH_AS(cells::splitInside(sim, *pop, outer, outer), doctest::Contains("the same species"), Error);
+  CHECK_THROWS_WITH_AS(cells::splitInside(sim, *pop, membrane, inner), doctest::Contains("membrane's own"), Error);
+  CHECK_THROWS_WITH_AS(cells::addBounceBack(sim, pop, {}), doctest::Contains("give the fluid species"), Error);
+  CHECK_THROWS_WITH_AS(cells::addBounceBack(sim, pop, {9}), doctest::Contains("no species"), Error);
+  cells::addBounceBack(sim, pop, {outer, inner});
+  CHECK_THROWS_WITH_AS(cells::addBounceBack(sim, pop, {outer}), doctest::Contains("one bounce_back per population"), Error);
+  CHECK(sim.boundaries().size() == 1);
 }

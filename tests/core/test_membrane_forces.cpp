@@ -8,6 +8,7 @@
 #include <random>
 
 #include "core/base/error.hpp"
+#include "core/cells/cell_assembly.hpp"
 #include "core/forces/membrane/area_volume_constraint.hpp"
 #include "core/forces/membrane/kantor_bending.hpp"
 #include "core/forces/membrane/membrane_viscosity.hpp"
@@ -162,13 +163,13 @@ TEST_CASE("membrane viscosity: equal and opposite pair forces, and kBT in equili
   system::Simulation sim(p);
   int s = sim.addSpecies("membrane", 1.0);
   auto m = mesh::biconcave(200, mesh::BiconcaveShape{}, 100);
-  auto pop = std::make_shared<MembranePopulation>("rbc", m, s);
-  std::vector<double> x, v;
-  for (const auto& xi : m.vertices()) {
-    x.insert(x.end(), {xi.x() + 15, xi.y() + 15, xi.z() + 15});
-    v.insert(v.end(), {0, 0, 0});
-  }
-  pop->addCell(sim.addParticles(s, x, v));
+  cells::CellSetup cell;  // its forces are added below, one by one
+  cell.name = "rbc";
+  cell.mesh = m;
+  cell.species = s;
+  cell.terms = {};
+  cell.centers = {m.centroid() + Vec3(15, 15, 15)};
+  auto pop = cells::addCells(sim, cell);
   const double kBT = 0.1;
   sim.addForce(std::make_unique<forces::WlcPowSpring>(pop, forces::WlcPowParameters{kBT, 2.0, 1 / 2.2, 2}));
   sim.addForce(std::make_unique<forces::AreaVolumeConstraint>(pop, 50, 500, 500));

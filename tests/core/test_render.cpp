@@ -10,6 +10,7 @@
 #include <filesystem>
 
 #include "core/base/error.hpp"
+#include "core/cells/cell_assembly.hpp"
 #include "core/cells/membrane_population.hpp"
 #include "core/mesh/generators.hpp"
 #include "core/render/scene.hpp"
@@ -33,10 +34,13 @@ TEST_CASE("a frame of a cell, a plot and a movie") {
   auto sim = std::make_shared<system::Simulation>(p);
   int m = sim->addSpecies("membrane", 1);
   auto cell = mesh::biconcave(300, mesh::BiconcaveShape{}, 30);
-  auto pop = std::make_shared<cells::MembranePopulation>("rbc", cell, m);
-  std::vector<double> x, v(900, 0.0);
-  for (const auto& r : cell.vertices()) x.insert(x.end(), {r.x() + 10, r.y() + 10, r.z() + 10});
-  pop->addCell(sim->addParticles(m, x, v));
+  cells::CellSetup setup;
+  setup.name = "rbc";
+  setup.mesh = cell;
+  setup.species = m;
+  setup.terms = {};
+  setup.centers = {cell.centroid() + cells::Vec3(10, 10, 10)};
+  auto pop = cells::addCells(*sim, setup);
   render::SceneOptions o;
   o.width = 320;
   o.height = 200;
@@ -98,15 +102,19 @@ TEST_CASE("walls drawn translucent, a constant colour, a field colour, a camera 
   auto sim = std::make_shared<system::Simulation>(p);
   int m = sim->addSpecies("membrane", 1);
   auto cell = mesh::biconcave(300, mesh::BiconcaveShape{}, 30);
-  auto pop = std::make_shared<cells::MembranePopulation>("rbc", cell, m);
+  cells::CellSetup setup;
+  setup.name = "rbc";
+  setup.mesh = cell;
+  setup.species = m;
+  setup.terms = {};
+  std::vector<double> v;
   for (double cx : {8.0, 30.0}) {
-    std::vector<double> x, v;
-    for (const auto& r : cell.vertices()) {
-      x.insert(x.end(), {r.x() + cx, r.y() + 8, r.z() + 8});
+    setup.centers.push_back(cell.centroid() + cells::Vec3(cx, 8, 8));
+    for (size_t k = 0; k < cell.vertices().size(); ++k)
       v.insert(v.end(), {cx > 10 ? 1.0 : 0.0, 0, 0});  // the second cell moves
-    }
-    pop->addCell(sim->addParticles(m, x, v));
   }
+  auto pop = cells::addCells(*sim, setup);
+  sim->setVelocities(m, v);
   auto tube = std::make_shared<walls::Cylinder>(0, walls::Point{0, 8, 8}, 6.5, true);
   render::SceneOptions o;
   o.width = 400;

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "core/base/error.hpp"
+#include "core/cells/cell_assembly.hpp"
 #include "core/cells/membrane_population.hpp"
 #include "core/io/checkpoint.hpp"
 #include "core/io/trajectory.hpp"
@@ -49,13 +50,14 @@ Setup setUp() {
   s.sim->fill(s.water, fill);
   s.sim->dpd().set(s.water, s.water, forces::DpdCoefficients::make(25, 4.5, 0.5, 1.0, 1.0));
   auto cell = mesh::biconcave(100, mesh::BiconcaveShape{3.0}, 30);
-  s.pop = std::make_shared<cells::MembranePopulation>("rbc", cell, s.membrane);
-  for (double cx : {0.5, 5.0}) {
-    std::vector<double> x, v(3 * 100, 0.0);
-    for (const auto& r : cell.vertices()) x.insert(x.end(), {r.x() + cx, r.y() + 5, r.z() + 5});
-    s.pop->addCell(s.sim->addParticles(s.membrane, x, v));
-  }
-  s.sim->addPopulation(s.pop);
+  // two cells, one across the periodic boundary, no membrane forces
+  cells::CellSetup setup;
+  setup.name = "rbc";
+  setup.mesh = cell;
+  setup.species = s.membrane;
+  setup.terms = {};
+  for (double cx : {0.5, 5.0}) setup.centers.push_back(cell.centroid() + cells::Vec3(cx, 5, 5));
+  s.pop = cells::addCells(*s.sim, setup);
   return s;
 }
 
@@ -161,7 +163,7 @@ TEST_CASE("a particle trajectory holds the chosen fields of every frame, ordered
 TEST_CASE("a cell trajectory holds unwrapped cells and their triangles") {
   auto s = setUp();
   const std::string path = dir() + "/cells.h5";
-  io::TrajectoryWriter writer(path, *s.sim, {"velocity", "cell_id"}, {}, s.pop);
+  io::TrajectoryWriter writer(path, *s.sim, {"velocity", "cell_id", "body"}, {}, s.pop);
   s.sim->prepare();
   writer.write(*s.sim);
   io::TrajectoryFile file(path);
@@ -171,6 +173,9 @@ TEST_CASE("a cell trajectory holds unwrapped cells and their triangles") {
   REQUIRE(file.count(0) == 200);
   auto x = file.read(0, "position");
   auto cellId = file.read(0, "cell_id");
+  // the particles' own body field (their cell, numbered over all populations) comes from the
+  // field list: here the same as cell_id
+  CHECK(file.read(0, "body") == cellId);
   const auto& mesh = s.pop->mesh();
   for (int c = 0; c < 2; ++c) {
     // each cell whole (no vertex split across the boundary): its extent is the cell's, 3 along x
@@ -193,7 +198,7 @@ TEST_CASE("a cell trajectory holds unwrapped cells and their triangles") {
       CHECK(t[3 * k + a] == mesh.triangles()[k][a]);
       CHECK(t[3 * (k + mesh.triangles().size()) + a] == mesh.triangles()[k][a] + 100);
     }
-  CHECK(checkXdmf(writer.xdmfPath(), {s.sim->time()}) == 1 + 1 + 2);
+  CHECK(checkXdmf(writer.xdmfPath(), {s.sim->time()}) == 1 + 1 + 3);  // topology, geometry, 3 fields
 }
 
 TEST_CASE("bad trajectories and bad requests are clear errors") {

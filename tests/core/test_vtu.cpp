@@ -11,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/cells/cell_assembly.hpp"
 #include "core/cells/membrane_population.hpp"
 #include "core/io/vtu_writer.hpp"
 #include "core/mesh/generators.hpp"
@@ -44,14 +45,17 @@ TEST_CASE("particles and membranes written as VTU read back with their fields") 
   fill.set("kBT", 1.0);
   sim.fill(w, fill);
   auto cell = mesh::biconcave(100, mesh::BiconcaveShape{}, 20);
-  auto pop = std::make_shared<cells::MembranePopulation>("rbc", cell, m);
-  for (double cx : {3.0, 9.0}) {
-    std::vector<double> x, v;
-    for (const auto& r : cell.vertices()) {
-      x.insert(x.end(), {r.x() + cx, r.y() + 6, r.z() + 6});
-      v.insert(v.end(), {0.5, 0, 0});
-    }
-    pop->addCell(sim.addParticles(m, x, v));
+  cells::CellSetup setup;
+  setup.name = "rbc";
+  setup.mesh = cell;
+  setup.species = m;
+  setup.terms = {};
+  for (double cx : {3.0, 9.0}) setup.centers.push_back(cell.centroid() + cells::Vec3(cx, 6, 6));
+  auto pop = cells::addCells(sim, setup);
+  {
+    std::vector<double> v;
+    for (size_t k = 0; k < 2 * cell.vertices().size(); ++k) v.insert(v.end(), {0.5, 0, 0});
+    sim.setVelocities(m, v);
   }
   const std::string dir = folder();
 

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/base/error.hpp"
@@ -151,6 +152,22 @@ std::shared_ptr<T> objectField(lua_State* L, int table, const char* key, bool re
   lua_pop(L, 1);
   if (!p) fail("'", key, "' is a released object");
   return p;
+}
+
+// A registry as a Lua array of records: for each entry of `entries`, a table whose string
+// fields are given by `fields` as {key, member pointer} pairs (hd.pair_forces(), ...).
+template <typename Entry, size_t N>
+void pushRecords(lua_State* L, const std::vector<Entry>& entries,
+                 const std::pair<const char*, const char* Entry::*> (&fields)[N]) {
+  lua_createtable(L, static_cast<int>(entries.size()), 0);
+  for (size_t k = 0; k < entries.size(); ++k) {
+    lua_createtable(L, 0, static_cast<int>(N));
+    for (const auto& [key, member] : fields) {
+      lua_pushstring(L, entries[k].*member);
+      lua_setfield(L, -2, key);
+    }
+    lua_rawseti(L, -2, static_cast<lua_Integer>(k + 1));
+  }
 }
 
 // A keyword table as Params; keys in `skip` are left for the caller. Non-table -> error.

@@ -118,33 +118,19 @@ int rbcParameters(lua_State* L) {
 
 // hd.cell_models() -> { {name, summary, terms}, ... }
 int cellModelList(lua_State* L) {
-  const auto& models = cells::cellModels();
-  lua_createtable(L, static_cast<int>(models.size()), 0);
-  for (size_t k = 0; k < models.size(); ++k) {
-    lua_createtable(L, 0, 3);
-    lua_pushstring(L, models[k].name);
-    lua_setfield(L, -2, "name");
-    lua_pushstring(L, models[k].summary);
-    lua_setfield(L, -2, "summary");
-    lua_pushstring(L, models[k].terms);
-    lua_setfield(L, -2, "terms");
-    lua_rawseti(L, -2, static_cast<lua_Integer>(k + 1));
-  }
+  using M = cells::CellModel;
+  static const std::pair<const char*, const char* M::*> fields[] = {
+      {"name", &M::name}, {"summary", &M::summary}, {"terms", &M::terms}};
+  pushRecords(L, cells::cellModels(), fields);
   return 1;
 }
 
 // hd.membrane_terms() -> { {name = ..., summary = ...}, ... } in the registry's order
 int membraneTerms(lua_State* L) {
-  const auto& entries = forces::membraneTermRegistry();
-  lua_createtable(L, static_cast<int>(entries.size()), 0);
-  for (size_t k = 0; k < entries.size(); ++k) {
-    lua_createtable(L, 0, 2);
-    lua_pushstring(L, entries[k].name);
-    lua_setfield(L, -2, "name");
-    lua_pushstring(L, entries[k].summary);
-    lua_setfield(L, -2, "summary");
-    lua_rawseti(L, -2, static_cast<lua_Integer>(k + 1));
-  }
+  using E = forces::MembraneTermEntry;
+  static const std::pair<const char*, const char* E::*> fields[] = {{"name", &E::name},
+                                                                     {"summary", &E::summary}};
+  pushRecords(L, forces::membraneTermRegistry(), fields);
   return 1;
 }
 

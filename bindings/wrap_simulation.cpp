@@ -156,18 +156,10 @@ int addInteraction(lua_State* L) {
 
 // hd.pair_forces() -> { {name = ..., summary = ..., keys = ...}, ... } in the registry's order
 int pairForces(lua_State* L) {
-  const auto& entries = forces::pairForceRegistry();
-  lua_createtable(L, static_cast<int>(entries.size()), 0);
-  for (size_t k = 0; k < entries.size(); ++k) {
-    lua_createtable(L, 0, 3);
-    lua_pushstring(L, entries[k].name);
-    lua_setfield(L, -2, "name");
-    lua_pushstring(L, entries[k].summary);
-    lua_setfield(L, -2, "summary");
-    lua_pushstring(L, entries[k].keys);
-    lua_setfield(L, -2, "keys");
-    lua_rawseti(L, -2, static_cast<lua_Integer>(k + 1));
-  }
+  using E = forces::PairForceEntry;
+  static const std::pair<const char*, const char* E::*> fields[] = {
+      {"name", &E::name}, {"summary", &E::summary}, {"keys", &E::keys}};
+  pushRecords(L, forces::pairForceRegistry(), fields);
   return 1;
 }
 

@@ -85,7 +85,9 @@ struct ComponentList::PassGuard {
 };
 
 void ComponentList::run(Stage stage, Simulation& sim, long step) {
-  if (!sorted_) {
+  // the stage lists change only between passes: a component added during a pass waits for the
+  // next outermost one, a removed one is skipped, and the lists stay put while a pass walks them
+  if (!sorted_ && depth_ == 0) {
     for (int s = 0; s < kStageCount; ++s) {
       auto& list = byStage_[s];
       list.clear();
@@ -103,11 +105,11 @@ void ComponentList::run(Stage stage, Simulation& sim, long step) {
     sorted_ = true;
   }
   const int s = static_cast<int>(stage);
-  if (byStage_[s].empty()) return;
-  // a snapshot: components added during this pass wait for the next one
-  const std::vector<std::shared_ptr<Entry>> pass = byStage_[s];
+  const std::vector<std::shared_ptr<Entry>>& pass = byStage_[s];
+  if (pass.empty()) return;
   PassGuard depth(*this);
-  for (const auto& e : pass) {
+  for (size_t k = 0; k < pass.size(); ++k) {
+    Entry* e = pass[k].get();
     if (e->removed || step % e->every != 0) continue;
     StopWatch watch;
     struct Account {  // counted however the component's act ends
@@ -125,9 +127,9 @@ void ComponentList::run(Stage stage, Simulation& sim, long step) {
 
 void ComponentList::afterRebuild(Simulation& sim) {
   PassGuard depth(*this);  // a removal during the notices waits for the end
-  const std::vector<std::shared_ptr<Entry>> pass = entries_;
-  for (const auto& entry : pass) {
-    Entry& e = *entry;
+  const size_t n = entries_.size();  // one added now hears of the next rebuild
+  for (size_t k = 0; k < n; ++k) {
+    Entry& e = *entries_[k];
     if (e.removed) continue;
     StopWatch watch;
     e.component->afterRebuild(sim);

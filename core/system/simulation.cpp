@@ -274,21 +274,25 @@ int Simulation::addHook(Stage stage, long every, Hook hook, int order, const std
   return addComponent(std::make_shared<Callback>(name, stage, every, order, std::move(hook)));
 }
 
-void Simulation::addTime(const std::string& name, const char* stage, double seconds) {
-  auto& t = coreTimes_[{name, stage}];
-  t.first += seconds;
-  ++t.second;
-}
-
 std::vector<TimingRecord> Simulation::timings() const {
   std::vector<TimingRecord> out;
-  for (const auto& [key, value] : coreTimes_) out.push_back({key.first, key.second, value.first, value.second});
+  auto record = [&](const std::string& name, const char* stage, const Timer& t) {
+    if (t.calls) out.push_back({name, stage, t.seconds, t.calls});
+  };
+  record("integrator", "integrate", integratorTime_);
+  record("neighbor_list", "rebuild", neighborTime_);
+  for (size_t k = 0; k < forces_.size() && k < forceTimes_.size(); ++k)
+    record(forces_[k]->name(), "forces", forceTimes_[k]);
+  for (size_t k = 0; k < boundaries_.size() && k < boundaryTimes_.size(); ++k)
+    record(boundaries_[k]->name(), "after_drift", boundaryTimes_[k]);
   for (auto& t : components_.timings()) out.push_back(std::move(t));
   return out;
 }
 
 void Simulation::resetTimings() {
-  coreTimes_.clear();
+  integratorTime_ = neighborTime_ = Timer{};
+  for (auto& t : forceTimes_) t = Timer{};
+  for (auto& t : boundaryTimes_) t = Timer{};
   components_.resetTimings();
 }
 
@@ -315,7 +319,7 @@ void Simulation::rebuildNeighbors() {
     frozenMask_.assign(species_.size(), 0);
     for (size_t k = 0; k < species_.size(); ++k) frozenMask_[k] = !species_[k].pairsAmongThemselves;
     neighbors_.build(box_, particles_, rc, skin_, threads_, anyUnpaired() ? &frozenMask_ : nullptr);
-    addTime("neighbor_list", "rebuild", watch.lap());
+    neighborTime_.add(watch.lap());
   }
   components_.afterRebuild(*this);
 }
@@ -335,10 +339,11 @@ void Simulation::computeForces(uint64_t noiseStep, bool startFromBodyForce) {
   }
   forces::ForceContext ctx{box_, particles_, neighbors_, stepKey(seed_, noiseStep), dt_, threads_};
   ctx.evaluation = ++evaluations_;
-  for (auto& force : forces_) {
+  forceTimes_.resize(forces_.size());
+  for (size_t k = 0; k < forces_.size(); ++k) {
     StopWatch watch;
-    force->compute(ctx);
-    addTime(force->name(), "forces", watch.lap());
+    forces_[k]->compute(ctx);
+    forceTimes_[k].add(watch.lap());
   }
   energy_ = ctx.energy;
   virial_ = ctx.virial;

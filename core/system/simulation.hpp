@@ -5,7 +5,6 @@
 #include <array>
 #include <atomic>
 #include <functional>
-#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -164,7 +163,15 @@ class Simulation {
 
  private:
   void runStage(Stage stage) { components_.run(stage, *this, step_); }
-  void addTime(const std::string& name, const char* stage, double seconds);
+  // seconds and calls of one part of the step, kept in a fixed slot (no look-up per step)
+  struct Timer {
+    double seconds = 0;
+    long calls = 0;
+    void add(double s) {
+      seconds += s;
+      ++calls;
+    }
+  };
   [[noreturn]] void reportBlowUp(size_t n) const;
   // The boundaries' bounce-back after the drift; true when a moved particle needs a rebuild.
   bool bounceBack(const IntegratorArrays& a, const std::vector<double>& before,
@@ -209,8 +216,10 @@ class Simulation {
   long speciesVersion_ = 0;  // counts changes of the species' flags (the run's masses follow)
   std::vector<uint8_t> frozenMask_;  // by species, for the neighbour list
   ComponentList components_;
-  // the integrator's, the neighbour list's, the forces' and the bounce-backs' time
-  std::map<std::pair<std::string, std::string>, std::pair<double, long>> coreTimes_;
+  // the integrator's, the neighbour list's, each force's (as forces_) and each bounce-back's
+  // (as boundaries_) time
+  Timer integratorTime_, neighborTime_;
+  std::vector<Timer> forceTimes_, boundaryTimes_;
   bool midStep_ = false;  // between the drift and the final kick
 };
 

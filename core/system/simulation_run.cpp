@@ -56,7 +56,7 @@ void Simulation::run(long steps, const RunControl& control) {
     IntegratorArrays a = arrays();
     bool rebuild = integrator.kickAndDrift(a, 0, n, check ? neighbors_.reference().data() : nullptr,
                                            threshold2, threads_);
-    addTime("integrator", "integrate", watch.lap());
+    integratorTime_.add(watch.lap());
     if (!boundaries_.empty() && bounceBack(a, before, moved, modified, check)) rebuild = true;
     if (rebuild || !check) neighbors_.invalidate();
     midStep_ = true;  // until the final kick, particles and species must not change
@@ -70,7 +70,7 @@ void Simulation::run(long steps, const RunControl& control) {
     // final half kick, and a watch for blow-ups
     watch.lap();
     const size_t bad = integrator.finalKick(arrays(), 0, n, limit2, threads_);
-    addTime("integrator", "integrate", watch.lap());
+    integratorTime_.add(watch.lap());
     midStep_ = false;
     ++step_;
     time_ += dt_;
@@ -88,9 +88,10 @@ bool Simulation::bounceBack(const IntegratorArrays& a, const std::vector<double>
   StopWatch watch;
   moved.clear();
   Boundary::Drift drift{dt_, before.data(), a.vHalf, modified ? a.v : nullptr, moved};
-  for (const auto& b : boundaries_) {
-    b->afterDrift(*this, drift);
-    addTime(b->name(), "after_drift", watch.lap());
+  boundaryTimes_.resize(boundaries_.size());
+  for (size_t k = 0; k < boundaries_.size(); ++k) {
+    boundaries_[k]->afterDrift(*this, drift);
+    boundaryTimes_[k].add(watch.lap());
   }
   if (!check) return false;
   // a moved particle may now be further than half the skin from where the list saw it

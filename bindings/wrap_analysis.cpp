@@ -14,11 +14,15 @@ struct MsdRef {
   analysis::MsdTracker tracker;
 };
 template <>
-const char* typeName<MsdRef>() { return "hemodpd.Msd"; }
+const char* typeName<MsdRef>() {
+  return "hemodpd.Msd";
+}
 
 namespace {
 
-Simulation& self(lua_State* L) { return *check<Simulation>(L, 1); }
+Simulation& self(lua_State* L) {
+  return *check<Simulation>(L, 1);
+}
 
 int rdf(lua_State* L) {
   Simulation& sim = self(L);
@@ -28,8 +32,10 @@ int rdf(lua_State* L) {
     if (!lua_isnil(L, -1)) a = speciesArgument(L, lua_gettop(L), sim);
     lua_pop(L, 1);
     lua_getfield(L, 2, "b");
-    if (!lua_isnil(L, -1)) b = speciesArgument(L, lua_gettop(L), sim);
-    else b = a;
+    if (!lua_isnil(L, -1))
+      b = speciesArgument(L, lua_gettop(L), sim);
+    else
+      b = a;
     lua_pop(L, 1);
   }
   Params p = toParams(L, 2, "rdf", {"a", "b"});

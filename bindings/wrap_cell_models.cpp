@@ -11,7 +11,9 @@
 namespace hemo::lua {
 
 template <>
-const char* typeName<Units>() { return "hemodpd.Units"; }
+const char* typeName<Units>() {
+  return "hemodpd.Units";
+}
 // defined in wrap_mesh.cpp
 template <>
 const char* typeName<mesh::TriangleMesh>();
@@ -21,7 +23,8 @@ namespace {
 // ---------------------------------------------------------------- units
 
 // hd.Units{ length = m, energy = J, time = s } (SI per model unit), or
-// hd.Units{ length_um = 7.82, model_length = 7.82, temperature = 310, model_kBT = 0.0945, time = s }
+// hd.Units{ length_um = 7.82, model_length = 7.82, temperature = 310, model_kBT = 0.0945, time = s
+// }
 int newUnits(lua_State* L) {
   Params p = toParams(L, 1, "Units");
   if (p.has("model_kBT") || p.has("temperature")) {
@@ -53,7 +56,8 @@ int unitsToPhysical(lua_State* L) {
 int unitsToString(lua_State* L) {
   auto& u = check<Units>(L, 1);
   lua_pushstring(L, message("Units: 1 model length = ", u->lengthScale(), " m, 1 model energy = ",
-                            u->energyScale(), " J, 1 model time = ", u->timeScale(), " s").c_str());
+                            u->energyScale(), " J, 1 model time = ", u->timeScale(), " s")
+                        .c_str());
   return 1;
 }
 
@@ -119,7 +123,7 @@ int rbcParameters(lua_State* L) {
 // hd.cell_models() -> { {name, summary, terms}, ... }
 int cellModelList(lua_State* L) {
   using M = cells::CellModel;
-  static const std::pair<const char*, const char* M::*> fields[] = {
+  static const std::pair<const char*, const char * M::*> fields[] = {
       {"name", &M::name}, {"summary", &M::summary}, {"terms", &M::terms}};
   pushRecords(L, cells::cellModels(), fields);
   return 1;
@@ -128,7 +132,7 @@ int cellModelList(lua_State* L) {
 // hd.membrane_terms() -> { {name = ..., summary = ...}, ... } in the registry's order
 int membraneTerms(lua_State* L) {
   using E = forces::MembraneTermEntry;
-  static const std::pair<const char*, const char* E::*> fields[] = {{"name", &E::name},
+  static const std::pair<const char*, const char * E::*> fields[] = {{"name", &E::name},
                                                                      {"summary", &E::summary}};
   pushRecords(L, forces::membraneTermRegistry(), fields);
   return 1;
@@ -166,13 +170,12 @@ void openCellModels(lua_State* L) {
   static const Function unitsMethods[] = {
       {"to_model", wrap<unitsToModel>}, {"to_physical", wrap<unitsToPhysical>}, {nullptr, nullptr}};
   defineType<Units>(L, unitsMethods, wrap<unitsToString>, nullptr, "Units:");
-  static const Function functions[] = {
-      {"Units", wrap<newUnits>},
-      {"rbc_parameters", wrap<rbcParameters>},
-      {"no_slip_gamma", wrap<noSlipGamma>},
-      {"membrane_terms", wrap<membraneTerms>},
-      {"cell_models", wrap<cellModelList>},
-      {nullptr, nullptr}};
+  static const Function functions[] = {{"Units", wrap<newUnits>},
+                                       {"rbc_parameters", wrap<rbcParameters>},
+                                       {"no_slip_gamma", wrap<noSlipGamma>},
+                                       {"membrane_terms", wrap<membraneTerms>},
+                                       {"cell_models", wrap<cellModelList>},
+                                       {nullptr, nullptr}};
   setFunctions(L, functions, "hemodpd.");
 }
 

@@ -90,7 +90,7 @@ int newProfile(lua_State* L) {
     fail("give exactly one of 'axis' (planar bins) or 'radial' (the tube's axis)");
   setup.radial = p.has("radial");
   setup.axis = axisIndex(setup.radial ? p.string("radial") : p.string("axis"),
-                      setup.radial ? "radial" : "axis");
+                         setup.radial ? "radial" : "axis");
   if (setup.radial) {
     auto c = p.numbers(
         "center", 3,
@@ -108,9 +108,9 @@ int newProfile(lua_State* L) {
   auto profile = std::make_shared<analysis::FlowProfile>(*sim, setup);
   int component = 0;
   if (every > 0)
-    component = sim->addHook(system::Stage::EndOfStep, every,
-                             [profile](system::Simulation& s) { profile->sample(s); },
-                             system::order::kAnalysis, "profile");
+    component = sim->addHook(
+        system::Stage::EndOfStep, every, [profile](system::Simulation& s) { profile->sample(s); },
+        system::order::kAnalysis, "profile");
   push(L, std::make_shared<ProfileRef>(ProfileRef{sim, profile, component}));
   return 1;
 }
@@ -205,11 +205,13 @@ void openFlow(lua_State* L) {
   static const Function driverMethods[] = {
       {"set_force", wrap<driverSetForce>}, {"force", wrap<driverForce>}, {nullptr, nullptr}};
   defineType<DriverRef>(L, driverMethods, wrap<driverToString>, nullptr, "ReversePoiseuille:");
-  static const Function profileMethods[] = {
-      {"sample", wrap<profileSample>},      {"reset", wrap<profileReset>},
-      {"samples", wrap<profileSamples>},    {"result", wrap<profileResult>},
-      {"write_csv", wrap<profileWriteCsv>}, {"remove", wrap<removeAttachment<ProfileRef>>},
-      {nullptr, nullptr}};
+  static const Function profileMethods[] = {{"sample", wrap<profileSample>},
+                                            {"reset", wrap<profileReset>},
+                                            {"samples", wrap<profileSamples>},
+                                            {"result", wrap<profileResult>},
+                                            {"write_csv", wrap<profileWriteCsv>},
+                                            {"remove", wrap<removeAttachment<ProfileRef>>},
+                                            {nullptr, nullptr}};
   defineType<ProfileRef>(L, profileMethods, wrap<profileToString>, nullptr, "Profile:");
   static const Function functions[] = {{"ReversePoiseuille", wrap<newReversePoiseuille>},
                                        {"Profile", wrap<newProfile>},

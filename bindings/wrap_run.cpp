@@ -23,11 +23,15 @@ struct HookRef {
   bool attached = true;
 };
 template <>
-const char* typeName<HookRef>() { return "hemodpd.Callback"; }
+const char* typeName<HookRef>() {
+  return "hemodpd.Callback";
+}
 
 namespace {
 
-Simulation& self(lua_State* L) { return *check<Simulation>(L, 1); }
+Simulation& self(lua_State* L) {
+  return *check<Simulation>(L, 1);
+}
 
 // ---------------------------------------------------------------- callbacks
 
@@ -108,7 +112,8 @@ int hookToString(lua_State* L) {
 
 std::vector<system::TimingRecord> sortedTimings(const Simulation& sim) {
   auto t = sim.timings();
-  std::stable_sort(t.begin(), t.end(), [](const auto& a, const auto& b) { return a.seconds > b.seconds; });
+  std::stable_sort(t.begin(), t.end(),
+                   [](const auto& a, const auto& b) { return a.seconds > b.seconds; });
   return t;
 }
 
@@ -143,7 +148,8 @@ std::string topTimings(const Simulation& sim, int count) {
   for (const auto& r : t) total += r.seconds;
   std::string out;
   for (int k = 0; k < count && k < static_cast<int>(t.size()) && total > 0; ++k)
-    out += message(k ? ", " : "", t[k].name, " ", static_cast<int>(std::lround(100 * t[k].seconds / total)), "%");
+    out += message(k ? ", " : "", t[k].name, " ",
+                   static_cast<int>(std::lround(100 * t[k].seconds / total)), "%");
   return out;
 }
 
@@ -229,17 +235,20 @@ int checkpointEvery(lua_State* L) {
   if (every < 1) fail("every must be a positive number of steps, got ", every);
   if (keep < 1) fail("keep must be at least 1, got ", keep);
   auto written = std::make_shared<std::vector<std::string>>();
-  int id = sim->addHook(system::Stage::EndOfStep, every, [folder, keep, written](Simulation& s) {
-    char name[64];
-    std::snprintf(name, sizeof name, "/checkpoint_%09ld.h5", s.step());
-    const std::string path = folder + name;
-    io::writeCheckpoint(path, s);
-    written->push_back(path);
-    while (static_cast<long long>(written->size()) > keep) {
-      std::remove(written->front().c_str());
-      written->erase(written->begin());
-    }
-  }, system::order::kWriters, "checkpoint_every");
+  int id = sim->addHook(
+      system::Stage::EndOfStep, every,
+      [folder, keep, written](Simulation& s) {
+        char name[64];
+        std::snprintf(name, sizeof name, "/checkpoint_%09ld.h5", s.step());
+        const std::string path = folder + name;
+        io::writeCheckpoint(path, s);
+        written->push_back(path);
+        while (static_cast<long long>(written->size()) > keep) {
+          std::remove(written->front().c_str());
+          written->erase(written->begin());
+        }
+      },
+      system::order::kWriters, "checkpoint_every");
   push(L, std::make_shared<HookRef>(HookRef{sim, id}));
   return 1;
 }

@@ -126,7 +126,7 @@ void ComponentList::run(Stage stage, Simulation& sim, long step) {
 }
 
 void ComponentList::afterRebuild(Simulation& sim) {
-  PassGuard depth(*this);  // a removal during the notices waits for the end
+  PassGuard depth(*this);            // a removal during the notices waits for the end
   const size_t n = entries_.size();  // one added now hears of the next rebuild
   for (size_t k = 0; k < n; ++k) {
     Entry& e = *entries_[k];

@@ -105,7 +105,8 @@ double Simulation::temperature(int s) const {
     for (size_t k = 0; k < species_.size(); ++k)
       if (!species_[k].counted) n -= count(static_cast<int>(k));
   if (n == 0) return 0;
-  bool allPeriodic = box_.periodic(0) && box_.periodic(1) && box_.periodic(2) && !anyNotIntegrated();
+  bool allPeriodic =
+      box_.periodic(0) && box_.periodic(1) && box_.periodic(2) && !anyNotIntegrated();
   double dof = (s < 0 && allPeriodic && n > 1) ? 3.0 * n - 3 : 3.0 * n;
   return 2 * kineticEnergy(s) / dof;
 }

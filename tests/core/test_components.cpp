@@ -183,7 +183,8 @@ TEST_CASE("a boundary cannot be removed; a hook's id removes it once") {
   const auto all = sim.components();
   REQUIRE(all.size() == 1);
   // the boundary's id is the first one given out
-  CHECK_THROWS_WITH_AS(sim.removeComponent(1), doctest::Contains("'fence' is a wall or bounce-back"), hemo::Error);
+  CHECK_THROWS_WITH_AS(sim.removeComponent(1),
+                       doctest::Contains("'fence' is a wall or bounce-back"), hemo::Error);
   const int id = sim.addHook(Stage::EndOfStep, 1, [](Simulation&) {});
   CHECK(sim.removeHook(id));
   CHECK(!sim.removeHook(id));

@@ -1,6 +1,6 @@
 #include "core/cells/cell_models.hpp"
 
-#include "core/base/error.hpp"
+#include "core/base/registry.hpp"
 
 namespace hemo::cells {
 
@@ -15,12 +15,7 @@ const std::vector<CellModel>& cellModels() {
 }
 
 const CellModel& cellModel(const std::string& name) {
-  std::string known;
-  for (const auto& m : cellModels()) {
-    if (name == m.name) return m;
-    known += (known.empty() ? "" : ", ") + std::string(m.name);
-  }
-  fail("unknown cell model '", name, "' (models: ", known, ")");
+  return registryEntry(cellModels(), name, "cell model", "models");
 }
 
 }  // namespace hemo::cells

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "core/base/error.hpp"
+#include "core/base/registry.hpp"
 #include "core/forces/membrane/area_volume_constraint.hpp"
 #include "core/forces/membrane/kantor_bending.hpp"
 #include "core/forces/membrane/membrane_viscosity.hpp"
@@ -49,19 +50,8 @@ const std::vector<MembraneTermEntry>& membraneTermRegistry() {
   return entries;
 }
 
-namespace {
-std::string knownTerms() {
-  std::string known;
-  for (const auto& e : membraneTermRegistry())
-    known += (known.empty() ? "" : ", ") + std::string(e.name);
-  return known;
-}
-}  // namespace
-
 const MembraneTermEntry& membraneTermEntry(const std::string& name) {
-  for (const auto& e : membraneTermRegistry())
-    if (name == e.name) return e;
-  fail("unknown membrane term '", name, "' (terms: ", knownTerms(), ")");
+  return registryEntry(membraneTermRegistry(), name, "membrane term", "terms");
 }
 
 std::vector<std::string> parseMembraneTerms(const std::string& list) {
@@ -77,7 +67,8 @@ std::vector<std::string> parseMembraneTerms(const std::string& list) {
       bool known = false;
       for (const auto& e : membraneTermRegistry()) known = known || item == e.name;
       if (!known)
-        fail("forces: unknown term '", item, "' in '", list, "' (terms: ", knownTerms(), ")");
+        fail("forces: unknown term '", item, "' in '", list,
+             "' (terms: ", registryNames(membraneTermRegistry()), ")");
       if (std::find(out.begin(), out.end(), item) != out.end())
         fail("forces: the term '", item, "' is listed twice in '", list, "'");
       out.push_back(item);

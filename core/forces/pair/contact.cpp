@@ -31,13 +31,14 @@ ContactCoefficients ContactCoefficients::fromParams(Params& p) {
 }
 
 double ContactCoefficients::energy(double r) const {
-  const double s2 = sigma2 / (r * r), s6 = s2 * s2 * s2;
-  return 4 * epsilon * (s6 * s6 - s6) + epsilon;
+  double u = 0;
+  forceAt(1 / r, u);
+  return u;
 }
 
 double ContactCoefficients::force(double r) const {
-  const double s2 = sigma2 / (r * r), s6 = s2 * s2 * s2;
-  return 24 * epsilon * (2 * s6 * s6 - s6) / r;
+  double u = 0;
+  return forceAt(1 / r, u);
 }
 
 namespace {
@@ -60,10 +61,7 @@ struct ContactKernel {
   }
   double force(const Row& row, uint32_t j, double, double inverseR, double, double, double,
                double& energy) const {
-    const ContactCoefficients& c = row.coefficients[species[j]];
-    const double s2 = c.sigma2 * inverseR * inverseR, s6 = s2 * s2 * s2;
-    energy += 4 * c.epsilon * (s6 * s6 - s6) + c.epsilon;
-    return 24 * c.epsilon * (2 * s6 * s6 - s6) * inverseR;
+    return row.coefficients[species[j]].forceAt(inverseR, energy);
   }
 };
 

@@ -22,6 +22,12 @@ struct ContactCoefficients {
   // Keys: epsilon (energy), sigma (length), same_cell = false.
   static ContactCoefficients fromParams(Params& params);
   static ContactCoefficients make(double epsilon, double sigma, bool sameCell = false);
+  // -dU/dr at 1/r = inverseR (r < rc), adding U to energy: the one place of the formula.
+  double forceAt(double inverseR, double& energy) const {
+    const double s2 = sigma2 * inverseR * inverseR, s6 = s2 * s2 * s2;
+    energy += 4 * epsilon * (s6 * s6 - s6) + epsilon;
+    return 24 * epsilon * (2 * s6 * s6 - s6) * inverseR;
+  }
   // U and the magnitude of -dU/dr at r < rc.
   double energy(double r) const;
   double force(double r) const;

@@ -1,6 +1,6 @@
 #include "core/forces/pair/pair_registry.hpp"
 
-#include "core/base/error.hpp"
+#include "core/base/registry.hpp"
 #include "core/forces/pair/contact.hpp"
 #include "core/forces/pair/dpd.hpp"
 
@@ -26,12 +26,7 @@ const std::vector<PairForceEntry>& pairForceRegistry() {
 }
 
 const PairForceEntry& pairForceEntry(const std::string& name) {
-  std::string known;
-  for (const auto& e : pairForceRegistry()) {
-    if (name == e.name) return e;
-    known += (known.empty() ? "" : ", ") + std::string(e.name);
-  }
-  fail("unknown interaction '", name, "' (known: ", known, ")");
+  return registryEntry(pairForceRegistry(), name, "interaction", "known");
 }
 
 }  // namespace hemo::forces

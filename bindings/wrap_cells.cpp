@@ -53,7 +53,8 @@ double numberField(lua_State* L, int t, const char* key) {
 
 // ---------------------------------------------------------------- cells
 
-// sim:add_cells{ name, mesh, species, centers, rotations, parameters, stress_free, theta0, forces }
+// sim:add_cells{ name, mesh, species, centers, rotations, parameters, stress_free, theta0,
+//                 per_edge_angles, forces }
 int addCells(lua_State* L) {
   auto& sim = check<Simulation>(L, 1);
   if (!lua_istable(L, 2)) fail("expected a table of keyword arguments");
@@ -110,6 +111,7 @@ int addCells(lua_State* L) {
   setup.name = p.string("name", "cells");
   setup.options.stressFree = p.boolean("stress_free", true);
   setup.options.theta0 = p.number("theta0", 0.0);
+  setup.options.perEdgeAngles = p.boolean("per_edge_angles", false);
   setup.terms = forces::parseMembraneTerms(p.string("forces", "springs,bending,area_volume,viscosity"));
   p.checkAllUsed();
   auto population = cells::addCells(*sim, setup);

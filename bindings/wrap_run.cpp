@@ -207,6 +207,17 @@ int run(lua_State* L) {
     // the run stopped cleanly: drop the Ctrl-C hook so that the message stays ours
     lua_sethook(L, nullptr, 0, 0);
     throw;
+  } catch (const BlowUp& e) {
+    // the simulation is back at the last good step: keep it for a look, or to go on from
+    const std::string& path = sim.blowUpCheckpoint();
+    if (path.empty()) throw;
+    try {
+      io::writeCheckpoint(path, sim);
+    } catch (const std::exception& w) {
+      fail(e.what(), "; writing it to '", path, "' failed too: ", w.what());
+    }
+    fail(e.what(), ", written to '", path,
+         "' (sim:restore(path) in the same set-up to look at it or go on)");
   }
   return 0;
 }

@@ -1,5 +1,6 @@
 #include "core/base/atomic_file.hpp"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -26,6 +27,34 @@ std::string temporaryName(const std::string& path, const std::string& suffix) {
   return path + ".tmp." + std::to_string(::getpid()) + suffix;
 }
 
+// Flushes a file's data (or a folder's entries) to the disk, so that a crash or a power cut
+// after the rename keeps either the old file or the whole new one.
+bool syncToDisk(const std::string& path, bool folder) {
+  const int fd = ::open(path.c_str(), folder ? (O_RDONLY | O_DIRECTORY) : O_RDONLY);
+  if (fd < 0) return false;
+  const bool ok = ::fsync(fd) == 0;
+  ::close(fd);
+  return ok;
+}
+
+std::string parentFolder(const std::string& path) {
+  std::filesystem::path p(path);
+  return p.has_parent_path() ? p.parent_path().string() : std::string(".");
+}
+
+// The temporary file to disk, renamed over the target, and the folder's entry to disk.
+void syncAndRename(const std::string& tmp, const std::string& path) {
+  if (!syncToDisk(tmp, false)) {
+    std::remove(tmp.c_str());
+    fail("writing '", path, "' failed: its data could not be flushed to the disk");
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    fail("cannot rename '", tmp, "' to '", path, "'");
+  }
+  syncToDisk(parentFolder(path), true);  // best effort: some file systems refuse a folder fsync
+}
+
 }  // namespace
 
 AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
@@ -47,9 +76,8 @@ void AtomicFile::commit() {
   bool ok = static_cast<bool>(out_);
   out_.close();
   if (!ok) fail("writing '", path_, "' failed (disk full?)");
-  if (std::rename(tmp_.c_str(), path_.c_str()) != 0)
-    fail("cannot rename '", tmp_, "' to '", path_, "'");
-  committed_ = true;
+  committed_ = true;  // syncAndRename removes the temporary itself if it fails
+  syncAndRename(tmp_, path_);
 }
 
 void writeThroughTemporary(const std::string& path,
@@ -63,10 +91,7 @@ void writeThroughTemporary(const std::string& path,
     std::remove(tmp.c_str());
     throw;
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    fail("cannot rename '", tmp, "' to '", path, "'");
-  }
+  syncAndRename(tmp, path);
 }
 
 }  // namespace hemo

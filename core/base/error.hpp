@@ -18,6 +18,12 @@ class Interrupted : public Error {
   explicit Interrupted(const std::string& what) : Error(what) {}
 };
 
+// A run stopped by a numerical blow-up; the simulation is back at the last good step.
+class BlowUp : public Error {
+ public:
+  explicit BlowUp(const std::string& what) : Error(what) {}
+};
+
 // Builds a message from streamable parts: fail("particle ", i, " has NaN").
 template <typename... Parts>
 std::string message(const Parts&... parts) {

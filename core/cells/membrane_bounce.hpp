@@ -42,6 +42,8 @@ class MembraneBounce : public system::Boundary {
   bool excludes(int, const double*) const override { return false; }
 
   long long bounces() const { return bounces_; }
+  void beginStep() override { bouncesBeforeStep_ = bounces_; }
+  void undoStep(system::Simulation&, bool) override { bounces_ = bouncesBeforeStep_; }
   const std::vector<int>& species() const { return species_; }
   const MembranePopulation& population() const { return *population_; }
 
@@ -56,6 +58,7 @@ class MembraneBounce : public system::Boundary {
   std::vector<std::vector<uint32_t>> candidates_;  // per cell, particle indices
   double binSize_;
   long long bounces_ = 0;
+  long long bouncesBeforeStep_ = 0;
 };
 
 // Bounce-back of the listed fluid species on the population's membranes, added to the simulation

@@ -9,6 +9,10 @@
 
 namespace hemo::cells {
 
+Units publishedRbcUnits() {
+  return Units::fromScales(1e-6, 1, 310, 0.0945);
+}
+
 RbcParameters rbcParameters(const RbcProperties& q, const Units& u, const mesh::TriangleMesh& mesh) {
   if (!(q.shearModulus > 0)) fail("rbc: shear modulus must be positive, got ", q.shearModulus);
   if (!(q.bendingRigidity >= 0)) fail("rbc: bending rigidity must be >= 0, got ", q.bendingRigidity);
@@ -19,14 +23,21 @@ RbcParameters rbcParameters(const RbcProperties& q, const Units& u, const mesh::
   p.kBT = u.toModel(q.temperatureK, "K");
   p.mu0 = u.toModel(q.shearModulus, "N/m");
   p.kc = u.toModel(q.bendingRigidity, "J");
-  p.etaM = u.toModel(q.membraneViscosity, "Pa s");
+  // a 2D viscosity: eta_m (Pa s) times the published model length (1 um), in the simulation's
+  // units (the factor is exactly 1 when the simulation's length unit is 1 um)
+  const Units published = publishedRbcUnits();
+  p.etaM = u.toModel(q.membraneViscosity, "Pa s") * (published.lengthScale() / u.lengthScale());
   p.kb = 2 * p.kc / std::sqrt(3.0);
   // eta_m = sqrt(3) (gamma^T + gamma^C / 4), gamma^C = ratio gamma^T
   p.gammaT = p.etaM / (std::sqrt(3.0) * (1 + q.gammaCRatio / 4));
   p.gammaC = q.gammaCRatio * p.gammaT;
-  p.ka = q.ka;
-  p.kd = q.kd;
-  p.kv = q.kv;
+  // eq. (6)'s coefficients: moduli given in the published units, converted (a ratio of exactly 1
+  // in the published units themselves)
+  const double perArea = published.scaleOf(Units::unit("N/m")) / u.scaleOf(Units::unit("N/m"));
+  const double perVolume = published.scaleOf(Units::unit("Pa")) / u.scaleOf(Units::unit("Pa"));
+  p.ka = q.ka * perArea;
+  p.kd = q.kd * perArea;
+  p.kv = q.kv * perVolume;
   p.x0 = q.x0;
   p.n = q.n;
   p.area0 = q.area > 0 ? q.area / std::pow(u.lengthScale(), 2) : mesh.area();
@@ -56,16 +67,16 @@ std::string describe(const RbcParameters& p, const Units& u) {
   row("shear modulus mu0", p.mu0, "N/m");
   row("bending rigidity k_c", p.kc, "J");
   row("bending constant k_b", p.kb, "J");
-  row("membrane viscosity eta_m", p.etaM, "Pa s");
+  row("membrane viscosity eta_m (2D)", p.etaM, "N s/m");
   row("gamma^T", p.gammaT, nullptr);
   row("gamma^C", p.gammaC, nullptr);
   row("mean spring length l0", p.meanL0, "um");
   row("mean maximum length lm", p.meanLm, "um");
   row("persistence length p (mean)", p.meanP, "um");
   row("POW constant k_p (mean)", p.meanKp, nullptr);
-  row("k_a (global area)", p.ka, nullptr);
-  row("k_d (local area)", p.kd, nullptr);
-  row("k_v (volume)", p.kv, nullptr);
+  row("k_a (global area)", p.ka, "N/m");
+  row("k_d (local area)", p.kd, "N/m");
+  row("k_v (volume)", p.kv, "Pa");
   row("area target A0tot", p.area0, "um^2");
   row("volume target V0tot", p.volume0, "um^3");
   row("area-compression modulus K", p.areaModulus, "N/m");

@@ -13,12 +13,18 @@ struct RbcProperties {
   double temperatureK = 310;
   double shearModulus = 6.3e-6;        // mu0, N/m
   double bendingRigidity = 2.4e-19;    // k_c, J
-  double membraneViscosity = 0.022;    // eta_m, Pa s (converted as the seed gives it: E T / L^3)
+  // eta_m, Pa s as the chapter gives it. The membrane's viscosity is a 2D one (N s/m, the
+  // dimension of gamma^T and gamma^C): the published set reads eta_m times its model length, so
+  // it is taken as eta_m x 1 um, whatever length unit the simulation uses.
+  double membraneViscosity = 0.022;
   // A0tot and V0tot targets in m^2 and m^3; 0 (the default) takes the mesh's own, so that the
   // reference shape is stress-free (a triangulated eq. (1) is slightly below 135 um^2, 94 um^3)
   double area = 0;
   double volume = 0;
-  // model-unit coefficients of eq. (6) and the spring shape (published set)
+  // The coefficients of eq. (6) as published: numbers in the published model units (1 model
+  // length = 1 um, kBT = 0.0945 at 310 K). They are moduli (k_a, k_d: energy per area; k_v:
+  // energy per volume), converted to the simulation's units, so that any length unit gives the
+  // same physical cell: with the published units they are these numbers unchanged.
   double ka = 4900, kd = 100, kv = 5000;
   double x0 = 1 / 2.2;  // l0 / lm, the convention of eq. (7)
   double n = 2;         // power of the POW spring
@@ -37,6 +43,10 @@ struct RbcParameters {
   double youngModulus;     // Y = 4 K mu0 / (K + mu0)
   double foppl;            // Foppl-von Karman number Y R0^2 / k_c, R0 = sqrt(A0tot / 4 pi)
 };
+
+// The model units the published coefficients (k_a, k_d, k_v and the membrane viscosity's
+// length) are given in: 1 model length = 1 um, kBT = 0.0945 at 310 K.
+Units publishedRbcUnits();
 
 // `mesh` is the cell in model units (its edges give the mean spring length).
 RbcParameters rbcParameters(const RbcProperties& props, const Units& units,

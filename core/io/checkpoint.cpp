@@ -1,15 +1,17 @@
 #include "core/io/checkpoint.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <sstream>
-#include <cstring>
 #include <type_traits>
 
 #include "core/base/atomic_file.hpp"
 #include "core/base/error.hpp"
-#include "core/io/hdf5_file.hpp"
 #include "core/cells/membrane_population.hpp"
+#include "core/io/hdf5_file.hpp"
 #include "core/system/simulation.hpp"
 
 namespace hemo::io {
@@ -68,9 +70,9 @@ void writeStates(const Where& w, hid_t file, const char* name,
 // Reads the states that writeStates wrote and has each component check its own; nothing changes
 // here. An absent group: the boundaries (named = false) keep their own state (older files), a
 // component that keeps state is an error.
-std::vector<system::ComponentState> readStates(const Where& w, hid_t file, const char* name,
-                                               const std::vector<std::shared_ptr<system::Component>>& list,
-                                               bool named) {
+std::vector<system::ComponentState> readStates(
+    const Where& w, hid_t file, const char* name,
+    const std::vector<std::shared_ptr<system::Component>>& list, bool named, uintmax_t fileBytes) {
   const std::string& path = w.path;
   const char* what = named ? "components that keep state" : "boundaries (walls, membrane bounce-back)";
   if (H5Lexists(file, name, H5P_DEFAULT) <= 0) {
@@ -100,11 +102,58 @@ std::vector<system::ComponentState> readStates(const Where& w, hid_t file, const
     const std::string ints = "integers_" + key, reals = "reals_" + key;
     const long long ni = arraySize(group.id, ints.c_str()), nr = arraySize(group.id, reals.c_str());
     if (ni < 0 || nr < 0) fail(path, ": not a valid checkpoint (no state of ", named ? "component '" + c.name() + "'" : "boundary " + std::to_string(k + 1), ")");
+    // a count the file claims is believed only as far as the file is long
+    if (double(ni + nr) * 8 > double(fileBytes))
+      fail(path, ": the checkpoint is damaged (the state of ", c.name(), " claims ", ni + nr,
+           " values, more than the file's ", fileBytes, " bytes hold)");
     states[k].integers = readArray<int64_t>(w, group.id, ints.c_str(), size_t(ni));
     states[k].reals = readArray<double>(w, group.id, reals.c_str(), size_t(nr));
     c.checkCheckpointState(states[k]);
   }
   return states;
+}
+
+// The groups whose attributes the digest covers.
+const std::vector<std::string>& digestGroups() {
+  static const std::vector<std::string> groups = {"/", "particles", "boundaries", "components"};
+  return groups;
+}
+
+// Every restored value checked before anything changes: finite, inside the box, species known,
+// ids unique and below the next id, counters sane.
+void checkRestoredValues(const std::string& path, const system::Simulation& sim,
+                         const system::Simulation::State& st, const system::Particles& q) {
+  auto damaged = [&](auto&&... what) { fail(path, ": the checkpoint is damaged (", what..., ")"); };
+  if (st.step < 0) damaged("step ", st.step);
+  if (!std::isfinite(st.time) || st.time < 0) damaged("time ", st.time);
+  if (st.fills < 0) damaged("fill count ", st.fills);
+  if (!std::isfinite(st.energy) || !std::isfinite(st.virial))
+    damaged("energy or virial not finite");
+  const size_t n = q.size();
+  if (st.nextId < n) damaged("next id ", st.nextId, " below the particle count ", n);
+  const system::Box& box = sim.box();
+  for (size_t i = 0; i < n; ++i) {
+    if (q.species[i] >= sim.speciesCount())
+      damaged("particle ", i + 1, " has species index ", int(q.species[i]), ", the simulation has ",
+              sim.speciesCount(), " species");
+    if (q.id[i] >= st.nextId)
+      damaged("particle ", i + 1, " has id ", q.id[i], ", not below the next id ", st.nextId);
+    for (int a = 0; a < 3; ++a) {
+      const double x = q.pos[3 * i + a], v = q.vel[3 * i + a], f = q.force[3 * i + a];
+      // inside a bounded axis; near the box on a periodic one (wrapped where a neighbour list is)
+      if (!box.acceptable(a, x))
+        damaged("particle ", q.id[i], " has ", "xyz"[a], " = ", x, ", a position the box [0, ",
+                box.length(a), "] cannot hold");
+      if (!std::isfinite(v)) damaged("particle ", q.id[i], " has a velocity that is not finite");
+      if (!std::isfinite(f)) damaged("particle ", q.id[i], " has a force that is not finite");
+      if (!box.periodic(a) && q.image[3 * i + a] != 0)
+        damaged("particle ", q.id[i], " has an image count along the bounded axis ", "xyz"[a]);
+    }
+  }
+  std::vector<uint32_t> ids(q.id.begin(), q.id.end());
+  std::sort(ids.begin(), ids.end());
+  if (auto twice = std::adjacent_find(ids.begin(), ids.end()); twice != ids.end())
+    damaged("id ", *twice, " appears twice");
 }
 
 }  // namespace
@@ -113,7 +162,7 @@ void writeCheckpoint(const std::string& path, system::Simulation& sim) {
   quietErrors();
   sim.settleForCheckpoint();
   writeThroughTemporary(path, [&](const std::string& tmp) {
-    const Where w{"checkpoint", path};
+    const Where w{"checkpoint", path, /*checksummed=*/true};
     Handle file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
     if (file.id < 0) fail("checkpoint: cannot create '", tmp, "'");
     Handle root(H5Gopen2(file.id, "/", H5P_DEFAULT), H5Gclose);
@@ -138,6 +187,9 @@ void writeCheckpoint(const std::string& path, system::Simulation& sim) {
     // other components' (bond kinetics, rigid bodies), each with its name
     writeStates(w, file.id, "boundaries", boundaryList(sim), false);
     writeStates(w, file.id, "components", statefulComponents(sim), true);
+    // the attributes' digest, last (the datasets carry their own checksums)
+    writeScalar<uint64_t>(w, root.id, "digest",
+                          attributeDigest(w, file.id, digestGroups(), "digest"));
     if (H5Fflush(file.id, H5F_SCOPE_GLOBAL) < 0) fail("checkpoint: writing '", path, "' failed");
   });
 }
@@ -148,8 +200,13 @@ void readCheckpoint(const std::string& path, system::Simulation& sim) {
   Handle file(openForReading(w), H5Fclose);
   Handle root(H5Gopen2(file.id, "/", H5P_DEFAULT), H5Gclose);
   int version = readScalar<int32_t>(w, root.id, "format_version");
-  if (version != kCheckpointVersion)
-    fail(path, ": checkpoint format version ", version, ", this hemodpd reads version ", kCheckpointVersion);
+  if (version != kCheckpointVersion && version != 1)
+    fail(path, ": checkpoint format version ", version, ", this hemodpd reads versions 1 and ",
+         kCheckpointVersion);
+  if (version >= 2 && readScalar<uint64_t>(w, root.id, "digest") !=
+                          attributeDigest(w, file.id, digestGroups(), "digest"))
+    fail(path, ": the checkpoint is damaged (its attributes do not match their digest)");
+  const uintmax_t fileBytes = std::filesystem::file_size(path);
   if (readText(w, root.id, "species") != speciesSignature(sim))
     fail(path, ": the checkpoint's species (", readText(w, root.id, "species"),
          ") differ from the simulation's (", speciesSignature(sim), ")");
@@ -181,8 +238,9 @@ void readCheckpoint(const std::string& path, system::Simulation& sim) {
   // the boundaries' and the other components' state: read and checked before anything changes
   // (a checkpoint written before the boundaries' state was kept has none: they keep their own)
   const auto bounds = boundaryList(sim), stateful = statefulComponents(sim);
-  const auto saved = readStates(w, file.id, "boundaries", bounds, false);
-  const auto others = readStates(w, file.id, "components", stateful, true);
+  checkRestoredValues(path, sim, st, q);
+  const auto saved = readStates(w, file.id, "boundaries", bounds, false, fileBytes);
+  const auto others = readStates(w, file.id, "components", stateful, true, fileBytes);
   sim.restoreState(st, std::move(q));
   for (size_t k = 0; k < saved.size(); ++k) bounds[k]->restoreCheckpointState(sim, saved[k]);
   for (size_t k = 0; k < others.size(); ++k) stateful[k]->restoreCheckpointState(sim, others[k]);

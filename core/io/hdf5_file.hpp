@@ -4,6 +4,7 @@
 // file's kind ("checkpoint", "trajectory"), the file and the dataset or attribute.
 #include <hdf5.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <string>
@@ -28,9 +29,11 @@ struct Handle {
 // HDF5 prints its own error stack by default; ours are exceptions with a message instead.
 inline void quietErrors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
 
-// Which file an error is about: its kind and its path.
+// Which file an error is about: its kind and its path. With `checksummed`, datasets are
+// written with HDF5's Fletcher32 checksum (verified by HDF5 on every read).
 struct Where {
   std::string kind, path;
+  bool checksummed = false;
 };
 
 template <typename T>
@@ -45,13 +48,28 @@ template <>
 inline hid_t typeOf<uint8_t>() { return H5T_NATIVE_UINT8; }
 template <>
 inline hid_t typeOf<int64_t>() { return H5T_NATIVE_INT64; }
+template <>
+inline hid_t typeOf<uint64_t>() {
+  return H5T_NATIVE_UINT64;
+}
 
 // A dataset of data.size() / width rows of `width` values (one-dimensional when width is 1).
 template <typename T>
 void writeArray(const Where& w, hid_t group, const char* name, const std::vector<T>& data, hsize_t width) {
   hsize_t dims[2] = {width ? data.size() / width : 0, width};
   Handle space(H5Screate_simple(width > 1 ? 2 : 1, dims, nullptr), H5Sclose);
-  Handle set(H5Dcreate2(group, name, typeOf<T>(), space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
+  Handle create(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  if (w.checksummed && dims[0] > 0) {
+    // a checksum needs chunks: rows in chunks of at most 1 MiB
+    hsize_t chunk[2] = {dims[0], width};
+    const hsize_t rowBytes = sizeof(T) * (width ? width : 1);
+    if (chunk[0] * rowBytes > (hsize_t(1) << 20))
+      chunk[0] = std::max<hsize_t>(1, (hsize_t(1) << 20) / rowBytes);
+    if (H5Pset_chunk(create.id, width > 1 ? 2 : 1, chunk) < 0 || H5Pset_fletcher32(create.id) < 0)
+      fail(w.kind, ": cannot set up the checksum of '", name, "' in '", w.path, "'");
+  }
+  Handle set(H5Dcreate2(group, name, typeOf<T>(), space.id, H5P_DEFAULT, create.id, H5P_DEFAULT),
+             H5Dclose);
   if (set.id < 0 || (!data.empty() && H5Dwrite(set.id, typeOf<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0))
     fail(w.kind, ": writing '", name, "' to '", w.path, "' failed");
 }
@@ -120,6 +138,12 @@ inline std::string readText(const Where& w, hid_t where, const char* name) {
   text.resize(std::strlen(text.c_str()));
   return text;
 }
+
+// A digest of every attribute (name and stored bytes) of the listed groups that exist, the
+// attribute `skip` of the first group left out: a sum of FNV-1a hashes, so that the order in
+// which attributes are stored does not matter. An attribute larger than 1 MiB is an error.
+uint64_t attributeDigest(const Where& w, hid_t file, const std::vector<std::string>& groups,
+                         const char* skip);
 
 // Opens an existing hemodpd HDF5 file of the given kind read-only, with clear errors for a
 // missing, foreign, truncated or corrupted file (the root attribute "hemodpd" names the kind).

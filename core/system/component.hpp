@@ -56,6 +56,15 @@ class Component {
   // After every neighbour-list rebuild (the particles were re-sorted: cached indices are stale).
   virtual void afterRebuild(Simulation&) {}
 
+  // --- a step that fails part-way is undone (Simulation::run): before every step the simulation
+  // calls beginStep, and if the step throws before it is complete, undoStep, after the particles
+  // are back as they were. A component whose own state changes within a step (sums, means,
+  // counters, bonds) keeps what it needs in beginStep and puts it back in undoStep. `resorted`:
+  // the particles had been re-sorted during the step and are back in their earlier order (the
+  // simulation calls afterRebuild next, so cached indices need no care here).
+  virtual void beginStep() {}
+  virtual void undoStep(Simulation&, bool /*resorted*/) {}
+
   // --- checkpoints
   virtual SavedState checkpointState() const { return {}; }
   // What the checkpoint compares before restoring (which kind of component, of what); a

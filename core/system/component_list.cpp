@@ -138,6 +138,16 @@ void ComponentList::afterRebuild(Simulation& sim) {
   }
 }
 
+void ComponentList::beginStep() {
+  for (const auto& e : entries_)
+    if (!e->removed) e->component->beginStep();
+}
+
+void ComponentList::undoStep(Simulation& sim, bool resorted) {
+  for (const auto& e : entries_)
+    if (!e->removed) e->component->undoStep(sim, resorted);
+}
+
 std::shared_ptr<Component> ComponentList::find(int id) const {
   for (const auto& e : entries_)
     if (e->id == id && !e->removed) return e->component;

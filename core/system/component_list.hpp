@@ -59,6 +59,9 @@ class ComponentList {
   // Tells every component of a neighbour-list rebuild, in order of addition (timed under the
   // stage "rebuild").
   void afterRebuild(Simulation& sim);
+  // Component::beginStep and undoStep of every live component.
+  void beginStep();
+  void undoStep(Simulation& sim, bool resorted);
   // The live components, in order of addition.
   std::vector<std::shared_ptr<Component>> all() const;
   // The live component of that id, or null.

@@ -13,6 +13,9 @@ bool VelocityVerlet::kickAndDrift(const IntegratorArrays& arrays, size_t begin, 
   double* v = arrays.v;
   double* vh = arrays.vHalf;
   double* f = arrays.f;
+  const double* x0 = arrays.x0 ? arrays.x0 : x;
+  const double* v0 = arrays.v0 ? arrays.v0 : v;
+  const double* f0 = arrays.f0 ? arrays.f0 : f;
   const uint8_t* sp = arrays.species;
   const double* inverseMass = arrays.inverseMass;
   const auto* body = arrays.body;
@@ -23,10 +26,10 @@ bool VelocityVerlet::kickAndDrift(const IntegratorArrays& arrays, size_t begin, 
     double d2 = 0;
     for (int a = 0; a < 3; ++a) {
       const size_t k = 3 * i + a;
-      const double vOld = v[k];
-      vh[k] = vOld + h * f[k] * im;
-      if (modified) v[k] = vOld + ldt * f[k] * im;
-      x[k] += dt * vh[k];
+      const double vOld = v0[k], fOld = f0[k];
+      vh[k] = vOld + h * fOld * im;
+      if (modified) v[k] = vOld + ldt * fOld * im;
+      x[k] = x0[k] + dt * vh[k];
       f[k] = body[sp[i]][a];  // the force of the next evaluation starts from the body force
       if (check) {
         const double d = x[k] - ref[k];

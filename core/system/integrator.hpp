@@ -16,6 +16,11 @@ struct IntegratorArrays {
   double* v;
   double* vHalf;  // == v for lambda = 1/2
   double* f;
+  // Where the half kick and drift read the step's starting state; null: x, v and f themselves.
+  // With arrays of their own, the starting state is kept as it was (the step can be undone).
+  const double* x0 = nullptr;
+  const double* v0 = nullptr;
+  const double* f0 = nullptr;
   const uint8_t* species;
   const double* inverseMass;          // by species
   const std::array<double, 3>* body;  // body force by species: where the next force starts

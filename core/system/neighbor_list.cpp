@@ -84,8 +84,7 @@ void NeighborList::sortByCell(const Box& box, Particles& p, int threads,
   const int nB = cells_[axisB], nC = cells_[axisC];
   const size_t cellCount = size_t(cells_[axisA]) * nB * nC;
   auto cellCoord = [&](size_t i, int a) {
-    int c = static_cast<int>(p.pos[3 * i + a] * inverseCell[a]);
-    return std::clamp(c, 0, cells_[a] - 1);
+    return Box::cellIndex(p.pos[3 * i + a], inverseCell[a], cells_[a]);
   };
 
   // counting sort by cell (stable, so the order is a pure function of the previous one). With

@@ -48,6 +48,11 @@ class NeighborList {
 
   bool built() const { return built_; }
   void invalidate() { built_ = false; }
+  // Marks a list that was invalidated but not rebuilt since as built again (an undone step puts
+  // the particles back where this list saw them).
+  void revalidate() { built_ = true; }
+  // The last build's re-sort: new index k took old index lastOrder()[k].
+  const std::vector<uint32_t>& lastOrder() const { return order_; }
   double cutoff() const { return cutoff_; }
   double skin() const { return skin_; }
   const std::vector<Slab>& slabs() const { return slabs_; }

@@ -32,6 +32,7 @@ Simulation::Simulation(Params p) {
   if (!(skin_ >= 0) || !std::isfinite(skin_)) fail("Simulation: skin must be >= 0, got ", skin_);
   maxDisplacement_ = p.number("max_displacement", 0.5);
   if (!(maxDisplacement_ > 0)) fail("Simulation: max_displacement must be > 0, got ", maxDisplacement_);
+  blowUpCheckpoint_ = p.string("blowup_checkpoint", "blowup_last_good_step.h5");
   p.checkAllUsed();
 }
 
@@ -112,6 +113,20 @@ void Simulation::checkSpecies(int s, const char* what) const {
   if (s < -1 || s >= speciesCount()) fail(what, ": no species with index ", s);
 }
 
+void Simulation::checkCoordinate(const char* what, const char* item, size_t number, int a,
+                                 double x) const {
+  if (box_.acceptable(a, x)) return;
+  if (!std::isfinite(x))
+    fail(what, ": ", item, " ", number, " has a position that is not finite (", "xyz"[a], " = ", x,
+         ")");
+  if (!box_.periodic(a))
+    fail(what, ": ", item, " ", number, " lies outside the box along the bounded axis ", "xyz"[a],
+         " (", x, ", the box is [0, ", box_.length(a), "])");
+  fail(what, ": ", item, " ", number, " has ", "xyz"[a], " = ", x, ", more than ",
+       Box::kMaxBoxLengths,
+       " box lengths outside the periodic box: not a position a simulation can hold");
+}
+
 uint32_t Simulation::addParticles(int s, const std::vector<double>& x, const std::vector<double>& v) {
   checkSpecies(s, "add_particles");
   checkNotMidStep("add_particles");
@@ -121,11 +136,10 @@ uint32_t Simulation::addParticles(int s, const std::vector<double>& x, const std
   if (double(n) + first > 2.0e9) fail("add_particles: at most 2e9 particles");
   for (size_t i = 0; i < n; ++i)
     for (int a = 0; a < 3; ++a) {
-      if (!std::isfinite(x[3 * i + a]) || !std::isfinite(v[3 * i + a]))
-        fail("add_particles: particle ", i + 1, " has a non-finite position or velocity");
-      if (!box_.periodic(a) && (x[3 * i + a] < 0 || x[3 * i + a] > box_.length(a)))
-        fail("add_particles: particle ", i + 1, " lies outside the box along the bounded axis ",
-             "xyz"[a]);
+      checkCoordinate("add_particles", "particle", i + 1, a, x[3 * i + a]);
+      if (!std::isfinite(v[3 * i + a]))
+        fail("add_particles: particle ", i + 1, " has a velocity that is not finite (", "xyz"[a],
+             " = ", v[3 * i + a], ")");
     }
   particles_.resize(first + n);
   for (size_t i = 0; i < n; ++i) {
@@ -305,6 +319,7 @@ double Simulation::pairCutoff() const {
 }
 
 void Simulation::invalidate() {
+  resumeAfterUndo_ = false;
   forcesValid_ = false;
   neighbors_.invalidate();
 }
@@ -318,7 +333,21 @@ void Simulation::rebuildNeighbors() {
     StopWatch watch;
     frozenMask_.assign(species_.size(), 0);
     for (size_t k = 0; k < species_.size(); ++k) frozenMask_[k] = !species_[k].pairsAmongThemselves;
+    // within a step, what an undo needs: the image counts before the wrap, and the re-sort
+    if (inStep_ && !backup_.resorted) backup_.image = particles_.image;
     neighbors_.build(box_, particles_, rc, skin_, threads_, anyUnpaired() ? &frozenMask_ : nullptr);
+    resumeAfterUndo_ = false;
+    if (inStep_) {
+      const auto& order = neighbors_.lastOrder();
+      if (!backup_.resorted) {
+        backup_.order = order;
+      } else {  // a second re-sort in one step: new k took old backup_.order[order[k]]
+        std::vector<uint32_t> combined(order.size());
+        for (size_t k = 0; k < order.size(); ++k) combined[k] = backup_.order[order[k]];
+        backup_.order.swap(combined);
+      }
+      backup_.resorted = true;
+    }
     neighborTime_.add(watch.lap());
   }
   components_.afterRebuild(*this);
@@ -351,7 +380,9 @@ void Simulation::computeForces(uint64_t noiseStep, bool startFromBodyForce) {
 }
 
 void Simulation::prepare() {
-  if (!neighbors_.built()) rebuildNeighbors();
+  // after an undone step that had re-sorted the particles, the list is rebuilt where that step
+  // rebuilt it, after the drift (the forces are the restored ones): the retried step is the same
+  if (!neighbors_.built() && !(resumeAfterUndo_ && forcesValid_)) rebuildNeighbors();
   if (!forcesValid_) computeForces(static_cast<uint64_t>(step_));
 }
 

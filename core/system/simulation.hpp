@@ -139,6 +139,8 @@ class Simulation {
   Particles& particles() { return particles_; }
   const Particles& particles() const { return particles_; }
   const NeighborList& neighborList() const { return neighbors_; }
+  // Where the bindings write the last good step when a run blows up ("" : nowhere).
+  const std::string& blowUpCheckpoint() const { return blowUpCheckpoint_; }
   size_t count() const { return particles_.size(); }
   size_t count(int species) const;
 
@@ -181,6 +183,9 @@ class Simulation {
   void rebuildNeighbors();
   double pairCutoff() const;
   void checkSpecies(int s, const char* what) const;
+  // Refuses a coordinate the box cannot hold (Box::acceptable), naming the call, the item and
+  // the value.
+  void checkCoordinate(const char* what, const char* item, size_t number, int axis, double x) const;
   // whether a boundary keeps species s from the point; of m Halton points of the box, how many
   // are free for species s
   bool excludedFor(int s, const double* point) const;
@@ -221,6 +226,25 @@ class Simulation {
   Timer integratorTime_, neighborTime_;
   std::vector<Timer> forceTimes_, boundaryTimes_;
   bool midStep_ = false;  // between the drift and the final kick
+  std::string blowUpCheckpoint_;
+  // What a step may change, kept so that a step that fails part-way is undone (undoStep): the
+  // step's starting positions, velocities and forces (the integrator writes new arrays and these
+  // are swapped out, not copied), and, if the step re-sorts the particles, their image counts
+  // and the permutation.
+  struct StepBackup {
+    std::vector<double> pos, vel, force;
+    std::vector<int32_t> image;
+    std::vector<uint32_t> order;
+    bool resorted = false, listBuilt = false, forcesValid = false;
+    long step = 0;
+    double time = 0, energy = 0, virial = 0;
+    uint64_t evaluations = 0;
+  } backup_;
+  bool inStep_ = false;  // a step is under way: a re-sort must be recorded in backup_
+  bool resumeAfterUndo_ =
+      false;  // an undone step had re-sorted: its retry rebuilds after the drift
+  void beginStep();
+  void undoStep();
 };
 
 template <typename Predicate>

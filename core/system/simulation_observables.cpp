@@ -58,14 +58,13 @@ void Simulation::setPositions(int s, const std::vector<double>& xyz) {
   std::vector<uint32_t> idx = indicesById(s);
   if (xyz.size() != 3 * idx.size())
     fail("set_positions: expected ", idx.size(), " positions, got ", xyz.size() / 3);
+  // every value checked before any is taken: a refused call changes nothing
+  for (size_t i = 0; i < idx.size(); ++i)
+    for (int a = 0; a < 3; ++a)
+      checkCoordinate("set_positions", "position", i + 1, a, xyz[3 * i + a]);
   for (size_t i = 0; i < idx.size(); ++i)
     for (int a = 0; a < 3; ++a) {
-      double x = xyz[3 * i + a];
-      if (!std::isfinite(x)) fail("set_positions: position ", i + 1, " is not finite");
-      if (!box_.periodic(a) && (x < 0 || x > box_.length(a)))
-        fail("set_positions: position ", i + 1, " lies outside the box along the bounded axis ",
-             "xyz"[a]);
-      particles_.pos[3 * size_t(idx[i]) + a] = x;
+      particles_.pos[3 * size_t(idx[i]) + a] = xyz[3 * i + a];
       particles_.image[3 * size_t(idx[i]) + a] = 0;
       box_.wrap(a, particles_.pos[3 * size_t(idx[i]) + a],
                 particles_.image[3 * size_t(idx[i]) + a]);
@@ -78,11 +77,12 @@ void Simulation::setVelocities(int s, const std::vector<double>& xyz) {
   if (xyz.size() != 3 * idx.size())
     fail("set_velocities: expected ", idx.size(), " velocities, got ", xyz.size() / 3);
   for (size_t i = 0; i < idx.size(); ++i)
-    for (int a = 0; a < 3; ++a) {
+    for (int a = 0; a < 3; ++a)
       if (!std::isfinite(xyz[3 * i + a]))
-        fail("set_velocities: velocity ", i + 1, " is not finite");
-      particles_.vel[3 * size_t(idx[i]) + a] = xyz[3 * i + a];
-    }
+        fail("set_velocities: velocity ", i + 1, " is not finite (", "xyz"[a], " = ",
+             xyz[3 * i + a], ")");
+  for (size_t i = 0; i < idx.size(); ++i)
+    for (int a = 0; a < 3; ++a) particles_.vel[3 * size_t(idx[i]) + a] = xyz[3 * i + a];
   invalidate();
 }
 

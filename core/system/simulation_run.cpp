@@ -1,6 +1,7 @@
 // The run loop: one step is the integrator's half kick and drift, the boundaries' bounce-back,
 // the before_forces components, the forces, the after_forces components, the final half kick
-// (with the blow-up watch) and the end_of_step components.
+// (with the blow-up watch) and the end_of_step components. Everything up to the final kick is
+// all or nothing: a step that throws is undone (beginStep/undoStep).
 #include <cmath>
 
 #include "core/base/error.hpp"
@@ -19,11 +20,11 @@ void Simulation::run(long steps, const RunControl& control) {
   std::vector<double> inverseMass;
   long massesOf = -1;  // the species version the inverse masses were taken at
   std::vector<uint32_t> moved;
-  std::vector<double> before;  // positions at the start of the drift, for the boundaries
   struct MidStep {             // cleared however the step ends
     bool& flag;
-    ~MidStep() { flag = false; }
-  } midStepGuard{midStep_};
+    bool& inStep;
+    ~MidStep() { flag = inStep = false; }
+  } midStepGuard{midStep_, inStep_};
 
   for (long done = 0; done < steps; ++done) {
     if (control.interrupt && control.interrupt->load())
@@ -44,6 +45,9 @@ void Simulation::run(long steps, const RunControl& control) {
                               particles_.vel.data(),
                               modified ? particles_.velHalf.data() : particles_.vel.data(),
                               particles_.force.data(),
+                              nullptr,
+                              nullptr,
+                              nullptr,
                               particles_.species.data(),
                               inverseMass.data(),
                               bodyForce_.data()};
@@ -51,35 +55,98 @@ void Simulation::run(long steps, const RunControl& control) {
     const bool check = neighbors_.built() && neighbors_.reference().size() == 3 * n;
     const double threshold2 = neighbors_.rebuildThreshold2();
 
-    if (!boundaries_.empty()) before.assign(particles_.pos.begin(), particles_.pos.end());
-    StopWatch watch;
-    IntegratorArrays a = arrays();
-    bool rebuild = integrator.kickAndDrift(a, 0, n, check ? neighbors_.reference().data() : nullptr,
-                                           threshold2, threads_);
-    integratorTime_.add(watch.lap());
-    if (!boundaries_.empty() && bounceBack(a, before, moved, modified, check)) rebuild = true;
-    if (rebuild || !check) neighbors_.invalidate();
-    midStep_ = true;  // until the final kick, particles and species must not change
+    // From here to the final kick the step is all or nothing: an exception (a callback, a
+    // force, a blow-up, Ctrl-C in a callback) puts the simulation back as it was before the step.
+    beginStep();
+    try {
+      StopWatch watch;
+      IntegratorArrays a = arrays();
+      a.x0 = backup_.pos.data();
+      a.v0 = backup_.vel.data();
+      a.f0 = backup_.force.data();
+      bool rebuild = integrator.kickAndDrift(
+          a, 0, n, check ? neighbors_.reference().data() : nullptr, threshold2, threads_);
+      integratorTime_.add(watch.lap());
+      // the boundaries move particles that ended inside them, each from where it started
+      if (!boundaries_.empty() && bounceBack(a, backup_.pos, moved, modified, check))
+        rebuild = true;
+      if (rebuild || !check) neighbors_.invalidate();
+      midStep_ = true;  // until the final kick, particles and species must not change
 
-    runStage(Stage::BeforeForces);  // a component that changes the state invalidates the forces
-    const bool reset = forcesValid_;
-    if (!neighbors_.built()) rebuildNeighbors();
-    computeForces(static_cast<uint64_t>(step_ + 1), reset);
-    runStage(Stage::AfterForces);
+      runStage(Stage::BeforeForces);  // a component that changes the state invalidates the forces
+      const bool reset = forcesValid_;
+      if (!neighbors_.built()) rebuildNeighbors();
+      computeForces(static_cast<uint64_t>(step_ + 1), reset);
+      runStage(Stage::AfterForces);
 
-    // final half kick, and a watch for blow-ups
-    watch.lap();
-    const size_t bad = integrator.finalKick(arrays(), 0, n, limit2, threads_);
-    integratorTime_.add(watch.lap());
-    midStep_ = false;
+      // final half kick, and a watch for blow-ups
+      watch.lap();
+      const size_t bad = integrator.finalKick(arrays(), 0, n, limit2, threads_);
+      integratorTime_.add(watch.lap());
+      if (bad < n) reportBlowUp(n);
+    } catch (...) {
+      undoStep();
+      throw;
+    }
+    midStep_ = inStep_ = false;
     ++step_;
     time_ += dt_;
-    if (bad < n) reportBlowUp(n);
     runStage(Stage::EndOfStep);
     if (control.progress && control.progressEvery > 0 &&
         ((done + 1) % control.progressEvery == 0 || done + 1 == steps))
       control.progress(done + 1, steps);
   }
+}
+
+void Simulation::beginStep() {
+  // the starting arrays are swapped out (the integrator writes fresh ones from them)
+  const size_t n3 = particles_.pos.size();
+  backup_.pos.swap(particles_.pos);
+  backup_.vel.swap(particles_.vel);
+  backup_.force.swap(particles_.force);
+  particles_.pos.resize(n3);
+  particles_.vel.resize(n3);
+  particles_.force.resize(n3);
+  backup_.resorted = false;
+  backup_.listBuilt = neighbors_.built();
+  backup_.forcesValid = forcesValid_;
+  backup_.step = step_;
+  backup_.time = time_;
+  backup_.energy = energy_;
+  backup_.virial = virial_;
+  backup_.evaluations = evaluations_;
+  components_.beginStep();
+  inStep_ = true;
+}
+
+void Simulation::undoStep() {
+  inStep_ = midStep_ = false;
+  if (backup_.resorted) {
+    // back to the earlier order: old index order[k] takes new index k
+    std::vector<uint32_t> inverse(backup_.order.size());
+    for (size_t k = 0; k < inverse.size(); ++k)
+      inverse[backup_.order[k]] = static_cast<uint32_t>(k);
+    particles_.permute(inverse, threads_);
+    particles_.image.swap(backup_.image);
+  }
+  particles_.pos.swap(backup_.pos);
+  particles_.vel.swap(backup_.vel);
+  particles_.force.swap(backup_.force);
+  step_ = backup_.step;
+  time_ = backup_.time;
+  energy_ = backup_.energy;
+  virial_ = backup_.virial;
+  evaluations_ = backup_.evaluations;
+  forcesValid_ = backup_.forcesValid;
+  // the list: rebuilt during the step, it is stale; only invalidated, it still fits
+  if (backup_.resorted) {
+    neighbors_.invalidate();
+    resumeAfterUndo_ = true;
+  } else if (backup_.listBuilt) {
+    neighbors_.revalidate();
+  }
+  components_.undoStep(*this, backup_.resorted);
+  if (backup_.resorted) components_.afterRebuild(*this);
 }
 
 bool Simulation::bounceBack(const IntegratorArrays& a, const std::vector<double>& before,
@@ -128,10 +195,12 @@ void Simulation::reportBlowUp(size_t n) const {
   double speed = std::sqrt(vb[0] * vb[0] + vb[1] * vb[1] + vb[2] * vb[2]);
   const char* what =
       std::isfinite(speed) ? "a runaway velocity" : "a non-finite velocity or position";
-  fail("run stopped at step ", step_, ": particle ", particles_.id[bad], " (species '",
-       species_[particles_.species[bad]].name, "') has ", what, ", |v| = ", speed,
-       ", so |v| dt = ", speed * dt_, " exceeds max_displacement = ", maxDisplacement_,
-       "; reduce dt or check the forces");
+  throw BlowUp(message("run stopped at step ", step_ + 1, ": particle ", particles_.id[bad],
+                       " (species '", species_[particles_.species[bad]].name, "') has ", what,
+                       ", |v| = ", speed, ", so |v| dt = ", speed * dt_,
+                       " exceeds max_displacement = ", maxDisplacement_,
+                       "; reduce dt or check the forces. The simulation is back at step ", step_,
+                       ", the last good one"));
 }
 
 }  // namespace hemo::system

@@ -155,6 +155,19 @@ void ImageVelocities::apply(system::Simulation& sim, const std::vector<uint32_t>
   }
 }
 
+void ImageVelocities::beginStep() {
+  meanBeforeStep_.assign(mean_.begin(), mean_.end());
+  samplesBeforeStep_.assign(samples_.begin(), samples_.end());
+}
+
+void ImageVelocities::undoStep() {
+  std::fill(mean_.begin(), mean_.end(), 0.0);
+  std::fill(samples_.begin(), samples_.end(), 0L);
+  std::copy(meanBeforeStep_.begin(), meanBeforeStep_.end(), mean_.begin());
+  std::copy(samplesBeforeStep_.begin(), samplesBeforeStep_.end(), samples_.begin());
+  applied_ = false;  // the velocities are the ones from before the step
+}
+
 void ImageVelocities::restore(system::Simulation& sim, const std::vector<uint32_t>& frozen) {
   system::Particles& p = sim.particles();
   const auto& u = setup_.velocity;

@@ -53,6 +53,10 @@ class ImageVelocities {
   // their image velocities. After the forces: back to the wall velocity.
   void apply(system::Simulation& sim, const std::vector<uint32_t>& frozen);
   void restore(system::Simulation& sim, const std::vector<uint32_t>& frozen);
+  // A step that fails part-way: the means and sample counts as they were before it (entries
+  // made during the step stay, empty).
+  void beginStep();
+  void undoStep();
   // At the drift of a step: if the last step ended between apply and restore (an error thrown
   // by a force or a callback and caught), the wall particles drifted with their image velocities:
   // they are put back where the wall velocity takes them.
@@ -92,6 +96,8 @@ class ImageVelocities {
   std::unordered_map<uint64_t, uint32_t> cellBase_;
   std::vector<double> mean_;   // 3 per (cell, band) entry
   std::vector<long> samples_;  // steps with particles in the entry
+  std::vector<double> meanBeforeStep_;  // mean_ and samples_ at the start of the step
+  std::vector<long> samplesBeforeStep_;
   std::vector<double> sum_;    // scratch of a step: 3 per entry
   std::vector<uint32_t> count_;
   std::vector<uint32_t> near_;        // fluid particles near the surface (since the last rebuild)

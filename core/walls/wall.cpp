@@ -330,6 +330,19 @@ void Wall::act(system::Stage stage, system::Simulation& sim) {
   }
 }
 
+void Wall::beginStep() {
+  beforeStep_ = {forceSum_, impulse_, samples_, bounces_};
+  if (images_) images_->beginStep();
+}
+
+void Wall::undoStep(system::Simulation&, bool) {
+  forceSum_ = beforeStep_.force;
+  impulse_ = beforeStep_.impulse;
+  samples_ = beforeStep_.samples;
+  bounces_ = beforeStep_.bounces;
+  if (images_) images_->undoStep();
+}
+
 bool Wall::excludes(int species, const double* x) const {
   if (species >= 0 && species < 256 && !bounced_[species]) return false;
   return distance(x) > 0;

@@ -79,6 +79,8 @@ class Wall : public system::Boundary {
   // Boundary
   void afterDrift(system::Simulation& sim, Drift& drift) override;
   void afterRebuild(system::Simulation& sim) override;
+  void beginStep() override;
+  void undoStep(system::Simulation& sim, bool resorted) override;
   bool excludes(int species, const double* x) const override;
   // the force sums, the bounce count and the image velocities' running means
   SavedState checkpointState() const override;
@@ -108,6 +110,11 @@ class Wall : public system::Boundary {
   std::array<double, 3> forceSum_{0, 0, 0}, impulse_{0, 0, 0};
   long samples_ = 0;
   long long bounces_ = 0;
+  struct Sums {  // at the start of the step
+    std::array<double, 3> force, impulse;
+    long samples;
+    long long bounces;
+  } beforeStep_{};
 };
 
 }  // namespace hemo::walls

@@ -5,19 +5,26 @@
 -- the axial eigenvalue of its gyration tensor (eq. 10) shows as an excess over that of the
 -- biconcave rest shape.
 --
---   hemodpd scripts/experiments/parachute.lua [output folder] [quick | smoke] [viscosity]
+--   hemodpd scripts/experiments/parachute.lua [output folder] [quick | smoke | full] [options]
+--
+-- options (any order): `viscosity` (include the membrane-viscosity term), `per_edge_angles`
+-- (bending with each edge's own angle as reference, a departure from the chapter's one theta0).
 --
 -- Physical units in, model units inside: 1 model length = 1 um, kBT = 0.0945 at 310 K, and the
--- model time unit chosen so that the blood model's solvent (viscosity 64.9 in model units, from
--- the viscosity experiment) is plasma of 1.2 mPa s. Inner fluid (cytosol) and outer fluid
+-- model time unit chosen so that the blood model's solvent (its viscosity in model units as the
+-- viscosity experiment measured it: out/viscosity/viscosity.csv, else measured here) is plasma
+-- of 1.2 mPa s. Inner fluid (cytosol) and outer fluid
 -- (plasma) are that solvent, kept apart by bounce-back on the membrane, coupled to it by the
 -- no-slip gamma; the tube is a frozen-particle wall; a body force on both fluids drives the flow.
 -- The cell starts biconcave on the tube axis with its symmetry axis along the flow.
 --
 -- Writes to the output folder (default out/parachute):
 --   shape.csv   mean_velocity_um_s,bending_rigidity_J,excess_axial_eigenvalue (a contract),
---               plus the target velocity, the eigenvalues, the axis alignment and the fluid
---               particles on the wrong side of the membrane at the end (wrong_side)
+--               plus the target velocity, the axial eigenvalue, rest_axial_eigenvalue (the
+--               reference of the excess: the mean of the resting cell's run in the same model,
+--               "above that for a biconcave disk"), the eigenvalues, the axis alignment, the
+--               mesh's own axial eigenvalue and the fluid particles on the wrong side of the
+--               membrane at the end (wrong_side)
 --   shape.png   excess axial eigenvalue against mean velocity, one line per bending rigidity
 --   frames/     a picture of the steady shape of each run; movie_frames/ and movie.mp4: the
 --               cell at the fastest flow of the healthy cell turning into a parachute
@@ -32,14 +39,34 @@ local fluids = require "hemodpd.fluids"
 
 local out = arg and arg[1] or "out/parachute"
 local mode = arg and arg[2]
+local options = {}
+for k = 3, arg and #arg or 0 do
+  if arg[k] ~= "viscosity" and arg[k] ~= "per_edge_angles" then
+    error("parachute: unknown option '" .. arg[k] .. "' (known: viscosity, per_edge_angles)")
+  end
+  options[arg[k]] = true
+end
+if mode and mode ~= "quick" and mode ~= "smoke" and mode ~= "full" then
+  error("parachute: the mode is quick, smoke or full, got '" .. mode .. "'")
+end
 local smoke = mode == "smoke"  -- one short run: the test of the outputs, not of the physics
 local quick = mode == "quick" or smoke
 
 -- ---------------------------------------------------------------- units and parameters
 local kBT, rho = 0.0945, 3
 local solvent = fluids.dpd(fluids.blood_solvent, { kBT = kBT })
-local etaModel, etaPlasma = fluids.blood_solvent.viscosity, 1.2e-3  -- model units; Pa s
+local etaPlasma = 1.2e-3  -- Pa s
 local probe = hd.Units{ length_um = 1, model_length = 1, temperature = 310, model_kBT = kBT, time = 1 }
+-- The solvent's viscosity in model units, measured at the wall shear rate of the flows near the
+-- transition (the solvent is shear-thinning): 4 v / R at 100 um/s in the 9 um tube, about 0.036
+-- (smoke: the recipe's figure, not to wait for a measurement in a test of the outputs)
+local etaModel, etaSource = fluids.blood_solvent.viscosity, "the recipe's figure (smoke run)"
+if not smoke then
+  local unitGuess = etaPlasma * probe:to_model(1, "Pa s") / fluids.blood_solvent.viscosity
+  local shearRate = 4 * (100e-6 * unitGuess / 1e-6) / 4.5
+  etaModel, etaSource = fluids.viscosity(fluids.blood_solvent, { shear_rate = shearRate })
+end
+print(string.format("solvent viscosity %.2f (model units), %s", etaModel, etaSource))
 -- a model viscosity of 1 Pa s with a time unit of 1 s is probe:to_model(1, "Pa s"); with a time
 -- unit T it is that over T
 local timeUnit = etaPlasma * probe:to_model(1, "Pa s") / etaModel
@@ -60,7 +87,7 @@ local cell = hd.mesh.biconcave{ vertices = 500, diameter = 7.82 }
 -- (eta_m = 0.022 Pa s is 18 times the plasma's viscosity times 1 um: gamma^T = 634 here) needs
 -- dt = 0.0001 to stay stable (0.0003 is not): 20 times the steps for the same time. The fluid
 -- coupling thermostats the membrane.
-local withViscosity = arg and arg[3] == "viscosity"
+local withViscosity = options.viscosity
 local membraneTerms = withViscosity and "springs,bending,area_volume,viscosity" or "springs,bending,area_volume"
 if withViscosity then dt = 0.0001 end
 
@@ -88,6 +115,7 @@ local function axialEigenvalue(cells)
   return value, alignment
 end
 
+local restAxial = {}  -- by k_c: the mean axial eigenvalue of the resting cell
 local function run(kc, velocityUm, movie)
   local params = hd.rbc_parameters{ units = units, mesh = cell, shear_modulus = 6.3e-6, bending_rigidity = kc,
                                     membrane_viscosity = 0.022 }
@@ -102,10 +130,10 @@ local function run(kc, velocityUm, movie)
   -- symmetry axis (z of the mesh) turned onto the tube axis x
   local cells = sim:add_cells{ name = "rbc", mesh = cell, species = membrane, parameters = params,
                                centers = { { length / 2, c, c } }, rotations = { { 0, 1, 0, math.pi / 2 } },
-                               forces = membraneTerms }
+                               forces = membraneTerms, per_edge_angles = options.per_edge_angles }
   fluids.cells_in_fluid{ sim = sim, cells = cells, outer = plasma, inner = cytosol, membrane = membrane,
                          kBT = kBT, density = rho, viscosity = etaModel }
-  local rest = axialEigenvalue(cells)
+  local meshAxial = axialEigenvalue(cells)
   -- Poiseuille: mean velocity n f R^2 / (8 eta)
   local vModel = units:to_model(velocityUm * 1e-6, "m/s")
   local f = 8 * etaModel * vModel / (rho * R * R)
@@ -145,10 +173,15 @@ local function run(kc, velocityUm, movie)
   scene:frame(string.format("%s/frames/cell_%s.png", out, tag))
   local vtu = hd.VtuWriter{ sim = sim, cells = cells, folder = out .. "/vtu", name = "cell_" .. tag }
   vtu:write()
-  print(string.format("k_c %.2g J, target %4g um/s, measured %6.1f um/s: axial eigenvalue %.4f (rest %.4f), excess %.4f um^2, alignment %.3f, %d particles on the wrong side (%.0f s)",
-                      kc, velocityUm, measured, axial, rest, axial - rest, align / n, wrong, os.clock() - started))
+  -- the excess is over the cell at rest in the same model (the first run of each k_c is at rest;
+  -- without one, as in the smoke run, over the mesh's own shape)
+  local rest = restAxial[kc] or meshAxial
+  if velocityUm == 0 then restAxial[kc], rest = axial, axial end
+  print(string.format("k_c %.2g J, target %4g um/s, measured %6.1f um/s: axial eigenvalue %.4f (rest %.4f, mesh %.4f), excess %.4f um^2, alignment %.3f, %d particles on the wrong side (%.0f s)",
+                      kc, velocityUm, measured, axial, rest, meshAxial, axial - rest, align / n, wrong,
+                      os.clock() - started))
   return { measured, kc, axial - rest, velocityUm, axial, rest, sum3[1] / n, sum3[2] / n, sum3[3] / n, align / n,
-           wrong }
+           meshAxial, wrong }
 end
 
 local rows, series, transitions = {}, {}, {}
@@ -163,7 +196,7 @@ for _, kc in ipairs(rigidities) do
     hd.write_csv(out .. "/shape.csv", { "mean_velocity_um_s", "bending_rigidity_J", "excess_axial_eigenvalue",
                                         "target_velocity_um_s", "axial_eigenvalue", "rest_axial_eigenvalue",
                                         "eigenvalue_1", "eigenvalue_2", "eigenvalue_3", "axis_alignment",
-                                        "wrong_side" }, rows)
+                                        "mesh_axial_eigenvalue", "wrong_side" }, rows)
   end
   series[#series + 1] = { name = string.format("k_c = %.2g J", kc), x = xs, y = ys, points = #xs < 2 }
   -- where the excess first reaches a level, linearly between the sampled velocities (nil: never)
@@ -182,7 +215,8 @@ for _, kc in ipairs(rigidities) do
   hd.write_csv(out .. "/transition.csv", { "bending_rigidity_J", "transition_velocity_um_s", "onset_velocity_um_s" },
                transitions)
 end
-hd.plot{ path = out .. "/shape.png", series = series, title = "Red cell in a 9 um tube: biconcave to parachute",
+local model = options.per_edge_angles and " (per-edge bending angles)" or ""
+hd.plot{ path = out .. "/shape.png", series = series, title = "Red cell in a 9 um tube: biconcave to parachute" .. model,
          xlabel = "mean velocity (um/s)", ylabel = "excess axial eigenvalue (um^2)" }
 local ok, err = pcall(hd.movie, { frames = out .. "/movie_frames/frame_%04d.png", output = out .. "/movie.mp4", fps = 8 })
 print(ok and ("written: " .. out .. "/movie.mp4") or ("no movie: " .. tostring(err)))

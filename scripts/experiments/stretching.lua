@@ -3,7 +3,7 @@
 -- directions; after relaxing, the axial diameter D_A and the transverse diameter D_T are
 -- averaged and compared with the measurements of Mills et al. (2004).
 --
---   hemodpd scripts/experiments/stretching.lua [output folder] [quick]
+--   hemodpd scripts/experiments/stretching.lua [output folder] [quick] [per_edge_angles]
 --
 -- Writes diameters.csv to the output folder (default out/stretching) with the columns
 --   n_vertices,force_pN,axial_um,transverse_um            (the simulation)
@@ -13,11 +13,17 @@
 --   vtu/cell_nv500.pvd, vtu/cell_nv1000.pvd   the cell at each force (ParaView)
 --   frames/frame_NNNN.png, movie.mp4            the N_v = 500 cell being stretched
 --   diameters.png                               D_A and D_T against force with the measured data
--- `quick` runs four forces with shorter relaxation.
+-- `quick` runs four forces with shorter relaxation; `per_edge_angles` gives bending each edge's
+-- own angle as reference (a departure from the chapter's one theta0 = 0, for comparison).
 local hd = require "hemodpd"
 
 local out = arg and arg[1] or "out/stretching"
-local quick = arg and arg[2] == "quick"
+local quick, perEdgeAngles = false, false
+for k = 2, arg and #arg or 0 do
+  if arg[k] == "quick" then quick = true
+  elseif arg[k] == "per_edge_angles" then perEdgeAngles = true
+  else error("stretching: unknown option '" .. arg[k] .. "' (known: quick, per_edge_angles)") end
+end
 local here = debug.getinfo(1, "S").source:match("^@(.*/)") or "./"
 local measuredPath = here .. "../../share/reference/mills2004_optical_tweezers.csv"
 
@@ -45,7 +51,7 @@ local function stretch(vertices, forces)
   local sim = hd.Simulation{ box = {40, 40, 40}, dt = 0.002, seed = 11, threads = 1 }
   local membrane = sim:add_species{ name = "membrane", mass = 1 }
   local cells = sim:add_cells{ name = "rbc", mesh = cell, species = membrane,
-                               centers = {{20, 20, 20}}, parameters = params }
+                               centers = {{20, 20, 20}}, parameters = params, per_edge_angles = perEdgeAngles }
   local plus = cells:select{ cell = 1, fraction = 0.02, axis = "x", side = "max" }
   local minus = cells:select{ cell = 1, fraction = 0.02, axis = "x", side = "min" }
   local pullPlus = cells:apply_force(1, plus, {0, 0, 0})

@@ -22,40 +22,16 @@ local viscosityFile = arg and arg[3] or "out/viscosity/viscosity.csv"
 local fluidName = arg and arg[4] or "blood_solvent"
 -- the fluids of scripts/experiments/viscosity.lua; f gives a peak velocity about the thermal one
 local fluids = {
-  groot_warren = { dpd = recipes.groot_warren.dpd, dt = 0.01, force = 0.04,
-                   rp_force = 0.05, rp_box = { 10, 10, 12 } },
-  blood_solvent = { dpd = recipes.blood_solvent.dpd, dt = 0.005,
-                    force = 1.0, rp_force = 0.3, rp_box = { 10, 10, 20 } },
+  groot_warren = { dpd = recipes.groot_warren.dpd, dt = 0.01, force = 0.04 },
+  blood_solvent = { dpd = recipes.blood_solvent.dpd, dt = 0.005, force = 1.0 },
 }
 local fluid = fluids[fluidName]
 if not fluid then error("tube_flow: fluid must be groot_warren or blood_solvent, got '" .. fluidName .. "'") end
 local dpd, rho, f, dt = fluid.dpd, 3, fluid.force, fluid.dt
 
 -- eta: from the viscosity experiment's CSV, else measured now
-local eta
-local file = io.open(viscosityFile)
-if file then
-  for line in file:lines() do
-    local name, value = line:match("^([%w_]+),([%d%.eE%+%-]+)")
-    if name == fluidName then eta = tonumber(value) end
-  end
-  file:close()
-end
-if eta then
-  print(string.format("eta = %.4f from %s", eta, viscosityFile))
-else
-  local L = fluid.rp_box[3]
-  local rp = hd.Simulation{ box = fluid.rp_box, dt = dt, seed = 21 }
-  rp:add_species{ name = "fluid" }
-  rp:add_interaction("dpd", "fluid", "fluid", dpd)
-  rp:fill{ species = "fluid", density = rho, kBT = dpd.kBT }
-  hd.ReversePoiseuille{ sim = rp, species = "fluid", force = fluid.rp_force }
-  rp:run(8000)
-  local p = hd.Profile{ sim = rp, species = "fluid", axis = "z", bins = 40, every = 5 }
-  rp:run(16000)
-  eta = flow.reverse_poiseuille_viscosity(p:result(), "velocity_x", fluid.rp_force, 1, L, dpd.rc)
-  print(string.format("eta = %.4f measured by reverse Poiseuille (no %s row in %s)", eta, fluidName, viscosityFile))
-end
+local eta, etaSource = recipes.viscosity(recipes[fluidName], { file = viscosityFile })
+print(string.format("eta = %.4f %s", eta, etaSource))
 
 local R = diameter / 2
 local side = diameter + 2 * dpd.rc + 1

@@ -49,6 +49,10 @@ local cases = {
   { "expected 100 positions, got 2", function() sim:set_positions(water, {{1, 1, 1}, {2, 2, 2}}) end },
   { "positions[1] must be a table", function() sim:set_positions(water, {5}) end },
   { "positions[2][3] must be a number", function() sim:add_particles(water, {{1, 1, 1}, {1, 1, "z"}}) end },
+  { "add_particles: particle 2 has x = 1e+300, more than 1e+06 box lengths outside the periodic box",
+    function() sim:add_particles(water, {{1, 1, 1}, {1e300, 1, 1}}) end },
+  { "add_particles: particle 1 has a position that is not finite (y = inf)",
+    function() sim:add_particles(water, {{1, math.huge, 1}}) end },
   { "must be a Simulation", function() sim.run(water, 5) end },
   { "rdf: rmax 4 exceeds half the box length", function() sim:rdf{ rmax = 4 } end },
   { "missing required key 'rmax'", function() sim:rdf{} end },
@@ -72,6 +76,32 @@ local t = tiny:add_species{ name = "t" }
 tiny:fill{ species = t, count = 10, kBT = 1 }
 tiny:add_interaction("dpd", t, t, { a = 25, gamma = 4.5, kBT = 1 })
 expect("shorter than twice the interaction cutoff", function() tiny:run(1) end)
+
+-- a refused set_positions changes nothing: the bad value is the last one, the others stay
+local before = sim:positions(water)
+local moved = {}
+for k, x in ipairs(before) do moved[k] = { x[1] + 0.25, x[2], x[3] } end
+moved[#moved] = { 1, -1e300, 1 }
+expect("set_positions: position " .. #moved .. " has y = -1e+300", function() sim:set_positions(water, moved) end)
+for k, x in ipairs(sim:positions(water)) do
+  assert(x[1] == before[k][1] and x[2] == before[k][2] and x[3] == before[k][3], "position " .. k .. " changed")
+end
+
+-- a blow-up: the run stops at the last good step and writes it where it was told
+local hot = hd.Simulation{ box = {5, 5, 5}, threads = 1, blowup_checkpoint = "out_misuse/blowup.h5" }
+local hw = hot:add_species{ name = "w" }
+hot:fill{ species = hw, density = 3, kBT = 1 }
+hot:add_interaction("dpd", hw, hw, { a = 25, gamma = 4.5, kBT = 1 })
+hot:run(2)
+local hv = hot:velocities(hw)
+hv[7] = { 1e6, 0, 0 }
+hot:set_velocities(hw, hv)
+local hx = hot:positions(hw)
+expect("the last good one, written to 'out_misuse/blowup.h5'", function() hot:run(10) end)
+assert(hot.step == 2, "back at the last good step, got " .. hot.step)
+assert(hot:positions(hw)[7][1] == hx[7][1], "positions as they were")
+hot:restore("out_misuse/blowup.h5")
+assert(hot.step == 2 and hot:velocities(hw)[7][1] == 1e6)
 
 -- an error inside a callback ends run with the callback's file:line
 local h = sim:every(2, function(s)

@@ -3,8 +3,10 @@
 #include <doctest/doctest.h>
 #include <hdf5.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <random>
 
 #include "core/base/error.hpp"
 #include "core/cells/cell_assembly.hpp"
@@ -193,10 +195,28 @@ TEST_CASE("a channel with walls through a checkpoint equals the run, bitwise") {
     hid_t file = H5Fopen(old.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
     REQUIRE(file >= 0);
     CHECK(H5Ldelete(file, "boundaries", H5P_DEFAULT) >= 0);
+    // and as a version 1 file: no digest (nor dataset checksums, which a reader need not see)
+    CHECK(H5Adelete(file, "digest") >= 0);
+    hid_t version = H5Aopen(file, "format_version", H5P_DEFAULT);
+    const int32_t one = 1;
+    CHECK(H5Awrite(version, H5T_NATIVE_INT32, &one) >= 0);
+    H5Aclose(version);
     H5Fclose(file);
   }
   auto d = channelSetUp(1);
   io::readCheckpoint(old, *d);
+  // the same deletion in a version 2 file is damage: its digest no longer matches
+  const std::string cutPath = dir() + "/walls_cut.h5";
+  std::filesystem::copy_file(path, cutPath, std::filesystem::copy_options::overwrite_existing);
+  {
+    hid_t file = H5Fopen(cutPath.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    REQUIRE(file >= 0);
+    CHECK(H5Ldelete(file, "boundaries", H5P_DEFAULT) >= 0);
+    H5Fclose(file);
+  }
+  auto damaged = channelSetUp(1);
+  CHECK_THROWS_WITH_AS(io::readCheckpoint(cutPath, *damaged),
+                       doctest::Contains("do not match their digest"), Error);
   CHECK(d->step() == 300);
   d->run(200);
   CHECK(d->positions(-1) != a->positions(-1));
@@ -240,4 +260,68 @@ TEST_CASE("bad checkpoints: missing, truncated, corrupted, foreign, mismatched")
     CHECK(e.path().string().find(".tmp.") == std::string::npos);
   auto ok = setUp(1);
   CHECK_NOTHROW(io::readCheckpoint(good, *ok));
+}
+
+namespace {
+// Whether two simulations hold the same state: every saved particle field, step and time.
+bool sameState(const system::Simulation& x, const system::Simulation& y) {
+  if (x.step() != y.step() || x.time() != y.time() || x.count() != y.count()) return false;
+  const auto& p = x.particles();
+  const auto& q = y.particles();
+  return p.pos == q.pos && p.vel == q.vel && p.force == q.force && p.image == q.image &&
+         p.id == q.id && p.species == q.species;
+}
+}  // namespace
+
+TEST_CASE("damaged checkpoints are refused: 300 mutations, none restores into another state") {
+  const std::string good = dir() + "/fuzz_good.h5", bad = dir() + "/fuzz_bad.h5";
+  auto a = setUp(1);
+  a->run(5);
+  io::writeCheckpoint(good, *a);
+  std::string bytes;
+  {
+    std::ifstream in(good, std::ios::binary);
+    bytes.assign((std::istreambuf_iterator<char>(in)), {});
+  }
+  auto b = setUp(1);
+  io::readCheckpoint(good, *b);
+  REQUIRE(sameState(*a, *b));
+  std::mt19937_64 rng(2026);
+  int refused = 0, harmless = 0, wrong = 0;
+  double slowest = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    std::string damaged = bytes;
+    const int kind = trial % 3;
+    if (kind == 0) {  // a few bytes overwritten anywhere
+      const size_t at = rng() % damaged.size(), count = 1 + rng() % 8;
+      for (size_t k = at; k < std::min(damaged.size(), at + count); ++k)
+        damaged[k] = static_cast<char>(rng());
+    } else if (kind == 1) {  // truncated anywhere
+      damaged.resize(rng() % damaged.size());
+    } else {  // a block of 64 bytes zeroed
+      const size_t at = rng() % damaged.size();
+      for (size_t k = at; k < std::min(damaged.size(), at + 64); ++k) damaged[k] = 0;
+    }
+    std::ofstream(bad, std::ios::binary | std::ios::trunc) << damaged;
+    const auto started = std::chrono::steady_clock::now();
+    bool restored = true;
+    try {
+      io::readCheckpoint(bad, *b);
+    } catch (const Error&) {
+      restored = false;
+    }
+    slowest = std::max(
+        slowest, std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
+    // refused or restored, the simulation holds the good state: a refusal changes nothing, and a
+    // restore is only harmless where the damage hit bytes no value depends on
+    if (!sameState(*a, *b)) {
+      ++wrong;
+      io::readCheckpoint(good, *b);
+    }
+    (restored ? harmless : refused)++;
+  }
+  MESSAGE("refused ", refused, ", restored unchanged ", harmless, ", slowest ", slowest, " s");
+  CHECK(wrong == 0);
+  CHECK(refused > 250);
+  CHECK(slowest < 5.0);  // a hang guard, not a timing: a restore here takes milliseconds
 }

@@ -78,7 +78,7 @@ TEST_CASE("every conservative membrane term: F = -grad U, no net force or torque
   auto x = perturbed(*pop, 0.05, 3);
   checkGradient(forces::WlcPowSpring(pop, {0.0945, 0.5, 1 / 2.2, 2}), x);
   checkGradient(forces::KantorBending(pop, 2.0, 0.1, false), x);
-  checkGradient(forces::KantorBending(pop, 2.0, 0, true), x);
+  checkGradient(forces::KantorBending(pop, 2.0, 0, /*perEdgeAngles=*/true), x);
   checkGradient(forces::AreaVolumeConstraint(pop, 100, 0, 0), x);
   checkGradient(forces::AreaVolumeConstraint(pop, 0, 4900, 0), x);
   checkGradient(forces::AreaVolumeConstraint(pop, 0, 0, 5000), x);

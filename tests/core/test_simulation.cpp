@@ -2,7 +2,9 @@
 #include <doctest/doctest.h>
 
 #include <atomic>
+#include <climits>
 #include <cmath>
+#include <functional>
 
 #include "core/base/error.hpp"
 #include "core/system/simulation.hpp"
@@ -212,4 +214,111 @@ TEST_CASE("the four species flags act one by one") {
   sim.setSpeciesFlags(b, false, false, false, false);  // all four off: a wall species
   CHECK(sim.species(b).frozen);
   CHECK_THROWS_WITH_AS(sim.setSpeciesFlags(7, true, true, true, true), doctest::Contains("no species"), hemo::Error);
+}
+
+TEST_CASE("wrapping and binning hold for any coordinate, without overflow") {
+  hemo::system::Box box({10, 10, 10}, {true, true, false});
+  double x = 1e300;
+  int image = 0;
+  box.wrap(0, x, image);  // too far out to count images: folded into the box all the same
+  CHECK(x >= 0);
+  CHECK(x < 10);
+  x = 25;
+  image = 2147483646;
+  box.wrap(0, x, image);  // the image count saturates instead of overflowing
+  CHECK(x == doctest::Approx(5));
+  CHECK(image == 2147483647);
+  x = -15;
+  image = 0;
+  box.wrap(1, x, image);
+  CHECK(x == doctest::Approx(5));
+  CHECK(image == -2);
+  x = NAN;
+  box.wrap(0, x, image);  // left for the blow-up watch
+  CHECK(std::isnan(x));
+  CHECK(hemo::system::Box::cellIndex(1e300, 1, 5) == 4);
+  CHECK(hemo::system::Box::cellIndex(-1e300, 1, 5) == 0);
+  CHECK(hemo::system::Box::cellIndex(NAN, 1, 5) == 0);
+  CHECK(hemo::system::Box::cellIndex(2.5, 1, 5) == 2);
+  CHECK(box.acceptable(0, -3e6));
+  CHECK_FALSE(box.acceptable(0, 2e7));
+  CHECK_FALSE(box.acceptable(2, 10.5));  // bounded axis
+  CHECK_FALSE(box.acceptable(1, INFINITY));
+}
+
+namespace {
+// A run of `steps` in which a hook at `stage` throws once, in the first step from `from` on that
+// `when` accepts; returns the step the error left the simulation at.
+long failOnce(Simulation& sim, Stage stage, long from, long steps,
+              std::function<bool(const Simulation&, long long builds)> when) {
+  bool thrown = false;
+  long long builds = sim.neighborList().buildCount();
+  sim.addHook(Stage::EndOfStep, 1, [&](Simulation& s) { builds = s.neighborList().buildCount(); });
+  sim.addHook(stage, 1, [&](Simulation& s) {
+    if (!thrown && s.step() >= from && when(s, builds)) {
+      thrown = true;
+      throw hemo::Error("a failing callback");
+    }
+  });
+  long at = -1;
+  try {
+    sim.run(steps);
+  } catch (const hemo::Error& e) {
+    CHECK(std::string(e.what()).find("a failing callback") != std::string::npos);
+    at = sim.step();
+  }
+  REQUIRE(thrown);
+  return at;
+}
+}  // namespace
+
+TEST_CASE(
+    "a step that fails part-way is undone, and going on gives the uninterrupted run bitwise") {
+  Simulation reference = grootWarren(6, 2, 7, 0.65);
+  std::vector<std::vector<double>> x{{}}, v{{}};
+  for (int k = 1; k <= 40; ++k) {
+    reference.run(1);
+    x.push_back(reference.positions(-1, true));
+    v.push_back(reference.velocities(-1));
+  }
+  auto any = [](const Simulation&, long long) { return true; };
+  // a step that re-sorts the particles (its neighbour list is rebuilt after the drift)
+  auto resorting = [](const Simulation& s, long long builds) {
+    return s.neighborList().buildCount() != builds;
+  };
+  for (Stage stage : {Stage::BeforeForces, Stage::AfterForces}) {
+    for (int kind = 0; kind < 2; ++kind) {
+      if (stage == Stage::BeforeForces && kind == 1)
+        continue;  // the rebuild comes after before_forces
+      CAPTURE(static_cast<int>(stage));
+      CAPTURE(kind);
+      Simulation sim = grootWarren(6, 2, 7, 0.65);
+      const long at =
+          failOnce(sim, stage, 10, 40, kind == 0 ? std::function(any) : std::function(resorting));
+      REQUIRE(at >= 10);
+      REQUIRE(at < 40);
+      // exactly as it was before the failed step
+      CHECK(sim.positions(-1, true) == x[at]);
+      CHECK(sim.velocities(-1) == v[at]);
+      sim.run(40 - at);
+      CHECK(sim.step() == 40);
+      CHECK(sim.positions(-1, true) == x[40]);
+      CHECK(sim.velocities(-1) == v[40]);
+    }
+  }
+}
+
+TEST_CASE("a blow-up leaves the simulation at the last good step") {
+  Simulation reference = grootWarren(5, 1, 1);
+  reference.run(5);
+  Simulation sim = grootWarren(5, 1, 1);
+  // a force gone wild in step 6 (a hook writes it straight into the force array)
+  sim.addHook(Stage::AfterForces, 1, [](Simulation& s) {
+    if (s.step() == 5) s.particles().force[3 * 42] = 1e9;
+  });
+  CHECK_THROWS_WITH_AS(sim.run(10), doctest::Contains("back at step 5, the last good one"),
+                       hemo::BlowUp);
+  CHECK(sim.step() == 5);
+  CHECK(sim.positions(-1, true) == reference.positions(-1, true));
+  CHECK(sim.velocities(-1) == reference.velocities(-1));
 }

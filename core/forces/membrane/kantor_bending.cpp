@@ -6,12 +6,14 @@
 
 namespace hemo::forces {
 
-KantorBending::KantorBending(std::shared_ptr<const cells::MembranePopulation> population,
-                             double kb, double theta0, bool stressFree)
+KantorBending::KantorBending(std::shared_ptr<const cells::MembranePopulation> population, double kb,
+                             double theta0, bool perEdgeAngles)
     : MembraneForce(std::move(population)), kb_(kb) {
   if (!(kb >= 0)) fail("kantor_bending: kb must be >= 0, got ", kb);
-  std::vector<double> theta = stressFree ? population_->dihedral0()
-                                         : std::vector<double>(population_->mesh().edgeCount(), theta0);
+  if (!std::isfinite(theta0)) fail("kantor_bending: theta0 must be finite, got ", theta0);
+  std::vector<double> theta = perEdgeAngles
+                                  ? population_->dihedral0()
+                                  : std::vector<double>(population_->mesh().edgeCount(), theta0);
   for (double t : theta) {
     cos0_.push_back(std::cos(t));
     sin0_.push_back(std::sin(t));

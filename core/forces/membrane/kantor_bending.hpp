@@ -1,7 +1,8 @@
 #pragma once
 // Eq. (5): bending, V = sum over edges k_b [1 - cos(theta - theta0)], theta the angle between
-// the normals of the two triangles on the edge. theta0 is a constant (the spontaneous angle),
-// or, with `stress_free`, each edge's own angle in the reference shape.
+// the normals of the two triangles on the edge. theta0 is one constant for every edge (the
+// spontaneous angle), as the chapter has it; with `perEdgeAngles` (a named departure) each
+// edge takes its own angle in the reference shape instead.
 #include "core/forces/membrane/membrane_force.hpp"
 
 namespace hemo::forces {
@@ -9,7 +10,7 @@ namespace hemo::forces {
 class KantorBending : public MembraneForce {
  public:
   KantorBending(std::shared_ptr<const cells::MembranePopulation> population, double kb,
-                double theta0, bool stressFree);
+                double theta0, bool perEdgeAngles = false);
   std::string name() const override { return "kantor_bending"; }
   using MembraneForce::cellForces;
   double cellForces(const CellGeometry& g, const Vec3* x, const Vec3* v, int cell, uint64_t noiseKey, double dt,

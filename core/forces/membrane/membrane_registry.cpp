@@ -22,7 +22,7 @@ std::unique_ptr<MembraneForce> springs(Population pop, const cells::RbcParameter
 }
 std::unique_ptr<MembraneForce> bending(Population pop, const cells::RbcParameters& p,
                                        const MembraneTermOptions& o) {
-  return std::make_unique<KantorBending>(pop, p.kb, o.theta0, o.stressFree);
+  return std::make_unique<KantorBending>(pop, p.kb, o.theta0, o.perEdgeAngles);
 }
 std::unique_ptr<MembraneForce> areaVolume(Population pop, const cells::RbcParameters& p,
                                           const MembraneTermOptions&) {
@@ -39,7 +39,9 @@ const std::vector<MembraneTermEntry>& membraneTermRegistry() {
   static const std::vector<MembraneTermEntry> entries = {
       {"springs", "eq. (2)-(3): worm-like-chain + power springs on every edge (kBT, mu0, x0, n)",
        springs},
-      {"bending", "eq. (5): Kantor-Nelson bending on every edge (kb, theta0)", bending},
+      {"bending",
+       "eq. (5): Kantor-Nelson bending on every edge, one spontaneous angle theta0 (kb, theta0)",
+       bending},
       {"area_volume",
        "eq. (6): local area, global area and volume constraints (kd, ka, kv, area0, volume0)",
        areaVolume},

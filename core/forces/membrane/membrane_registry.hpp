@@ -12,8 +12,15 @@ namespace hemo::forces {
 
 // What add_cells passes to every term besides the cell model's parameters.
 struct MembraneTermOptions {
-  bool stressFree = true;  // springs (and, today, bending) take their reference from the mesh
-  double theta0 = 0;       // the spontaneous angle of eq. (5) when not stress-free
+  // The chapter's "stress-free" model: each spring's l0 is its edge length in the mesh.
+  bool stressFree = true;
+  // The spontaneous angle of eq. (5), one for every edge. 0 (the default) is a membrane without
+  // spontaneous curvature, the Canham-Helfrich model whose minimum at the red cell's reduced
+  // volume is the biconcave disc; the k_b = 2 k_c / sqrt(3) mapping assumes it too.
+  double theta0 = 0;
+  // A departure from the chapter, by name only: every edge takes its own angle in the mesh as
+  // its reference (the mesh's shape becomes a bending minimum), and theta0 is not used.
+  bool perEdgeAngles = false;
 };
 
 struct MembraneTermEntry {

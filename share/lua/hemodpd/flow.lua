@@ -99,4 +99,26 @@ function flow.reverse_poiseuille_viscosity(result, velocity, force, mass, L, ski
   return 2 * rho * force / (upper - lower)
 end
 
+-- The same fluid's viscosity from the flow rate of each half instead of a fitted parabola:
+-- each half is a slab of width W = L/2 with v = 0 at the force planes (the profile is odd), so
+-- its mean velocity is rho f W^2 / (12 eta). No fit region to choose, which matters for a
+-- shear-thinning fluid whose half-profiles are not parabolas (the blood solvent).
+function flow.reverse_poiseuille_flow_viscosity(result, velocity, force, mass, L)
+  local half = 0.5 * L
+  local lower, upper, nl, nu = 0, 0, 0, 0
+  local x, v, c = result.position or result.r, result[velocity], result.count
+  for k = 1, #x do
+    local w = c and c[k] or 1
+    if x[k] < half then lower, nl = lower + w * v[k], nl + w else upper, nu = upper + w * v[k], nu + w end
+  end
+  local mean = 0.5 * (lower / nl - upper / nu)
+  local rho = mass * flow.mean_density(result, 0, L)
+  return rho * force * half * half / (12 * mean)
+end
+
+-- The wall shear rate of a reverse-Poiseuille profile (at the force planes): rho f L / (4 eta).
+function flow.reverse_poiseuille_shear_rate(force, density, L, eta)
+  return density * force * L / (4 * eta)
+end
+
 return flow

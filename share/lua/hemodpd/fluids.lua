@@ -24,13 +24,18 @@ fluids.groot_warren = {
   viscosity = 0.844,
   viscosity_error = 0.007,
   viscosity_source = "scripts/experiments/viscosity.lua (reverse Poiseuille, box 10 x 10 x 20)",
+  reverse_poiseuille = { box = { 10, 10, 12 }, force = 0.05, equilibrate = 8000, sample = 16000 },
 }
 
 -- The blood model's solvent (plasma and cytosol; Fedosov, Caswell & Karniadakis): rho = 3, a = 4,
 -- gamma = 30, kBT = 0.0945, rc = 1.5, weight exponent k = 0.25, dt = 0.005.
 -- Viscosity 64.9 +- 0.3 measured by scripts/experiments/viscosity.lua (reverse Poiseuille, box
 -- 10 x 10 x 20, force 0.3, 10 blocks of 2000 steps); kinetic theory's dissipative part alone
--- gives 63.4.
+-- gives 63.4. The fluid is shear-thinning (overdamped: its structure relaxes over about 100 time
+-- units), so that figure holds at its wall shear rate of 0.07: from the flow rate, 68.2 at 0.013,
+-- 66.6 at 0.023, 64.2 at 0.07, 63.9 at 0.11, and LAMMPS (pair_style dpd/ext, same geometry and
+-- force) gives the same to 0.1%. An experiment should use the value at its own shear rate
+-- (fluids.viscosity(fluid, {shear_rate = ...})).
 fluids.blood_solvent = {
   name = "blood_solvent",
   dpd = { a = 4, gamma = 30, kBT = 0.0945, rc = 1.5, k = 0.25 },
@@ -39,10 +44,59 @@ fluids.blood_solvent = {
   viscosity = 64.9,
   viscosity_error = 0.3,
   viscosity_source = "scripts/experiments/viscosity.lua (reverse Poiseuille, box 10 x 10 x 20)",
+  reverse_poiseuille = { box = { 10, 10, 20 }, force = 0.3, equilibrate = 8000, sample = 16000 },
 }
 
 -- The dpd coefficients of `fluid` with some changed: fluids.dpd(fluids.blood_solvent, {kBT = 0.1}).
 function fluids.dpd(fluid, changes) return with(fluid.dpd, changes) end
+
+-- The viscosity of `fluid` (model units) as measured. Without options: its row in the viscosity
+-- experiment's CSV (`file`, default out/viscosity/viscosity.csv, written by
+-- scripts/experiments/viscosity.lua), else a short reverse-Poiseuille run here in that
+-- experiment's geometry (seed 21). With `shear_rate`: measured here at that wall shear rate (the
+-- blood solvent is shear-thinning: 68 at a shear rate of 0.013, 64.9 at 0.07, 64 at 0.11), from
+-- the flow rate of each half (no fit region to choose). Returns the viscosity and a sentence
+-- saying where it came from, so that an experiment records the value it used.
+function fluids.viscosity(fluid, options)
+  options = options or {}
+  local path = options.file or "out/viscosity/viscosity.csv"
+  local file = not options.shear_rate and io.open(path)
+  if file then
+    for line in file:lines() do
+      local name, value = line:match("^([%w_]+),([%d%.eE%+%-]+)")
+      if name == fluid.name and tonumber(value) then
+        file:close()
+        return tonumber(value), "read from " .. path
+      end
+    end
+    file:close()
+  end
+  local flow = require "hemodpd.flow"
+  local rp = fluid.reverse_poiseuille
+  local force = rp.force
+  if options.shear_rate then
+    -- the force whose wall shear rate rho f L / (4 eta) is the one asked for
+    force = 4 * fluid.viscosity * options.shear_rate / (fluid.density * rp.box[3])
+  end
+  local sim = hd.Simulation{ box = rp.box, dt = fluid.dt, seed = 21 }
+  sim:add_species{ name = "fluid" }
+  sim:add_interaction("dpd", "fluid", "fluid", fluid.dpd)
+  sim:fill{ species = "fluid", density = fluid.density, kBT = fluid.dpd.kBT }
+  hd.ReversePoiseuille{ sim = sim, species = "fluid", force = force }
+  sim:run(rp.equilibrate)
+  local profile = hd.Profile{ sim = sim, species = "fluid", axis = "z", bins = 40, every = 5 }
+  sim:run(rp.sample)
+  if options.shear_rate then
+    local eta = flow.reverse_poiseuille_flow_viscosity(profile:result(), "velocity_x", force, 1, rp.box[3])
+    return eta, string.format("measured by reverse Poiseuille at a wall shear rate of %.3g (box %g x %g x %g, " ..
+                              "force %.3g, from the flow rate of each half)", options.shear_rate, rp.box[1],
+                              rp.box[2], rp.box[3], force)
+  end
+  local eta = flow.reverse_poiseuille_viscosity(profile:result(), "velocity_x", force, 1, rp.box[3],
+                                                fluid.dpd.rc)
+  return eta, string.format("measured by reverse Poiseuille (box %g x %g x %g, force %g; no %s row in %s)",
+                            rp.box[1], rp.box[2], rp.box[3], force, fluid.name, path)
+end
 
 -- Every pair of the listed species interacts as `fluid` (a table of dpd coefficients or a fluid).
 function fluids.interact(sim, species, fluid)

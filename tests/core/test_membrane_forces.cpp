@@ -134,8 +134,10 @@ TEST_CASE("eq. (7): shear and area-compression moduli of a regular triangular ne
         return springEnergy(F);
       };
       double mu = (shear(g) - 2 * shear(0) + shear(-g)) / (g * g) / cellArea;
-      MESSAGE("x0 = ", x0, ", n = ", n, ": mu = ", mu, " (eq. 7: ", mu0, ")");
-      CHECK(mu == doctest::Approx(mu0).epsilon(0.03));
+      MESSAGE("x0 = ", x0, ", n = ", n, ": mu / mu0 - 1 = ", mu / mu0 - 1);
+      // exact for this lattice: only the finite difference's round-off remains (measured below
+      // 1e-7 for every x0 and n here)
+      CHECK(mu == doctest::Approx(mu0).epsilon(1e-6));
       // isotropic dilation by (1 + s): area strain 2s; K = (1/A) d2U/d(area strain)^2,
       // springs plus the local (kd) and global (ka) area terms of eq. (6)
       const double kd = 100, ka = 4900;
@@ -149,7 +151,10 @@ TEST_CASE("eq. (7): shear and area-compression moduli of a regular triangular ne
       };
       double d2 = (dilate(g) - 2 * dilate(0) + dilate(-g)) / (g * g);  // d2U/ds2 = 4 A K
       double K = d2 / (4 * cellArea);
-      CHECK(K == doctest::Approx(2 * mu0 + ka + kd).epsilon(0.03));
+      // the springs' part 2 mu0 on its own (k_a + k_d would hide it): round-off of 1e-9 of K is
+      // 1e-5 of 2 mu0
+      MESSAGE("(K - ka - kd) / (2 mu0) - 1 = ", (K - ka - kd) / (2 * mu0) - 1);
+      CHECK(K - ka - kd == doctest::Approx(2 * mu0).epsilon(1e-4));
     }
 }
 

@@ -13,7 +13,6 @@ uint64_t fnv1a(uint64_t h, const void* data, size_t n) {
 }
 
 struct DigestWalk {
-  const Where* where;
   std::string group;
   const char* skip;
   uint64_t sum = 0;
@@ -56,7 +55,7 @@ uint64_t attributeDigest(const Where& w, hid_t file, const std::vector<std::stri
     Handle group(H5Gopen2(file, groups[g].c_str(), H5P_DEFAULT), H5Gclose);
     if (group.id < 0)
       fail(w.path, ": not a valid ", w.kind, " (unreadable group '", groups[g], "')");
-    DigestWalk walk{&w, groups[g], g == 0 ? skip : nullptr, 0, {}};
+    DigestWalk walk{groups[g], g == 0 ? skip : nullptr, 0, {}};
     hsize_t at = 0;
     if (H5Aiterate2(group.id, H5_INDEX_NAME, H5_ITER_NATIVE, &at, digestAttribute, &walk) < 0)
       fail(w.path, ": not a valid ", w.kind, " (",

@@ -9,6 +9,7 @@
 --   summary.csv   quantity,value,uncertainty
 --   rdf.png       the RDF plotted
 local hd = require "hemodpd"
+local flow = require "hemodpd.flow"
 
 local out = arg and arg[1] or "out/dpd_fluid"
 local steps = tonumber(arg and arg[2]) or 4000
@@ -36,20 +37,7 @@ end)
 sim:run(steps)
 
 -- mean and the standard error from 10 blocks (samples are correlated over a few steps)
-local function meanAndError(x)
-  local n, blocks = #x, 10
-  local per = n // blocks
-  local sum, means = 0, {}
-  for b = 1, blocks do
-    local s = 0
-    for k = (b - 1) * per + 1, b * per do s = s + x[k] end
-    means[b] = s / per
-    sum = sum + means[b]
-  end
-  local mean, var = sum / blocks, 0
-  for b = 1, blocks do var = var + (means[b] - mean) ^ 2 end
-  return mean, math.sqrt(var / (blocks - 1) / blocks)
-end
+local function meanAndError(x) return flow.block_mean_and_error(x, 10) end
 local T, dT = meanAndError(temperatures)
 local P, dP = meanAndError(pressures)
 

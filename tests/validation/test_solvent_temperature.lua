@@ -9,22 +9,11 @@
 -- -0.11% at dt 0.005 and +0.11% at 0.002, plasma around the cell +0.19%, cytosol -0.37%,
 -- membrane +0.40%: the integrator's own small error at finite dt and the noise.
 local hd = require "hemodpd"
+local flow = require "hemodpd.flow"
 local fluids = require "hemodpd.fluids"
 local kBT = 0.0945
 
-local function meanAndError(values)
-  local blocks, size, means = 5, math.floor(#values / 5), {}
-  local total = 0
-  for b = 1, blocks do
-    local s = 0
-    for k = (b - 1) * size + 1, b * size do s = s + values[k] end
-    means[b] = s / size
-    total = total + means[b]
-  end
-  local m, v = total / blocks, 0
-  for b = 1, blocks do v = v + (means[b] - m) ^ 2 end
-  return m, math.sqrt(v / (blocks - 1) / blocks)
-end
+local function meanAndError(values) return flow.block_mean_and_error(values, 5) end
 
 local function check(label, samples, limit)
   local m, e = meanAndError(samples)

@@ -4,6 +4,7 @@
 -- ones), is stretched by 193 pN and released. D_A and D_T agree within the runs' noise, and so
 -- does the relaxation time in seconds after the release (the membrane viscosity sets it).
 local hd = require "hemodpd"
+local flow = require "hemodpd.flow"
 
 local force = 192.688e-12  -- N
 local dtSeconds, timeUnit = 2e-5, 1e-2
@@ -45,20 +46,8 @@ local function stretchAndRelease(umPerModelLength)
   return a, t, trace
 end
 
-local function meanAndError(x)
-  -- the standard error from 4 blocks (the samples are correlated over a few hundred steps)
-  local blocks, size, means = 4, math.floor(#x / 4), {}
-  local total = 0
-  for b = 1, blocks do
-    local s = 0
-    for k = (b - 1) * size + 1, b * size do s = s + x[k] end
-    means[b] = s / size
-    total = total + means[b]
-  end
-  local m, v = total / blocks, 0
-  for b = 1, blocks do v = v + (means[b] - m) ^ 2 end
-  return m, math.sqrt(v / (blocks - 1) / blocks)
-end
+-- the standard error from 4 blocks (the samples are correlated over a few hundred steps)
+local function meanAndError(x) return flow.block_mean_and_error(x, 4) end
 
 -- the time after the release at which D_A has lost 1 - 1/e of its excess over the end value
 local function relaxationTime(trace, stretched)

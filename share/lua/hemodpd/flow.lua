@@ -59,6 +59,18 @@ function flow.mean_and_error(values)
   return mean, math.sqrt(var / (n - 1) / n)
 end
 
+-- Mean and standard error of a correlated series from the means of `blocks` consecutive blocks
+-- of equal length (a remainder at the end is left out).
+function flow.block_mean_and_error(values, blocks)
+  local per, means = #values // blocks, {}
+  for b = 1, blocks do
+    local s = 0
+    for k = (b - 1) * per + 1, b * per do s = s + values[k] end
+    means[b] = s / per
+  end
+  return flow.mean_and_error(means)
+end
+
 -- The curvature d2v/dz2 of a profile over the bins whose centres lie in (from, to), from a
 -- parabola fitted there (coordinates centred for conditioning). `velocity` names the column.
 function flow.curvature(result, velocity, from, to)

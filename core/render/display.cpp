@@ -1,14 +1,16 @@
 #include "core/render/display.hpp"
 
+#include <fcntl.h>
+#include <poll.h>
 #include <signal.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <string>
-#include <thread>
 
 #include "core/base/error.hpp"
 
@@ -45,44 +47,64 @@ void ensureDisplay() {
   if (xvfb.empty())
     fail("rendering needs a display: DISPLAY is not set and Xvfb is not installed "
          "(apt-get install xvfb, or run under a desktop)");
-  // a free display number: no lock file and no socket
-  int number = -1;
-  for (int n = 90 + (getpid() % 50); n < 400; ++n)
-    if (!exists("/tmp/.X" + std::to_string(n) + "-lock") &&
-        !exists("/tmp/.X11-unix/X" + std::to_string(n))) {
-      number = n;
-      break;
-    }
-  if (number < 0) fail("rendering: no free X display number for Xvfb");
-  const std::string name = ":" + std::to_string(number);
+  // Xvfb picks a free display number itself and writes it to a pipe when it is ready
+  // (-displayfd): choosing the number here raced with other processes starting their own Xvfb
+  // at the same moment (tests run in parallel), one of them then drawing on the other's server
+  // and losing it when that process ended.
+  int ready[2];
+  if (pipe(ready) != 0) fail("rendering: cannot start Xvfb (pipe failed)");
+  std::fflush(nullptr);  // the child must not write out a copy of this process's buffers
   pid_t pid = fork();
-  if (pid < 0) fail("rendering: cannot start Xvfb (fork failed)");
+  if (pid < 0) {
+    close(ready[0]);
+    close(ready[1]);
+    fail("rendering: cannot start Xvfb (fork failed)");
+  }
   if (pid == 0) {
     // the child: quiet, its own process group so a Ctrl-C does not reach it first
     setpgid(0, 0);
-    freopen("/dev/null", "w", stdout);
-    freopen("/dev/null", "w", stderr);
-    execl(xvfb.c_str(), "Xvfb", name.c_str(), "-screen", "0", "2048x2048x24", "-nolisten", "tcp",
-          static_cast<char*>(nullptr));
+    close(ready[0]);
+    const int quiet = open("/dev/null", O_WRONLY);
+    if (quiet >= 0) {
+      dup2(quiet, STDOUT_FILENO);
+      dup2(quiet, STDERR_FILENO);
+    }
+    const std::string fd = std::to_string(ready[1]);
+    execl(xvfb.c_str(), "Xvfb", "-displayfd", fd.c_str(), "-screen", "0", "2048x2048x24",
+          "-nolisten", "tcp", static_cast<char*>(nullptr));
     _exit(127);
   }
+  close(ready[1]);
   xvfbPid = pid;
   std::atexit(stopXvfb);
-  const std::string socket = "/tmp/.X11-unix/X" + std::to_string(number);
-  for (int k = 0; k < 100; ++k) {
-    if (exists(socket)) {
-      setenv("DISPLAY", name.c_str(), 1);
-      return;
+  // the display number, a line on the pipe, within 10 s
+  std::string number;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (std::chrono::steady_clock::now() < deadline) {
+    pollfd wait{ready[0], POLLIN, 0};
+    if (poll(&wait, 1, 100) > 0) {
+      char c;
+      const ssize_t got = read(ready[0], &c, 1);
+      if (got == 1 && c != '\n') {
+        number += c;
+        continue;
+      }
+      if (got == 1 || (got == 0 && !number.empty())) break;  // the line is complete
+      if (got == 0) break;                                   // closed: Xvfb ended
     }
-    int status = 0;
-    if (waitpid(pid, &status, WNOHANG) == pid) {
-      xvfbPid = -1;
-      fail("rendering: Xvfb exited at once (status ", status, ")");
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  close(ready[0]);
+  if (!number.empty() && number.find_first_not_of("0123456789") == std::string::npos) {
+    setenv("DISPLAY", (":" + number).c_str(), 1);
+    return;
+  }
+  int status = 0;
+  if (waitpid(pid, &status, WNOHANG) == pid) {
+    xvfbPid = -1;
+    fail("rendering: Xvfb exited at once (status ", status, ")");
   }
   stopXvfb();
-  fail("rendering: Xvfb did not start within 5 s");
+  fail("rendering: Xvfb did not start within 10 s");
 }
 
 }  // namespace hemo::render

@@ -1,5 +1,6 @@
 #include "core/render/scene.hpp"
 
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <vtkActor.h>
@@ -7,14 +8,14 @@
 #include <vtkBrush.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
-#include <vtkContourFilter.h>
-#include <vtkImageData.h>
 #include <vtkChartLegend.h>
 #include <vtkChartXY.h>
 #include <vtkContextScene.h>
 #include <vtkContextView.h>
+#include <vtkContourFilter.h>
 #include <vtkDoubleArray.h>
 #include <vtkFloatArray.h>
+#include <vtkImageData.h>
 #include <vtkLookupTable.h>
 #include <vtkNew.h>
 #include <vtkPNGWriter.h>
@@ -402,11 +403,15 @@ void movie(const std::string& framePattern, const std::string& output, int fps) 
   writeThroughTemporary(
       output,
       [&](const std::string& tmp) {
+        std::fflush(nullptr);  // the child must not write out a copy of this process's buffers
         pid_t pid = fork();
         if (pid < 0) fail("movie: cannot start ffmpeg");
         if (pid == 0) {
-          freopen("/dev/null", "w", stdout);
-          freopen("/dev/null", "w", stderr);
+          const int quiet = open("/dev/null", O_WRONLY);
+          if (quiet >= 0) {
+            dup2(quiet, STDOUT_FILENO);
+            dup2(quiet, STDERR_FILENO);
+          }
           execl(ffmpeg.c_str(), "ffmpeg", "-y", "-loglevel", "error", "-framerate", rate.c_str(),
                 "-i", framePattern.c_str(), "-c:v", "libx264", "-pix_fmt", "yuv420p", "-vf",
                 "pad=ceil(iw/2)*2:ceil(ih/2)*2", tmp.c_str(), static_cast<char*>(nullptr));

@@ -5,10 +5,14 @@
 -- the axial eigenvalue of its gyration tensor (eq. 10) shows as an excess over that of the
 -- biconcave rest shape.
 --
---   hemodpd scripts/experiments/parachute.lua [output folder] [quick | smoke | full] [options]
+--   hemodpd scripts/experiments/parachute.lua [output folder] [quick | smoke | check | full] [options]
 --
 -- options (any order): `viscosity` (include the membrane-viscosity term), `per_edge_angles`
--- (bending with each edge's own angle as reference, a departure from the chapter's one theta0).
+-- (bending with each edge's own angle as reference, a departure from the chapter's one theta0),
+-- `seed=N` (the random seed, default 31: repeats of a run), `velocities=V1,V2,...` (the mean
+-- velocities to run, um/s, instead of the mode's; include 0 for the excess to be measured from
+-- the resting cell of the same run), `settle_ms=T` and `sample_ms=T` (each run's time to settle
+-- and to sample, ms, instead of the mode's).
 --
 -- Physical units in, model units inside: 1 model length = 1 um, kBT = 0.0945 at 310 K, and the
 -- model time unit chosen so that the blood model's solvent (its viscosity in model units as the
@@ -31,7 +35,9 @@
 --   vtu/        the steady shape of each run (cell_<kc>_<v>.vtu)
 --   transition.csv  bending_rigidity_J,transition_velocity_um_s,onset_velocity_um_s (excess
 --               0.1 and 0.05 um^2; -1: not reached within the velocities run)
--- smoke: one short run that writes every output (for the tests).
+-- smoke: one short run that writes every output (for the tests of the outputs).
+-- check: the healthy cell at rest and at 200 um/s, short runs (about 3 minutes on 2 cores): the
+-- validation test of the physics (tests/validation/test_parachute.lua).
 -- quick: the healthy cell at four velocities (about 8 minutes on 2 cores); the full sweep (seven
 -- velocities for k_c and twice and four times k_c: about 45 minutes on 2 cores, 75 on one).
 local hd = require "hemodpd"
@@ -39,18 +45,35 @@ local fluids = require "hemodpd.fluids"
 
 local out = arg and arg[1] or "out/parachute"
 local mode = arg and arg[2]
-local options = {}
+local options = { seed = 31 }
 for k = 3, arg and #arg or 0 do
-  if arg[k] ~= "viscosity" and arg[k] ~= "per_edge_angles" then
-    error("parachute: unknown option '" .. arg[k] .. "' (known: viscosity, per_edge_angles)")
+  local key, value = arg[k]:match("^([%w_]+)=(.*)$")
+  if arg[k] == "viscosity" or arg[k] == "per_edge_angles" then
+    options[arg[k]] = true
+  elseif key == "seed" and math.tointeger(tonumber(value)) and tonumber(value) >= 0 then
+    options.seed = math.tointeger(tonumber(value))
+  elseif (key == "settle_ms" or key == "sample_ms") and tonumber(value) and tonumber(value) > 0 then
+    options[key] = tonumber(value)
+  elseif key == "velocities" then
+    options.velocities = {}
+    for item in (value .. ","):gmatch("([^,]*),") do
+      local v = tonumber(item)
+      if not v or v < 0 then
+        error("parachute: velocities are mean velocities >= 0 in um/s separated by commas, got '" .. value .. "'")
+      end
+      options.velocities[#options.velocities + 1] = v
+    end
+  else
+    error("parachute: unknown option '" .. arg[k] ..
+          "' (known: viscosity, per_edge_angles, seed=N, velocities=V1,V2,..., settle_ms=T, sample_ms=T; T > 0)")
   end
-  options[arg[k]] = true
 end
-if mode and mode ~= "quick" and mode ~= "smoke" and mode ~= "full" then
-  error("parachute: the mode is quick, smoke or full, got '" .. mode .. "'")
+if mode and mode ~= "quick" and mode ~= "smoke" and mode ~= "check" and mode ~= "full" then
+  error("parachute: the mode is quick, smoke, check or full, got '" .. mode .. "'")
 end
+local check = mode == "check"  -- the validation test's short runs
 local smoke = mode == "smoke"  -- one short run: the test of the outputs, not of the physics
-local quick = mode == "quick" or smoke
+local quick = mode == "quick" or smoke or check
 
 -- ---------------------------------------------------------------- units and parameters
 local kBT, rho = 0.0945, 3
@@ -93,13 +116,18 @@ if withViscosity then dt = 0.0001 end
 
 local healthy = 2.4e-19
 local rigidities = quick and { healthy } or { healthy, 2 * healthy, 4 * healthy }
-local velocities = quick and { 0, 65, 130, 250 } or { 0, 50, 100, 150, 200, 300, 450 }
+local velocities = quick and { 0, 65, 130, 250 } or { 0, 30, 60, 100, 150, 220, 320 }
 -- near the transition the shape settles slowly: at 130 um/s the axial eigenvalue still grows
 -- between 12,000 and 40,000 steps (10 and 33 ms), at 65 um/s it is flat from the start
 -- (in model time: 80 or 120 units to settle, 10 or 20 to sample; 1 unit = 0.41 ms)
 local relaxSteps = math.floor((quick and 80 or 120) / dt + 0.5)
 local sampleSteps = math.floor((quick and 10 or 20) / dt + 0.5)
 if smoke then velocities, relaxSteps, sampleSteps = { 130 }, 1000, 200 end
+if check then velocities, relaxSteps, sampleSteps = { 0, 200 }, 15000, 2500 end
+if options.velocities then velocities = options.velocities end
+local msPerStep = units:to_physical(dt, "ms")
+if options.settle_ms then relaxSteps = math.floor(options.settle_ms / msPerStep + 0.5) end
+if options.sample_ms then sampleSteps = math.max(50, math.floor(options.sample_ms / msPerStep + 0.5)) end
 -- the transition: where the excess axial eigenvalue reaches 0.1 um^2 (between the sampled
 -- velocities, linearly), and its onset, where it reaches 0.05; at rest it is 0.01 (thermal), a
 -- parachute has 0.13 and more
@@ -119,7 +147,7 @@ local restAxial = {}  -- by k_c: the mean axial eigenvalue of the resting cell
 local function run(kc, velocityUm, movie)
   local params = hd.rbc_parameters{ units = units, mesh = cell, shear_modulus = 6.3e-6, bending_rigidity = kc,
                                     membrane_viscosity = 0.022 }
-  local sim = hd.Simulation{ box = { length, side, side }, periodic = { true, true, true }, dt = dt, seed = 31 }
+  local sim = hd.Simulation{ box = { length, side, side }, periodic = { true, true, true }, dt = dt, seed = options.seed }
   local plasma = sim:add_species{ name = "plasma" }
   local cytosol = sim:add_species{ name = "cytosol" }
   local membrane = sim:add_species{ name = "membrane" }
@@ -188,7 +216,7 @@ local rows, series, transitions = {}, {}, {}
 for _, kc in ipairs(rigidities) do
   local xs, ys = {}, {}
   for k, v in ipairs(velocities) do
-    local row = run(kc, v, kc == healthy and k == #velocities)
+    local row = run(kc, v, kc == healthy and k == #velocities and not check)
     rows[#rows + 1] = row
     -- a cell that tilted off the tube axis (fast flows) has no axial eigenvalue to speak of:
     -- kept in the CSV with its alignment, left out of the plot and the transition
@@ -218,6 +246,8 @@ end
 local model = options.per_edge_angles and " (per-edge bending angles)" or ""
 hd.plot{ path = out .. "/shape.png", series = series, title = "Red cell in a 9 um tube: biconcave to parachute" .. model,
          xlabel = "mean velocity (um/s)", ylabel = "excess axial eigenvalue (um^2)" }
-local ok, err = pcall(hd.movie, { frames = out .. "/movie_frames/frame_%04d.png", output = out .. "/movie.mp4", fps = 8 })
-print(ok and ("written: " .. out .. "/movie.mp4") or ("no movie: " .. tostring(err)))
+if not check then
+  local ok, err = pcall(hd.movie, { frames = out .. "/movie_frames/frame_%04d.png", output = out .. "/movie.mp4", fps = 8 })
+  print(ok and ("written: " .. out .. "/movie.mp4") or ("no movie: " .. tostring(err)))
+end
 print("written: " .. out .. "/shape.csv, " .. out .. "/shape.png")

@@ -7,6 +7,9 @@
 #include "core/analysis/rdf.hpp"
 #include "core/base/error.hpp"
 #include "core/system/simulation.hpp"
+#include "tests/relative_tolerance.hpp"
+
+using hemo::testing::within;
 
 using hemo::Params;
 using hemo::system::Simulation;
@@ -32,7 +35,7 @@ TEST_CASE("g(r) of uniformly random points is 1") {
   Simulation sim = idealGas(10, 6000);
   auto g = hemo::analysis::radialDistribution(sim, 0, 0, 3.0, 10);
   // each bin holds >= 6000 * 6 * 4 pi r^2 dr ~ 1.4e4 pairs at the first bin: 1% noise
-  for (size_t b = 0; b < g.g.size(); ++b) CHECK(g.g[b] == doctest::Approx(1.0).epsilon(0.05));
+  for (size_t b = 0; b < g.g.size(); ++b) CHECK(g.g[b] == within(1.0, 0.05));
   CHECK(g.r[0] == doctest::Approx(0.15));
   CHECK_THROWS_WITH_AS(hemo::analysis::radialDistribution(sim, 0, 0, 6.0, 10),
                        doctest::Contains("exceeds half the box"), hemo::Error);
@@ -66,7 +69,7 @@ TEST_CASE("MSD of free particles is (v t)^2, across periodic boundaries") {
   meanV2 /= 200;
   hemo::analysis::MsdTracker msd(sim, 0);
   sim.run(1000);  // t = 10: every particle crosses the box several times
-  CHECK(msd.value(sim) == doctest::Approx(meanV2 * 100).epsilon(1e-9));
+  CHECK(msd.value(sim) == within(meanV2 * 100, 1e-9));
   msd.reset(sim);
   CHECK(msd.value(sim) == 0);
 }

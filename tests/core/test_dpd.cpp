@@ -7,6 +7,9 @@
 #include "core/base/error.hpp"
 #include "core/base/rng.hpp"
 #include "core/system/simulation.hpp"
+#include "tests/relative_tolerance.hpp"
+
+using hemo::testing::within;
 
 using hemo::forces::DpdCoefficients;
 using hemo::system::Simulation;
@@ -46,7 +49,7 @@ TEST_CASE("dissipative viscosity: the closed form against a numerical integral")
     }
     const double rho = 3;
     CHECK(c.dissipativeViscosity(rho) ==
-          doctest::Approx(2 * M_PI * gamma * rho * rho / 15 * integral).epsilon(1e-6));
+          within(2 * M_PI * gamma * rho * rho / 15 * integral, 1e-6));
   }
   // Groot-Warren by hand: B(5, 3) = 1/105
   CHECK(DpdCoefficients::make(25, 4.5, 1, 1, 1).dissipativeViscosity(3) ==
@@ -98,8 +101,8 @@ TEST_CASE("two particles across a periodic boundary: force by hand, equal and op
     const double wR = std::pow(1 - r, k);
     const double f = 25 * (1 - r) - 4.5 * wR * wR * vDotE + 3 * wR * xi / std::sqrt(0.01);
     for (int a = 0; a < 3; ++a) {
-      CHECK(p.force[3 * i + a] == doctest::Approx(f * e[a]).epsilon(1e-12));
-      CHECK(p.force[3 * j + a] == doctest::Approx(-f * e[a]).epsilon(1e-12));
+      CHECK(p.force[3 * i + a] == within(f * e[a], 1e-12));
+      CHECK(p.force[3 * j + a] == within(-f * e[a], 1e-12));
     }
     CHECK(sim.virial() == doctest::Approx(f * r));
     CHECK(sim.potentialEnergy() == doctest::Approx(0.5 * 25 * (1 - r) * (1 - r)));
@@ -124,7 +127,7 @@ TEST_CASE("pair noise: symmetric, a pure function of its key, zero mean and unit
     maxAbs = std::max(maxAbs, std::abs(x));
   }
   CHECK(std::abs(sum / n) < 5 * 7.1e-4);
-  CHECK(sum2 / n == doctest::Approx(1.0).epsilon(0.005));  // var of x^2 is 0.8: s.e. 6e-4
+  CHECK(sum2 / n == within(1.0, 0.005));  // var of x^2 is 0.8: s.e. 6e-4
   CHECK(std::abs(lag / n) < 5 * 7.1e-4);
   CHECK(maxAbs <= std::sqrt(3.0));
 }

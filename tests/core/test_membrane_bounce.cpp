@@ -19,6 +19,9 @@
 #include "core/mesh/inside.hpp"
 #include "core/system/simulation.hpp"
 #include "core/walls/wall.hpp"
+#include "tests/relative_tolerance.hpp"
+
+using hemo::testing::within;
 
 using namespace hemo;
 using mesh::Vec3;
@@ -27,7 +30,7 @@ TEST_CASE("the winding number tells inside from outside, also next to vertices a
   const auto sphere = mesh::icosphere(2, 1.0);
   const auto& x = sphere.vertices();
   const auto& t = sphere.triangles();
-  CHECK(mesh::windingNumber(x, t, Vec3(0, 0, 0)) == doctest::Approx(1).epsilon(1e-12));
+  CHECK(mesh::windingNumber(x, t, Vec3(0, 0, 0)) == within(1, 1e-12));
   CHECK(mesh::windingNumber(x, t, Vec3(3, 0.2, 0)) == doctest::Approx(0).scale(1).epsilon(1e-12));
   mesh::InsideTest test(x, t);
   for (size_t v = 0; v < x.size(); v += 7) {
@@ -48,10 +51,10 @@ TEST_CASE("a moving point meets a moving triangle where and when computed by han
   // straight down through a resting triangle: z = 1 - 2t meets z = 0 at t = 1/2
   const double p0[3] = {0.2, 0.3, 1}, down[3] = {0, 0, -2};
   REQUIRE(cells::sweptTriangleHit(p0, down, a0, still, b0, still, c0, still, hit));
-  CHECK(hit.t == doctest::Approx(0.5).epsilon(1e-12));
-  CHECK(hit.wb == doctest::Approx(0.2).epsilon(1e-9));
-  CHECK(hit.wc == doctest::Approx(0.3).epsilon(1e-9));
-  CHECK(hit.wa == doctest::Approx(0.5).epsilon(1e-9));
+  CHECK(hit.t == within(0.5, 1e-12));
+  CHECK(hit.wb == within(0.2, 1e-9));
+  CHECK(hit.wc == within(0.3, 1e-9));
+  CHECK(hit.wa == within(0.5, 1e-9));
   // beside the triangle: no meeting
   const double beside[3] = {0.8, 0.8, 1};
   CHECK_FALSE(cells::sweptTriangleHit(beside, down, a0, still, b0, still, c0, still, hit));
@@ -62,12 +65,12 @@ TEST_CASE("a moving point meets a moving triangle where and when computed by han
   const double p1[3] = {0.25, 0.25, 0.5}, rise[3] = {0, 0, 4};
   const double a1[3] = {0, 0, -1}, b1[3] = {1, 0, -1}, c1[3] = {0, 1, -1};
   REQUIRE(cells::sweptTriangleHit(p1, still, a1, rise, b1, rise, c1, rise, hit));
-  CHECK(hit.t == doctest::Approx(0.375).epsilon(1e-12));
+  CHECK(hit.t == within(0.375, 1e-12));
   // a tilting triangle: vertex c rises from z = -1 to z = 1 while a and b stay; the resting
   // point (0, 0.5, 0.2) is on its plane when z_c(t) / 2 = 0.2, i.e. -1 + 2t = 0.4, t = 0.7
   const double p2[3] = {0, 0.5, 0.2}, c2[3] = {0, 1, -1}, tilt[3] = {0, 0, 2};
   REQUIRE(cells::sweptTriangleHit(p2, still, a0, still, b0, still, c2, tilt, hit));
-  CHECK(hit.t == doctest::Approx(0.7).epsilon(1e-9));
+  CHECK(hit.t == within(0.7, 1e-9));
 }
 
 namespace {
@@ -193,8 +196,8 @@ TEST_CASE("one particle bounces off a moving cell: an elastic, no-slip collision
   sim.run(1);
   REQUIRE(bounce->bounces() == 1);
   const auto after = sim.momentum(-1);
-  for (int a = 0; a < 3; ++a) CHECK(after[a] == doctest::Approx(before[a]).epsilon(1e-13));
-  CHECK(sim.kineticEnergy(-1) == doctest::Approx(energyBefore).epsilon(1e-13));
+  for (int a = 0; a < 3; ++a) CHECK(after[a] == within(before[a], 1e-13));
+  CHECK(sim.kineticEnergy(-1) == within(energyBefore, 1e-13));
   // the particle came at 9.5 relative to the cell and leaves backwards relative to it (by how
   // much depends on the weights of the point it met: the vertices are as light as it)
   const auto vf = sim.velocities(fluid);
@@ -204,7 +207,7 @@ TEST_CASE("one particle bounces off a moving cell: an elastic, no-slip collision
   const auto vm = sim.velocities(membrane);
   double cellMomentum = 0;
   for (size_t k = 0; k < vm.size(); k += 3) cellMomentum += 2 * vm[k];
-  CHECK(cellMomentum - 2 * 0.5 * sphere.vertexCount() == doctest::Approx(10 - vf[0]).epsilon(1e-12));
+  CHECK(cellMomentum - 2 * 0.5 * sphere.vertexCount() == within(10 - vf[0], 1e-12));
   // it ends on the cell's surface where the cell is after the step, on the outside
   const auto xf = sim.positions(fluid);
   CHECK(xf[0] > 6 - 2.0 + 0.005 - 1e-9);
@@ -236,7 +239,7 @@ TEST_CASE("a deforming cell in a hot, sheared fluid: no particle changes side, m
     }
     // the bounces neither heat nor cool the membrane: it takes the fluid's kBT = 1 (the mean of
     // ten samples of 642 vertices: noise about 1%)
-    CHECK(membraneT == doctest::Approx(1.0).epsilon(0.05));
+    CHECK(membraneT == within(1.0, 0.05));
     const auto p1 = s.sim->momentum(-1);
     CHECK(wrong == 0);
     CHECK(s.bounce->bounces() > 500);  // about 950
@@ -274,7 +277,7 @@ TEST_CASE("the no-slip gamma: its plane integral against a sum over a lattice of
       sum += h * plane * s * s * rc / heights;
     }
     CAPTURE(k);
-    CHECK(cells::planarDissipationIntegral(rc, k) == doctest::Approx(sum).epsilon(2e-3));
+    CHECK(cells::planarDissipationIntegral(rc, k) == within(sum, 2e-3));
   }
   // k = 1: I = pi rc^4 / 240, so gamma = 240 eta / (pi n n_s rc^4)
   CHECK(cells::noSlipGamma(0.85, 3, 4, 1, 1) == doctest::Approx(240 * 0.85 / (M_PI * 3 * 4)));

@@ -15,6 +15,9 @@
 #include "core/forces/membrane/wlc_pow_spring.hpp"
 #include "core/mesh/generators.hpp"
 #include "core/system/simulation.hpp"
+#include "tests/relative_tolerance.hpp"
+
+using hemo::testing::within;
 
 using namespace hemo;
 using cells::MembranePopulation;
@@ -137,7 +140,7 @@ TEST_CASE("eq. (7): shear and area-compression moduli of a regular triangular ne
       MESSAGE("x0 = ", x0, ", n = ", n, ": mu / mu0 - 1 = ", mu / mu0 - 1);
       // exact for this lattice: only the finite difference's round-off remains (measured below
       // 1e-7 for every x0 and n here)
-      CHECK(mu == doctest::Approx(mu0).epsilon(1e-6));
+      CHECK(mu == within(mu0, 1e-6));
       // isotropic dilation by (1 + s): area strain 2s; K = (1/A) d2U/d(area strain)^2,
       // springs plus the local (kd) and global (ka) area terms of eq. (6)
       const double kd = 100, ka = 4900;
@@ -154,7 +157,7 @@ TEST_CASE("eq. (7): shear and area-compression moduli of a regular triangular ne
       // the springs' part 2 mu0 on its own (k_a + k_d would hide it): round-off of 1e-9 of K is
       // 1e-5 of 2 mu0
       MESSAGE("(K - ka - kd) / (2 mu0) - 1 = ", (K - ka - kd) / (2 * mu0) - 1);
-      CHECK(K - ka - kd == doctest::Approx(2 * mu0).epsilon(1e-4));
+      CHECK(K - ka - kd == within(2 * mu0, 1e-4));
     }
 }
 
@@ -178,7 +181,8 @@ TEST_CASE("membrane viscosity: equal and opposite pair forces, and kBT in equili
   const double kBT = 0.1;
   sim.addForce(std::make_unique<forces::WlcPowSpring>(pop, forces::WlcPowParameters{kBT, 2.0, 1 / 2.2, 2}));
   sim.addForce(std::make_unique<forces::AreaVolumeConstraint>(pop, 50, 500, 500));
-  sim.addForce(std::make_unique<forces::MembraneViscosity>(pop, 6.0, 2.0, kBT));
+  // gammaT = gammaC = 6: 3 gammaC - gammaT = 12, eq. (4)'s trace term takes part
+  sim.addForce(std::make_unique<forces::MembraneViscosity>(pop, 6.0, 6.0, kBT));
   sim.run(2000);
   double sumT = 0;
   const int samples = 400;
@@ -190,14 +194,83 @@ TEST_CASE("membrane viscosity: equal and opposite pair forces, and kBT in equili
   }
   // 600 degrees of freedom: a sample has 6% noise, 400 samples correlated over ~10 steps
   MESSAGE("membrane temperature ", sumT / samples, " for kBT = ", kBT);
-  CHECK(sumT / samples == doctest::Approx(kBT).epsilon(0.04));
+  CHECK(sumT / samples == within(kBT, 0.04));
   // the shape held: area and volume near the reference
   std::vector<Vec3> now;
   auto xs = sim.positions(s);
   for (size_t i = 0; i < xs.size() / 3; ++i) now.push_back(Vec3(xs[3 * i], xs[3 * i + 1], xs[3 * i + 2]));
   auto cellNow = m.withVertices(now);
-  CHECK(cellNow.area() == doctest::Approx(m.area()).epsilon(0.02));
-  CHECK(cellNow.volume() == doctest::Approx(m.volume()).epsilon(0.02));
+  CHECK(cellNow.area() == within(m.area(), 0.02));
+  CHECK(cellNow.volume() == within(m.volume(), 0.02));
+}
+
+TEST_CASE("eq. (4): the random force's covariance, trace term included") {
+  // With v = 0 only the random force of eq. (4) acts. Over independent noise keys the force on a
+  // vertex i has covariance (2 kBT / dt) sum over its edges e of (gammaT 1 + gammaC n_e n_e^T),
+  // and the forces on the two ends of an edge the negative of that edge's matrix: eq. (3)'s
+  // dissipative matrix, as the fluctuation-dissipation theorem asks. 3 gammaC - gammaT != 0
+  // here (gammaT = 2, gammaC = 6), so the trace term sqrt(3 gammaC - gammaT) tr[dW] / 3 carries
+  // the part of the parallel variance the traceless part cannot (without it the parallel
+  // variance along an edge would be 2/3 of 2 gammaT = 2.7 instead of gammaT + gammaC = 8).
+  auto pop = population(60);
+  pop->addCell(0);  // the noise is keyed by the particle ids of the cell's vertices
+  const double gammaT = 2, gammaC = 6, kBT = 0.1, dt = 0.01;
+  forces::MembraneViscosity force(pop, gammaT, gammaC, kBT);
+  const auto x = perturbed(*pop, 0.02, 3);
+  const std::vector<Vec3> v(x.size(), Vec3::Zero());
+  const auto& edges = pop->mesh().edges();
+  const int i = edges[0].a, j = edges[0].b;
+  // the expected covariance of the forces on vertices p and q
+  auto expected = [&](int p, int q) {
+    Eigen::Matrix3d c = Eigen::Matrix3d::Zero();
+    for (const auto& e : edges) {
+      const bool hasP = e.a == p || e.b == p, hasQ = e.a == q || e.b == q;
+      if (!hasP || !hasQ) continue;
+      const Vec3 n = (x[e.a] - x[e.b]).normalized();
+      c += (p == q ? 1 : -1) * (gammaT * Eigen::Matrix3d::Identity() + gammaC * n * n.transpose());
+    }
+    return Eigen::Matrix3d(2 * kBT / dt * c);
+  };
+  const Eigen::Matrix3d expectedII = expected(i, i), expectedJJ = expected(j, j),
+                        expectedIJ = expected(i, j);
+  Eigen::Matrix3d sumII = Eigen::Matrix3d::Zero(), sumIJ = Eigen::Matrix3d::Zero();
+  Vec3 meanI = Vec3::Zero();
+  const int samples = 40000;
+  for (int k = 0; k < samples; ++k) {
+    std::vector<Vec3> f(x.size(), Vec3::Zero());
+    force.cellForces(x, v, 0, 1000 + 7919ull * k, dt, f);
+    sumII += f[i] * f[i].transpose();
+    sumIJ += f[i] * f[j].transpose();
+    meanI += f[i];
+  }
+  sumII /= samples;
+  sumIJ /= samples;
+  meanI /= samples;
+  // each entry at 5 of its standard errors: for Gaussian forces the estimate of C_ab = <f_a g_b>
+  // has variance (<f_a f_a> <g_b g_b> + C_ab^2) / N
+  double worstII = 0, worstIJ = 0;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) {
+      const double errII = std::sqrt(
+          (expectedII(a, a) * expectedII(b, b) + expectedII(a, b) * expectedII(a, b)) / samples);
+      const double errIJ = std::sqrt(
+          (expectedII(a, a) * expectedJJ(b, b) + expectedIJ(a, b) * expectedIJ(a, b)) / samples);
+      worstII = std::max(worstII, std::abs(sumII(a, b) - expectedII(a, b)) / errII);
+      worstIJ = std::max(worstIJ, std::abs(sumIJ(a, b) - expectedIJ(a, b)) / errIJ);
+    }
+  MESSAGE("covariance of a vertex's random force: worst entry ", worstII,
+          " standard errors off, of an edge's two ends ", worstIJ);
+  CHECK(worstII < 5);
+  CHECK(worstIJ < 5);
+  CHECK(meanI.norm() < 5 * std::sqrt(expectedII.trace() / samples));
+  // the parallel variance of the edge alone: n^T C_ij n = -(2 kBT / dt) (gammaT + gammaC)
+  const Vec3 n = (x[i] - x[j]).normalized();
+  MESSAGE("parallel covariance of the edge's ends ", n.dot(sumIJ * n), " for ",
+          -(2 * kBT / dt) * (gammaT + gammaC));
+  const double errN = std::sqrt(
+      (n.dot(expectedII * n) * n.dot(expectedJJ * n) + std::pow(n.dot(expectedIJ * n), 2)) /
+      samples);
+  CHECK(std::abs(n.dot(sumIJ * n) + (2 * kBT / dt) * (gammaT + gammaC)) < 5 * errN);
 }
 
 TEST_CASE("membrane parameters are checked") {

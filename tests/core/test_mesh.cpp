@@ -6,6 +6,9 @@
 #include "core/base/error.hpp"
 #include "core/mesh/generators.hpp"
 #include "core/mesh/triangle_mesh.hpp"
+#include "tests/relative_tolerance.hpp"
+
+using hemo::testing::within;
 
 using namespace hemo::mesh;
 
@@ -74,8 +77,8 @@ TEST_CASE("icosphere: counts and convergence to the sphere") {
     CHECK(m.vertexCount() - m.edgeCount() + m.triangleCount() == 2);
   }
   TriangleMesh fine = icosphere(5, 2.0);
-  CHECK(fine.area() == doctest::Approx(4 * M_PI * 4).epsilon(0.002));
-  CHECK(fine.volume() == doctest::Approx(4.0 / 3 * M_PI * 8).epsilon(0.003));
+  CHECK(fine.area() == within(4 * M_PI * 4, 0.002));
+  CHECK(fine.volume() == within(4.0 / 3 * M_PI * 8, 0.003));
 }
 
 TEST_CASE("the hull of spiral points is a closed sphere mesh with every point a vertex") {
@@ -112,14 +115,14 @@ TEST_CASE("biconcave cell of eq. (1): exact vertex count, converging area and vo
     CHECK(m.volume() < 94.1 + 0.1);
   }
   TriangleMesh fine = biconcave(10000, BiconcaveShape{}, 200);
-  CHECK(fine.area() == doctest::Approx(134.1).epsilon(0.005));
-  CHECK(fine.volume() == doctest::Approx(94.1).epsilon(0.005));
+  CHECK(fine.area() == within(134.1, 0.005));
+  CHECK(fine.volume() == within(94.1, 0.005));
   // symmetric about z = 0 and of the asked diameter
   double xmax = 0, zmax = 0;
   for (const auto& x : fine.vertices()) {
     xmax = std::max(xmax, std::abs(x.x()));
     zmax = std::max(zmax, std::abs(x.z()));
   }
-  CHECK(2 * xmax == doctest::Approx(7.82).epsilon(0.005));
+  CHECK(2 * xmax == within(7.82, 0.005));
   CHECK(zmax < 1.4);
 }

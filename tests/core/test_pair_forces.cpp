@@ -10,6 +10,9 @@
 #include "core/forces/pair/pair_registry.hpp"
 #include "core/mesh/generators.hpp"
 #include "core/system/simulation.hpp"
+#include "tests/relative_tolerance.hpp"
+
+using hemo::testing::within;
 
 using hemo::Params;
 using hemo::forces::ContactCoefficients;
@@ -58,8 +61,7 @@ TEST_CASE("contact: U and F by hand, F = -dU/dr, continuous at the cutoff") {
   CHECK(std::abs(c.force(c.rc)) < 1e-9);
   for (double r : {0.4, 0.45, 0.5, 0.53, 0.55}) {
     const double h = 1e-6;
-    CHECK(c.force(r) ==
-          doctest::Approx(-(c.energy(r + h) - c.energy(r - h)) / (2 * h)).epsilon(1e-6));
+    CHECK(c.force(r) == within(-(c.energy(r + h) - c.energy(r - h)) / (2 * h), 1e-6));
   }
   Params bad = contactParams(1, 0.5);
   bad.set("sigam", 1.0);
@@ -88,10 +90,10 @@ TEST_CASE("contact in a simulation: the force on a pair, its energy and virial; 
     for (size_t i = 0; i < 2; ++i) {
       const double sign = q.species[i] == a ? -1 : 1;  // repulsive: a is pushed along -e
       for (int k = 0; k < 3; ++k)
-        CHECK(q.force[3 * i + k] == doctest::Approx(sign * expected * e[k]).epsilon(1e-10));
+        CHECK(q.force[3 * i + k] == within(sign * expected * e[k], 1e-10));
     }
-    CHECK(sim.potentialEnergy() == doctest::Approx(r < c.rc ? c.energy(r) : 0).epsilon(1e-10));
-    CHECK(sim.virial() == doctest::Approx(expected * r).epsilon(1e-10));
+    CHECK(sim.potentialEnergy() == within(r < c.rc ? c.energy(r) : 0, 1e-10));
+    CHECK(sim.virial() == within(expected * r, 1e-10));
   }
 }
 
@@ -133,7 +135,7 @@ TEST_CASE("contact between cells: vertices of one cell do not repel each other u
     for (size_t i = 0; i < q.size(); ++i) CHECK(q.body[i] == cellOf(i));
     const auto c = hemo::forces::ContactCoefficients::make(0.1, 0.5, sameCell);
     std::vector<double> expected(3 * q.size(), 0.0);
-    int across = 0, within = 0;
+    int across = 0, inCell = 0;
     for (size_t i = 0; i < q.size(); ++i)
       for (size_t j = i + 1; j < q.size(); ++j) {
         double d[3], r2 = 0;
@@ -144,7 +146,7 @@ TEST_CASE("contact between cells: vertices of one cell do not repel each other u
         const double r = std::sqrt(r2);
         if (r >= c.rc) continue;
         if (cellOf(i) == cellOf(j)) {
-          ++within;
+          ++inCell;
           if (!sameCell) continue;
         } else {
           ++across;
@@ -155,9 +157,14 @@ TEST_CASE("contact between cells: vertices of one cell do not repel each other u
         }
       }
     CHECK(across > 0);
-    CHECK(within > 0);
+    CHECK(inCell > 0);
+    // each component against the brute-force sum, to 1e-9 of the largest (components that cancel
+    // to round-off have no relative precision)
+    double largest = 0;
+    for (double fk : expected) largest = std::max(largest, std::abs(fk));
+    REQUIRE(largest > 0);
     for (size_t k = 0; k < expected.size(); ++k)
-      CHECK(q.force[k] == doctest::Approx(expected[k]).epsilon(1e-9));
+      CHECK(std::abs(q.force[k] - expected[k]) < 1e-9 * largest);
   }
 }
 

@@ -1,5 +1,6 @@
 // Off-screen pictures: a frame has the asked size and the cell's pixels differ from the
-// background where the cell is; a plot PNG is written; a movie is made when ffmpeg exists.
+// background where the cell is; a plot shows its data where its axes put them; a movie of the
+// frames is made when ffmpeg exists.
 // Without DISPLAY this starts its own Xvfb (part of what is tested).
 #include <doctest/doctest.h>
 #include <unistd.h>
@@ -7,7 +8,10 @@
 #include <vtkNew.h>
 #include <vtkPNGReader.h>
 
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <utility>
 
 #include "core/base/error.hpp"
 #include "core/cells/cell_assembly.hpp"
@@ -62,12 +66,62 @@ TEST_CASE("a frame of a cell, a plot and a movie") {
   CHECK(pixel(2, 2, 2) == 255);
   CHECK(pixel(160, 100, 2) < 200);
 
-  render::PlotSeries s{"y = x^2", {0, 1, 2, 3}, {0, 1, 4, 9}, {}, {}, false};
+  render::PlotSeries s{"y = (3 - x)^2", {0, 1, 2, 3}, {9, 4, 1, 0}, {}, {}, false};
   render::PlotSeries band{"band", {0, 1, 2, 3}, {1, 2, 3, 4}, {0.5, 1.5, 2.5, 3.5}, {1.5, 2.5, 3.5, 4.5}, true};
   render::PlotOptions po;
   po.title = "test";
   render::plotXY(dir() + "/plot.png", {s, band}, po);
-  CHECK(std::filesystem::file_size(dir() + "/plot.png") > 1000);
+  {
+    // the picture shows the data: the red line (the first series' colour) passes through
+    // y = (3 - x)^2's points, interpolated linearly, where the axes put them, and the band is as
+    // wide as lo..hi. The line's own extent gives the axes' pixels: x 0..3 and y 0..9 (the band
+    // lies inside both; the legend, top right, covers no data here). VTK images count rows from
+    // the bottom.
+    vtkNew<vtkPNGReader> plot;
+    plot->SetFileName((dir() + "/plot.png").c_str());
+    plot->Update();
+    int* dims = plot->GetOutput()->GetDimensions();
+    REQUIRE(dims[0] == po.width);
+    REQUIRE(dims[1] == po.height);
+    auto rgb = [&](int i, int j, int c) {
+      return static_cast<int>(
+          static_cast<unsigned char*>(plot->GetOutput()->GetScalarPointer(i, j, 0))[c]);
+    };
+    auto red = [&](int i, int j) {
+      return rgb(i, j, 0) > 150 && rgb(i, j, 1) < 110 && rgb(i, j, 2) < 110;
+    };
+    // the band: the second colour (0.15, 0.35, 0.80) at opacity 0.25 over white
+    auto banded = [&](int i, int j) {
+      return std::abs(rgb(i, j, 0) - 201) < 14 && std::abs(rgb(i, j, 1) - 213) < 14 &&
+             std::abs(rgb(i, j, 2) - 242) < 14;
+    };
+    int c0 = po.width, c1 = -1, r0 = po.height, r1 = -1, redPixels = 0;
+    for (int i = 0; i < po.width; ++i)
+      for (int j = 0; j < po.height; ++j)
+        if (red(i, j)) {
+          ++redPixels;
+          c0 = std::min(c0, i), c1 = std::max(c1, i), r0 = std::min(r0, j), r1 = std::max(r1, j);
+        }
+    REQUIRE(redPixels > 500);
+    REQUIRE(c1 - c0 > po.width / 2);
+    REQUIRE(r1 - r0 > po.height / 2);
+    auto column = [&](double x) { return static_cast<int>(std::lround(c0 + x / 3 * (c1 - c0))); };
+    auto row = [&](double y) { return r0 + y / 9 * (r1 - r0); };
+    for (auto [x, y] : {std::pair{0.5, 6.5}, {1.5, 2.5}, {2.5, 0.5}}) {
+      double sum = 0;
+      int n = 0;
+      for (int j = 0; j < po.height; ++j)
+        if (red(column(x), j)) sum += j, ++n;
+      REQUIRE(n > 0);
+      MESSAGE("line at x = ", x, ": row ", sum / n, " for ", row(y));
+      CHECK(std::abs(sum / n - row(y)) < 4);
+    }
+    // at x = 0.5 the band spans lo..hi = 1..2 (less the line of width 2 drawn over it)
+    int bandRows = 0;
+    for (int j = 0; j < po.height; ++j) bandRows += banded(column(0.5), j);
+    MESSAGE("band at x = 0.5: ", bandRows, " rows for ", row(2) - row(1));
+    CHECK(std::abs(bandRows - (row(2) - row(1))) < 6);
+  }
   CHECK_THROWS_WITH_AS(render::plotXY(dir() + "/bad.png", {render::PlotSeries{"a", {1, 2}, {1}, {}, {}, false}}, po),
                        doctest::Contains("same, non-zero length"), Error);
   render::SceneOptions tiny;
@@ -77,7 +131,19 @@ TEST_CASE("a frame of a cell, a plot and a movie") {
   if (access("/usr/bin/ffmpeg", X_OK) == 0) {
     for (int k = 0; k < 4; ++k) scene.frame(dir() + "/frame_" + std::to_string(k) + ".png");
     render::movie(dir() + "/frame_%d.png", dir() + "/movie.mp4", 4);
-    CHECK(std::filesystem::file_size(dir() + "/movie.mp4") > 1000);
+    // the movie holds the four frames at the frames' size (ffprobe comes with ffmpeg)
+    const std::string probe =
+        "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+        "stream=width,height,nb_read_frames -of csv=p=0 " +
+        dir() + "/movie.mp4";
+    FILE* pipe = popen(probe.c_str(), "r");
+    REQUIRE(pipe != nullptr);
+    char line[128] = {};
+    const bool read = fgets(line, sizeof line, pipe) != nullptr;
+    pclose(pipe);
+    REQUIRE(read);
+    CHECK(std::string(line).substr(0, std::string(line).find_last_not_of("\r\n") + 1) ==
+          "320,200,4");
   }
   CHECK_THROWS_WITH_AS(render::movie(dir() + "/none_%d.png", dir() + "/none.mp4", 4), doctest::Contains("ffmpeg"), Error);
 }

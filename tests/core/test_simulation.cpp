@@ -8,6 +8,9 @@
 
 #include "core/base/error.hpp"
 #include "core/system/simulation.hpp"
+#include "tests/relative_tolerance.hpp"
+
+using hemo::testing::within;
 
 using hemo::Params;
 using hemo::forces::DpdCoefficients;
@@ -123,7 +126,7 @@ TEST_CASE("modified velocity-Verlet with lambda = 0.65 runs and conserves moment
   sim.run(200);
   auto p = sim.momentum();
   for (double c : p) CHECK(std::abs(c) < 1e-9);
-  CHECK(sim.temperature() == doctest::Approx(1.0).epsilon(0.1));
+  CHECK(sim.temperature() == within(1.0, 0.1));
 }
 
 TEST_CASE("a constant body force accelerates the centre of mass as F t / m") {
@@ -141,8 +144,8 @@ TEST_CASE("a constant body force accelerates the centre of mass as F t / m") {
   sim.run(100);
   auto m = sim.momentum();
   // total momentum grows by N F t exactly (pair forces cancel)
-  CHECK(m[0] == doctest::Approx(300 * 0.1 * 1.0).epsilon(1e-9));
-  CHECK(m[2] == doctest::Approx(-300 * 0.05 * 1.0).epsilon(1e-9));
+  CHECK(m[0] == within(300 * 0.1 * 1.0, 1e-9));
+  CHECK(m[2] == within(-300 * 0.05 * 1.0, 1e-9));
 }
 
 TEST_CASE("set-up errors are clear") {

@@ -17,6 +17,9 @@
 #include "core/io/trajectory.hpp"
 #include "core/mesh/generators.hpp"
 #include "core/system/simulation.hpp"
+#include "tests/relative_tolerance.hpp"
+
+using hemo::testing::within;
 
 using namespace hemo;
 
@@ -101,7 +104,7 @@ int checkXdmf(const std::string& xdmf, const std::vector<double>& times) {
   for (int k = 0; k < series->GetNumberOfNestedElements(); ++k) {
     vtkXMLDataElement* grid = series->GetNestedElement(k);
     CHECK(std::stod(grid->FindNestedElementWithName("Time")->GetAttribute("Value")) ==
-          doctest::Approx(times[k]).epsilon(1e-10));
+          within(times[k], 1e-10));
     for (int e = 0; e < grid->GetNumberOfNestedElements(); ++e) {
       vtkXMLDataElement* part = grid->GetNestedElement(e);
       vtkXMLDataElement* item = part->FindNestedElementWithName("DataItem");
@@ -189,7 +192,7 @@ TEST_CASE("a cell trajectory holds unwrapped cells and their triangles") {
       CHECK(std::abs(std::remainder(x[3 * (100 * c + v)] - mesh.vertices()[v].x() - cx, 10.0)) < 1e-9);
       CHECK(x[3 * (100 * c + v) + 1] - mesh.vertices()[v].y() == doctest::Approx(5));
     }
-    CHECK(hi - lo == doctest::Approx(3.0).epsilon(0.02));
+    CHECK(hi - lo == within(3.0, 0.02));
   }
   auto t = file.triangles(0);
   REQUIRE(t.size() == 3 * 2 * mesh.triangles().size());

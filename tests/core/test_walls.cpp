@@ -11,6 +11,9 @@
 #include "core/forces/external/reverse_poiseuille.hpp"
 #include "core/system/simulation.hpp"
 #include "core/walls/wall.hpp"
+#include "tests/relative_tolerance.hpp"
+
+using hemo::testing::within;
 
 using hemo::Params;
 using hemo::forces::DpdCoefficients;
@@ -97,7 +100,7 @@ TEST_CASE("signed distances of the analytic shapes, by hand") {
   CHECK(both.distance({8, 5, 5}) == doctest::Approx(-2));
   // the gradient points into the wall
   Point g = tube.gradient({0, 5, 7.5});
-  CHECK(g[2] == doctest::Approx(1).epsilon(1e-6));
+  CHECK(g[2] == within(1, 1e-6));
 }
 
 TEST_CASE("a sampled grid reproduces the analytic distance") {
@@ -131,7 +134,7 @@ TEST_CASE(
   auto wall = addWall(sim, std::make_shared<Channel>(2, 2, 10), f);
   fill(sim, f, 3, 1);
   // layer volume: two plates 1 thick of 8 x 8
-  CHECK(double(wall->particleCount()) == doctest::Approx(3 * 2 * 64).epsilon(0.08));
+  CHECK(double(wall->particleCount()) == within(3 * 2 * 64, 0.08));
   CHECK(sim.species(wall->species()).frozen);
   CHECK(sim.species(wall->species()).name == "wall");
   // the fluid fills the free volume at its density (exactly: the free volume is measured
@@ -151,7 +154,7 @@ TEST_CASE(
   });
   CHECK(frozenPairs == 0);
   // the temperature counts the fluid only
-  CHECK(sim.temperature() == doctest::Approx(sim.temperature(f)).epsilon(1e-3));
+  CHECK(sim.temperature() == within(sim.temperature(f), 1e-3));
 
   // a tube of radius 3 and length 6 holds 3 pi 3^2 6 = 508.9 particles at density 3
   Simulation tube = makeSim({6, 10, 10});
@@ -220,17 +223,17 @@ TEST_CASE(
       v[3 * k] = u + s * std::min(x[3 * k + 2] - 2, 10 - x[3 * k + 2]);
     sim.setVelocities(f, v);
     const auto before = sim.positions(wall->species());
-    size_t mirrored = 0, within = 0, worstOff = 0, fewest = SIZE_MAX;
+    size_t mirrored = 0, inBand = 0, worstOff = 0, fewest = SIZE_MAX;
     double worst = 0;
     sim.addHook(hemo::system::Stage::BeforeForces, 1, [&](Simulation& m) {
       const auto& p = m.particles();
-      if (within > 0) fewest = std::min(fewest, mirrored);
-      mirrored = within = 0;
+      if (inBand > 0) fewest = std::min(fewest, mirrored);
+      mirrored = inBand = 0;
       for (size_t i = 0; i < p.size(); ++i) {
         if (p.species[i] != wall->species()) continue;
         const double d = wall->distance(&p.pos[3 * i]);
         if (d >= 1) continue;
-        ++within;
+        ++inBand;
         const double* vi = &p.vel[3 * i];
         if (vi[0] == u && vi[1] == 0 && vi[2] == 0) continue;  // an entry not sampled
         ++mirrored;
@@ -244,9 +247,9 @@ TEST_CASE(
     sim.setVelocities(f, v);  // the same profile again: a rebuild before the next run
     const long steps = 60;
     sim.run(steps);
-    CHECK(within > 300);
-    CHECK(double(mirrored) > 0.95 * double(within));
-    CHECK(double(fewest) > 0.95 * double(within));
+    CHECK(inBand > 300);
+    CHECK(double(mirrored) > 0.95 * double(inBand));
+    CHECK(double(fewest) > 0.95 * double(inBand));
     CHECK(worstOff == 0);
     CHECK(worst < 0.07 * s);
     CHECK(sim.neighborList().buildCount() > 4);
@@ -268,7 +271,7 @@ TEST_CASE(
     std::array<double, 3> mean{};
     const double probe[3] = {4, 4, 2.3};
     REQUIRE(wall->images()->meanAt(*wall, probe, 0.55, mean));
-    CHECK(mean[0] == doctest::Approx(u + s * 0.55).epsilon(0.02));
+    CHECK(mean[0] == within(u + s * 0.55, 0.02));
   }
 
   {
@@ -371,7 +374,7 @@ TEST_CASE("fluid placed before the wall is removed from inside it") {
   const size_t before = sim.count(f);
   auto wall = addWall(sim, std::make_shared<Channel>(0, 2, 6), f);
   CHECK(insideCount(sim, *wall) == 0);
-  CHECK(double(sim.count(f)) == doctest::Approx(before * 0.5).epsilon(0.05));
+  CHECK(double(sim.count(f)) == within(before * 0.5, 0.05));
 }
 
 TEST_CASE("bad walls are clear errors") {

@@ -2,12 +2,21 @@
 -- 3, inner and outer fluid of the blood model's solvent, bounce-back on the membrane and the
 -- membrane-fluid gamma of hd.no_slip_gamma) held midway between two walls moving in opposite
 -- directions. A sphere in simple shear turns at half the shear rate; its membrane does so when
--- the fluid does not slip on it. Measured (seeds 8, 9, 10): 0.974, 1.007, 0.974 of half the
--- fluid's shear rate; with a tenth of the gamma 0.92 (bounce-back alone gives most of the no-slip
--- condition; without any dissipative coupling the bounces heat a membrane that has no thermostat
--- of its own). The membrane-viscosity term is left out here: its gamma^T part (eq. 3) damps any
--- relative velocity of the two ends of an edge, rigid rotation included, and slows the membrane
--- by itself (to 0.87 of half the shear rate in this set-up).
+-- the fluid does not slip on it. Measured over 12,000 steps (seeds 8 and 9): 0.997 and 0.995 of
+-- half the fluid's shear rate, blocks of 1500 steps scattering by 0.028 (so 0.010 on the mean);
+-- over 3000 steps the seeds scatter by 0.02 (0.974, 1.007, 0.974 for seeds 8-10). The window is
+-- 0.96-1.03 (3.5 standard errors each side).
+-- The rotation is set by bounce-back: with a tenth of the no-slip gamma the membrane turns at
+-- 1.014 of half the shear rate over 12,000 steps (seed 8), the same within the noise, so this
+-- test does not resolve the gamma's value (an earlier 0.92 for a tenth was a 3000-step run still
+-- in its start-up transient, 0.92-0.95 over the first 1500 steps for either gamma). The gamma is
+-- checked where it is defined: tests/core/test_membrane_bounce.cpp compares hd.no_slip_gamma's
+-- closed form with the planar dissipation integral it comes from, and
+-- tests/validation/test_solvent_temperature.lua the membrane's temperature with it. Without any
+-- dissipative coupling the bounces heat a membrane that has no thermostat of its own.
+-- The membrane-viscosity term is left out here: its gamma^T part (eq. 3) damps any relative
+-- velocity of the two ends of an edge, rigid rotation included, and slows the membrane by itself
+-- (to 0.87 of half the shear rate in this set-up).
 local hd = require "hemodpd"
 local flow = require "hemodpd.flow"
 local fluids = require "hemodpd.fluids"
@@ -65,7 +74,6 @@ local function rotation(gamma, steps)
   return (sum / n) / (shear / 2)
 end
 
-local noSlip = rotation("no_slip", 3000)
--- three standard deviations of the seeds' spread (0.02) about their mean 0.985
-assert(noSlip > 0.93 and noSlip < 1.05, string.format("with the no-slip gamma the membrane turns at %.3f of half the shear rate", noSlip))
+local noSlip = rotation("no_slip", 12000)
+assert(noSlip > 0.96 and noSlip < 1.03, string.format("with the no-slip gamma the membrane turns at %.3f of half the shear rate", noSlip))
 print("no slip at the membrane: ok")

@@ -4,6 +4,10 @@
 -- meet zero within 0.1 rc of the surfaces (a plain frozen layer at rest gives 0.2 rc), and its
 -- curvature gives the viscosity. Then Poiseuille flow in a tube of diameter 10 (6.7 cutoffs)
 -- must match v(r) = n f (R^2 - r^2) / (4 eta) with the true R and that eta within 5% of the peak.
+-- The plates' eta is checked against the same solvent measured without walls (reverse Poiseuille
+-- at the same wall shear rate, fluids.viscosity): 64.86 against 65.13 (seed 5), checked at 3%
+-- (each measure has an error of about 0.5%; the solvent's viscosity changes by 5% between shear
+-- rates of 0.013 and 0.11).
 -- Measured (seed 5, 16 units between the plates, 60,000 steps): the parabola meets zero 0.02-0.04
 -- units beyond the surfaces with image velocities, 0.29-0.34 without.
 local hd = require "hemodpd"
@@ -51,9 +55,14 @@ local disc = math.sqrt(c[2] ^ 2 - 4 * c[1] * c[3])
 local z1, z2 = mid + (-c[2] + disc) / (2 * c[3]), mid + (-c[2] - disc) / (2 * c[3])
 if z1 > z2 then z1, z2 = z2, z1 end
 local slipLow, slipHigh = lo - z1, z2 - hi
-print(string.format("plane Poiseuille: eta = %.2f (reverse Poiseuille: 64.9 +- 0.3); the bulk parabola meets zero %.3f and %.3f beyond the walls",
-                    eta, slipLow, slipHigh))
-check(math.abs(eta / fluids.blood_solvent.viscosity - 1) < 0.05, "eta from plane Poiseuille %.2f within 5%% of the reverse-Poiseuille %.1f", eta, fluids.blood_solvent.viscosity)
+-- the same solvent's viscosity measured without walls: reverse Poiseuille (periodic box, opposite
+-- forces in two halves, from the flow rate of each half) at the plates' wall shear rate
+-- rho f h / (2 eta), h the half-width (the solvent is shear-thinning)
+local wallShear = rho * f * (hi - lo) / 2 / (2 * eta)
+local etaFree, etaSource = fluids.viscosity(fluids.blood_solvent, { shear_rate = wallShear })
+print(string.format("plane Poiseuille: eta = %.2f at a wall shear rate of %.4f; %s: %.2f; the bulk parabola meets zero %.3f and %.3f beyond the walls",
+                    eta, wallShear, etaSource, etaFree, slipLow, slipHigh))
+check(math.abs(eta / etaFree - 1) < 0.03, "eta from plane Poiseuille between walls %.2f within 3%% of the wall-free reverse Poiseuille's %.2f", eta, etaFree)
 check(math.abs(0.5 * (slipLow + slipHigh)) < 0.1 * rc and math.abs(slipLow) < 0.15 * rc and math.abs(slipHigh) < 0.15 * rc,
       "no slip: the bulk parabola meets zero within 0.1 rc of the walls on average (%.3f and %.3f; rc = %g)", slipLow, slipHigh, rc)
 local fx = wall:force()

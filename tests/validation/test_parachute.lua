@@ -1,0 +1,56 @@
+-- The parachute physics (section 2.5, figure 7), short: the experiment in check mode, a healthy
+-- cell in the chapter's model in a 9 um tube at rest and at 200 um/s (target mean velocity),
+-- 15,000 steps to settle and 2500 to sample each (the quick mode takes 40,000 and 5000).
+-- Checked against what the longer runs measured and the spread of seeds in check mode:
+--   - at rest the cell relaxes from the mesh's shape (axial eigenvalue 0.856 um^2) to its own
+--     flatter disc (0.798-0.800 in 40,000-60,000 steps);
+--   - at 200 um/s it is a parachute: its axial eigenvalue exceeds the resting one by 0.2 (0.33
+--     at 196 um/s in quick mode, settled), axis along the tube;
+--   - the mean velocity the flow reaches is the one the body force was set for, less what the
+--     cell's obstruction takes (the flow's viscosity is measured by the experiment itself);
+--   - no plasma or cytosol particle on the wrong side of the membrane.
+-- In check mode the parachute has not fully settled (0.21 against 0.33 after 40,000 steps). Seeds
+-- 31, 32, 33 gave: rest axial eigenvalue 0.805, 0.795, 0.798; excess at 200 um/s 0.223, 0.213,
+-- 0.201; mean velocity 162.0, 158.1, 160.4 um/s; at rest -3.6 to 1.4 um/s. The limits are about
+-- five of the seeds' standard deviations about their mean; the per-edge bending model stays at
+-- the mesh's 0.856 at rest and fails the first.
+local here = debug.getinfo(1, "S").source:match("^@(.*)/tests/validation/[^/]+$") or "."
+local out = "out_test_parachute_physics"
+arg = { out, "check", "seed=" .. (arg and arg[1] or "31") }
+dofile(here .. "/scripts/experiments/parachute.lua")
+
+local function check(ok, ...)
+  if not ok then error(string.format(...), 2) end
+  print("ok: " .. string.format(...))
+end
+
+local file = assert(io.open(out .. "/shape.csv"))
+local header = {}
+for name in file:read("l"):gmatch("[^,]+") do header[#header + 1] = name end
+local rows = {}
+for line in file:lines() do
+  local row, k = {}, 0
+  for value in line:gmatch("[^,]+") do
+    k = k + 1
+    row[header[k]] = tonumber(value)
+  end
+  rows[#rows + 1] = row
+end
+file:close()
+check(#rows == 2, "two runs in shape.csv (%d)", #rows)
+local rest, flow = rows[1], rows[2]
+check(rest.target_velocity_um_s == 0 and flow.target_velocity_um_s == 200, "the runs are at rest and at 200 um/s")
+
+check(rest.axial_eigenvalue > 0.775 and rest.axial_eigenvalue < 0.825,
+      "at rest the cell relaxes to its own disc: axial eigenvalue %.4f um^2 (mesh %.4f; 0.80 after 60,000 steps)",
+      rest.axial_eigenvalue, rest.mesh_axial_eigenvalue)
+check(math.abs(rest.mean_velocity_um_s) < 10, "at rest the fluid does not flow: %.2f um/s", rest.mean_velocity_um_s)
+check(flow.excess_axial_eigenvalue > 0.16 and flow.excess_axial_eigenvalue < 0.27,
+      "at %.0f um/s a parachute: excess axial eigenvalue %.4f um^2 (a biconcave disc: below 0.05)",
+      flow.mean_velocity_um_s, flow.excess_axial_eigenvalue)
+check(flow.axis_alignment > 0.95, "its axis along the tube: alignment %.3f", flow.axis_alignment)
+check(flow.mean_velocity_um_s > 150 and flow.mean_velocity_um_s < 170,
+      "the flow reaches %.1f um/s for a target of 200 (less the cell's obstruction; 196 for 250 in quick mode)",
+      flow.mean_velocity_um_s)
+check(rest.wrong_side == 0 and flow.wrong_side == 0, "no fluid particle on the wrong side of the membrane")
+print("parachute physics ok")

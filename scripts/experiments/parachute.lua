@@ -11,8 +11,10 @@
 -- (bending with each edge's own angle as reference, a departure from the chapter's one theta0),
 -- `seed=N` (the random seed, default 31: repeats of a run), `velocities=V1,V2,...` (the mean
 -- velocities to run, um/s, instead of the mode's; include 0 for the excess to be measured from
--- the resting cell of the same run), `settle_ms=T` and `sample_ms=T` (each run's time to settle
--- and to sample, ms, instead of the mode's).
+-- the resting cell of the same run), `bending_rigidities_J=K1,K2,...` (instead of the mode's),
+-- `settle_ms=T` and `sample_ms=T` (each run's time to settle and to sample, ms, instead of the
+-- mode's). Each run is its own simulation with the same seed: a subset of a sweep's runs gives
+-- the same rows as the whole sweep.
 --
 -- Physical units in, model units inside: 1 model length = 1 um, kBT = 0.0945 at 310 K, and the
 -- model time unit chosen so that the blood model's solvent (its viscosity in model units as the
@@ -54,18 +56,20 @@ for k = 3, arg and #arg or 0 do
     options.seed = math.tointeger(tonumber(value))
   elseif (key == "settle_ms" or key == "sample_ms") and tonumber(value) and tonumber(value) > 0 then
     options[key] = tonumber(value)
-  elseif key == "velocities" then
-    options.velocities = {}
+  elseif key == "velocities" or key == "bending_rigidities_J" then
+    options[key] = {}
     for item in (value .. ","):gmatch("([^,]*),") do
       local v = tonumber(item)
-      if not v or v < 0 then
-        error("parachute: velocities are mean velocities >= 0 in um/s separated by commas, got '" .. value .. "'")
+      if not v or v < 0 or (key == "bending_rigidities_J" and (v <= 0 or v > 1e-16)) then
+        error("parachute: " .. key .. " are " ..
+              (key == "velocities" and "mean velocities >= 0 in um/s" or "bending rigidities > 0 in J (2.4e-19 is healthy)") ..
+              " separated by commas, got '" .. value .. "'")
       end
-      options.velocities[#options.velocities + 1] = v
+      options[key][#options[key] + 1] = v
     end
   else
     error("parachute: unknown option '" .. arg[k] ..
-          "' (known: viscosity, per_edge_angles, seed=N, velocities=V1,V2,..., settle_ms=T, sample_ms=T; T > 0)")
+          "' (known: viscosity, per_edge_angles, seed=N, velocities=V1,V2,..., bending_rigidities_J=K1,K2,..., settle_ms=T, sample_ms=T; T > 0)")
   end
 end
 if mode and mode ~= "quick" and mode ~= "smoke" and mode ~= "check" and mode ~= "full" then
@@ -103,13 +107,13 @@ local side = diameter + 2 * solvent.rc + 1
 local dt = 0.002
 local cell = hd.mesh.biconcave{ vertices = 500, diameter = 7.82 }
 
--- The membrane-viscosity term is left out (unless `viscosity` is the third argument): the steady
--- shape of a cell in steady axisymmetric flow does not depend on it (its membrane is at rest in
--- the cell's frame), and with it the shape settles more slowly (eta_m / mu0 = 3.5 ms against
--- eta_plasma R / mu0 = 0.8 ms) while its gamma^T
--- (eta_m = 0.022 Pa s is 18 times the plasma's viscosity times 1 um: gamma^T = 634 here) needs
--- dt = 0.0001 to stay stable (0.0003 is not): 20 times the steps for the same time. The fluid
--- coupling thermostats the membrane.
+-- The membrane-viscosity term is left out (unless `viscosity` is given): the membrane of a
+-- steady shape in steady axisymmetric flow is at rest in the cell's frame, so the term does no
+-- work there, while its gamma^T (eta_m = 0.022 Pa s is 18 times the plasma's viscosity times
+-- 1 um: gamma^T = 634 here) needs dt = 0.0001 to stay stable (0.0003 is not): 20 times the steps
+-- for the same time. With it the shape changes far more slowly than eta_m / mu0 = 3.5 ms
+-- suggests: at 202 um/s still a disc after 16 ms (axial eigenvalue 0.880 um^2, a parachute at
+-- 1.12 without it; README). The fluid coupling thermostats the membrane.
 local withViscosity = options.viscosity
 local membraneTerms = withViscosity and "springs,bending,area_volume,viscosity" or "springs,bending,area_volume"
 if withViscosity then dt = 0.0001 end
@@ -125,6 +129,7 @@ local sampleSteps = math.floor((quick and 10 or 20) / dt + 0.5)
 if smoke then velocities, relaxSteps, sampleSteps = { 130 }, 1000, 200 end
 if check then velocities, relaxSteps, sampleSteps = { 0, 200 }, 15000, 2500 end
 if options.velocities then velocities = options.velocities end
+if options.bending_rigidities_J then rigidities = options.bending_rigidities_J end
 local msPerStep = units:to_physical(dt, "ms")
 if options.settle_ms then relaxSteps = math.floor(options.settle_ms / msPerStep + 0.5) end
 if options.sample_ms then sampleSteps = math.max(50, math.floor(options.sample_ms / msPerStep + 0.5)) end

@@ -82,16 +82,10 @@ void ensureDisplay() {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
   while (std::chrono::steady_clock::now() < deadline) {
     pollfd wait{ready[0], POLLIN, 0};
-    if (poll(&wait, 1, 100) > 0) {
-      char c;
-      const ssize_t got = read(ready[0], &c, 1);
-      if (got == 1 && c != '\n') {
-        number += c;
-        continue;
-      }
-      if (got == 1 || (got == 0 && !number.empty())) break;  // the line is complete
-      if (got == 0) break;                                   // closed: Xvfb ended
-    }
+    if (poll(&wait, 1, 100) <= 0) continue;
+    char c;
+    if (read(ready[0], &c, 1) != 1 || c == '\n') break;  // the line's end, or Xvfb ended
+    number += c;
   }
   close(ready[0]);
   if (!number.empty() && number.find_first_not_of("0123456789") == std::string::npos) {

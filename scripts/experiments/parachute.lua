@@ -14,7 +14,7 @@
 -- the resting cell of the same run), `bending_rigidities_J=K1,K2,...` (instead of the mode's),
 -- `settle_ms=T` and `sample_ms=T` (each run's time to settle and to sample, ms, instead of the
 -- mode's). Each run is its own simulation with the same seed: a subset of a sweep's runs gives
--- the same rows as the whole sweep.
+-- the same shapes as the whole sweep (and the same excess when velocity 0 is among them).
 --
 -- Physical units in, model units inside: 1 model length = 1 um, kBT = 0.0945 at 310 K, and the
 -- model time unit chosen so that the blood model's solvent (its viscosity in model units as the

@@ -58,7 +58,17 @@ vtk_module_autoinit(TARGETS hemodpd_render MODULES ${VTK_LIBRARIES})
 # ---- Lua bindings and the executable
 file(GLOB BINDING_SOURCES CONFIGURE_DEPENDS bindings/wrap_*.cpp bindings/module.cpp
      bindings/lua_helpers.cpp)
-add_library(hemodpd_lua STATIC ${BINDING_SOURCES})
+# the help system's Lua sources (help texts, help(), completion), built in
+set(HELP_LUA ${CMAKE_CURRENT_SOURCE_DIR}/bindings/help/help.lua
+             ${CMAKE_CURRENT_SOURCE_DIR}/bindings/help/api.lua)
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/help_sources.cpp
+  COMMAND ${CMAKE_COMMAND} "-DINPUTS=${HELP_LUA}" "-DNAMES=kHelpLua;kApiLua"
+          -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/help_sources.cpp
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/bindings/help/embed.cmake
+  DEPENDS ${HELP_LUA} ${CMAKE_CURRENT_SOURCE_DIR}/bindings/help/embed.cmake
+  COMMENT "Embedding the help sources" VERBATIM)
+add_library(hemodpd_lua STATIC ${BINDING_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/help_sources.cpp)
 target_link_libraries(hemodpd_lua PUBLIC hemodpd_core hemodpd_io hemodpd_render PkgConfig::LUA)
 target_compile_definitions(hemodpd_lua PRIVATE HEMODPD_VERSION="${PROJECT_VERSION}")
 

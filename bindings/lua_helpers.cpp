@@ -1,5 +1,7 @@
 #include "bindings/lua_helpers.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 
 namespace hemo::lua {
@@ -10,6 +12,109 @@ void setFunctions(lua_State* L, const Function* list, const std::string& prefix)
     lua_pushcclosure(L, list->fn, 1);
     lua_setfield(L, -2, list->name);
   }
+}
+
+std::vector<std::string> nearestNames(const std::string& name,
+                                      const std::vector<std::string>& candidates) {
+  // edit distance, case-insensitive; a candidate that starts with the name counts as near
+  auto lower = [](std::string s) {
+    for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return s;
+  };
+  const std::string a = lower(name);
+  std::vector<std::pair<size_t, std::string>> scored;
+  for (const auto& candidate : candidates) {
+    const std::string b = lower(candidate);
+    // optimal string alignment: a swap of two neighbours counts as one edit ("stpe" -> "step")
+    std::vector<std::vector<size_t>> d(a.size() + 1, std::vector<size_t>(b.size() + 1));
+    for (size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+    for (size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+    for (size_t i = 1; i <= a.size(); ++i)
+      for (size_t j = 1; j <= b.size(); ++j) {
+        d[i][j] = std::min(
+            {d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+        if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+          d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+      }
+    size_t distance = d[a.size()][b.size()];
+    if (!a.empty() && b.rfind(a, 0) == 0) distance = std::min<size_t>(distance, 1);
+    const size_t allowed = std::max<size_t>(1, a.size() / 3);
+    if (distance <= allowed && candidate != name) scored.emplace_back(distance, candidate);
+  }
+  std::sort(scored.begin(), scored.end());
+  scored.erase(std::unique(scored.begin(), scored.end()), scored.end());
+  std::vector<std::string> out;
+  for (size_t k = 0; k < scored.size() && k < 3; ++k) out.push_back(scored[k].second);
+  return out;
+}
+
+int nearestNamesLua(lua_State* L) {
+  const std::string name = luaL_checkstring(L, 1);
+  luaL_checktype(L, 2, LUA_TTABLE);
+  std::vector<std::string> candidates;
+  for (lua_Integer k = 1; k <= luaL_len(L, 2); ++k) {
+    if (lua_rawgeti(L, 2, k) == LUA_TSTRING) candidates.emplace_back(lua_tostring(L, -1));
+    lua_pop(L, 1);
+  }
+  const auto near = nearestNames(name, candidates);
+  lua_createtable(L, static_cast<int>(near.size()), 0);
+  for (size_t k = 0; k < near.size(); ++k) {
+    lua_pushstring(L, near[k].c_str());
+    lua_rawseti(L, -2, static_cast<lua_Integer>(k + 1));
+  }
+  return 1;
+}
+
+int indexObject(lua_State* L) {
+  lua_pushvalue(L, 2);
+  lua_rawget(L, lua_upvalueindex(1));
+  if (!lua_isnil(L, -1)) return 1;
+  lua_pop(L, 1);
+  if (!lua_isnil(L, lua_upvalueindex(2))) {
+    lua_pushvalue(L, lua_upvalueindex(2));
+    lua_pushvalue(L, 1);
+    lua_pushvalue(L, 2);
+    lua_call(L, 2, 1);
+    if (!lua_isnil(L, -1)) return 1;
+    lua_pop(L, 1);
+  }
+  // an unknown name: the methods and the documented fields are the candidates
+  std::vector<std::string> candidates;
+  lua_pushnil(L);
+  while (lua_next(L, lua_upvalueindex(1))) {
+    if (lua_type(L, -2) == LUA_TSTRING) candidates.emplace_back(lua_tostring(L, -2));
+    lua_pop(L, 1);
+  }
+  const size_t methodCount = candidates.size();
+  if (lua_getmetatable(L, 1)) {
+    if (lua_getfield(L, -1, "__fields") == LUA_TTABLE) {
+      lua_pushnil(L);
+      while (lua_next(L, -2)) {
+        if (lua_type(L, -2) == LUA_TSTRING) candidates.emplace_back(lua_tostring(L, -2));
+        lua_pop(L, 1);
+      }
+    }
+    lua_pop(L, 2);
+  }
+  const char* type = lua_tostring(L, lua_upvalueindex(3));
+  std::string key =
+      lua_type(L, 2) == LUA_TSTRING ? lua_tostring(L, 2) : luaL_tolstring(L, 2, nullptr);
+  const auto near = nearestNames(key, candidates);
+  // "no method" when every suggestion is one (or there are no fields), else "method or field"
+  bool onlyMethods = true;
+  for (const auto& n : near)
+    onlyMethods &= std::find(candidates.begin(), candidates.begin() + methodCount, n) !=
+                   candidates.begin() + methodCount;
+  if (near.empty()) onlyMethods = candidates.size() == methodCount;
+  std::string text = std::string(type) + " has no " + (onlyMethods ? "method" : "method or field") +
+                     " '" + key + "'";
+  for (size_t k = 0; k < near.size(); ++k)
+    text += (k == 0 ? "; did you mean '" : "' or '") + near[k] + (k + 1 == near.size() ? "'?" : "");
+  if (near.empty()) text += " (help(" + std::string(type) + ") lists them)";
+  luaL_where(L, 1);
+  lua_pushstring(L, text.c_str());
+  lua_concat(L, 2);
+  return lua_error(L);
 }
 
 namespace {

@@ -93,8 +93,20 @@ struct Function {
 // stack, as a closure carrying "<prefix><name>" for error messages.
 void setFunctions(lua_State* L, const Function* list, const std::string& prefix);
 
-// Creates T's metatable with __gc, __tostring (given), and __index looking first in the
-// methods, then in the optional property getter (which pushes a value or returns 0).
+// The names of `candidates` nearest to `name` (edit distance, at most three, the closest
+// first), for "did you mean" in errors; empty when none is close.
+std::vector<std::string> nearestNames(const std::string& name,
+                                      const std::vector<std::string>& candidates);
+// Lua: nearest(name, {candidates}) -> {names}, the same for the help system.
+int nearestNamesLua(lua_State* L);
+
+// __index of a hemodpd type: upvalues (methods, property getter or nil, type name). A method,
+// else the property's value, else an error naming the type and the nearest names.
+int indexObject(lua_State* L);
+
+// Creates T's metatable with __gc, __tostring (given), __methods (the methods table, for
+// completion and help), and __index looking first in the methods, then in the optional property
+// getter (which pushes a value or returns 0); any other name is an error.
 template <typename T>
 void defineType(lua_State* L, const Function* methods, lua_CFunction toString,
                 lua_CFunction property, const std::string& prefix) {
@@ -109,23 +121,15 @@ void defineType(lua_State* L, const Function* methods, lua_CFunction toString,
   lua_setfield(L, -2, "__tostring");
   lua_newtable(L);
   setFunctions(L, methods, prefix);
-  if (property) {
+  lua_pushvalue(L, -1);
+  lua_setfield(L, -3, "__methods");
+  if (property)
     lua_pushcfunction(L, property);
-    lua_pushcclosure(
-        L,
-        [](lua_State* S) -> int {
-          lua_pushvalue(S, 2);
-          lua_rawget(S, lua_upvalueindex(1));
-          if (!lua_isnil(S, -1)) return 1;
-          lua_pop(S, 1);
-          lua_pushvalue(S, lua_upvalueindex(2));
-          lua_pushvalue(S, 1);
-          lua_pushvalue(S, 2);
-          lua_call(S, 2, 1);
-          return 1;
-        },
-        2);
-  }
+  else
+    lua_pushnil(L);
+  std::string type = typeName<T>();
+  lua_pushstring(L, type.substr(type.find('.') + 1).c_str());
+  lua_pushcclosure(L, indexObject, 3);
   lua_setfield(L, -2, "__index");
   lua_pop(L, 1);
 }

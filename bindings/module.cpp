@@ -1,6 +1,8 @@
 // The hemodpd Lua module: one table with the constructors and functions of every area.
 #include "bindings/module.hpp"
 
+#include <cstring>
+
 #include "bindings/lua_helpers.hpp"
 
 namespace hemo::lua {
@@ -14,6 +16,24 @@ void openRun(lua_State* L);
 void openFlow(lua_State* L);
 void openCellModels(lua_State* L);
 void openAnalysis(lua_State* L);
+extern const char* const kHelpLua;
+extern const char* const kApiLua;
+
+namespace {
+// The help system (bindings/help): help.lua runs with the module, the API texts and the
+// nearest-name function, and adds hd.help, hd.complete, ... to the module.
+void openHelp(lua_State* L) {
+  const int module = lua_gettop(L);
+  if (luaL_loadbuffer(L, kHelpLua, std::strlen(kHelpLua), "=bindings/help/help.lua") != LUA_OK)
+    lua_error(L);
+  lua_pushvalue(L, module);
+  if (luaL_loadbuffer(L, kApiLua, std::strlen(kApiLua), "=bindings/help/api.lua") != LUA_OK)
+    lua_error(L);
+  lua_call(L, 0, 1);
+  lua_pushcfunction(L, nearestNamesLua);
+  lua_call(L, 3, 0);
+}
+}  // namespace
 }  // namespace hemo::lua
 
 extern "C" int luaopen_hemodpd(lua_State* L) {
@@ -30,5 +50,6 @@ extern "C" int luaopen_hemodpd(lua_State* L) {
   hemo::lua::openAnalysis(L);
   lua_pushstring(L, HEMODPD_VERSION);
   lua_setfield(L, -2, "version");
+  hemo::lua::openHelp(L);
   return 1;
 }

@@ -8,12 +8,50 @@
 #include <cstdlib>
 #include <cstring>
 #include <string>
+#include <vector>
 
 #include "bindings/interpreter.hpp"
 
 namespace hemo::app {
 
 namespace {
+
+// Tab completion: the word before the cursor (names with '.' and ':') goes to the module's
+// hd.complete, which knows globals, tables, and the methods and fields of hemodpd objects.
+lua_State* completionState = nullptr;
+std::vector<std::string> completionMatches;
+
+char* nextMatch(const char*, int state) {
+  static size_t next = 0;
+  if (state == 0) next = 0;
+  if (next >= completionMatches.size()) return nullptr;
+  return strdup(completionMatches[next++].c_str());
+}
+
+char** completeWord(const char* text, int, int) {
+  rl_attempted_completion_over = 1;  // no file names
+  completionMatches.clear();
+  lua_State* L = completionState;
+  if (!L) return nullptr;
+  const int top = lua_gettop(L);
+  lua_getglobal(L, "package");
+  if (lua_istable(L, -1) && lua_getfield(L, -1, "loaded") == LUA_TTABLE &&
+      lua_getfield(L, -1, "hemodpd") == LUA_TTABLE) {
+    lua_pushstring(L, "complete");
+    lua_rawget(L, -2);
+    lua_pushstring(L, text);
+    if (lua_pcall(L, 1, 1, 0) == LUA_OK && lua_istable(L, -1)) {
+      for (lua_Integer k = 1; k <= static_cast<lua_Integer>(lua_rawlen(L, -1)); ++k) {
+        if (lua_rawgeti(L, -1, k) == LUA_TSTRING)
+          completionMatches.emplace_back(lua_tostring(L, -1));
+        lua_pop(L, 1);
+      }
+    }
+  }
+  lua_settop(L, top);
+  if (completionMatches.empty()) return nullptr;
+  return rl_completion_matches(text, nextMatch);
+}
 
 class LineReader {
  public:
@@ -23,6 +61,11 @@ class LineReader {
       if (home) history_ = std::string(home) + "/.hemodpd_history";
       using_history();
       if (!history_.empty()) read_history(history_.c_str());
+      static char breaks[] = " \t\n\"\\'`@$><=;|&{(,)}[]+-*/%^~#";
+      rl_basic_word_break_characters = breaks;
+      rl_completer_word_break_characters = breaks;
+      rl_completion_append_character = '\0';
+      rl_attempted_completion_function = completeWord;
     }
   }
   ~LineReader() {
@@ -113,6 +156,7 @@ void printResults(lua_State* L) {
 }  // namespace
 
 void runRepl(lua_State* L) {
+  completionState = L;
   LineReader reader;
   if (reader.tty()) {
     lua_getglobal(L, "require");
@@ -122,13 +166,16 @@ void runRepl(lua_State* L) {
       std::printf("hemodpd %s (%s); the module is loaded as 'hd'. Ctrl-D quits.\n",
                   lua_tostring(L, -1), LUA_RELEASE);
       lua_pop(L, 1);
+      lua_getfield(L, -1, "help");
+      lua_setglobal(L, "help");
       lua_setglobal(L, "hd");
+      std::printf("help() for help, help(x) for a function or an object; Tab completes names.\n");
     } else {
       reportError(L);
     }
   } else {
     // piped sessions see the same 'hd' global, quietly
-    luaL_dostring(L, "hd = require 'hemodpd'");
+    luaL_dostring(L, "hd = require 'hemodpd'; help = hd.help");
   }
   lua_settop(L, 0);
   while (true) {

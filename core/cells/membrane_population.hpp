@@ -32,6 +32,8 @@ class MembranePopulation {
 
   // A new cell whose vertex k has particle id firstId + k.
   void addCell(uint32_t firstId) { firstId_.push_back(firstId); }
+  // The particle ids of every cell's first vertex, as a checkpoint gives them.
+  void setFirstIds(std::vector<uint32_t> ids) { firstId_ = std::move(ids); }
   uint32_t firstId(int cell) const { return firstId_.at(cell); }
 
   // reference geometry

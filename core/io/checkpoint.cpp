@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <regex>
 #include <sstream>
 #include <type_traits>
 
@@ -84,16 +85,39 @@ std::vector<system::ComponentState> readStates(
   Handle group(H5Gopen2(file, name, H5P_DEFAULT), H5Gclose);
   if (group.id < 0) fail(path, ": not a valid checkpoint (unreadable ", name, ")");
   const int64_t count = readScalar<int64_t>(w, group.id, "count");
-  if (count != static_cast<int64_t>(list.size()))
-    fail(path, ": the checkpoint has ", count, " ", what, ", the simulation ", list.size(),
-         " (rebuild the same set-up before restoring)");
+  if (count < 0 || count > (1 << 20))
+    fail(path, ": the checkpoint is damaged (", what, " count ", count, ")");
+  if (count != static_cast<int64_t>(list.size())) {
+    // name the first one that is missing (or extra), with the call that adds it
+    std::string first;
+    const size_t k = std::min<size_t>(size_t(count), list.size());
+    if (size_t(count) > list.size()) {
+      const std::string key = std::to_string(k);
+      if (H5Aexists(group.id, ("signature_" + key).c_str()) > 0)
+        first = readText(w, group.id, ("signature_" + key).c_str());
+    }
+    const char* call =
+        !named ? (first.rfind("wall", 0) == 0 ? "sim:add_wall{...}" : "cells:bounce_back{...}")
+               : "the component";
+    if (size_t(count) > list.size())
+      fail(path, ": the checkpoint has ", count, " ", what, ", the simulation ", list.size(),
+           "; the first missing is ", k + 1, ": a ",
+           first.empty() ? std::string("membrane bounce-back") : first, ": add it with ", call,
+           " (in the same order as the run that wrote the file) before restoring");
+    fail(path, ": the checkpoint has ", count, " ", what, ", the simulation ", list.size(), " (",
+         list[k]->checkpointSignature(), " is not in the file)");
+  }
   std::vector<system::ComponentState> states(list.size());
   for (size_t k = 0; k < list.size(); ++k) {
     const system::Component& c = *list[k];
     const std::string key = std::to_string(k);
     const std::string stored = named ? readText(w, group.id, ("name_" + key).c_str()) : c.name();
     const std::string signature = readText(w, group.id, ("signature_" + key).c_str());
-    if (stored != c.name() || signature != c.checkpointSignature())
+    // a wall's particles come from the file: its count may differ from a rebuilt wall's
+    auto withoutCount = [](const std::string& text) {
+      return std::regex_replace(text, std::regex("\\(\\d+ particles, "), "(");
+    };
+    if (stored != c.name() || withoutCount(signature) != withoutCount(c.checkpointSignature()))
       fail(path, ": ", named ? "component " : "boundary ", k + 1, " of the checkpoint is a ",
            signature, named ? " named '" + stored + "'" : "", ", the simulation's a ",
            c.checkpointSignature(), named ? " named '" + c.name() + "'" : "",
@@ -119,10 +143,81 @@ const std::vector<std::string>& digestGroups() {
   return groups;
 }
 
+// The checkpoint's species against the simulation's, by name and mass, in order: a missing,
+// extra or different species is named with the call that adds it.
+void checkSpecies(const std::string& path, const std::string& stored,
+                  const system::Simulation& sim) {
+  if (stored == speciesSignature(sim)) return;
+  std::istringstream in(stored);
+  std::string line;
+  int s = 0;
+  for (; std::getline(in, line); ++s) {
+    const std::string name = line.substr(0, line.rfind(' ')),
+                      mass = line.substr(line.rfind(' ') + 1);
+    if (s >= sim.speciesCount())
+      fail(path, ": the checkpoint has species '", name, "' (number ", s + 1,
+           ") that the simulation lacks: add sim:add_species{name = \"", name, "\", mass = ", mass,
+           "} before restoring");
+    std::ostringstream mine;
+    mine.precision(17);
+    mine << sim.species(s).name << ' ' << sim.species(s).mass;
+    if (mine.str() != line)
+      fail(path, ": species ", s + 1, " of the checkpoint is '", name, "' (mass ", mass,
+           "), the simulation's is '", sim.species(s).name, "' (mass ", sim.species(s).mass,
+           "): add the same species in the same order before restoring");
+  }
+  fail(path, ": the simulation has species '", sim.species(s).name,
+       "' that the checkpoint does not (", s, " species there)");
+}
+
+// The checkpoint's cell populations against the simulation's: each must be rebuilt with
+// sim:add_cells (its mesh and parameters are not in the file), with the same name, cell count
+// and mesh size; where its particles are comes from the file. Returns the file's first ids.
+std::vector<std::vector<uint32_t>> checkPopulations(const std::string& path,
+                                                    const std::string& stored,
+                                                    const system::Simulation& sim) {
+  std::istringstream in(stored);
+  std::string line;
+  std::vector<std::vector<uint32_t>> firstIds;
+  const auto& mine = sim.populations();
+  while (std::getline(in, line)) {
+    std::istringstream row(line);
+    std::string name;
+    long long cells = -1, vertices = -1;
+    row >> name >> cells >> vertices;
+    if (!row || cells < 0 || vertices < 0 || cells > (1 << 24))
+      fail(path, ": the checkpoint is damaged (a cell population reads '", line, "')");
+    std::vector<uint32_t> ids;
+    long long id;
+    while (row >> id) ids.push_back(static_cast<uint32_t>(id));
+    if (static_cast<long long>(ids.size()) != cells)
+      fail(path, ": the checkpoint is damaged (population '", name, "' lists ", ids.size(),
+           " cells of ", cells, ")");
+    const size_t k = firstIds.size();
+    if (k >= mine.size())
+      fail(path, ": the checkpoint has the cell population '", name, "' (", cells, " cells of ",
+           vertices, " vertices) that the simulation lacks: add it with sim:add_cells{name = \"",
+           name, "\", ...} (the same mesh, parameters and forces; ", cells,
+           " centers) before restoring");
+    if (mine[k]->name() != name || mine[k]->cellCount() != cells ||
+        mine[k]->verticesPerCell() != vertices)
+      fail(path, ": cell population ", k + 1, " of the checkpoint is '", name, "' (", cells,
+           " cells of ", vertices, " vertices), the simulation's is '", mine[k]->name(), "' (",
+           mine[k]->cellCount(), " cells of ", mine[k]->verticesPerCell(),
+           " vertices): add the same populations in the same order before restoring");
+    firstIds.push_back(std::move(ids));
+  }
+  if (firstIds.size() < mine.size())
+    fail(path, ": the simulation has the cell population '", mine[firstIds.size()]->name(),
+         "' that the checkpoint does not");
+  return firstIds;
+}
+
 // Every restored value checked before anything changes: finite, inside the box, species known,
 // ids unique and below the next id, counters sane.
 void checkRestoredValues(const std::string& path, const system::Simulation& sim,
-                         const system::Simulation::State& st, const system::Particles& q) {
+                         const system::Simulation::State& st, const system::Particles& q,
+                         const std::vector<std::vector<uint32_t>>& firstIds) {
   auto damaged = [&](auto&&... what) { fail(path, ": the checkpoint is damaged (", what..., ")"); };
   if (st.step < 0) damaged("step ", st.step);
   if (!std::isfinite(st.time) || st.time < 0) damaged("time ", st.time);
@@ -154,6 +249,13 @@ void checkRestoredValues(const std::string& path, const system::Simulation& sim,
   std::sort(ids.begin(), ids.end());
   if (auto twice = std::adjacent_find(ids.begin(), ids.end()); twice != ids.end())
     damaged("id ", *twice, " appears twice");
+  // every vertex of every cell is a particle of the file
+  for (size_t k = 0; k < firstIds.size(); ++k)
+    for (uint32_t first : firstIds[k])
+      for (int v = 0; v < sim.populations()[k]->verticesPerCell(); ++v)
+        if (!std::binary_search(ids.begin(), ids.end(), first + uint32_t(v)))
+          damaged("cell population ", sim.populations()[k]->name(), " has a vertex of id ",
+                  first + uint32_t(v), " that is not among its particles");
 }
 
 }  // namespace
@@ -207,19 +309,17 @@ void readCheckpoint(const std::string& path, system::Simulation& sim) {
                           attributeDigest(w, file.id, digestGroups(), "digest"))
     fail(path, ": the checkpoint is damaged (its attributes do not match their digest)");
   const uintmax_t fileBytes = std::filesystem::file_size(path);
-  if (readText(w, root.id, "species") != speciesSignature(sim))
-    fail(path, ": the checkpoint's species (", readText(w, root.id, "species"),
-         ") differ from the simulation's (", speciesSignature(sim), ")");
+  checkSpecies(path, readText(w, root.id, "species"), sim);
   Handle group(H5Gopen2(file.id, "particles", H5P_DEFAULT), H5Gclose);
   if (group.id < 0) fail(path, ": not a valid checkpoint (no particles)");
-  const size_t n = sim.count();
+  // the file's particles replace the simulation's, whatever it holds now
   const long long stored = arraySize(group.id, "id");
   if (stored < 0) fail(path, ": not a valid checkpoint (no particle ids)");
-  if (stored != static_cast<long long>(n))
-    fail(path, ": the checkpoint holds ", stored, " particles, the simulation ", n,
-         " (rebuild the same set-up before restoring)");
-  if (readText(w, root.id, "populations") != populationSignature(sim))
-    fail(path, ": the checkpoint's cell populations differ from the simulation's");
+  if (double(stored) * 4 > double(fileBytes))
+    fail(path, ": the checkpoint is damaged (it claims ", stored,
+         " particles, more than the file's ", fileBytes, " bytes hold)");
+  const size_t n = static_cast<size_t>(stored);
+  const auto firstIds = checkPopulations(path, readText(w, root.id, "populations"), sim);
   if (static_cast<uint64_t>(readScalar<int64_t>(w, root.id, "seed")) != sim.seed())
     fail(path, ": the checkpoint was written with seed ", readScalar<int64_t>(w, root.id, "seed"),
          ", the simulation has seed ", sim.seed());
@@ -238,9 +338,10 @@ void readCheckpoint(const std::string& path, system::Simulation& sim) {
   // the boundaries' and the other components' state: read and checked before anything changes
   // (a checkpoint written before the boundaries' state was kept has none: they keep their own)
   const auto bounds = boundaryList(sim), stateful = statefulComponents(sim);
-  checkRestoredValues(path, sim, st, q);
+  checkRestoredValues(path, sim, st, q, firstIds);
   const auto saved = readStates(w, file.id, "boundaries", bounds, false, fileBytes);
   const auto others = readStates(w, file.id, "components", stateful, true, fileBytes);
+  for (size_t k = 0; k < firstIds.size(); ++k) sim.populations()[k]->setFirstIds(firstIds[k]);
   sim.restoreState(st, std::move(q));
   for (size_t k = 0; k < saved.size(); ++k) bounds[k]->restoreCheckpointState(sim, saved[k]);
   for (size_t k = 0; k < others.size(); ++k) stateful[k]->restoreCheckpointState(sim, others[k]);

@@ -250,9 +250,8 @@ void Simulation::settleForCheckpoint() {
 
 void Simulation::restoreState(const State& state, Particles particles) {
   checkNotMidStep("restore");
-  if (particles.size() != particles_.size())
-    fail("restore: the checkpoint has ", particles.size(), " particles, the simulation ",
-         particles_.size(), " (rebuild the same set-up before restoring)");
+  // the checkpoint's particles replace whatever the simulation holds (its free particles need
+  // no rebuilding; cells and walls are checked against the file by the reader)
   for (size_t i = 0; i < particles.size(); ++i)
     if (particles.species[i] >= species_.size())
       fail("restore: particle ", particles.id[i], " has an unknown species index");

@@ -503,8 +503,10 @@ void Wall::restoreCheckpointState(system::Simulation& sim, const SavedState& s) 
     forceSum_[a] = s.reals[a];
     impulse_[a] = s.reals[3 + a];
   }
-  // the wall particles' entries in the restored table, and the fluid near the surface
+  // the wall particles' entries in the restored table, and the fluid near the surface; the
+  // wall's particles are the file's (a wall rebuilt for the restart may have had other ones)
   afterRebuild(sim);
+  frozenCount_ = frozen_.size();
 }
 
 void Wall::accumulate(const system::Simulation& sim) {

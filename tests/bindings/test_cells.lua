@@ -132,7 +132,7 @@ assert(x2[17][1] == x1[17][1] and x2[17][3] == x1[17][3], "restored positions")
 expect("no checkpoint file", function() sim2:restore("out_test_cells/none.h5") end)
 local other = hd.Simulation{ box = {40, 40, 40}, threads = 1, seed = 3 }
 other:add_species{ name = "membrane" }
-expect("holds 400 particles, the simulation 0", function() other:restore("out_test_cells/state.h5") end)
+expect("cell population 'rbc' (2 cells of 200 vertices) that the simulation lacks: add it with sim:add_cells", function() other:restore("out_test_cells/state.h5") end)
 print("checkpoint ok")
 
 -- periodic checkpoints keep the newest two

@@ -247,14 +247,15 @@ TEST_CASE("bad checkpoints: missing, truncated, corrupted, foreign, mismatched")
   std::ofstream(dir() + "/text.h5") << "not hdf5 at all\n";
   expect(dir() + "/text.h5", "not an HDF5 file");
   expect(good, "species", 1);  // a set-up with one more species
-  // a set-up with more particles
+  // a set-up that holds more particles takes the file's: they replace its own
   auto more = setUp(1);
   Params fill;
   fill.set("count", 10.0);
   fill.set("kBT", 0.1);
   more->fill(0, fill);
-  CHECK_THROWS_WITH_AS(io::readCheckpoint(good, *more),
-                       doctest::Contains("holds 3100 particles, the simulation 3110"), Error);
+  REQUIRE(more->count() == 3110);
+  CHECK_NOTHROW(io::readCheckpoint(good, *more));
+  CHECK(more->count() == 3100);
   // nothing half-written stays behind, and a good file still reads
   for (const auto& e : std::filesystem::directory_iterator(dir()))
     CHECK(e.path().string().find(".tmp.") == std::string::npos);

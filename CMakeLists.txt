@@ -68,7 +68,15 @@ add_custom_command(
           -P ${CMAKE_CURRENT_SOURCE_DIR}/bindings/help/embed.cmake
   DEPENDS ${HELP_LUA} ${CMAKE_CURRENT_SOURCE_DIR}/bindings/help/embed.cmake
   COMMENT "Embedding the help sources" VERBATIM)
-add_library(hemodpd_lua STATIC ${BINDING_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/help_sources.cpp)
+# the source revision for run.json, looked at on every build
+add_custom_target(hemodpd_revision
+  COMMAND ${CMAKE_COMMAND} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}
+          -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/revision.cpp
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/bindings/revision.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/revision.cpp VERBATIM)
+add_library(hemodpd_lua STATIC ${BINDING_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/help_sources.cpp
+            ${CMAKE_CURRENT_BINARY_DIR}/revision.cpp)
+add_dependencies(hemodpd_lua hemodpd_revision)
 target_link_libraries(hemodpd_lua PUBLIC hemodpd_core hemodpd_io hemodpd_render PkgConfig::LUA)
 target_compile_definitions(hemodpd_lua PRIVATE HEMODPD_VERSION="${PROJECT_VERSION}")
 

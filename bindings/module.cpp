@@ -16,6 +16,7 @@ void openRun(lua_State* L);
 void openFlow(lua_State* L);
 void openCellModels(lua_State* L);
 void openAnalysis(lua_State* L);
+void openRunInfo(lua_State* L);
 extern const char* const kHelpLua;
 extern const char* const kApiLua;
 
@@ -48,6 +49,7 @@ extern "C" int luaopen_hemodpd(lua_State* L) {
   hemo::lua::openFlow(L);
   hemo::lua::openCellModels(L);
   hemo::lua::openAnalysis(L);
+  hemo::lua::openRunInfo(L);
   lua_pushstring(L, HEMODPD_VERSION);
   lua_setfield(L, -2, "version");
   hemo::lua::openHelp(L);

@@ -1,24 +1,46 @@
 -- The Groot-Warren DPD fluid: equilibrate, then measure temperature, pressure, the radial
 -- distribution function and the self-diffusion coefficient from the mean-squared displacement.
 --
---   hemodpd scripts/experiments/dpd_fluid.lua [output folder] [steps]
+--   hemodpd scripts/experiments/dpd_fluid.lua [output folder] [steps] [key=value ...]
+--
+-- `help` as the first argument lists the parameters (seed, threads, density, a, gamma, kBT,
+-- box) with their defaults.
 --
 -- Writes to the output folder (default out/dpd_fluid):
 --   rdf.csv       r,g
 --   msd.csv       time,msd
 --   summary.csv   quantity,value,uncertainty
 --   rdf.png       the RDF plotted
+--   run.json      how the run was made (command, version, seed, threads, parameters)
 local hd = require "hemodpd"
 local flow = require "hemodpd.flow"
+local experiment = require "hemodpd.experiment"
 
-local out = arg and arg[1] or "out/dpd_fluid"
-local steps = tonumber(arg and arg[2]) or 4000
+local run = experiment.start{
+  name = "dpd_fluid", script = "scripts/experiments/dpd_fluid.lua",
+  summary = "the Groot-Warren DPD fluid: temperature, pressure, g(r), self-diffusion",
+  positional = { { "out", "out/dpd_fluid", "output folder" },
+                 { "steps", 4000, "production steps after 1000 of equilibration" } },
+  parameters = {
+    { "density", 3.0, "model", "number density", above = 0 },
+    { "a", 25.0, "model", "conservative coefficient a_ij" },
+    { "gamma", 4.5, "model", "dissipative coefficient gamma", min = 0 },
+    { "kBT", 1.0, "model", "temperature", above = 0 },
+    { "box", 16.0, "model", "cubic box side", above = 2 },
+    { "seed", 7, "", "random seed", min = 0 },
+    { "threads", 0, "", "threads (0: all cores)", min = 0 },
+  },
+}
+if not run then return end
+local out, steps, par = run.out, run.steps, run.parameters
+if steps < 1 then error("dpd_fluid: steps must be positive, got " .. steps) end
 
-local sim = hd.Simulation{ box = {16, 16, 16}, periodic = {true, true, true},
-                           dt = 0.01, seed = 7 }
+local sim = hd.Simulation{ box = { par.box, par.box, par.box }, periodic = {true, true, true},
+                           dt = 0.01, seed = par.seed, threads = run:threads() }
+run:record(sim)
 local water = sim:add_species{ name = "water", mass = 1 }
-sim:fill{ species = water, density = 3, kBT = 1 }
-sim:add_interaction("dpd", water, water, { a = 25, gamma = 4.5, kBT = 1, rc = 1, k = 1 })
+sim:fill{ species = water, density = par.density, kBT = par.kBT }
+sim:add_interaction("dpd", water, water, { a = par.a, gamma = par.gamma, kBT = par.kBT, rc = 1, k = 1 })
 print(string.format("%d particles, %d threads", sim:count(), sim.threads))
 
 print("equilibrating ...")
@@ -76,3 +98,5 @@ print(string.format("pressure             %.3f +- %.3f   (LAMMPS, same state: 23
 print(string.format("diffusion coeff.     %.4f", D))
 print(string.format("rdf first peak       g = %.3f at r = %.3f", peak, peakR))
 print("written: " .. out .. "/rdf.csv, rdf.png, msd.csv, summary.csv")
+run:finish{ results = { temperature = T, temperature_error = dT, pressure = P, pressure_error = dP,
+                        diffusion_coefficient = D, rdf_peak_r = peakR, rdf_peak_g = peak } }

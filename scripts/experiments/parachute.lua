@@ -7,6 +7,8 @@
 --
 --   hemodpd scripts/experiments/parachute.lua [output folder] [quick | smoke | check | full] [options]
 --
+-- `help` as the first argument lists every parameter (the tube, the cell, the plasma, threads)
+-- with its default and unit; each is key=value after the mode.
 -- options (any order): `viscosity` (include the membrane-viscosity term), `per_edge_angles`
 -- (bending with each edge's own angle as reference, a departure from the chapter's one theta0),
 -- `seed=N` (the random seed, default 31: repeats of a run), `velocities=V1,V2,...` (the mean
@@ -45,36 +47,40 @@
 local hd = require "hemodpd"
 local fluids = require "hemodpd.fluids"
 
-local out = arg and arg[1] or "out/parachute"
-local mode = arg and arg[2]
-local options = { seed = 31 }
-for k = 3, arg and #arg or 0 do
-  local key, value = arg[k]:match("^([%w_]+)=(.*)$")
-  if arg[k] == "viscosity" or arg[k] == "per_edge_angles" then
-    options[arg[k]] = true
-  elseif key == "seed" and math.tointeger(tonumber(value)) and tonumber(value) >= 0 then
-    options.seed = math.tointeger(tonumber(value))
-  elseif (key == "settle_ms" or key == "sample_ms") and tonumber(value) and tonumber(value) > 0 then
-    options[key] = tonumber(value)
-  elseif key == "velocities" or key == "bending_rigidities_J" then
-    options[key] = {}
-    for item in (value .. ","):gmatch("([^,]*),") do
-      local v = tonumber(item)
-      if not v or v < 0 or (key == "bending_rigidities_J" and (v <= 0 or v > 1e-16)) then
-        error("parachute: " .. key .. " are " ..
-              (key == "velocities" and "mean velocities >= 0 in um/s" or "bending rigidities > 0 in J (2.4e-19 is healthy)") ..
-              " separated by commas, got '" .. value .. "'")
-      end
-      options[key][#options[key] + 1] = v
-    end
-  else
-    error("parachute: unknown option '" .. arg[k] ..
-          "' (known: viscosity, per_edge_angles, seed=N, velocities=V1,V2,..., bending_rigidities_J=K1,K2,..., settle_ms=T, sample_ms=T; T > 0)")
-  end
-end
-if mode and mode ~= "quick" and mode ~= "smoke" and mode ~= "check" and mode ~= "full" then
-  error("parachute: the mode is quick, smoke, check or full, got '" .. mode .. "'")
-end
+local experiment = require "hemodpd.experiment"
+
+local run = experiment.start{
+  name = "parachute", script = "scripts/experiments/parachute.lua",
+  summary = "a red cell in Poiseuille flow through a tube: biconcave to parachute (section 2.5, figure 7)",
+  positional = { { "out", "out/parachute", "output folder" },
+                 { "mode", "full", "quick, smoke, check or full", choices = { "quick", "smoke", "check", "full" } } },
+  words = { viscosity = "include the membrane-viscosity term (dt = 0.0001: 20 times the steps)",
+            per_edge_angles = "bending with each edge's own angle as reference (a departure from the chapter)" },
+  parameters = {
+    { "velocities", {}, "um/s", "mean velocities to run (default: the mode's); include 0 for the excess", min = 0 },
+    { "bending_rigidities_J", {}, "J", "bending rigidities k_c (default: the mode's; 2.4e-19 is healthy)", above = 0, max = 1e-16 },
+    { "settle_ms", 0.0, "ms", "each run's time to settle (0: the mode's)", min = 0 },
+    { "sample_ms", 0.0, "ms", "each run's time to sample (0: the mode's)", min = 0 },
+    { "diameter_um", 9.0, "um", "tube diameter", above = 2 },
+    { "length_um", 16.0, "um", "periodic length of the tube", above = 2 },
+    { "vertices", 500, "", "membrane vertices", min = 12 },
+    { "cell_diameter_um", 7.82, "um", "cell diameter at rest", above = 0 },
+    { "shear_modulus_N_m", 6.3e-6, "N/m", "membrane shear modulus mu0", above = 0 },
+    { "membrane_viscosity_Pa_s", 0.022, "Pa s", "membrane viscosity eta_m (used with the word viscosity)", min = 0 },
+    { "plasma_viscosity_Pa_s", 1.2e-3, "Pa s", "plasma viscosity, which sets the time unit", above = 0 },
+    { "seed", 31, "", "random seed (each run its own simulation with it)", min = 0 },
+    { "threads", 0, "", "threads (0: all cores)", min = 0 },
+  },
+}
+if not run then return end
+local par = run.parameters
+local out = run.out
+local mode = run.mode
+local options = { seed = par.seed, viscosity = run.words.viscosity, per_edge_angles = run.words.per_edge_angles,
+                  velocities = #par.velocities > 0 and par.velocities or nil,
+                  bending_rigidities_J = #par.bending_rigidities_J > 0 and par.bending_rigidities_J or nil,
+                  settle_ms = par.settle_ms > 0 and par.settle_ms or nil,
+                  sample_ms = par.sample_ms > 0 and par.sample_ms or nil }
 local check = mode == "check"  -- the validation test's short runs
 local smoke = mode == "smoke"  -- one short run: the test of the outputs, not of the physics
 local quick = mode == "quick" or smoke or check
@@ -82,7 +88,7 @@ local quick = mode == "quick" or smoke or check
 -- ---------------------------------------------------------------- units and parameters
 local kBT, rho = 0.0945, 3
 local solvent = fluids.dpd(fluids.blood_solvent, { kBT = kBT })
-local etaPlasma = 1.2e-3  -- Pa s
+local etaPlasma = par.plasma_viscosity_Pa_s  -- Pa s (1.2e-3)
 local probe = hd.Units{ length_um = 1, model_length = 1, temperature = 310, model_kBT = kBT, time = 1 }
 -- The solvent's viscosity in model units, measured at the wall shear rate of the flows near the
 -- transition (the solvent is shear-thinning): 4 v / R at 100 um/s in the 9 um tube, about 0.036
@@ -90,7 +96,7 @@ local probe = hd.Units{ length_um = 1, model_length = 1, temperature = 310, mode
 local etaModel, etaSource = fluids.blood_solvent.viscosity, "the recipe's figure (smoke run)"
 if not smoke then
   local unitGuess = etaPlasma * probe:to_model(1, "Pa s") / fluids.blood_solvent.viscosity
-  local shearRate = 4 * (100e-6 * unitGuess / 1e-6) / 4.5
+  local shearRate = 4 * (100e-6 * unitGuess / 1e-6) / (par.diameter_um / 2)
   etaModel, etaSource = fluids.viscosity(fluids.blood_solvent, { shear_rate = shearRate })
 end
 print(string.format("solvent viscosity %.2f (model units), %s", etaModel, etaSource))
@@ -100,12 +106,12 @@ local timeUnit = etaPlasma * probe:to_model(1, "Pa s") / etaModel
 local units = hd.Units{ length_um = 1, model_length = 1, temperature = 310, model_kBT = kBT, time = timeUnit }
 print(string.format("model time unit %.3g s; 65 um/s = %.4f model units", timeUnit, units:to_model(65e-6, "m/s")))
 
-local diameter = 9            -- um: the tube
+local diameter = par.diameter_um  -- um: the tube (9)
 local R = diameter / 2
-local length = 16             -- um: the periodic length of the tube
+local length = par.length_um      -- um: the periodic length of the tube (16)
 local side = diameter + 2 * solvent.rc + 1
 local dt = 0.002
-local cell = hd.mesh.biconcave{ vertices = 500, diameter = 7.82 }
+local cell = hd.mesh.biconcave{ vertices = par.vertices, diameter = par.cell_diameter_um }
 
 -- The membrane-viscosity term is left out (unless `viscosity` is given): the membrane of a
 -- steady shape in steady axisymmetric flow is at rest in the cell's frame, so the term does no
@@ -149,10 +155,12 @@ local function axialEigenvalue(cells)
 end
 
 local restAxial = {}  -- by k_c: the mean axial eigenvalue of the resting cell
-local function run(kc, velocityUm, movie)
-  local params = hd.rbc_parameters{ units = units, mesh = cell, shear_modulus = 6.3e-6, bending_rigidity = kc,
-                                    membrane_viscosity = 0.022 }
-  local sim = hd.Simulation{ box = { length, side, side }, periodic = { true, true, true }, dt = dt, seed = options.seed }
+local function runOne(kc, velocityUm, movie)
+  local params = hd.rbc_parameters{ units = units, mesh = cell, shear_modulus = par.shear_modulus_N_m, bending_rigidity = kc,
+                                    membrane_viscosity = par.membrane_viscosity_Pa_s }
+  local sim = hd.Simulation{ box = { length, side, side }, periodic = { true, true, true }, dt = dt, seed = options.seed,
+                             threads = run:threads() }
+  run:record(sim)
   local plasma = sim:add_species{ name = "plasma" }
   local cytosol = sim:add_species{ name = "cytosol" }
   local membrane = sim:add_species{ name = "membrane" }
@@ -221,7 +229,7 @@ local rows, series, transitions = {}, {}, {}
 for _, kc in ipairs(rigidities) do
   local xs, ys = {}, {}
   for k, v in ipairs(velocities) do
-    local row = run(kc, v, kc == healthy and k == #velocities and not check)
+    local row = runOne(kc, v, kc == rigidities[1] and k == #velocities and not check)
     rows[#rows + 1] = row
     -- a cell that tilted off the tube axis (fast flows) has no axial eigenvalue to speak of:
     -- kept in the CSV with its alignment, left out of the plot and the transition
@@ -249,10 +257,17 @@ for _, kc in ipairs(rigidities) do
                transitions)
 end
 local model = options.per_edge_angles and " (per-edge bending angles)" or ""
-hd.plot{ path = out .. "/shape.png", series = series, title = "Red cell in a 9 um tube: biconcave to parachute" .. model,
+hd.plot{ path = out .. "/shape.png", series = series,
+         title = string.format("Red cell in a %g um tube: biconcave to parachute", diameter) .. model,
          xlabel = "mean velocity (um/s)", ylabel = "excess axial eigenvalue (um^2)" }
 if not check then
   local ok, err = pcall(hd.movie, { frames = out .. "/movie_frames/frame_%04d.png", output = out .. "/movie.mp4", fps = 8 })
   print(ok and ("written: " .. out .. "/movie.mp4") or ("no movie: " .. tostring(err)))
 end
 print("written: " .. out .. "/shape.csv, " .. out .. "/shape.png")
+local results = {}
+for _, t in ipairs(transitions) do
+  results[#results + 1] = { bending_rigidity_J = t[1], transition_velocity_um_s = t[2], onset_velocity_um_s = t[3] }
+end
+run:finish{ results = { transitions = results, solvent_viscosity_model = etaModel, viscosity_source = etaSource,
+                        time_unit_s = timeUnit } }

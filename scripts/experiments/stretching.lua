@@ -4,6 +4,10 @@
 -- averaged and compared with the measurements of Mills et al. (2004).
 --
 --   hemodpd scripts/experiments/stretching.lua [output folder] [quick] [per_edge_angles]
+--                                              [key=value ...]
+--
+-- `help` as the first argument lists the physical parameters (vertices, shear_modulus_N_m,
+-- bending_rigidity_J, membrane_viscosity_Pa_s, diameter_um, seed, threads) with their defaults.
 --
 -- Writes diameters.csv to the output folder (default out/stretching) with the columns
 --   n_vertices,force_pN,axial_um,transverse_um            (the simulation)
@@ -13,17 +17,36 @@
 --   vtu/cell_nv500.pvd, vtu/cell_nv1000.pvd   the cell at each force (ParaView)
 --   frames/frame_NNNN.png, movie.mp4            the N_v = 500 cell being stretched
 --   diameters.png                               D_A and D_T against force with the measured data
+--   run.json                                    how the run was made, every parameter used
 -- `quick` runs four forces with shorter relaxation; `per_edge_angles` gives bending each edge's
 -- own angle as reference (a departure from the chapter's one theta0 = 0, for comparison).
 local hd = require "hemodpd"
 
-local out = arg and arg[1] or "out/stretching"
-local quick, perEdgeAngles = false, false
-for k = 2, arg and #arg or 0 do
-  if arg[k] == "quick" then quick = true
-  elseif arg[k] == "per_edge_angles" then perEdgeAngles = true
-  else error("stretching: unknown option '" .. arg[k] .. "' (known: quick, per_edge_angles)") end
+local experiment = require "hemodpd.experiment"
+
+local run = experiment.start{
+  name = "stretching", script = "scripts/experiments/stretching.lua",
+  summary = "optical-tweezers stretching of a red blood cell (section 2.3, figure 4)",
+  positional = { { "out", "out/stretching", "output folder" } },
+  words = { quick = "four forces, shorter relaxation (about a minute)",
+            per_edge_angles = "bending with each edge's own angle as reference (a departure from the chapter)" },
+  parameters = {
+    { "vertices", { 500, 1000 }, "", "mesh vertex counts, one simulation each (the first is filmed)", min = 12 },
+    { "shear_modulus_N_m", 6.3e-6, "N/m", "membrane shear modulus mu0", above = 0 },
+    { "bending_rigidity_J", 2.4e-19, "J", "bending rigidity k_c", above = 0 },
+    { "membrane_viscosity_Pa_s", 0.022, "Pa s", "membrane viscosity eta_m", min = 0 },
+    { "diameter_um", 7.82, "um", "cell diameter at rest", above = 0 },
+    { "seed", 11, "", "random seed", min = 0 },
+    { "threads", 1, "", "threads (0: all cores)", min = 0 },
+  },
+}
+if not run then return end
+local out, quick, perEdgeAngles = run.out, run.words.quick, run.words.per_edge_angles
+local par = run.parameters
+for _, nv in ipairs(par.vertices) do
+  if math.type(nv) ~= "integer" then error("stretching: vertices must be whole numbers, got " .. nv) end
 end
+local filmed = par.vertices[1]
 local here = debug.getinfo(1, "S").source:match("^@(.*/)") or "./"
 local measuredPath = here .. "../../share/reference/mills2004_optical_tweezers.csv"
 
@@ -44,11 +67,13 @@ local units = hd.Units{ length_um = 1, model_length = 1, temperature = 310, mode
 -- One simulation per mesh; the force is raised step by step (quasi-static loading), the cell
 -- relaxes at each force, then D_A and D_T are averaged.
 local function stretch(vertices, forces)
-  local cell = hd.mesh.biconcave{ vertices = vertices, diameter = 7.82 }   -- model length = 1 um
-  local params = hd.rbc_parameters{ units = units, mesh = cell, shear_modulus = 6.3e-6,
-                                    bending_rigidity = 2.4e-19, membrane_viscosity = 0.022 }
-  if vertices == 500 then print(params.description) end
-  local sim = hd.Simulation{ box = {40, 40, 40}, dt = 0.002, seed = 11, threads = 1 }
+  local cell = hd.mesh.biconcave{ vertices = vertices, diameter = par.diameter_um }   -- model length = 1 um
+  local params = hd.rbc_parameters{ units = units, mesh = cell, shear_modulus = par.shear_modulus_N_m,
+                                    bending_rigidity = par.bending_rigidity_J,
+                                    membrane_viscosity = par.membrane_viscosity_Pa_s }
+  if vertices == filmed then print(params.description) end
+  local sim = hd.Simulation{ box = {40, 40, 40}, dt = 0.002, seed = par.seed, threads = run:threads() }
+  run:record(sim)
   local membrane = sim:add_species{ name = "membrane", mass = 1 }
   local cells = sim:add_cells{ name = "rbc", mesh = cell, species = membrane,
                                centers = {{20, 20, 20}}, parameters = params, per_edge_angles = perEdgeAngles }
@@ -58,7 +83,7 @@ local function stretch(vertices, forces)
   local pullMinus = cells:apply_force(1, minus, {0, 0, 0})
   local vtu = hd.VtuWriter{ sim = sim, cells = cells, folder = out .. "/vtu", name = "cell_nv" .. vertices }
   local scene, frame = nil, 0
-  if vertices == 500 then
+  if vertices == filmed then
     scene = hd.Scene{ sim = sim, cells = cells, width = 640, height = 400, view = "z", zoom = 1.6 }
     sim:every(quick and 2000 or 1000, function()
       scene:frame(string.format("%s/frames/frame_%04d.png", out, frame))
@@ -94,7 +119,7 @@ local forces = {}
 for _, m in ipairs(measured) do forces[#forces + 1] = m.force end
 if quick then forces = { 0, 47.245, 108.949, 192.688 } end
 local all, inside, total = {}, 0, 0
-for _, nv in ipairs{500, 1000} do
+for _, nv in ipairs(par.vertices) do
   for _, row in ipairs(stretch(nv, forces)) do
     local m
     for _, x in ipairs(measured) do if x.force == row[2] then m = x end end
@@ -120,7 +145,7 @@ for _, m in ipairs(measured) do
 end
 series[#series + 1] = { name = "D_A measured (Mills 2004)", x = mf, y = ma, lo = malo, hi = mahi, points = true }
 series[#series + 1] = { name = "D_T measured (Mills 2004)", x = mf, y = mt, lo = mtlo, hi = mthi, points = true }
-for _, nv in ipairs{500, 1000} do
+for _, nv in ipairs(par.vertices) do
   local f, a, t = {}, {}, {}
   for _, row in ipairs(all) do
     if row[1] == nv then f[#f + 1], a[#a + 1], t[#t + 1] = row[2], row[3], row[4] end
@@ -133,3 +158,9 @@ hd.plot{ path = out .. "/diameters.png", series = series, title = "Optical-tweez
 local ok, err = pcall(hd.movie, { frames = out .. "/frames/frame_%04d.png", output = out .. "/movie.mp4", fps = 8 })
 print(ok and ("written: " .. out .. "/movie.mp4") or ("no movie: " .. tostring(err)))
 print("written: " .. out .. "/diameters.csv")
+local at193 = {}
+for _, row in ipairs(all) do
+  if row[2] == forces[#forces] then at193["nv" .. row[1]] = { axial_um = row[3], transverse_um = row[4] } end
+end
+run:finish{ results = { points_inside_spread = inside, points = total, largest_force_pN = forces[#forces],
+                        at_largest_force = at193 } }

@@ -4,6 +4,10 @@
 -- v(r) = n f (R^2 - r^2) / (4 eta) with eta from the viscosity experiment.
 --
 --   hemodpd scripts/experiments/tube_flow.lua [output folder] [diameter] [viscosity.csv] [fluid]
+--                                             [key=value ...]
+--
+-- The positional arguments may also be given as diameter=, viscosity_file=, fluid=; `help` as
+-- the first argument lists every parameter (also force, length, seed, threads, steps).
 --
 -- fluid: blood_solvent (the blood model's solvent, the default) or groot_warren; diameter in
 -- model units (default 10); eta is read from that fluid's row of viscosity.csv (default
@@ -16,10 +20,37 @@ local hd = require "hemodpd"
 local flow = require "hemodpd.flow"
 local recipes = require "hemodpd.fluids"
 
-local out = arg and arg[1] or "out/tube_flow"
-local diameter = tonumber(arg and arg[2]) or 10
-local viscosityFile = arg and arg[3] or "out/viscosity/viscosity.csv"
-local fluidName = arg and arg[4] or "blood_solvent"
+local experiment = require "hemodpd.experiment"
+
+local run = experiment.start{
+  name = "tube_flow", script = "scripts/experiments/tube_flow.lua",
+  summary = "Poiseuille flow in a tube of frozen wall particles against the analytic profile",
+  positional = { { "out", "out/tube_flow", "output folder" },
+                 { "diameter", 0.0, "as diameter= (0: its default)" },
+                 { "viscosity_file", "", "as viscosity_file=" },
+                 { "fluid", "", "as fluid=" } },
+  parameters = {
+    { "diameter", 10.0, "model", "tube diameter (model length; 1 um in the blood model)", above = 0 },
+    { "viscosity_file", "out/viscosity/viscosity.csv", "", "eta from this CSV (measured here when missing)" },
+    { "fluid", "blood_solvent", "", "the fluid", choices = { "blood_solvent", "groot_warren" } },
+    { "force", 0.0, "model", "body force per particle (0: the fluid's own, peak velocity about the thermal one)", min = 0 },
+    { "length", 10.0, "model", "tube length (periodic)", above = 2 },
+    { "steps", 0, "", "sampling steps (0: the script's default)", min = 0 },
+    { "seed", 22, "", "random seed", min = 0 },
+    { "threads", 0, "", "threads (0: all cores)", min = 0 },
+  },
+}
+if not run then return end
+local par = run.parameters
+local out = run.out
+-- a key=value wins over the positional form
+local function either(key, unset)
+  if run.given[key] or run[key] == unset then return par[key] end
+  return run[key]
+end
+local diameter, viscosityFile, fluidName = either("diameter", 0), either("viscosity_file", ""), either("fluid", "")
+if diameter <= 0 then error("tube_flow: the diameter must be positive, got " .. diameter) end
+par.diameter, par.viscosity_file, par.fluid = diameter, viscosityFile, fluidName
 -- the fluids of scripts/experiments/viscosity.lua; f gives a peak velocity about the thermal one
 local fluids = {
   groot_warren = { dpd = recipes.groot_warren.dpd, dt = 0.01, force = 0.04 },
@@ -27,7 +58,8 @@ local fluids = {
 }
 local fluid = fluids[fluidName]
 if not fluid then error("tube_flow: fluid must be groot_warren or blood_solvent, got '" .. fluidName .. "'") end
-local dpd, rho, f, dt = fluid.dpd, 3, fluid.force, fluid.dt
+local dpd, rho, f, dt = fluid.dpd, 3, par.force > 0 and par.force or fluid.force, fluid.dt
+par.force = f
 
 -- eta: from the viscosity experiment's CSV, else measured now
 local eta, etaSource = recipes.viscosity(recipes[fluidName], { file = viscosityFile })
@@ -36,7 +68,8 @@ print(string.format("eta = %.4f %s", eta, etaSource))
 local R = diameter / 2
 local side = diameter + 2 * dpd.rc + 1
 local c = side / 2
-local sim = hd.Simulation{ box = { 10, side, side }, dt = dt, seed = 22 }
+local sim = hd.Simulation{ box = { par.length, side, side }, dt = dt, seed = par.seed, threads = run:threads() }
+run:record(sim)
 sim:add_species{ name = "fluid" }
 sim:add_interaction("dpd", "fluid", "fluid", dpd)
 local wall = sim:add_wall{ shape = hd.walls.cylinder{ axis = "x", center = { 0, c, c }, radius = R },
@@ -51,7 +84,7 @@ local started = os.clock()
 sim:run(math.max(2000, math.ceil(6 * relax / dt)))
 local profile = hd.Profile{ sim = sim, species = "fluid", radial = "x", center = { 0, c, c }, upper = R, bins = 20, every = 5 }
 wall:reset_force()
-sim:run(20000)
+sim:run(par.steps > 0 and par.steps or 20000)
 local r = profile:result()
 local n = flow.mean_density(r, 0.5, R - dpd.rc)
 local rows, analytic = {}, {}
@@ -86,3 +119,6 @@ hd.plot{ path = out .. "/profile.png", title = string.format("%s: Poiseuille flo
 print(string.format("centre velocity %.4f (analytic %.4f), largest deviation %.1f%% of it, %.1f%% on average; walls take %.3f of the body force; %.0f s",
                     r.velocity_x[1], vmax, 100 * worst, 100 * offset, fx / (f * sim:count("fluid")), os.clock() - started))
 print("wrote " .. out .. "/profile.csv")
+run:finish{ results = { viscosity = eta, viscosity_source = etaSource, analytic_peak_velocity = vmax,
+                        measured_centre_velocity = r.velocity_x[1], largest_deviation_of_vmax = worst,
+                        mean_deviation_of_vmax = offset } }

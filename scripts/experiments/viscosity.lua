@@ -4,19 +4,35 @@
 -- fitted to the two halves. Measured for the Groot-Warren fluid and for the blood model's
 -- solvent (Fedosov et al.), in model units, with the standard error from independent blocks.
 --
---   hemodpd scripts/experiments/viscosity.lua [output folder] [quick]
+--   hemodpd scripts/experiments/viscosity.lua [output folder] [quick] [key=value ...]
+--
+-- `help` as the first argument lists the parameters (seed, threads, blocks, block_steps).
 --
 -- Writes to the output folder (default out/viscosity):
 --   viscosity.csv                 fluid,viscosity,uncertainty   (a contract: rows groot_warren
 --                                 and blood_solvent)
 --   profile_<fluid>.csv           position,density,velocity_x,... and the fitted parabola
 --   profile_<fluid>.png           the profile with the fit
+--   run.json                      how the run was made
 local hd = require "hemodpd"
 local flow = require "hemodpd.flow"
 local recipes = require "hemodpd.fluids"
+local experiment = require "hemodpd.experiment"
 
-local out = arg and arg[1] or "out/viscosity"
-local quick = arg and arg[2] == "quick"
+local run = experiment.start{
+  name = "viscosity", script = "scripts/experiments/viscosity.lua",
+  summary = "shear viscosity of the Groot-Warren fluid and the blood solvent (reverse Poiseuille)",
+  positional = { { "out", "out/viscosity", "output folder" } },
+  words = { quick = "a narrower box and 8 blocks of 1000 steps (about a minute)" },
+  parameters = {
+    { "seed", 11, "", "random seed", min = 0 },
+    { "threads", 0, "", "threads (0: all cores)", min = 0 },
+    { "blocks", 0, "", "independent blocks of the average (0: 10, quick 8)", min = 0 },
+    { "block_steps", 0, "", "steps per block (0: 2000, quick 1000)", min = 0 },
+  },
+}
+if not run then return end
+local out, quick = run.out, run.words.quick
 
 -- The flow needs about 5 relaxation times rho h^2 / (pi^2 eta) (h the half-width) to become
 -- steady before the profile is sampled: 35 time units for the Groot-Warren fluid here, well
@@ -34,10 +50,15 @@ if quick then
   fluids[1].box, fluids[1].equilibrate = { 10, 10, 12 }, 8000
   for _, f in ipairs(fluids) do f.blocks, f.block_steps = 8, 1000 end
 end
+for _, f in ipairs(fluids) do
+  if run.parameters.blocks > 0 then f.blocks = run.parameters.blocks end
+  if run.parameters.block_steps > 0 then f.block_steps = run.parameters.block_steps end
+end
 
 local rows = {}
 for _, f in ipairs(fluids) do
-  local sim = hd.Simulation{ box = f.box, dt = f.dt, seed = 11 }
+  local sim = hd.Simulation{ box = f.box, dt = f.dt, seed = run.parameters.seed, threads = run:threads() }
+  run:record(sim)
   local solvent = sim:add_species{ name = "solvent" }
   sim:add_interaction("dpd", solvent, solvent, f.dpd)
   sim:fill{ species = solvent, density = f.density, kBT = f.dpd.kBT }
@@ -81,3 +102,6 @@ for _, f in ipairs(fluids) do
 end
 hd.write_csv(out .. "/viscosity.csv", { "fluid", "viscosity", "uncertainty" }, rows)
 print("wrote " .. out .. "/viscosity.csv")
+local results = {}
+for _, r in ipairs(rows) do results[r[1]] = { viscosity = r[2], uncertainty = r[3] } end
+run:finish{ results = results }

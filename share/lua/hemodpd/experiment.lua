@@ -1,0 +1,212 @@
+-- The arguments and the provenance of an experiment script, the same for all of them:
+--
+--   local experiment = require "hemodpd.experiment"
+--   local run = experiment.start{
+--     name = "parachute", summary = "one line",
+--     positional = { { "out", "out/parachute", "output folder" }, ... },
+--     words = { quick = "what the word does", ... },        -- bare words after the positional
+--     parameters = { { "diameter_um", 9, "um", "tube diameter", min = 0 }, ... },
+--   }
+--   if not run then return end           -- `help` as the first argument printed the list
+--   ... run.out, run.words.quick, run.parameters.diameter_um ...
+--   run:finish{ results = { ... } }     -- run.json again, with the wall time and the results
+--
+-- Arguments: the positional ones first (in order; a missing one takes its default), then bare
+-- words and key=value parameters in any order. A value takes the type of its default: an
+-- integer, a number, a string, a boolean (true/false), or a list of numbers (comma-separated,
+-- "a,b,c"). An unknown key or word is an error that names the nearest known ones. `start`
+-- writes <out>/run.json at once (status "running", so a run that dies is traced too) and
+-- `finish` rewrites it (status "finished").
+local hd = require "hemodpd"
+
+local M = {}
+
+local function typeOf(default)
+  if math.type(default) == "integer" then return "integer" end
+  if type(default) == "table" then return "list" end
+  return type(default)
+end
+
+local function show(value)
+  if type(value) == "table" then
+    if #value == 0 then return "(none)" end
+    local parts = {}
+    for k, v in ipairs(value) do parts[k] = tostring(v) end
+    return table.concat(parts, ",")
+  end
+  return tostring(value)
+end
+
+-- a key=value text as the default's type, or an error that says what was expected
+local function convert(name, text, spec)
+  local default, kind = spec[2], typeOf(spec[2])
+  local function bad(expected) error(string.format("%s: %s=%s: expected %s", M.current, name, text, expected), 0) end
+  local value
+  if kind == "integer" then
+    value = math.tointeger(tonumber(text))
+    if not value then bad("an integer") end
+  elseif kind == "number" then
+    value = tonumber(text)
+    if not value or value ~= value then bad("a number") end
+  elseif kind == "boolean" then
+    if text == "true" then value = true elseif text == "false" then value = false else bad("true or false") end
+  elseif kind == "list" then
+    value = {}
+    for item in (text .. ","):gmatch("([^,]*),") do
+      local x = tonumber(item)
+      if not x then bad("a comma-separated list of numbers") end
+      value[#value + 1] = math.tointeger(x) or x
+    end
+    if #value == 0 then bad("at least one number") end
+  else
+    value = text
+  end
+  local items = type(value) == "table" and value or { value }
+  for _, x in ipairs(items) do
+    if type(x) == "number" then
+      if spec.min and x < spec.min then bad("a value of at least " .. spec.min) end
+      if spec.above and x <= spec.above then bad("a value above " .. spec.above) end
+      if spec.max and x > spec.max then bad("a value of at most " .. spec.max) end
+    end
+  end
+  if spec.choices then
+    local ok = false
+    for _, c in ipairs(spec.choices) do ok = ok or c == value end
+    if not ok then bad("one of " .. table.concat(spec.choices, ", ")) end
+  end
+  local _ = default
+  return value
+end
+
+-- the text `help` prints
+function M.usage(spec)
+  local lines = { spec.name .. ": " .. (spec.summary or "") }
+  local words = {}
+  for _, p in ipairs(spec.positional or {}) do words[#words + 1] = "[" .. p[1] .. "]" end
+  lines[#lines + 1] = "usage: hemodpd " .. (spec.script or (spec.name .. ".lua")) .. " " ..
+      table.concat(words, " ") .. " [word ...] [key=value ...]"
+  if spec.positional and #spec.positional > 0 then
+    lines[#lines + 1] = "positional (in order):"
+    for _, p in ipairs(spec.positional) do
+      lines[#lines + 1] = string.format("  %-36s %s (default %s)", p[1], p[3] or "", show(p[2]))
+    end
+  end
+  local wordNames = {}
+  for w in pairs(spec.words or {}) do wordNames[#wordNames + 1] = w end
+  table.sort(wordNames)
+  if #wordNames > 0 then
+    lines[#lines + 1] = "words:"
+    for _, w in ipairs(wordNames) do lines[#lines + 1] = string.format("  %-36s %s", w, spec.words[w]) end
+  end
+  if spec.parameters and #spec.parameters > 0 then
+    lines[#lines + 1] = "parameters (key=value; the default, its unit):"
+    for _, p in ipairs(spec.parameters) do
+      local unit = (p[3] and p[3] ~= "") and (" " .. p[3]) or ""
+      local key = p[1] .. "=" .. show(p[2]) .. unit
+      lines[#lines + 1] = string.format("  %-36s %s", key, p[4] or "")
+    end
+  end
+  return table.concat(lines, "\n")
+end
+
+-- Reads the arguments (`args`, the script's global arg by default); nil after printing the
+-- usage when the first argument is `help` (or -h, --help).
+function M.start(spec)
+  assert(type(spec) == "table" and spec.name, "experiment.start: give a table with a name")
+  M.current = spec.name
+  local args = spec.args or arg or {}
+  if args[1] == "help" or args[1] == "-h" or args[1] == "--help" then
+    print(M.usage(spec))
+    return nil
+  end
+  local byName, known = {}, {}
+  for _, p in ipairs(spec.parameters or {}) do
+    byName[p[1]] = p
+    known[#known + 1] = p[1]
+  end
+  for w in pairs(spec.words or {}) do known[#known + 1] = w end
+  table.sort(known)
+  local run = { name = spec.name, words = {}, parameters = {}, given = {}, spec = spec }
+  for _, p in ipairs(spec.parameters or {}) do run.parameters[p[1]] = p[2] end
+  for w in pairs(spec.words or {}) do run.words[w] = false end
+  local positional = spec.positional or {}
+  local k, used = 1, 0
+  -- positional arguments: up to their count, and not a word or key=value
+  while k <= #args and used < #positional do
+    local a = args[k]
+    if a:find("=", 1, true) or (spec.words and spec.words[a]) then break end
+    used = used + 1
+    run[positional[used][1]] = convert(positional[used][1], a, positional[used])
+    k = k + 1
+  end
+  for j = used + 1, #positional do run[positional[j][1]] = positional[j][2] end
+  for j = k, #args do
+    local a = args[j]
+    local key, text = a:match("^([%w_]+)=(.*)$")
+    if key then
+      local p = byName[key]
+      if not p then
+        local near = hd.nearest_names(key, known)
+        error(string.format("%s: unknown parameter '%s'%s (help as the first argument lists them)",
+                            spec.name, key, #near > 0 and ("; did you mean '" .. table.concat(near, "' or '") .. "'?") or ""), 0)
+      end
+      run.parameters[key] = convert(key, text, p)
+      run.given[key] = true
+    elseif spec.words and spec.words[a] then
+      run.words[a] = true
+    else
+      local near = hd.nearest_names(a, known)
+      error(string.format("%s: unknown argument '%s'%s (help as the first argument lists them)",
+                          spec.name, a, #near > 0 and ("; did you mean '" .. table.concat(near, "' or '") .. "'?") or ""), 0)
+    end
+  end
+  run.started = hd.wall_clock()
+  setmetatable(run, { __index = M.Run })
+  run:write_info("running")
+  return run
+end
+
+M.Run = {}
+
+-- <out>/run.json: how the run was made (hd.run_info), the arguments and every parameter value
+-- used, with its unit; `extra` adds fields (results, the simulation's seed, ...)
+function M.Run:write_info(status, extra)
+  if not self.out then return end
+  local parameters, units = {}, {}
+  for _, p in ipairs(self.spec.parameters or {}) do
+    parameters[p[1]] = self.parameters[p[1]]
+    if p[3] and p[3] ~= "" then units[p[1]] = p[3] end
+  end
+  local words = {}
+  for w, on in pairs(self.words) do if on then words[#words + 1] = w end end
+  table.sort(words)
+  local positional = {}
+  for _, p in ipairs(self.spec.positional or {}) do positional[p[1]] = self[p[1]] end
+  local info = hd.run_info{ sim = self.sim, parameters = parameters }
+  info.experiment = self.name
+  info.status = status
+  info.units = units
+  info.words = words
+  info.positional = positional
+  info.seed = info.seed or self.parameters.seed
+  info.threads = info.threads or self.parameters.threads
+  for key, value in pairs(extra or {}) do info[key] = value end
+  hd.write_json(self.out .. "/run.json", info)
+  self.info = info
+end
+
+-- the threads parameter for hd.Simulation: nil (all cores) for 0
+function M.Run:threads()
+  local t = self.parameters.threads
+  if t == nil or t == 0 then return nil end
+  return t
+end
+
+-- a simulation whose seed, threads and step go into run.json
+function M.Run:record(sim) self.sim = sim end
+
+function M.Run:finish(extra)
+  self:write_info("finished", extra)
+end
+
+return M

@@ -89,3 +89,11 @@ vtk_module_autoinit(TARGETS hemodpd MODULES ${VTK_LIBRARIES})
 # ---- tests and benchmarks
 enable_testing()
 add_subdirectory(tests)
+
+# ---- install: <prefix>/bin/hemodpd finds <prefix>/share/hemodpd (Lua helpers, reference data,
+# pictures) wherever it runs; the experiments go to <prefix>/share/hemodpd/experiments
+install(TARGETS hemodpd RUNTIME DESTINATION bin)
+install(DIRECTORY share/lua share/reference share/pictures DESTINATION share/hemodpd)
+install(DIRECTORY scripts/experiments DESTINATION share/hemodpd FILES_MATCHING PATTERN "*.lua")
+install(FILES README.md DESTINATION share/doc/hemodpd)
+install(DIRECTORY docs/ DESTINATION share/doc/hemodpd/docs)

@@ -256,6 +256,11 @@ int axisIndex(const std::string& name, const char* what) {
   fail(what, " must be 'x', 'y' or 'z', got '", name, "'");
 }
 
+std::string& shareDirectory() {
+  static std::string folder;
+  return folder;
+}
+
 std::atomic<bool>& interruptFlag() {
   static std::atomic<bool> flag{false};
   return flag;

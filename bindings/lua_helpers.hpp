@@ -190,6 +190,11 @@ std::string checkString(lua_State* L, int index, const char* what);
 // "x", "y" or "z" as 0, 1 or 2; anything else is an error naming `what`.
 int axisIndex(const std::string& name, const char* what = "axis");
 
+// The folder of hemodpd's shared data (Lua helpers, reference data): set by the executable
+// (installed: <prefix>/share/hemodpd next to <prefix>/bin; in the build: the source's share/),
+// published as hd.share_dir.
+std::string& shareDirectory();
+
 // Set by the executable's SIGINT handler; a running sim:run stops at the next step.
 std::atomic<bool>& interruptFlag();
 // The lua_State running the present sim:run, so callbacks run on the caller's thread.

@@ -1,7 +1,10 @@
 // hemodpd: runs an experiment script, a chunk given with -e, or the interactive REPL.
+#include <unistd.h>
+
 #include <csignal>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -112,6 +115,19 @@ int parseOptions(int argc, char** argv, Options& o) {
   return -1;
 }
 
+// The shared data: <prefix>/share/hemodpd beside an installed <prefix>/bin/hemodpd, else the
+// source tree's share/ (a build run in place).
+std::string findShareDirectory() {
+  std::error_code error;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", error);
+  if (!error) {
+    const auto installed = exe.parent_path().parent_path() / "share" / "hemodpd";
+    if (std::filesystem::exists(installed / "lua" / "hemodpd" / "flow.lua", error))
+      return installed.string();
+  }
+  return HEMODPD_SHARE_DIR;
+}
+
 // The standard libraries, hemodpd as a preloaded module, share/lua on the search path, and arg
 // as in the standalone lua (arg[0] the script, arg[1..] its arguments).
 void setUpState(lua_State* L, int argc, char** argv, int script) {
@@ -123,7 +139,8 @@ void setUpState(lua_State* L, int argc, char** argv, int script) {
   // the Lua helpers in share/lua (require "hemodpd.flow") before the default search path
   lua_getglobal(L, "package");
   lua_getfield(L, -1, "path");
-  lua_pushfstring(L, "%s/lua/?.lua;%s", HEMODPD_SHARE_DIR, lua_tostring(L, -1));
+  hemo::lua::shareDirectory() = findShareDirectory();
+  lua_pushfstring(L, "%s/lua/?.lua;%s", hemo::lua::shareDirectory().c_str(), lua_tostring(L, -1));
   lua_setfield(L, -3, "path");
   lua_pop(L, 2);
   lua_createtable(L, argc, 1);

@@ -52,6 +52,10 @@ extern "C" int luaopen_hemodpd(lua_State* L) {
   hemo::lua::openRunInfo(L);
   lua_pushstring(L, HEMODPD_VERSION);
   lua_setfield(L, -2, "version");
+  if (!hemo::lua::shareDirectory().empty()) {
+    lua_pushstring(L, hemo::lua::shareDirectory().c_str());
+    lua_setfield(L, -2, "share_dir");
+  }
   hemo::lua::openHelp(L);
   return 1;
 }

@@ -62,3 +62,8 @@ if(HEMODPD_SANITIZE)
 endif()
 add_executable(bench_walls benchmarks/bench_walls.cpp)
 target_link_libraries(bench_walls PRIVATE hemodpd_core)
+
+# cmake --install gives a hemodpd that finds its data wherever it runs.
+add_test(NAME bindings.install
+         COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_BINARY_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/out_test_install
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/bindings/check_install.cmake)

@@ -47,8 +47,7 @@ for _, nv in ipairs(par.vertices) do
   if math.type(nv) ~= "integer" then error("stretching: vertices must be whole numbers, got " .. nv) end
 end
 local filmed = par.vertices[1]
-local here = debug.getinfo(1, "S").source:match("^@(.*/)") or "./"
-local measuredPath = here .. "../../share/reference/mills2004_optical_tweezers.csv"
+local measuredPath = hd.share_dir .. "/reference/mills2004_optical_tweezers.csv"
 
 -- measured data: force_pN,transverse_um,axial_um,...
 local measured = {}

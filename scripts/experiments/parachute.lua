@@ -155,9 +155,11 @@ local function axialEigenvalue(cells)
 end
 
 local restAxial = {}  -- by k_c: the mean axial eigenvalue of the resting cell
+local modelParameters = {}  -- by k_c: the membrane's model parameters, for run.json
 local function runOne(kc, velocityUm, movie)
   local params = hd.rbc_parameters{ units = units, mesh = cell, shear_modulus = par.shear_modulus_N_m, bending_rigidity = kc,
                                     membrane_viscosity = par.membrane_viscosity_Pa_s }
+  modelParameters[string.format("kc_%.3g", kc)] = experiment.numbers(params)
   local sim = hd.Simulation{ box = { length, side, side }, periodic = { true, true, true }, dt = dt, seed = options.seed,
                              threads = run:threads() }
   run:record(sim)
@@ -269,5 +271,5 @@ local results = {}
 for _, t in ipairs(transitions) do
   results[#results + 1] = { bending_rigidity_J = t[1], transition_velocity_um_s = t[2], onset_velocity_um_s = t[3] }
 end
-run:finish{ results = { transitions = results, solvent_viscosity_model = etaModel, viscosity_source = etaSource,
+run:finish{ model_parameters = modelParameters, results = { transitions = results, solvent_viscosity_model = etaModel, viscosity_source = etaSource,
                         time_unit_s = timeUnit } }

@@ -47,6 +47,7 @@ for _, nv in ipairs(par.vertices) do
   if math.type(nv) ~= "integer" then error("stretching: vertices must be whole numbers, got " .. nv) end
 end
 local filmed = par.vertices[1]
+local modelParameters = {}  -- each mesh's model parameters, for run.json
 local measuredPath = hd.share_dir .. "/reference/mills2004_optical_tweezers.csv"
 
 -- measured data: force_pN,transverse_um,axial_um,...
@@ -71,6 +72,7 @@ local function stretch(vertices, forces)
                                     bending_rigidity = par.bending_rigidity_J,
                                     membrane_viscosity = par.membrane_viscosity_Pa_s }
   if vertices == filmed then print(params.description) end
+  modelParameters["nv" .. vertices] = experiment.numbers(params)
   local sim = hd.Simulation{ box = {40, 40, 40}, dt = 0.002, seed = par.seed, threads = run:threads() }
   run:record(sim)
   local membrane = sim:add_species{ name = "membrane", mass = 1 }
@@ -161,5 +163,5 @@ local at193 = {}
 for _, row in ipairs(all) do
   if row[2] == forces[#forces] then at193["nv" .. row[1]] = { axial_um = row[3], transverse_um = row[4] } end
 end
-run:finish{ results = { points_inside_spread = inside, points = total, largest_force_pN = forces[#forces],
+run:finish{ model_parameters = modelParameters, results = { points_inside_spread = inside, points = total, largest_force_pN = forces[#forces],
                         at_largest_force = at193 } }

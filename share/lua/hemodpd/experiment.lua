@@ -195,6 +195,15 @@ function M.Run:write_info(status, extra)
   self.info = info
 end
 
+-- the numbers of a parameter table (hd.rbc_parameters' model parameters) for run.json
+function M.numbers(t)
+  local out = {}
+  for k, v in pairs(t) do
+    if type(k) == "string" and type(v) == "number" then out[k] = v end
+  end
+  return out
+end
+
 -- the threads parameter for hd.Simulation: nil (all cores) for 0
 function M.Run:threads()
   local t = self.parameters.threads

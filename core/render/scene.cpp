@@ -4,35 +4,26 @@
 #include <sys/wait.h>
 #include <unistd.h>
 #include <vtkActor.h>
-#include <vtkAxis.h>
-#include <vtkBrush.h>
+#include <vtkActor2D.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
-#include <vtkChartLegend.h>
-#include <vtkChartXY.h>
-#include <vtkContextScene.h>
-#include <vtkContextView.h>
 #include <vtkContourFilter.h>
-#include <vtkDoubleArray.h>
 #include <vtkFloatArray.h>
 #include <vtkImageData.h>
 #include <vtkLookupTable.h>
 #include <vtkNew.h>
-#include <vtkPNGWriter.h>
-#include <vtkPlot.h>
-#include <vtkPlotArea.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
+#include <vtkPolyDataMapper2D.h>
 #include <vtkPolyDataNormals.h>
 #include <vtkProperty.h>
+#include <vtkProperty2D.h>
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
-#include <vtkTable.h>
 #include <vtkTextActor.h>
 #include <vtkTextProperty.h>
-#include <vtkWindowToImageFilter.h>
 
 #include <cmath>
 #include <cstdio>
@@ -43,32 +34,11 @@
 #include "core/base/rng.hpp"
 #include "core/cells/membrane_population.hpp"
 #include "core/render/display.hpp"
+#include "core/render/picture_files.hpp"
 #include "core/system/simulation.hpp"
 #include "core/walls/shape.hpp"
 
 namespace hemo::render {
-
-namespace {
-
-void savePng(vtkRenderWindow* window, const std::string& path) {
-  vtkNew<vtkWindowToImageFilter> grab;
-  grab->SetInput(window);
-  grab->Update();
-  writeThroughTemporary(
-      path,
-      [&](const std::string& tmp) {
-        vtkNew<vtkPNGWriter> writer;
-        writer->SetFileName(tmp.c_str());
-        writer->SetInputConnection(grab->GetOutputPort());
-        writer->Write();
-      },
-      ".png");
-}
-
-const double palette[][3] = {{0.80, 0.15, 0.15}, {0.15, 0.35, 0.80}, {0.10, 0.60, 0.25},
-                             {0.85, 0.55, 0.10}, {0.50, 0.20, 0.65}, {0.10, 0.60, 0.65}};
-
-}  // namespace
 
 Scene::Scene(std::shared_ptr<const system::Simulation> sim,
              std::vector<std::shared_ptr<const cells::MembranePopulation>> membranes,
@@ -123,6 +93,14 @@ Scene::Scene(std::shared_ptr<const system::Simulation> sim,
           out->GetPoint(ids[c], x);
           triangles.insert(triangles.end(), {float(x[0]), float(x[1]), float(x[2])});
         }
+    std::array<bool, 3> spans{};
+    for (int a = 0; a < 3; ++a) {
+      float lo = HUGE_VALF, hi = -HUGE_VALF;
+      for (size_t c = a; c < triangles.size(); c += 3)
+        lo = std::min(lo, triangles[c]), hi = std::max(hi, triangles[c]);
+      spans[a] = !triangles.empty() && lo <= 0.5 * spacing && hi >= box.length(a) - 0.5 * spacing;
+    }
+    wallSpans_.push_back(spans);
     wallSurfaces_.push_back(std::move(triangles));
   }
   if (options_.width < 16 || options_.height < 16 || options_.width > 8192 || options_.height > 8192)
@@ -131,9 +109,16 @@ Scene::Scene(std::shared_ptr<const system::Simulation> sim,
     fail("scene: view must be 'x', 'y', 'z' or 'iso', got '", options_.view, "'");
   if (!(options_.particleFraction >= 0 && options_.particleFraction <= 1))
     fail("scene: particle_fraction must be in [0, 1]");
+  if (!(options_.margin >= 0 && options_.margin < 0.45)) fail("scene: margin must be in [0, 0.45)");
+  if (!(options_.lengthUnitUm >= 0) || !std::isfinite(options_.lengthUnitUm))
+    fail("scene: length_unit_um must be a length in micrometres > 0");
+  if (options_.scaleBar != "lower right" && options_.scaleBar != "lower left" &&
+      options_.scaleBar != "upper right" && options_.scaleBar != "upper left")
+    fail("scene: scale_bar must be 'lower right', 'lower left', 'upper right' or 'upper left'",
+         ", got '", options_.scaleBar, "'");
 }
 
-void Scene::frame(const std::string& path) const {
+FrameInfo Scene::frame(const std::string& path) const {
   ensureDisplay();
   vtkNew<vtkRenderer> renderer;
   renderer->SetBackground(1, 1, 1);
@@ -149,14 +134,65 @@ void Scene::frame(const std::string& path) const {
     renderer->AddViewProp(text);
   }
   placeCamera(renderer);
+  const FrameInfo info = addScaleBar(renderer);
   vtkNew<vtkRenderWindow> window;
   window->SetOffScreenRendering(1);
   window->AddRenderer(renderer);
   window->SetSize(options_.width, options_.height);
   window->Render();
   savePng(window, path);
+  return info;
 }
 
+// A bar of a round length in micrometres (the largest 1, 2 or 5 times a power of ten within a
+// fifth of the frame's width, at the depth of the camera's focal point) with its label.
+FrameInfo Scene::addScaleBar(vtkRenderer* renderer) const {
+  FrameInfo info;
+  if (!(options_.lengthUnitUm > 0)) return info;
+  vtkCamera* camera = renderer->GetActiveCamera();
+  const double modelPerPixel = 2 * camera->GetDistance() *
+                               std::tan(0.5 * camera->GetViewAngle() * M_PI / 180) /
+                               options_.height;
+  const double umPerPixel = modelPerPixel * options_.lengthUnitUm;
+  const double most = 0.2 * options_.width * umPerPixel;
+  const double decade = std::pow(10, std::floor(std::log10(most)));
+  double length = decade;
+  for (double f : {2.0, 5.0})
+    if (f * decade <= most) length = f * decade;
+  const double pixels = length / umPerPixel;
+  const int pad = std::max(10, options_.height / 30), thick = std::max(3, options_.height / 120);
+  const int font = std::max(12, options_.height / 30);
+  const bool right = options_.scaleBar.find("right") != std::string::npos;
+  const bool lower = options_.scaleBar.find("lower") != std::string::npos;
+  const double x0 = right ? options_.width - pad - pixels : pad;
+  const double y0 = lower ? pad : options_.height - pad - thick - font - 4;
+  vtkNew<vtkPoints> corners;
+  for (auto [x, y] :
+       {std::pair{x0, y0}, {x0 + pixels, y0}, {x0 + pixels, y0 + thick}, {x0, y0 + thick}})
+    corners->InsertNextPoint(x, y, 0);
+  vtkNew<vtkCellArray> quad;
+  const vtkIdType ids[4] = {0, 1, 2, 3};
+  quad->InsertNextCell(4, ids);
+  vtkNew<vtkPolyData> bar;
+  bar->SetPoints(corners);
+  bar->SetPolys(quad);
+  vtkNew<vtkPolyDataMapper2D> mapper;
+  mapper->SetInputData(bar);
+  vtkNew<vtkActor2D> actor;
+  actor->SetMapper(mapper);
+  actor->GetProperty()->SetColor(0, 0, 0);
+  renderer->AddViewProp(actor);
+  vtkNew<vtkTextActor> text;
+  text->SetInput(message(length, " \u00b5m").c_str());
+  text->GetTextProperty()->SetColor(0, 0, 0);
+  text->GetTextProperty()->SetFontSize(font);
+  text->GetTextProperty()->SetJustificationToCentered();
+  text->SetDisplayPosition(static_cast<int>(x0 + pixels / 2), static_cast<int>(y0 + thick + 3));
+  renderer->AddViewProp(text);
+  info.scaleBarUm = length;
+  info.scaleBarPixels = pixels;
+  return info;
+}
 
 // The cells as shaded surfaces, coloured by cell, by a field or in one colour.
 void Scene::addCellActors(vtkRenderer* renderer) const {
@@ -232,16 +268,39 @@ void Scene::addCellActors(vtkRenderer* renderer) const {
   }
 }
 
-// The walls as translucent grey surfaces.
+// The walls as translucent grey surfaces; for a following camera with their periodic images
+// beside the box (along the axes the surface spans, across the view), so a cell near the box's
+// end is not drawn half outside its tube.
 void Scene::addWallActors(vtkRenderer* renderer) const {
-  for (const auto& triangles : wallSurfaces_) {
+  const int viewAxis = options_.view == "x"   ? 0
+                       : options_.view == "y" ? 1
+                       : options_.view == "z" ? 2
+                                              : -1;
+  for (size_t w = 0; w < wallSurfaces_.size(); ++w) {
+    const auto& triangles = wallSurfaces_[w];
+    std::vector<std::array<double, 3>> shifts{{0, 0, 0}};
+    if (options_.followCell >= 0)
+      for (int a = 0; a < 3; ++a)
+        if (wallSpans_[w][a] && a != viewAxis) {
+          const size_t n = shifts.size();
+          for (size_t k = 0; k < n; ++k)
+            for (double side : {-1.0, 1.0}) {
+              auto shifted = shifts[k];
+              shifted[a] += side * sim_->box().length(a);
+              shifts.push_back(shifted);
+            }
+        }
     vtkNew<vtkPoints> points;
     vtkNew<vtkCellArray> cells;
-    for (size_t k = 0; k + 9 <= triangles.size(); k += 9) {
-      vtkIdType ids[3];
-      for (int c = 0; c < 3; ++c) ids[c] = points->InsertNextPoint(triangles[k + 3 * c], triangles[k + 3 * c + 1], triangles[k + 3 * c + 2]);
-      cells->InsertNextCell(3, ids);
-    }
+    for (const auto& d : shifts)
+      for (size_t k = 0; k + 9 <= triangles.size(); k += 9) {
+        vtkIdType ids[3];
+        for (int c = 0; c < 3; ++c)
+          ids[c] =
+              points->InsertNextPoint(triangles[k + 3 * c] + d[0], triangles[k + 3 * c + 1] + d[1],
+                                      triangles[k + 3 * c + 2] + d[2]);
+        cells->InsertNextCell(3, ids);
+      }
     vtkNew<vtkPolyData> surface;
     surface->SetPoints(points);
     surface->SetPolys(cells);
@@ -333,64 +392,51 @@ void Scene::placeCamera(vtkRenderer* renderer) const {
     camera->SetPosition(centre.x() + fit * direction.x(), centre.y() + fit * direction.y(),
                         centre.z() + fit * direction.z());
   }
+  bool anyCell = false;
+  for (const auto& pop : membranes_) anyCell |= pop->cellCount() > 0;
+  if (options_.followCell < 0 && options_.fit && anyCell) {
+    // fit the cells: from the centre of their bounds across the view, the nearest distance at
+    // which every vertex lies inside the frame less the margin on each side
+    const double* position = camera->GetPosition();
+    const double* oldFocal = camera->GetFocalPoint();
+    const double* viewUp = camera->GetViewUp();
+    mesh::Vec3 toward(position[0] - oldFocal[0], position[1] - oldFocal[1],
+                      position[2] - oldFocal[2]);
+    toward.normalize();
+    mesh::Vec3 up(viewUp[0], viewUp[1], viewUp[2]);
+    up = (up - up.dot(toward) * toward).normalized();
+    const mesh::Vec3 right = up.cross(toward);
+    std::vector<mesh::Vec3> all, x;
+    std::vector<uint32_t> index;
+    for (const auto& pop : membranes_)
+      for (int c = 0; c < pop->cellCount(); ++c) {
+        pop->gather(c, sim_->box(), p, x, nullptr, index);
+        all.insert(all.end(), x.begin(), x.end());
+      }
+    mesh::Vec3 lo = mesh::Vec3::Constant(HUGE_VAL), hi = -lo;
+    for (const auto& v : all) {
+      const mesh::Vec3 q(v.dot(right), v.dot(up), v.dot(toward));
+      lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
+    }
+    const mesh::Vec3 mid = 0.5 * (lo + hi);
+    const mesh::Vec3 centre = mid.x() * right + mid.y() * up + mid.z() * toward;
+    const double t =
+        std::tan(0.5 * camera->GetViewAngle() * M_PI / 180) * (1 - 2 * options_.margin);
+    const double aspect = double(options_.width) / options_.height;
+    double distance = 0;
+    for (const auto& v : all) {
+      const mesh::Vec3 q(v.dot(right) - mid.x(), v.dot(up) - mid.y(), v.dot(toward) - mid.z());
+      distance =
+          std::max(distance, q.z() + std::max(std::abs(q.x()) / (t * aspect), std::abs(q.y()) / t));
+    }
+    camera->SetFocalPoint(centre.x(), centre.y(), centre.z());
+    camera->SetPosition(centre.x() + distance * toward.x(), centre.y() + distance * toward.y(),
+                        centre.z() + distance * toward.z());
+    renderer->ResetCameraClippingRange();
+    return;
+  }
   renderer->ResetCameraClippingRange();
   camera->Zoom(options_.zoom);
-}
-
-void plotXY(const std::string& path, const std::vector<PlotSeries>& series, const PlotOptions& o) {
-  if (series.empty()) fail("plot: no series to draw");
-  for (const auto& s : series) {
-    if (s.x.size() != s.y.size() || s.x.empty())
-      fail("plot: series '", s.name, "' needs x and y of the same, non-zero length");
-    if ((!s.lo.empty() || !s.hi.empty()) && (s.lo.size() != s.x.size() || s.hi.size() != s.x.size()))
-      fail("plot: series '", s.name, "': lo and hi must have as many values as x");
-  }
-  ensureDisplay();
-  vtkNew<vtkContextView> view;
-  view->GetRenderer()->SetBackground(1, 1, 1);
-  view->GetRenderWindow()->SetOffScreenRendering(1);
-  view->GetRenderWindow()->SetSize(o.width, o.height);
-  vtkNew<vtkChartXY> chart;
-  view->GetScene()->AddItem(chart);
-  chart->SetShowLegend(true);
-  chart->SetTitle(o.title);
-  chart->GetAxis(vtkAxis::BOTTOM)->SetTitle(o.xLabel);
-  chart->GetAxis(vtkAxis::LEFT)->SetTitle(o.yLabel);
-  std::vector<vtkSmartPointer<vtkTable>> tables;
-  int k = 0;
-  for (const auto& s : series) {
-    auto table = vtkSmartPointer<vtkTable>::New();
-    for (const char* column : {"x", "y", "lo", "hi"}) {
-      vtkNew<vtkDoubleArray> a;
-      a->SetName(column == std::string("y") ? s.name.c_str() : column);
-      table->AddColumn(a);
-    }
-    table->SetNumberOfRows(static_cast<vtkIdType>(s.x.size()));
-    for (size_t r = 0; r < s.x.size(); ++r) {
-      table->SetValue(r, 0, s.x[r]);
-      table->SetValue(r, 1, s.y[r]);
-      table->SetValue(r, 2, s.lo.empty() ? s.y[r] : s.lo[r]);
-      table->SetValue(r, 3, s.hi.empty() ? s.y[r] : s.hi[r]);
-    }
-    const double* rgb = palette[k++ % 6];
-    if (!s.lo.empty()) {
-      auto* band = vtkPlotArea::SafeDownCast(chart->AddPlot(vtkChart::AREA));
-      band->SetInputData(table);
-      band->SetInputArray(0, "x");
-      band->SetInputArray(1, "lo");
-      band->SetInputArray(2, "hi");
-      band->GetBrush()->SetColorF(rgb[0], rgb[1], rgb[2]);
-      band->GetBrush()->SetOpacityF(0.25);
-      band->SetLabel(s.name + " spread");
-    }
-    vtkPlot* plot = chart->AddPlot(s.points ? vtkChart::POINTS : vtkChart::LINE);
-    plot->SetInputData(table, 0, 1);
-    plot->SetColor(rgb[0], rgb[1], rgb[2]);
-    plot->SetWidth(2.0);
-    tables.push_back(table);
-  }
-  view->GetRenderWindow()->Render();
-  savePng(view->GetRenderWindow(), path);
 }
 
 void movie(const std::string& framePattern, const std::string& output, int fps) {

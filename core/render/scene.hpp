@@ -1,11 +1,13 @@
 #pragma once
 // Off-screen pictures with VTK: a scene of membranes (shaded surfaces coloured by cell) and
-// particles (points, subsampled, coloured by species) written as PNG frames; XY plots (lines,
-// points, error bands, legend, axis labels); movies from frames with ffmpeg.
+// particles (points, subsampled, coloured by species) written as PNG frames; movies from frames
+// with ffmpeg. XY plots are in plot.hpp.
 #include <array>
 #include <memory>
 #include <string>
 #include <vector>
+
+#include "core/render/plot.hpp"
 
 class vtkRenderer;
 
@@ -27,6 +29,10 @@ struct SceneOptions {
   std::string title;
   double particleFraction = 0.2;  // share of the particles drawn
   double zoom = 1.0;
+  // the camera fitted to the cells' bounds with `margin` (a share of the frame's width or height
+  // on each side); false, or a scene without cells: VTK's view of everything, times zoom
+  bool fit = true;
+  double margin = 0.08;
   // membranes: "cell" (a colour per cell), "speed" or "force" (a field, blue to red), or
   // "constant" (colour below)
   std::string colorBy = "cell";
@@ -34,6 +40,16 @@ struct SceneOptions {
   std::array<double, 2> colorRange{0, 0};  // of the field; {0, 0}: the frame's own range
   int followCell = -1;  // >= 0: the camera looks at this cell of the first population
   double wallOpacity = 0.25;
+  // > 0: micrometres per model length, and a scale bar of a round length (1, 2, 5, 10 um, ...)
+  // with its label in a corner: "lower right", "lower left", "upper right" or "upper left"
+  double lengthUnitUm = 0;
+  std::string scaleBar = "lower right";
+};
+
+// What a frame drew that a caller may want to know.
+struct FrameInfo {
+  double scaleBarUm = 0;      // the scale bar's length (0: none)
+  double scaleBarPixels = 0;  // and its length in pixels
 };
 
 class Scene {
@@ -43,12 +59,13 @@ class Scene {
         std::vector<int> species, SceneOptions options,
         std::vector<std::shared_ptr<const walls::Shape>> walls = {});
   // Renders the present state to a PNG (temporary name, then renamed).
-  void frame(const std::string& path) const;
+  FrameInfo frame(const std::string& path) const;
   SceneOptions& options() { return options_; }
 
  private:
   void addCellActors(vtkRenderer* renderer) const;
   void addWallActors(vtkRenderer* renderer) const;
+  FrameInfo addScaleBar(vtkRenderer* renderer) const;
   void addParticleActors(vtkRenderer* renderer) const;
   void placeCamera(vtkRenderer* renderer) const;
   std::shared_ptr<const system::Simulation> sim_;
@@ -57,20 +74,10 @@ class Scene {
   SceneOptions options_;
   // each wall's surface (the zero level of its distance over the box), as triangles
   std::vector<std::vector<float>> wallSurfaces_;
+  // whether each wall's surface reaches both faces of the box along x, y, z (a tube along x
+  // does along x): a following camera draws its periodic images there, so the wall fills the view
+  std::vector<std::array<bool, 3>> wallSpans_;
 };
-
-struct PlotSeries {
-  std::string name;
-  std::vector<double> x, y, lo, hi;  // lo/hi: an error band (optional)
-  bool points = false;               // markers instead of a line
-};
-
-struct PlotOptions {
-  int width = 800, height = 600;
-  std::string title, xLabel, yLabel;
-};
-
-void plotXY(const std::string& path, const std::vector<PlotSeries>& series, const PlotOptions& options);
 
 // frames: a printf pattern such as "frames/frame_%04d.png"
 void movie(const std::string& framePattern, const std::string& output, int fps);

@@ -29,7 +29,8 @@ std::vector<double> numberList(lua_State* L, int t, const char* key, const std::
 }
 
 // hd.Scene{ sim, cells = c or {c1, c2}, species = {...}, walls = {...}, width, height, view,
-//           title, zoom, particle_fraction, color_by, color, color_range, follow, wall_opacity }
+//           title, zoom, particle_fraction, color_by, color, color_range, follow, wall_opacity,
+//           margin, length_unit_um, scale_bar }
 int newScene(lua_State* L) {
   if (!lua_istable(L, 1)) fail("expected a table of keyword arguments");
   auto sim = objectField<system::Simulation>(L, 1, "sim");
@@ -67,7 +68,13 @@ int newScene(lua_State* L) {
   o.height = static_cast<int>(p.integer("height", o.height));
   o.view = p.string("view", o.view);
   o.title = p.string("title", "");
+  o.fit = !p.has("zoom");
   o.zoom = p.number("zoom", 1.0);
+  o.margin = p.number("margin", o.margin);
+  o.lengthUnitUm = p.number("length_unit_um", o.lengthUnitUm);
+  if (p.has("length_unit_um") && !(o.lengthUnitUm > 0))
+    fail("length_unit_um must be the micrometres of one model length (> 0), got ", o.lengthUnitUm);
+  o.scaleBar = p.string("scale_bar", o.scaleBar);
   o.particleFraction = p.number("particle_fraction", o.particleFraction);
   o.colorBy = p.string("color_by", p.has("color") ? "constant" : "cell");
   auto rgb = p.numbers("color", 3, {o.color[0], o.color[1], o.color[2]});
@@ -84,10 +91,15 @@ int newScene(lua_State* L) {
   return 1;
 }
 
+// scene:frame(path): the scale bar's length in micrometres (nil without one)
 int sceneFrame(lua_State* L) {
   auto& s = check<render::Scene>(L, 1);
-  s->frame(checkString(L, 2, "the path (argument #2)"));
-  return 0;
+  const render::FrameInfo info = s->frame(checkString(L, 2, "the path (argument #2)"));
+  if (info.scaleBarUm > 0)
+    lua_pushnumber(L, info.scaleBarUm);
+  else
+    lua_pushnil(L);
+  return 1;
 }
 
 int sceneSetTitle(lua_State* L) {
@@ -102,8 +114,79 @@ int sceneToString(lua_State* L) {
   return 1;
 }
 
-// hd.plot{ path, title, xlabel, ylabel, width, height,
-//          series = {{name, x = {...}, y = {...}, lo, hi, points = false}, ...} }
+// The keys of the table at `t` must be among `known` (the error names the key and lists them).
+void checkKeys(lua_State* L, int t, const std::string& what,
+               std::initializer_list<const char*> known) {
+  lua_pushnil(L);
+  while (lua_next(L, t)) {
+    const bool named = lua_type(L, -2) == LUA_TSTRING;
+    const std::string key =
+        named ? lua_tostring(L, -2) : std::string("[") + luaL_typename(L, -2) + " key]";
+    lua_pop(L, 1);
+    bool ok = false;
+    for (const char* k : known) ok |= named && key == k;
+    if (!ok) {
+      std::string list;
+      for (const char* k : known) list += std::string(list.empty() ? "" : ", ") + k;
+      lua_pop(L, 1);
+      fail(what, ": unknown key '", key, "' (accepted: ", list, ")");
+    }
+  }
+}
+
+std::array<double, 3> colorField(lua_State* L, int t, const std::string& what,
+                                 std::array<double, 3> fallback) {
+  const auto c = numberList(L, t, "color", what);
+  if (c.empty()) return fallback;
+  if (c.size() != 3) fail(what, ".color must be {r, g, b}");
+  return {c[0], c[1], c[2]};
+}
+
+bool booleanField(lua_State* L, int t, const char* key, bool fallback) {
+  lua_getfield(L, t, key);
+  const bool value = lua_isnil(L, -1) ? fallback : lua_toboolean(L, -1);
+  lua_pop(L, 1);
+  return value;
+}
+
+// vlines = {{x = 42, label = "transition", dashed = true, color = {r, g, b}}, ...} (hlines: y)
+std::vector<render::PlotLine> referenceLines(lua_State* L, const char* key) {
+  std::vector<render::PlotLine> lines;
+  lua_getfield(L, 1, key);
+  const int lt = lua_gettop(L);
+  if (!lua_isnil(L, lt)) {
+    if (!lua_istable(L, lt))
+      fail(key, " must be a list of {", key[0] == 'v' ? "x" : "y", " = ..., label, dashed, color}");
+    const char* at = key[0] == 'v' ? "x" : "y";
+    for (lua_Integer k = 1; k <= luaL_len(L, lt); ++k) {
+      lua_rawgeti(L, lt, k);
+      const int t = lua_gettop(L);
+      const std::string what = message(key, "[", k, "]");
+      if (!lua_istable(L, t)) fail(what, " must be a table");
+      checkKeys(L, t, what, {at, "label", "dashed", "color"});
+      render::PlotLine line;
+      lua_getfield(L, t, at);
+      if (lua_type(L, -1) != LUA_TNUMBER) fail(what, ".", at, " must be a number");
+      line.at = lua_tonumber(L, -1);
+      lua_getfield(L, t, "label");
+      if (!lua_isnil(L, -1) && !lua_isstring(L, -1)) fail(what, ".label must be a string");
+      line.label = lua_isnil(L, -1) ? "" : lua_tostring(L, -1);
+      lua_pop(L, 2);
+      line.dashed = booleanField(L, t, "dashed", line.dashed);
+      line.color = colorField(L, t, what, line.color);
+      lines.push_back(line);
+      lua_pop(L, 1);
+    }
+  }
+  lua_pop(L, 1);
+  return lines;
+}
+
+// hd.plot{ path, title, xlabel, ylabel, width, height, legend = "auto", xrange, yrange,
+//          vlines, hlines, vector = true,
+//          series = {{name, x = {...}, y = {...}, lo, hi, points = false, err, err_lo, err_hi,
+//                     markers = false, dashed = false, color}, ...} }
+// Returns the SVG copy's path (nil without one) and the legend's placement.
 int plot(lua_State* L) {
   if (!lua_istable(L, 1)) fail("expected a table of keyword arguments");
   std::vector<render::PlotSeries> series;
@@ -116,6 +199,9 @@ int plot(lua_State* L) {
     if (!lua_istable(L, t)) fail("series[", k, "] must be a table");
     render::PlotSeries s;
     std::string what = message("series[", k, "]");
+    checkKeys(L, t, what,
+              {"name", "x", "y", "lo", "hi", "points", "err", "err_lo", "err_hi", "markers",
+               "dashed", "color"});
     lua_getfield(L, t, "name");
     s.name = lua_isstring(L, -1) ? lua_tostring(L, -1) : what;
     lua_pop(L, 1);
@@ -123,23 +209,39 @@ int plot(lua_State* L) {
     s.y = numberList(L, t, "y", what);
     s.lo = numberList(L, t, "lo", what);
     s.hi = numberList(L, t, "hi", what);
-    lua_getfield(L, t, "points");
-    s.points = lua_toboolean(L, -1);
-    lua_pop(L, 2);
+    s.err = numberList(L, t, "err", what);
+    s.errLo = numberList(L, t, "err_lo", what);
+    s.errHi = numberList(L, t, "err_hi", what);
+    s.points = booleanField(L, t, "points", false);
+    s.markers = booleanField(L, t, "markers", false);
+    s.dashed = booleanField(L, t, "dashed", false);
+    s.color = colorField(L, t, what, s.color);
+    lua_pop(L, 1);
     series.push_back(std::move(s));
   }
   lua_pop(L, 1);
-  Params p = toParams(L, 1, "plot", {"series"});
-  std::string path = p.string("path");
   render::PlotOptions o;
+  o.vLines = referenceLines(L, "vlines");
+  o.hLines = referenceLines(L, "hlines");
+  Params p = toParams(L, 1, "plot", {"series", "vlines", "hlines"});
+  std::string path = p.string("path");
   o.title = p.string("title", "");
   o.xLabel = p.string("xlabel", "");
   o.yLabel = p.string("ylabel", "");
   o.width = static_cast<int>(p.integer("width", o.width));
   o.height = static_cast<int>(p.integer("height", o.height));
+  o.legend = p.string("legend", o.legend);
+  if (p.has("xrange")) o.xRange = p.numbers("xrange", 2);
+  if (p.has("yrange")) o.yRange = p.numbers("yrange", 2);
+  o.vector = p.boolean("vector", o.vector);
   p.checkAllUsed();
-  render::plotXY(path, series, o);
-  return 0;
+  const render::PlotLayout layout = render::plotXY(path, series, o);
+  if (layout.svgPath.empty())
+    lua_pushnil(L);
+  else
+    lua_pushstring(L, layout.svgPath.c_str());
+  lua_pushstring(L, layout.legend.c_str());
+  return 2;
 }
 
 // hd.movie{ frames = "out/frames/frame_%04d.png", output = "out/movie.mp4", fps = 10 }

@@ -113,4 +113,31 @@ scene:frame("walls_scene.png")
 assert(io.open("walls_scene.png"):read(8):find("PNG"))
 expectError("walls must be a list", hd.Scene, { sim = sim, species = { fluid }, walls = wall })
 expectError("must be a Wall", hd.Scene, { sim = sim, species = { fluid }, walls = { tube } })
+-- a scale bar: the frame says its length, a round number of micrometres
+local barred = hd.Scene{ sim = sim, species = { fluid }, walls = { wall }, width = 160, height = 120, view = "x",
+                         particle_fraction = 0.1, length_unit_um = 0.25, scale_bar = "lower left" }
+local um = barred:frame("walls_scene_bar.png")
+assert(type(um) == "number" and um > 0, "the scale bar's length: " .. tostring(um))
+local lead = um / 10 ^ math.floor(math.log(um, 10) + 1e-9)
+assert(math.abs(lead - 1) < 1e-6 or math.abs(lead - 2) < 1e-6 or math.abs(lead - 5) < 1e-6, "round length: " .. um)
+assert(scene:frame("walls_scene.png") == nil, "no scale bar without length_unit_um")
 print("walls in a scene: ok")
+
+-- the plot's new keys through Lua: the SVG copy beside the PNG with the series' points, the
+-- legend's placement returned
+local svg, legend = hd.plot{ path = "walls_plot.png", title = "keys", legend = "auto", xrange = { 0, 4 },
+  yrange = { 0, 10 }, vlines = {{ x = 2, label = "mark", dashed = true, color = { 0.3, 0.3, 0.3 } }},
+  hlines = {{ y = 5 }},
+  series = {{ name = "a", x = { 0, 1, 2, 3 }, y = { 1, 2, 3, 4 }, err = { 0.5, 0.5, 0.5, 0.5 }, markers = true },
+            { name = "b", x = { 0, 4 }, y = { 9, 9 }, dashed = true, color = { 0, 0, 0 } },
+            { name = "c", x = { 1, 2 }, y = { 6, 7 }, err_lo = { 5, 6 }, err_hi = { 7, 8 }, points = true }} }
+assert(svg == "walls_plot.svg" and legend == "lower right", tostring(svg) .. ", " .. tostring(legend))
+local text = assert(io.open(svg)):read("a")
+local a = text:match("<title>a</title>.-points=\"([^\"]*)\"")
+local n = 0
+for _ in a:gmatch("[^ ]+") do n = n + 1 end
+assert(n == 4, "series a as 4 points in the SVG, got " .. n)
+assert(text:find(">mark</text>", 1, true))
+assert(hd.plot{ path = "walls_plot2.png", vector = false, legend = "none", series = {{ x = { 1, 2 }, y = { 1, 2 } }} } == nil)
+assert(not io.open("walls_plot2.svg"), "no SVG with vector = false")
+print("plot keys: ok")

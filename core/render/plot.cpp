@@ -67,6 +67,7 @@ class LineLabels : public vtkContextItem {
   bool Paint(vtkContext2D* painter) override {
     boxes.clear();
     texts.clear();
+    verticals.clear();
     colors.clear();
     const Mapping m = mappingOf(chart);
     painter->GetTextProp()->SetFontSize(fontSize);
@@ -94,6 +95,7 @@ class LineLabels : public vtkContextItem {
       }
       placed.push_back({x, y, x + w, y + h});
       texts.push_back(line.label);
+      verticals.push_back(vertical);
       colors.push_back(line.color);
       painter->GetTextProp()->SetColor(line.color[0], line.color[1], line.color[2]);
       painter->DrawString(static_cast<float>(x), static_cast<float>(y), line.label);
@@ -106,6 +108,7 @@ class LineLabels : public vtkContextItem {
   int fontSize = 12;
   std::vector<std::array<double, 4>> boxes;
   std::vector<std::string> texts;
+  std::vector<bool> verticals;
   std::vector<std::array<double, 3>> colors;
 };
 vtkStandardNewMacro(LineLabels);
@@ -265,9 +268,10 @@ Ticks ticksOf(vtkAxis* axis) {
 }
 
 struct PlacedLabel {
-  double x, y;
+  double x, y, right;  // lower left corner and right end
   std::string text;
   std::array<double, 3> color;
+  bool alignRight;  // a horizontal line's label, ending at the plot's right side
 };
 
 void writeSvg(const std::string& path, const std::vector<PlotSeries>& series,
@@ -353,7 +357,9 @@ void writeSvg(const std::string& path, const std::vector<PlotSeries>& series,
       << "</text>\n";
   svg.text(o.width / 2.0, o.height - fontSize - 4, o.title, "middle");
   out << "</g>\n";
-  for (const auto& l : lineLabels) svg.text(l.x, l.y + 2, l.text, "start", "", rgbOf(l.color));
+  for (const auto& l : lineLabels)
+    svg.text(l.alignRight ? l.right : l.x, l.y + 2, l.text, l.alignRight ? "end" : "start", "",
+             rgbOf(l.color));
   if (legendBox[2] > legendBox[0] && !entries.empty()) {
     const double lx = legendBox[0], ly = legendBox[1], w = legendBox[2] - lx, h = legendBox[3] - ly;
     out << "<g id=\"legend\">\n<rect x=\"" << lx << "\" y=\"" << svg.Y(ly + h) << "\" width=\"" << w
@@ -595,8 +601,8 @@ PlotLayout plotXY(const std::string& path, const std::vector<PlotSeries>& series
     layout.svgPath = (png ? path.substr(0, path.size() - 4) : path) + ".svg";
     std::vector<PlacedLabel> placed;
     for (size_t k = 0; k < labels->boxes.size(); ++k)
-      placed.push_back(
-          {labels->boxes[k][0], labels->boxes[k][1], labels->texts[k], labels->colors[k]});
+      placed.push_back({labels->boxes[k][0], labels->boxes[k][1], labels->boxes[k][2],
+                        labels->texts[k], labels->colors[k], !labels->verticals[k]});
     writeSvg(layout.svgPath, series, colors, o, m, ticksOf(chart->GetAxis(vtkAxis::BOTTOM)),
              ticksOf(chart->GetAxis(vtkAxis::LEFT)), placed,
              legend ? entries : std::vector<LegendEntry>{}, layout.legendBox, 12);

@@ -32,6 +32,7 @@
 --               mesh's own axial eigenvalue and the fluid particles on the wrong side of the
 --               membrane at the end (wrong_side)
 --   shape.png   excess axial eigenvalue against mean velocity, one line per bending rigidity
+--               (a marker per run, the transitions as dashed lines); shape.svg, its vector copy
 --   frames/     a picture of the steady shape of each run; movie_frames/ and movie.mp4: the
 --               cell at the fastest flow of the healthy cell turning into a parachute
 --   vtu/        the steady shape of each run (cell_<kc>_<v>.vtu)
@@ -174,7 +175,7 @@ local function run(kc, velocityUm, movie)
   sim:set_body_force(cytosol, { f, 0, 0 })
   local scene = hd.Scene{ sim = sim, cells = cells, walls = { tube }, width = 640,
                           height = 360, view = "z", zoom = 1.5, color_by = "constant", color = { 0.8, 0.1, 0.1 },
-                          follow = 1 }
+                          follow = 1, length_unit_um = 1 }
   if movie then
     local frame = 0
     sim:every(smoke and 200 or 500, function()
@@ -217,8 +218,11 @@ local function run(kc, velocityUm, movie)
            meshAxial, wrong }
 end
 
-local rows, series, transitions = {}, {}, {}
-for _, kc in ipairs(rigidities) do
+local rows, series, transitions, marks = {}, {}, {}, {}
+-- one colour per bending rigidity: its runs and its transition line
+local colors = { { 0.80, 0.15, 0.15 }, { 0.15, 0.35, 0.80 }, { 0.10, 0.60, 0.25 }, { 0.85, 0.55, 0.10 },
+                 { 0.50, 0.20, 0.65 }, { 0.10, 0.60, 0.65 } }
+for i, kc in ipairs(rigidities) do
   local xs, ys = {}, {}
   for k, v in ipairs(velocities) do
     local row = run(kc, v, kc == healthy and k == #velocities and not check)
@@ -231,7 +235,9 @@ for _, kc in ipairs(rigidities) do
                                         "eigenvalue_1", "eigenvalue_2", "eigenvalue_3", "axis_alignment",
                                         "mesh_axial_eigenvalue", "wrong_side" }, rows)
   end
-  series[#series + 1] = { name = string.format("k_c = %.2g J", kc), x = xs, y = ys, points = #xs < 2 }
+  local color = colors[(i - 1) % #colors + 1]
+  series[#series + 1] = { name = string.format("k_c = %.2g J", kc), x = xs, y = ys, points = #xs < 2,
+                          markers = true, color = color }
   -- where the excess first reaches a level, linearly between the sampled velocities (nil: never)
   local function crossing(level)
     for k = 2, #xs do
@@ -242,6 +248,7 @@ for _, kc in ipairs(rigidities) do
   end
   local at, onset = crossing(transitionExcess), crossing(onsetExcess)
   transitions[#transitions + 1] = { kc, at or -1, onset or -1 }
+  if at then marks[#marks + 1] = { x = at, label = string.format("%.0f um/s", at), dashed = true, color = color } end
   print(string.format("k_c %.2g J: excess %.2g um^2 at %s um/s, %.2g um^2 at %s um/s", kc, onsetExcess,
                       onset and string.format("%.0f", onset) or "(not reached)", transitionExcess,
                       at and string.format("%.0f", at) or "(not reached)"))
@@ -249,8 +256,12 @@ for _, kc in ipairs(rigidities) do
                transitions)
 end
 local model = options.per_edge_angles and " (per-edge bending angles)" or ""
+-- a marker on each run, the transition of each k_c as a dashed line in its colour, the level that
+-- defines it as a grey one; a vector copy shape.svg beside the PNG
 hd.plot{ path = out .. "/shape.png", series = series, title = "Red cell in a 9 um tube: biconcave to parachute" .. model,
-         xlabel = "mean velocity (um/s)", ylabel = "excess axial eigenvalue (um^2)" }
+         xlabel = "mean velocity (um/s)", ylabel = "excess axial eigenvalue (um^2)", vlines = marks,
+         hlines = {{ y = transitionExcess, label = string.format("transition: excess %g um^2", transitionExcess),
+                     dashed = true }} }
 if not check then
   local ok, err = pcall(hd.movie, { frames = out .. "/movie_frames/frame_%04d.png", output = out .. "/movie.mp4", fps = 8 })
   print(ok and ("written: " .. out .. "/movie.mp4") or ("no movie: " .. tostring(err)))

@@ -12,7 +12,7 @@
 --   inside_spread                                          (1 if both diameters lie in the spread)
 --   vtu/cell_nv500.pvd, vtu/cell_nv1000.pvd   the cell at each force (ParaView)
 --   frames/frame_NNNN.png, movie.mp4            the N_v = 500 cell being stretched
---   diameters.png                               D_A and D_T against force with the measured data
+--   diameters.png, diameters.svg                D_A and D_T against force with the measured data
 -- `quick` runs four forces with shorter relaxation; `per_edge_angles` gives bending each edge's
 -- own angle as reference (a departure from the chapter's one theta0 = 0, for comparison).
 local hd = require "hemodpd"
@@ -59,7 +59,8 @@ local function stretch(vertices, forces)
   local vtu = hd.VtuWriter{ sim = sim, cells = cells, folder = out .. "/vtu", name = "cell_nv" .. vertices }
   local scene, frame = nil, 0
   if vertices == 500 then
-    scene = hd.Scene{ sim = sim, cells = cells, width = 640, height = 400, view = "z", zoom = 1.6 }
+    -- the camera fits the cell with a margin at each force; 1 model length = 1 um for the scale bar
+    scene = hd.Scene{ sim = sim, cells = cells, width = 640, height = 400, view = "z", length_unit_um = 1 }
     sim:every(quick and 2000 or 1000, function()
       scene:frame(string.format("%s/frames/frame_%04d.png", out, frame))
       frame = frame + 1
@@ -111,22 +112,23 @@ hd.write_csv(out .. "/diameters.csv",
    "measured_transverse_hi_um", "inside_spread"}, all)
 print(string.format("%d of %d (N_v, force) points inside the measured spread", inside, total))
 
--- the plot: simulated diameters against force, with the measurements and their spread
+-- the plot: simulated diameters against force (lines with a marker at each force run), the
+-- measurements as points with their spread as error bars; a vector copy diameters.svg beside it
 local series = {}
 local mf, ma, malo, mahi, mt, mtlo, mthi = {}, {}, {}, {}, {}, {}, {}
 for _, m in ipairs(measured) do
   mf[#mf + 1], ma[#ma + 1], malo[#malo + 1], mahi[#mahi + 1] = m.force, m.axial, m.axial_lo, m.axial_hi
   mt[#mt + 1], mtlo[#mtlo + 1], mthi[#mthi + 1] = m.transverse, m.transverse_lo, m.transverse_hi
 end
-series[#series + 1] = { name = "D_A measured (Mills 2004)", x = mf, y = ma, lo = malo, hi = mahi, points = true }
-series[#series + 1] = { name = "D_T measured (Mills 2004)", x = mf, y = mt, lo = mtlo, hi = mthi, points = true }
+series[#series + 1] = { name = "D_A measured (Mills 2004)", x = mf, y = ma, err_lo = malo, err_hi = mahi, points = true }
+series[#series + 1] = { name = "D_T measured (Mills 2004)", x = mf, y = mt, err_lo = mtlo, err_hi = mthi, points = true }
 for _, nv in ipairs{500, 1000} do
   local f, a, t = {}, {}, {}
   for _, row in ipairs(all) do
     if row[1] == nv then f[#f + 1], a[#a + 1], t[#t + 1] = row[2], row[3], row[4] end
   end
-  series[#series + 1] = { name = "D_A, N_v = " .. nv, x = f, y = a }
-  series[#series + 1] = { name = "D_T, N_v = " .. nv, x = f, y = t }
+  series[#series + 1] = { name = "D_A, N_v = " .. nv, x = f, y = a, markers = true, dashed = nv == 1000 }
+  series[#series + 1] = { name = "D_T, N_v = " .. nv, x = f, y = t, markers = true, dashed = nv == 1000 }
 end
 hd.plot{ path = out .. "/diameters.png", series = series, title = "Optical-tweezers stretching of a red blood cell",
          xlabel = "stretching force (pN)", ylabel = "diameter (um)" }

@@ -12,7 +12,7 @@ assert(header:find("^mean_velocity_um_s,bending_rigidity_J,excess_axial_eigenval
 local v, kc, excess = row:match("^([^,]+),([^,]+),([^,]+)")
 assert(tonumber(v) > 50 and tonumber(kc) == 2.4e-19 and tonumber(excess), row)
 assert(header:find(",wrong_side$") and row:find(",0$"), "no fluid on the wrong side: " .. row)
-for _, path in ipairs{ "/shape.png", "/transition.csv", "/frames/cell_2.4e-19_130.png",
+for _, path in ipairs{ "/shape.png", "/shape.svg", "/transition.csv", "/frames/cell_2.4e-19_130.png",
                        "/vtu/cell_2.4e-19_130_000000.vtu", "/movie_frames/frame_0000.png" } do
   assert(io.open(out .. path), "missing " .. out .. path):close()
 end

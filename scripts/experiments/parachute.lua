@@ -32,7 +32,8 @@
 --               reference of the excess: the mean of the resting cell's run in the same model,
 --               "above that for a biconcave disk"), the eigenvalues, the axis alignment, the
 --               mesh's own axial eigenvalue and the fluid particles on the wrong side of the
---               membrane at the end (wrong_side)
+--               membrane at the end (wrong_side), and the excess's standard error (excess_error:
+--               5 blocks of the sampling window, with the resting run's error)
 --   shape.png   excess axial eigenvalue against mean velocity, one line per bending rigidity
 --               (a marker per run, the transitions as dashed lines); shape.svg, its vector copy
 --   frames/     a picture of the steady shape of each run; movie_frames/ and movie.mp4: the
@@ -47,6 +48,7 @@
 -- velocities for k_c and twice and four times k_c: about 45 minutes on 2 cores, 75 on one).
 local hd = require "hemodpd"
 local fluids = require "hemodpd.fluids"
+local flow = require "hemodpd.flow"
 
 local experiment = require "hemodpd.experiment"
 
@@ -155,7 +157,7 @@ local function axialEigenvalue(cells)
   return value, alignment
 end
 
-local restAxial = {}  -- by k_c: the mean axial eigenvalue of the resting cell
+local restAxial, restError = {}, {}  -- by k_c: the resting cell's mean axial eigenvalue, its error
 local modelParameters = {}  -- by k_c: the membrane's model parameters, for run.json
 local function runOne(kc, velocityUm, movie)
   local params = hd.rbc_parameters{ units = units, mesh = cell, shear_modulus = par.shear_modulus_N_m, bending_rigidity = kc,
@@ -197,8 +199,10 @@ local function runOne(kc, velocityUm, movie)
   local started = os.clock()
   sim:run(relaxSteps)
   local sum, sum3, align, flowSum, n = 0, { 0, 0, 0 }, 0, 0, 0
+  local samples = {}
   sim:every(50, function()
     local value, alignment = axialEigenvalue(cells)
+    samples[#samples + 1] = value
     local g1, g2, g3 = cells:gyration(1)
     sum, align, n = sum + value, align + alignment, n + 1
     sum3[1], sum3[2], sum3[3] = sum3[1] + g1, sum3[2] + g2, sum3[3] + g3
@@ -219,13 +223,17 @@ local function runOne(kc, velocityUm, movie)
   vtu:write()
   -- the excess is over the cell at rest in the same model (the first run of each k_c is at rest;
   -- without one, as in the smoke run, over the mesh's own shape)
-  local rest = restAxial[kc] or meshAxial
-  if velocityUm == 0 then restAxial[kc], rest = axial, axial end
+  -- the standard error of the mean axial eigenvalue from 5 blocks of the sampling window (the
+  -- shape's fluctuations are correlated over a few hundred steps), and that of the excess
+  local axialError = #samples >= 10 and select(2, flow.block_mean_and_error(samples, 5)) or 0
+  local rest, restErr = restAxial[kc] or meshAxial, restError[kc] or 0
+  if velocityUm == 0 then restAxial[kc], restError[kc], rest, restErr = axial, axialError, axial, 0 end
+  local excessError = math.sqrt(axialError ^ 2 + restErr ^ 2)
   print(string.format("k_c %.2g J, target %4g um/s, measured %6.1f um/s: axial eigenvalue %.4f (rest %.4f, mesh %.4f), excess %.4f um^2, alignment %.3f, %d particles on the wrong side (%.0f s)",
                       kc, velocityUm, measured, axial, rest, meshAxial, axial - rest, align / n, wrong,
                       os.clock() - started))
   return { measured, kc, axial - rest, velocityUm, axial, rest, sum3[1] / n, sum3[2] / n, sum3[3] / n, align / n,
-           meshAxial, wrong }
+           meshAxial, wrong, excessError }
 end
 
 local rows, series, transitions, marks = {}, {}, {}, {}
@@ -233,21 +241,21 @@ local rows, series, transitions, marks = {}, {}, {}, {}
 local colors = { { 0.80, 0.15, 0.15 }, { 0.15, 0.35, 0.80 }, { 0.10, 0.60, 0.25 }, { 0.85, 0.55, 0.10 },
                  { 0.50, 0.20, 0.65 }, { 0.10, 0.60, 0.65 } }
 for i, kc in ipairs(rigidities) do
-  local xs, ys = {}, {}
+  local xs, ys, errs = {}, {}, {}
   for k, v in ipairs(velocities) do
     local row = runOne(kc, v, kc == rigidities[1] and k == #velocities and not check)
     rows[#rows + 1] = row
     -- a cell that tilted off the tube axis (fast flows) has no axial eigenvalue to speak of:
     -- kept in the CSV with its alignment, left out of the plot and the transition
-    if row[10] >= minimumAlignment then xs[#xs + 1], ys[#ys + 1] = row[1], row[3] end
+    if row[10] >= minimumAlignment then xs[#xs + 1], ys[#ys + 1], errs[#errs + 1] = row[1], row[3], row[13] end
     hd.write_csv(out .. "/shape.csv", { "mean_velocity_um_s", "bending_rigidity_J", "excess_axial_eigenvalue",
                                         "target_velocity_um_s", "axial_eigenvalue", "rest_axial_eigenvalue",
                                         "eigenvalue_1", "eigenvalue_2", "eigenvalue_3", "axis_alignment",
-                                        "mesh_axial_eigenvalue", "wrong_side" }, rows)
+                                        "mesh_axial_eigenvalue", "wrong_side", "excess_error" }, rows)
   end
   local color = colors[(i - 1) % #colors + 1]
   series[#series + 1] = { name = string.format("k_c = %.2g J", kc), x = xs, y = ys, points = #xs < 2,
-                          markers = true, color = color }
+                          markers = true, color = color, err = errs }
   -- where the excess first reaches a level, linearly between the sampled velocities (nil: never)
   local function crossing(level)
     for k = 2, #xs do

@@ -14,6 +14,7 @@
 --   measured_axial_um,measured_axial_lo_um,measured_axial_hi_um,
 --   measured_transverse_um,measured_transverse_lo_um,measured_transverse_hi_um   (Mills 2004)
 --   inside_spread                                          (1 if both diameters lie in the spread)
+--   axial_error_um,transverse_error_um     the simulated means' standard errors (5 blocks)
 --   vtu/cell_nv500.pvd, vtu/cell_nv1000.pvd   the cell at each force (ParaView)
 --   frames/frame_NNNN.png, movie.mp4            the N_v = 500 cell being stretched
 --   diameters.png, diameters.svg                D_A and D_T against force with the measured data
@@ -21,6 +22,7 @@
 -- `quick` runs four forces with shorter relaxation; `per_edge_angles` gives bending each edge's
 -- own angle as reference (a departure from the chapter's one theta0 = 0, for comparison).
 local hd = require "hemodpd"
+local flow = require "hemodpd.flow"
 
 local experiment = require "hemodpd.experiment"
 
@@ -92,11 +94,11 @@ local function stretch(vertices, forces)
       frame = frame + 1
     end)
   end
-  local sumA, sumT, n, sampling = 0, 0, 0, false
+  local samplesA, samplesT, sampling = {}, {}, false
   sim:every(50, function()
     if not sampling then return end
     local dA, dT = cells:stretch_diameters(1, plus, minus, "x")
-    sumA, sumT, n = sumA + dA, sumT + dT, n + 1
+    samplesA[#samplesA + 1], samplesT[#samplesT + 1] = dA, dT
   end)
   local rows = {}
   local relax, sample = quick and 4000 or 8000, quick and 2000 or 4000
@@ -107,12 +109,14 @@ local function stretch(vertices, forces)
     if scene then scene:set_title(string.format("N_v = %d, stretching force %.0f pN", vertices, fpN)) end
     sampling = false
     sim:run(relax)
-    sumA, sumT, n, sampling = 0, 0, 0, true
+    samplesA, samplesT, sampling = {}, {}, true
     sim:run(sample)
-    local dA, dT = sumA / n, sumT / n
+    -- the means and their standard errors from 5 blocks of the sampling window
+    local dA, errA = flow.block_mean_and_error(samplesA, 5)
+    local dT, errT = flow.block_mean_and_error(samplesT, 5)
     vtu:write()
     print(string.format("N_v %5d  F %6.1f pN  D_A %6.3f um  D_T %6.3f um", vertices, fpN, dA, dT))
-    rows[#rows + 1] = { vertices, fpN, dA, dT }
+    rows[#rows + 1] = { vertices, fpN, dA, dT, errA, errT }
   end
   return rows
 end
@@ -129,13 +133,13 @@ for _, nv in ipairs(par.vertices) do
                row[4] >= m.transverse_lo and row[4] <= m.transverse_hi
     inside, total = inside + (ok and 1 or 0), total + 1
     all[#all + 1] = { row[1], row[2], row[3], row[4], m.axial, m.axial_lo, m.axial_hi,
-                      m.transverse, m.transverse_lo, m.transverse_hi, ok and 1 or 0 }
+                      m.transverse, m.transverse_lo, m.transverse_hi, ok and 1 or 0, row[5], row[6] }
   end
 end
 hd.write_csv(out .. "/diameters.csv",
   {"n_vertices", "force_pN", "axial_um", "transverse_um", "measured_axial_um", "measured_axial_lo_um",
    "measured_axial_hi_um", "measured_transverse_um", "measured_transverse_lo_um",
-   "measured_transverse_hi_um", "inside_spread"}, all)
+   "measured_transverse_hi_um", "inside_spread", "axial_error_um", "transverse_error_um"}, all)
 print(string.format("%d of %d (N_v, force) points inside the measured spread", inside, total))
 
 -- the plot: simulated diameters against force (lines with a marker at each force run), the
@@ -149,12 +153,14 @@ end
 series[#series + 1] = { name = "D_A measured (Mills 2004)", x = mf, y = ma, err_lo = malo, err_hi = mahi, points = true }
 series[#series + 1] = { name = "D_T measured (Mills 2004)", x = mf, y = mt, err_lo = mtlo, err_hi = mthi, points = true }
 for _, nv in ipairs(par.vertices) do
-  local f, a, t = {}, {}, {}
+  local f, a, t, ea, et = {}, {}, {}, {}, {}
   for _, row in ipairs(all) do
-    if row[1] == nv then f[#f + 1], a[#a + 1], t[#t + 1] = row[2], row[3], row[4] end
+    if row[1] == nv then
+      f[#f + 1], a[#a + 1], t[#t + 1], ea[#ea + 1], et[#et + 1] = row[2], row[3], row[4], row[12], row[13]
+    end
   end
-  series[#series + 1] = { name = "D_A, N_v = " .. nv, x = f, y = a, markers = true, dashed = nv ~= par.vertices[1] }
-  series[#series + 1] = { name = "D_T, N_v = " .. nv, x = f, y = t, markers = true, dashed = nv ~= par.vertices[1] }
+  series[#series + 1] = { name = "D_A, N_v = " .. nv, x = f, y = a, err = ea, markers = true, dashed = nv ~= par.vertices[1] }
+  series[#series + 1] = { name = "D_T, N_v = " .. nv, x = f, y = t, err = et, markers = true, dashed = nv ~= par.vertices[1] }
 end
 hd.plot{ path = out .. "/diameters.png", series = series, title = "Optical-tweezers stretching of a red blood cell",
          xlabel = "stretching force (pN)", ylabel = "diameter (um)" }

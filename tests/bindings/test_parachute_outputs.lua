@@ -11,7 +11,12 @@ file:close()
 assert(header:find("^mean_velocity_um_s,bending_rigidity_J,excess_axial_eigenvalue"), header)
 local v, kc, excess = row:match("^([^,]+),([^,]+),([^,]+)")
 assert(tonumber(v) > 50 and tonumber(kc) == 2.4e-19 and tonumber(excess), row)
-assert(header:find(",wrong_side$") and row:find(",0$"), "no fluid on the wrong side: " .. row)
+local column, k = {}, 0
+for name in header:gmatch("[^,]+") do k = k + 1; column[name] = k end
+local values, j = {}, 0
+for v in row:gmatch("[^,]+") do j = j + 1; values[j] = v end
+assert(column.wrong_side and tonumber(values[column.wrong_side]) == 0, "no fluid on the wrong side: " .. row)
+assert(column.excess_error and tonumber(values[column.excess_error]) >= 0, "the excess's error: " .. row)
 for _, path in ipairs{ "/shape.png", "/shape.svg", "/transition.csv", "/frames/cell_2.4e-19_130.png",
                        "/vtu/cell_2.4e-19_130_000000.vtu", "/movie_frames/frame_0000.png" } do
   assert(io.open(out .. path), "missing " .. out .. path):close()

@@ -274,9 +274,15 @@ int cellsApplyForceImpl(lua_State* L) {
   int cell = cellArg(L, 2, c);
   auto sel = selectionArg(L, 3, c.population->verticesPerCell(), "vertices");
   auto total = toVector3(L, 4, "the force");
-  std::vector<uint32_t> ids;
-  for (int v : sel) ids.push_back(c.population->firstId(cell) + v);
-  auto force = std::make_unique<forces::ConstantForce>(ids, total);
+  // on the cell's vertices, wherever a restore puts their ids
+  std::vector<uint32_t> offsets(sel.begin(), sel.end());
+  std::weak_ptr<const cells::MembranePopulation> population = c.population;
+  auto firstId = [population, cell]() -> uint32_t {
+    auto p = population.lock();
+    if (!p) fail("constant force: its cells no longer exist");
+    return p->firstId(cell);
+  };
+  auto force = std::make_unique<forces::ConstantForce>(firstId, offsets, total);
   forces::ConstantForce* raw = force.get();
   c.sim->addForce(std::move(force));
   push(L, std::make_shared<ForceRef>(ForceRef{c.sim, raw}));
@@ -293,8 +299,9 @@ int forceSet(lua_State* L) {
 int forceToString(lua_State* L) {
   auto& f = check<ForceRef>(L, 1);
   auto t = f->force->total();
-  lua_pushstring(L, message("ConstantForce on ", f->force->ids().size(), " particles: (", t[0], ", ",
-                            t[1], ", ", t[2], ")").c_str());
+  lua_pushstring(L, message("ConstantForce on ", f->force->size(), " particles: (", t[0], ", ",
+                            t[1], ", ", t[2], ")")
+                        .c_str());
   return 1;
 }
 

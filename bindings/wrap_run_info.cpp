@@ -140,6 +140,7 @@ void writeJsonString(std::ostream& out, const std::string& s) {
 void writeJsonValue(lua_State* L, int index, std::ostream& out, int depth,
                     const std::string& where) {
   index = lua_absindex(L, index);
+  luaL_checkstack(L, 4, "write_json: nesting");
   if (depth > 32) fail("write_json: ", where, " nests more than 32 tables deep (a cycle?)");
   const std::string pad(2 * depth + 2, ' '), closePad(2 * depth, ' ');
   switch (lua_type(L, index)) {

@@ -97,12 +97,16 @@ std::vector<system::ComponentState> readStates(
         first = readText(w, group.id, ("signature_" + key).c_str());
     }
     const char* call =
-        !named ? (first.rfind("wall", 0) == 0 ? "sim:add_wall{...}" : "cells:bounce_back{...}")
-               : "the component";
+        named ? "the call that made it"
+              : (first.rfind("wall", 0) == 0 ? "sim:add_wall{...}" : "cells:bounce_back{...}");
+    const std::string nameKey = "name_" + std::to_string(k);
+    if (named && size_t(count) > list.size() && H5Aexists(group.id, nameKey.c_str()) > 0)
+      first = "component named '" + readText(w, group.id, nameKey.c_str()) + "'";
     if (size_t(count) > list.size())
       fail(path, ": the checkpoint has ", count, " ", what, ", the simulation ", list.size(),
            "; the first missing is ", k + 1, ": a ",
-           first.empty() ? std::string("membrane bounce-back") : first, ": add it with ", call,
+           first.empty() ? std::string(named ? "component" : "membrane bounce-back") : first,
+           ": add it with ", call,
            " (in the same order as the run that wrote the file) before restoring");
     fail(path, ": the checkpoint has ", count, " ", what, ", the simulation ", list.size(), " (",
          list[k]->checkpointSignature(), " is not in the file)");
@@ -166,8 +170,69 @@ void checkSpecies(const std::string& path, const std::string& stored,
            "), the simulation's is '", sim.species(s).name, "' (mass ", sim.species(s).mass,
            "): add the same species in the same order before restoring");
   }
+  if (s >= sim.speciesCount())
+    fail(path, ": the checkpoint's species (", stored, ") differ from the simulation's (",
+         speciesSignature(sim), ")");
   fail(path, ": the simulation has species '", sim.species(s).name,
        "' that the checkpoint does not (", s, " species there)");
+}
+
+// The words of a text joined by single spaces (population names compared as words).
+std::string joinedWords(const std::string& text, std::vector<std::string>* out = nullptr) {
+  std::istringstream split(text);
+  std::vector<std::string> list;
+  for (std::string word; split >> word;) list.push_back(word);
+  std::string joined;
+  for (const auto& w : list) joined += (joined.empty() ? "" : " ") + w;
+  if (out) *out = std::move(list);
+  return joined;
+}
+
+// One line of the populations' signature, "<name> <cells> <vertices> <first id>...". A name
+// may hold spaces: the line is read after `expected` (the simulation's own name for that
+// population) when it begins with it, else from its end, the cell count saying how many ids
+// follow it (the reading with the most cells first). False when the line has no such reading.
+bool parsePopulation(const std::string& line, const std::string* expected, std::string& name,
+                     long long& cells, long long& vertices, std::vector<uint32_t>& ids) {
+  auto number = [](const std::string& text, long long& value) {
+    char* end = nullptr;
+    value = std::strtoll(text.c_str(), &end, 10);
+    return !text.empty() && *end == '\0' && value >= 0 && value <= UINT32_MAX;
+  };
+  // the numbers of w from `at`: the cell count, the vertex count and exactly that many ids
+  auto numbersFrom = [&](const std::vector<std::string>& w, size_t at) {
+    long long n = -1, v = -1;
+    if (at + 2 > w.size() || !number(w[at], n) || !number(w[at + 1], v) ||
+        w.size() - at - 2 != static_cast<size_t>(n))
+      return false;
+    std::vector<uint32_t> found;
+    for (size_t j = at + 2; j < w.size(); ++j) {
+      long long id = -1;
+      if (!number(w[j], id)) return false;
+      found.push_back(static_cast<uint32_t>(id));
+    }
+    cells = n;
+    vertices = v;
+    ids = std::move(found);
+    return true;
+  };
+  if (expected && line.rfind(*expected + " ", 0) == 0) {
+    std::vector<std::string> rest;
+    joinedWords(line.substr(expected->size()), &rest);
+    if (numbersFrom(rest, 0)) {
+      name = joinedWords(*expected);
+      return true;
+    }
+  }
+  std::vector<std::string> w;
+  joinedWords(line, &w);
+  for (size_t at = 0; at + 2 <= w.size(); ++at) {
+    if (!numbersFrom(w, at)) continue;
+    name.clear();
+    for (size_t j = 0; j < at; ++j) name += (j ? " " : "") + w[j];
+    return true;
+  }
+  return false;
 }
 
 // The checkpoint's cell populations against the simulation's: each must be rebuilt with
@@ -181,25 +246,19 @@ std::vector<std::vector<uint32_t>> checkPopulations(const std::string& path,
   std::vector<std::vector<uint32_t>> firstIds;
   const auto& mine = sim.populations();
   while (std::getline(in, line)) {
-    std::istringstream row(line);
     std::string name;
     long long cells = -1, vertices = -1;
-    row >> name >> cells >> vertices;
-    if (!row || cells < 0 || vertices < 0 || cells > (1 << 24))
-      fail(path, ": the checkpoint is damaged (a cell population reads '", line, "')");
     std::vector<uint32_t> ids;
-    long long id;
-    while (row >> id) ids.push_back(static_cast<uint32_t>(id));
-    if (static_cast<long long>(ids.size()) != cells)
-      fail(path, ": the checkpoint is damaged (population '", name, "' lists ", ids.size(),
-           " cells of ", cells, ")");
     const size_t k = firstIds.size();
+    const std::string* expected = k < mine.size() ? &mine[k]->name() : nullptr;
+    if (!parsePopulation(line, expected, name, cells, vertices, ids) || cells > (1 << 24))
+      fail(path, ": the checkpoint is damaged (a cell population reads '", line, "')");
     if (k >= mine.size())
       fail(path, ": the checkpoint has the cell population '", name, "' (", cells, " cells of ",
            vertices, " vertices) that the simulation lacks: add it with sim:add_cells{name = \"",
            name, "\", ...} (the same mesh, parameters and forces; ", cells,
            " centers) before restoring");
-    if (mine[k]->name() != name || mine[k]->cellCount() != cells ||
+    if (joinedWords(mine[k]->name()) != name || mine[k]->cellCount() != cells ||
         mine[k]->verticesPerCell() != vertices)
       fail(path, ": cell population ", k + 1, " of the checkpoint is '", name, "' (", cells,
            " cells of ", vertices, " vertices), the simulation's is '", mine[k]->name(), "' (",
@@ -341,8 +400,7 @@ void readCheckpoint(const std::string& path, system::Simulation& sim) {
   checkRestoredValues(path, sim, st, q, firstIds);
   const auto saved = readStates(w, file.id, "boundaries", bounds, false, fileBytes);
   const auto others = readStates(w, file.id, "components", stateful, true, fileBytes);
-  for (size_t k = 0; k < firstIds.size(); ++k) sim.populations()[k]->setFirstIds(firstIds[k]);
-  sim.restoreState(st, std::move(q));
+  sim.restoreState(st, std::move(q), firstIds);
   for (size_t k = 0; k < saved.size(); ++k) bounds[k]->restoreCheckpointState(sim, saved[k]);
   for (size_t k = 0; k < others.size(); ++k) stateful[k]->restoreCheckpointState(sim, others[k]);
 }

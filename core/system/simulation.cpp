@@ -248,8 +248,12 @@ void Simulation::settleForCheckpoint() {
   }
 }
 
-void Simulation::restoreState(const State& state, Particles particles) {
+void Simulation::restoreState(const State& state, Particles particles,
+                              const std::vector<std::vector<uint32_t>>& firstIds) {
   checkNotMidStep("restore");
+  if (!firstIds.empty() && firstIds.size() != populations_.size())
+    fail("restore: ", firstIds.size(), " populations' ids for ", populations_.size(),
+         " populations");
   // the checkpoint's particles replace whatever the simulation holds (its free particles need
   // no rebuilding; cells and walls are checked against the file by the reader)
   for (size_t i = 0; i < particles.size(); ++i)
@@ -259,6 +263,7 @@ void Simulation::restoreState(const State& state, Particles particles) {
   particles.body.assign(particles.size(), -1);  // derived: numbered again from the populations
   particles.reindex();
   particles_ = std::move(particles);
+  for (size_t k = 0; k < firstIds.size(); ++k) populations_[k]->setFirstIds(firstIds[k]);
   assignBodies();
   step_ = state.step;
   time_ = state.time;

@@ -95,7 +95,10 @@ class Simulation {
   void settleForCheckpoint();
   // Replaces particles and state with a checkpoint's (same species and counts as the set-up);
   // the stored forces are taken as current.
-  void restoreState(const State& state, Particles particles);
+  // The checkpoint's state and particles replace the simulation's; `firstIds`, when given, are
+  // each population's cells' first vertex ids in those particles (from the same file).
+  void restoreState(const State& state, Particles particles,
+                    const std::vector<std::vector<uint32_t>>& firstIds = {});
 
   // --- components (their ids are shared with hooks)
   int addComponent(std::shared_ptr<Component> component);

@@ -111,9 +111,10 @@ local function stretch(vertices, forces)
     sim:run(relax)
     samplesA, samplesT, sampling = {}, {}, true
     sim:run(sample)
-    -- the means and their standard errors from 5 blocks of the sampling window
-    local dA, errA = flow.block_mean_and_error(samplesA, 5)
-    local dT, errT = flow.block_mean_and_error(samplesT, 5)
+    -- the means, and their standard errors from 5 blocks of the sampling window
+    local dA, dT = flow.mean_and_error(samplesA), flow.mean_and_error(samplesT)
+    local errA = select(2, flow.block_mean_and_error(samplesA, 5))
+    local errT = select(2, flow.block_mean_and_error(samplesT, 5))
     vtu:write()
     print(string.format("N_v %5d  F %6.1f pN  D_A %6.3f um  D_T %6.3f um", vertices, fpN, dA, dT))
     rows[#rows + 1] = { vertices, fpN, dA, dT, errA, errT }

@@ -60,6 +60,16 @@ expect("model=ctc: expected one of rbc, wbc", function() start({ "model=ctc" }) 
 expect("stress_free=yes: expected true or false", function() start({ "stress_free=yes" }) end)
 expect("steps=ten: expected an integer", function() start({ "x", "ten" }) end)
 
+-- a later positional's choice where an earlier one belongs
+do
+  local s = { name = "modes", positional = { { "out", "o", "folder" }, { "mode", "full", "m", choices = { "full", "smoke" } } },
+              args = { "smoke" } }
+  expect("modes: 'smoke' is a mode; give the out first", function() experiment.start(s) end)
+  s.args = { "folder", "smoke" }
+  local r = experiment.start(s)
+  assert(r.out == "folder" and r.mode == "smoke")
+end
+
 -- help: the list with defaults and units, and no run
 local usage = experiment.usage(spec)
 contains(usage, "diameter_um=9.0 um")

@@ -109,6 +109,25 @@ do
   local c2 = { cells2:center(1) }
   assert(c2[1] == centre[1] and c2[3] == centre[3], "the cell is where the first run left it")
 
+  -- a force on vertices set up before the restore acts on those vertices afterwards (the
+  -- restart's cell has other particle ids until the file renumbers it), and a population
+  -- whose name has spaces restores
+  local pulledA, speciesA, cellsA = cellSetUp(200, true, true)
+  pulledA:fill{ species = speciesA[1], density = 3, kBT = kBT }
+  cellsA:split_inside{ from = speciesA[1], to = speciesA[2] }
+  cellsA:bounce_back{ species = { speciesA[1], speciesA[2] } }
+  local ends = cellsA:select{ cell = 1, fraction = 0.05, axis = "x", side = "max" }
+  cellsA:apply_force(1, ends, { 2, 0, 0 })
+  pulledA:run(10)
+  pulledA:checkpoint("out_test_restart/pulled.h5")
+  pulledA:run(20)
+  local pulledB, speciesB, cellsB = cellSetUp(0, true, true)
+  cellsB:bounce_back{ species = { speciesB[1], speciesB[2] } }
+  cellsB:apply_force(1, ends, { 2, 0, 0 })
+  pulledB:restore("out_test_restart/pulled.h5")
+  pulledB:run(20)
+  assert(fingerprint(pulledB, speciesB) == fingerprint(pulledA, speciesA), "a force set before the restore moved")
+
   -- what is missing is named with its call
   local noCells = cellSetUp(0, false, true)
   expect('cell population \'rbc\' (1 cells of 200 vertices) that the simulation lacks: add it with sim:add_cells{name = "rbc"',
@@ -120,3 +139,27 @@ do
   expect("add it with cells:bounce_back{...}", function() noBounce:restore("out_test_restart/cells.h5") end)
 end
 print("cells and walls restart ok")
+
+-- 3. a population named with spaces, and a restore from inside a step is refused unchanged
+do
+  local sim = hd.Simulation{ box = { 12, 12, 12 }, dt = 0.002, seed = 5, threads = 1 }
+  local m = sim:add_species{ name = "membrane" }
+  sim:add_cells{ name = "red cells", mesh = mesh, species = m, parameters = params, centers = { { 6, 6, 6 } } }
+  sim:run(5)
+  sim:checkpoint("out_test_restart/spaced.h5")
+  local again = hd.Simulation{ box = { 12, 12, 12 }, dt = 0.002, seed = 5, threads = 1 }
+  local m2 = again:add_species{ name = "membrane" }
+  local cells2 = again:add_cells{ name = "red cells", mesh = mesh, species = m2, parameters = params, centers = { { 6, 6, 6 } } }
+  again:restore("out_test_restart/spaced.h5")
+  assert(again.step == 5 and cells2:count() == 1)
+  local other = hd.Simulation{ box = { 12, 12, 12 }, dt = 0.002, seed = 5, threads = 1 }
+  local m3 = other:add_species{ name = "membrane" }
+  other:add_cells{ name = "red", mesh = mesh, species = m3, parameters = params, centers = { { 6, 6, 6 } } }
+  expect("cell population 1 of the checkpoint is 'red cells' (1 cells of 200 vertices), the simulation's is 'red'",
+         function() other:restore("out_test_restart/spaced.h5") end)
+  local before = fingerprint(again, { m2 })
+  again:every(1, function(s) s:restore("out_test_restart/spaced.h5") end, "before_forces")
+  expect("restore", function() again:run(1) end)
+  assert(fingerprint(again, { m2 }) == before, "a refused restore changed the state")
+end
+print("named populations ok")

@@ -135,6 +135,16 @@ function M.start(spec)
   while k <= #args and used < #positional do
     local a = args[k]
     if a:find("=", 1, true) or (spec.words and spec.words[a]) then break end
+    -- a later positional's choice in an earlier place ("parachute.lua smoke"): the earlier
+    -- ones were left out, which would take the word for, say, the output folder
+    for j = used + 2, #positional do
+      for _, choice in ipairs(positional[j].choices or {}) do
+        if a == choice and not positional[used + 1].choices then
+          error(string.format("%s: '%s' is a %s; give the %s first (help lists the arguments)", spec.name, a,
+                              positional[j][1], positional[used + 1][1]), 0)
+        end
+      end
+    end
     used = used + 1
     run[positional[used][1]] = convert(positional[used][1], a, positional[used])
     k = k + 1
@@ -185,9 +195,9 @@ function M.Run:write_info(status, extra)
   local info = hd.run_info{ sim = self.sim, parameters = parameters }
   info.experiment = self.name
   info.status = status
-  info.units = units
+  info.units = next(units) and units or nil  -- an empty table would read as a JSON array
   info.words = words
-  info.positional = positional
+  info.positional = next(positional) and positional or nil
   info.seed = info.seed or self.parameters.seed
   info.threads = info.threads or self.parameters.threads
   for key, value in pairs(extra or {}) do info[key] = value end

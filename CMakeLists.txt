@@ -28,6 +28,7 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML RenderingCore
              RenderingOpenGL2 RenderingFreeType RenderingContextOpenGL2 InteractionStyle
              ChartsCore ViewsContext2D IOImage FiltersCore)
+find_package(X11 REQUIRED)  # one shared connection to the (private) X server
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LUA REQUIRED IMPORTED_TARGET lua5.4-c++)
 pkg_check_modules(EDIT REQUIRED IMPORTED_TARGET libedit)
@@ -52,7 +53,7 @@ target_compile_definitions(hemodpd_io PRIVATE HEMODPD_VERSION="${PROJECT_VERSION
 file(GLOB_RECURSE RENDER_SOURCES CONFIGURE_DEPENDS core/render/*.cpp)
 add_library(hemodpd_render STATIC ${RENDER_SOURCES})
 target_link_libraries(hemodpd_render PUBLIC hemodpd_core)
-target_link_libraries(hemodpd_render PRIVATE ${VTK_LIBRARIES})
+target_link_libraries(hemodpd_render PRIVATE ${VTK_LIBRARIES} X11::X11)
 vtk_module_autoinit(TARGETS hemodpd_render MODULES ${VTK_LIBRARIES})
 
 # ---- Lua bindings and the executable

@@ -6,4 +6,9 @@ namespace hemo::render {
 // Makes sure a display is usable; throws hemo::Error when there is none and Xvfb is missing.
 void ensureDisplay();
 
+// The one X connection every picture of this process draws through (an X11 Display*, opened
+// once by ensureDisplay): a render window given it opens no connection of its own, so no
+// picture depends on connecting again while other processes start and stop their servers.
+void* sharedDisplay();
+
 }  // namespace hemo::render

@@ -465,6 +465,12 @@ PlotLayout plotXY(const std::string& path, const std::vector<PlotSeries>& series
 
   ensureDisplay();
   vtkNew<vtkContextView> view;
+  // no interactor: an off-screen plot needs none, and VTK 9.1's X interactor, initialized at the
+  // first Render, syncs on a display that an earlier picture's window may have closed when the
+  // Lua garbage collector released it (a crash in XSync, depending on when the GC ran)
+  view->SetInteractor(nullptr);
+  view->GetRenderWindow()->SetInteractor(nullptr);
+  view->GetRenderWindow()->SetDisplayId(sharedDisplay());  // the process's one X connection
   view->GetRenderer()->SetBackground(1, 1, 1);
   view->GetRenderWindow()->SetOffScreenRendering(1);
   view->GetRenderWindow()->SetSize(o.width, o.height);

@@ -136,6 +136,7 @@ FrameInfo Scene::frame(const std::string& path) const {
   placeCamera(renderer);
   const FrameInfo info = addScaleBar(renderer);
   vtkNew<vtkRenderWindow> window;
+  window->SetDisplayId(sharedDisplay());  // the process's one X connection
   window->SetOffScreenRendering(1);
   window->AddRenderer(renderer);
   window->SetSize(options_.width, options_.height);

@@ -5,7 +5,6 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <regex>
 #include <sstream>
 #include <type_traits>
 
@@ -117,11 +116,7 @@ std::vector<system::ComponentState> readStates(
     const std::string key = std::to_string(k);
     const std::string stored = named ? readText(w, group.id, ("name_" + key).c_str()) : c.name();
     const std::string signature = readText(w, group.id, ("signature_" + key).c_str());
-    // a wall's particles come from the file: its count may differ from a rebuilt wall's
-    auto withoutCount = [](const std::string& text) {
-      return std::regex_replace(text, std::regex("\\(\\d+ particles, "), "(");
-    };
-    if (stored != c.name() || withoutCount(signature) != withoutCount(c.checkpointSignature()))
+    if (stored != c.name() || !c.acceptsSignature(signature))
       fail(path, ": ", named ? "component " : "boundary ", k + 1, " of the checkpoint is a ",
            signature, named ? " named '" + stored + "'" : "", ", the simulation's a ",
            c.checkpointSignature(), named ? " named '" + c.name() + "'" : "",

@@ -70,6 +70,10 @@ class Component {
   // What the checkpoint compares before restoring (which kind of component, of what); a
   // component with an empty signature keeps no state.
   virtual std::string checkpointSignature() const { return ""; }
+  // Whether a checkpoint's signature is one this component restores from (by default: its own).
+  virtual bool acceptsSignature(const std::string& stored) const {
+    return stored == checkpointSignature();
+  }
   // Whether this component can take a saved state: throws, saying why, if not.
   virtual void checkCheckpointState(const SavedState&) const {}
   // Takes a state that checkCheckpointState accepted, after the particles are restored (and

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <regex>
 
 #include "core/base/error.hpp"
 #include "core/base/rng.hpp"
@@ -468,6 +469,12 @@ std::string Wall::checkpointSignature() const {
   return message("wall of species ", species_, " (", frozenCount_, " particles, ",
                  setup_.shape->describe(), ", ", images_ ? "image velocities" : "a plain layer",
                  ")");
+}
+
+bool Wall::acceptsSignature(const std::string& stored) const {
+  const std::regex count("\\(\\d+ particles, ");
+  return std::regex_replace(stored, count, "(") ==
+         std::regex_replace(checkpointSignature(), count, "(");
 }
 
 namespace {

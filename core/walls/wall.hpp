@@ -85,6 +85,8 @@ class Wall : public system::Boundary {
   // the force sums, the bounce count and the image velocities' running means
   SavedState checkpointState() const override;
   std::string checkpointSignature() const override;
+  // its particles come from the file: a wall rebuilt for a restart may hold another count
+  bool acceptsSignature(const std::string& stored) const override;
   void checkCheckpointState(const SavedState& state) const override;
   void restoreCheckpointState(system::Simulation& sim, const SavedState& state) override;
 

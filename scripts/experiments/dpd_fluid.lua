@@ -27,9 +27,8 @@ local run = experiment.start{
     { "gamma", 4.5, "model", "dissipative coefficient gamma", min = 0 },
     { "kBT", 1.0, "model", "temperature", above = 0 },
     { "box", 16.0, "model", "cubic box side", above = 2 },
-    { "seed", 7, "", "random seed", min = 0 },
-    { "threads", 0, "", "threads (0: all cores)", min = 0 },
   },
+  seed = 7, threads = 0,
 }
 if not run then return end
 local out, steps, par = run.out, run.steps, run.parameters

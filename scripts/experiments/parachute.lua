@@ -71,9 +71,8 @@ local run = experiment.start{
     { "shear_modulus_N_m", 6.3e-6, "N/m", "membrane shear modulus mu0", above = 0 },
     { "membrane_viscosity_Pa_s", 0.022, "Pa s", "membrane viscosity eta_m (used with the word viscosity)", min = 0 },
     { "plasma_viscosity_Pa_s", 1.2e-3, "Pa s", "plasma viscosity, which sets the time unit", above = 0 },
-    { "seed", 31, "", "random seed (each run its own simulation with it)", min = 0 },
-    { "threads", 0, "", "threads (0: all cores)", min = 0 },
   },
+  seed = 31, threads = 0,
 }
 if not run then return end
 local par = run.parameters

@@ -38,9 +38,8 @@ local run = experiment.start{
     { "bending_rigidity_J", 2.4e-19, "J", "bending rigidity k_c", above = 0 },
     { "membrane_viscosity_Pa_s", 0.022, "Pa s", "membrane viscosity eta_m", min = 0 },
     { "diameter_um", 7.82, "um", "cell diameter at rest", above = 0 },
-    { "seed", 11, "", "random seed", min = 0 },
-    { "threads", 1, "", "threads (0: all cores)", min = 0 },
   },
+  seed = 11, threads = 1,
 }
 if not run then return end
 local out, quick, perEdgeAngles = run.out, run.words.quick, run.words.per_edge_angles

@@ -25,10 +25,8 @@ local experiment = require "hemodpd.experiment"
 local run = experiment.start{
   name = "tube_flow", script = "scripts/experiments/tube_flow.lua",
   summary = "Poiseuille flow in a tube of frozen wall particles against the analytic profile",
-  positional = { { "out", "out/tube_flow", "output folder" },
-                 { "diameter", 0.0, "as diameter= (0: its default)" },
-                 { "viscosity_file", "", "as viscosity_file=" },
-                 { "fluid", "", "as fluid=" } },
+  positional = { { "out", "out/tube_flow", "output folder" }, { "diameter", parameter = true },
+                 { "viscosity_file", parameter = true }, { "fluid", parameter = true } },
   parameters = {
     { "diameter", 10.0, "model", "tube diameter (model length; 1 um in the blood model)", above = 0 },
     { "viscosity_file", "out/viscosity/viscosity.csv", "", "eta from this CSV (measured here when missing)" },
@@ -36,28 +34,19 @@ local run = experiment.start{
     { "force", 0.0, "model", "body force per particle (0: the fluid's own, peak velocity about the thermal one)", min = 0 },
     { "length", 10.0, "model", "tube length (periodic)", above = 2 },
     { "steps", 0, "", "sampling steps (0: the script's default)", min = 0 },
-    { "seed", 22, "", "random seed", min = 0 },
-    { "threads", 0, "", "threads (0: all cores)", min = 0 },
   },
+  seed = 22, threads = 0,
 }
 if not run then return end
 local par = run.parameters
 local out = run.out
--- a key=value wins over the positional form
-local function either(key, unset)
-  if run.given[key] or run[key] == unset then return par[key] end
-  return run[key]
-end
-local diameter, viscosityFile, fluidName = either("diameter", 0), either("viscosity_file", ""), either("fluid", "")
-if diameter <= 0 then error("tube_flow: the diameter must be positive, got " .. diameter) end
-par.diameter, par.viscosity_file, par.fluid = diameter, viscosityFile, fluidName
+local diameter, viscosityFile, fluidName = par.diameter, par.viscosity_file, par.fluid
 -- the fluids of scripts/experiments/viscosity.lua; f gives a peak velocity about the thermal one
 local fluids = {
   groot_warren = { dpd = recipes.groot_warren.dpd, dt = 0.01, force = 0.04 },
   blood_solvent = { dpd = recipes.blood_solvent.dpd, dt = 0.005, force = 1.0 },
 }
 local fluid = fluids[fluidName]
-if not fluid then error("tube_flow: fluid must be groot_warren or blood_solvent, got '" .. fluidName .. "'") end
 local dpd, rho, f, dt = fluid.dpd, 3, par.force > 0 and par.force or fluid.force, fluid.dt
 par.force = f
 

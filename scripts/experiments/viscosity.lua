@@ -25,11 +25,10 @@ local run = experiment.start{
   positional = { { "out", "out/viscosity", "output folder" } },
   words = { quick = "a narrower box and 8 blocks of 1000 steps (about a minute)" },
   parameters = {
-    { "seed", 11, "", "random seed", min = 0 },
-    { "threads", 0, "", "threads (0: all cores)", min = 0 },
     { "blocks", 0, "", "independent blocks of the average (0: 10, quick 8)", min = 0 },
     { "block_steps", 0, "", "steps per block (0: 2000, quick 1000)", min = 0 },
   },
+  seed = 11, threads = 0,
 }
 if not run then return end
 local out, quick = run.out, run.words.quick

@@ -42,22 +42,35 @@ render::PlotSeries series(std::string name, std::vector<double> x, std::vector<d
   s.points = points;
   return s;
 }
+
+// A one-thread simulation in `box` with cells of `mesh` (species "membrane", no membrane terms)
+// whose centroids are offset by each of `offsets`.
+struct CellsInBox {
+  std::shared_ptr<system::Simulation> sim;
+  int species;
+  std::shared_ptr<cells::MembranePopulation> pop;
+};
+CellsInBox cellsInBox(std::vector<double> box, const mesh::TriangleMesh& mesh,
+                      const std::vector<cells::Vec3>& offsets) {
+  Params p;
+  p.set("box", std::move(box));
+  p.set("threads", 1.0);
+  auto sim = std::make_shared<system::Simulation>(p);
+  const int m = sim->addSpecies("membrane", 1);
+  cells::CellSetup setup;
+  setup.name = "rbc";
+  setup.mesh = mesh;
+  setup.species = m;
+  setup.terms = {};
+  for (const auto& offset : offsets) setup.centers.push_back(mesh.centroid() + offset);
+  auto pop = cells::addCells(*sim, setup);
+  return {sim, m, pop};
+}
 }  // namespace
 
 TEST_CASE("a frame of a cell, a plot and a movie") {
-  Params p;
-  p.set("box", std::vector<double>{20, 20, 20});
-  p.set("threads", 1.0);
-  auto sim = std::make_shared<system::Simulation>(p);
-  int m = sim->addSpecies("membrane", 1);
   auto cell = mesh::biconcave(300, mesh::BiconcaveShape{}, 30);
-  cells::CellSetup setup;
-  setup.name = "rbc";
-  setup.mesh = cell;
-  setup.species = m;
-  setup.terms = {};
-  setup.centers = {cell.centroid() + cells::Vec3(10, 10, 10)};
-  auto pop = cells::addCells(*sim, setup);
+  auto [sim, m, pop] = cellsInBox({20, 20, 20}, cell, {cells::Vec3(10, 10, 10)});
   render::SceneOptions o;
   o.width = 320;
   o.height = 200;
@@ -177,24 +190,12 @@ struct Picture {
 }  // namespace
 
 TEST_CASE("walls drawn translucent, a constant colour, a field colour, a camera following a cell") {
-  Params p;
-  p.set("box", std::vector<double>{40, 16, 16});
-  p.set("threads", 1.0);
-  auto sim = std::make_shared<system::Simulation>(p);
-  int m = sim->addSpecies("membrane", 1);
   auto cell = mesh::biconcave(300, mesh::BiconcaveShape{}, 30);
-  cells::CellSetup setup;
-  setup.name = "rbc";
-  setup.mesh = cell;
-  setup.species = m;
-  setup.terms = {};
+  auto [sim, m, pop] = cellsInBox({40, 16, 16}, cell, {cells::Vec3(8, 8, 8), cells::Vec3(30, 8, 8)});
   std::vector<double> v;
-  for (double cx : {8.0, 30.0}) {
-    setup.centers.push_back(cell.centroid() + cells::Vec3(cx, 8, 8));
+  for (double cx : {8.0, 30.0})
     for (size_t k = 0; k < cell.vertices().size(); ++k)
       v.insert(v.end(), {cx > 10 ? 1.0 : 0.0, 0, 0});  // the second cell moves
-  }
-  auto pop = cells::addCells(*sim, setup);
   sim->setVelocities(m, v);
   auto tube = std::make_shared<walls::Cylinder>(0, walls::Point{0, 8, 8}, 6.5, true);
   render::SceneOptions o;
@@ -488,11 +489,6 @@ TEST_CASE(
 TEST_CASE(
     "a frame fits the cells with a margin, a scale bar in micrometres, a following camera draws "
     "the tube over its view") {
-  Params p;
-  p.set("box", std::vector<double>{60, 40, 40});
-  p.set("threads", 1.0);
-  auto sim = std::make_shared<system::Simulation>(p);
-  int m = sim->addSpecies("membrane", 1);
   // a cell stretched along x to about 2.6 times its diameter
   auto disc = mesh::biconcave(300, mesh::BiconcaveShape{}, 30);
   std::vector<mesh::Vec3> v = disc.vertices();
@@ -500,13 +496,7 @@ TEST_CASE(
   auto cell = disc.withVertices(v);
   double xLo = HUGE_VAL, xHi = -HUGE_VAL;
   for (const auto& q : v) xLo = std::min(xLo, q.x()), xHi = std::max(xHi, q.x());
-  cells::CellSetup setup;
-  setup.name = "rbc";
-  setup.mesh = cell;
-  setup.species = m;
-  setup.terms = {};
-  setup.centers = {cell.centroid() + cells::Vec3(30, 20, 20)};
-  auto pop = cells::addCells(*sim, setup);
+  auto [sim, m, pop] = cellsInBox({60, 40, 40}, cell, {cells::Vec3(30, 20, 20)});
   render::SceneOptions o;
   o.width = 400;
   o.height = 300;
@@ -571,19 +561,9 @@ TEST_CASE(
 }
 
 TEST_CASE("a following camera draws the tube's periodic images beyond the box") {
-  Params p;
-  p.set("box", std::vector<double>{40, 16, 16});
-  p.set("threads", 1.0);
-  auto sim = std::make_shared<system::Simulation>(p);
-  int m = sim->addSpecies("membrane", 1);
   auto cell = mesh::biconcave(300, mesh::BiconcaveShape{}, 30);
-  cells::CellSetup setup;
-  setup.name = "rbc";
-  setup.mesh = cell;
-  setup.species = m;
-  setup.terms = {};
-  setup.centers = {cell.centroid() + cells::Vec3(1.5, 8, 8)};  // at the box's lower end in x
-  auto pop = cells::addCells(*sim, setup);
+  // at the box's lower end in x
+  auto [sim, m, pop] = cellsInBox({40, 16, 16}, cell, {cells::Vec3(1.5, 8, 8)});
   auto tube = std::make_shared<walls::Cylinder>(0, walls::Point{0, 8, 8}, 6.5, true);
   render::SceneOptions o;
   o.width = 400;

@@ -6,6 +6,7 @@
 --     positional = { { "out", "out/parachute", "output folder" }, ... },
 --     words = { quick = "what the word does", ... },        -- bare words after the positional
 --     parameters = { { "diameter_um", 9, "um", "tube diameter", min = 0 }, ... },
+--     seed = 31, threads = 0,     -- the rows every experiment has (threads 0: all cores)
 --   }
 --   if not run then return end           -- `help` as the first argument printed the list
 --   ... run.out, run.words.quick, run.parameters.diameter_um ...
@@ -39,7 +40,7 @@ end
 
 -- a key=value text as the default's type, or an error that says what was expected
 local function convert(name, text, spec)
-  local default, kind = spec[2], typeOf(spec[2])
+  local kind = typeOf(spec[2])
   local function bad(expected) error(string.format("%s: %s=%s: expected %s", M.current, name, text, expected), 0) end
   local value
   if kind == "integer" then
@@ -74,12 +75,30 @@ local function convert(name, text, spec)
     for _, c in ipairs(spec.choices) do ok = ok or c == value end
     if not ok then bad("one of " .. table.concat(spec.choices, ", ")) end
   end
-  local _ = default
   return value
+end
+
+-- The spec with its standard parameters: `seed = N` and `threads = N` (0: all cores) add the
+-- rows every experiment has; a positional `{ name, parameter = true }` is the parameter of that
+-- name given by position.
+local function withStandardRows(spec)
+  if spec.seed == nil and spec.threads == nil then return spec end
+  local full = {}
+  for k, v in pairs(spec) do full[k] = v end
+  full.parameters = { table.unpack(spec.parameters or {}) }
+  if spec.seed ~= nil then
+    full.parameters[#full.parameters + 1] = { "seed", spec.seed, "", "random seed", min = 0 }
+  end
+  if spec.threads ~= nil then
+    full.parameters[#full.parameters + 1] = { "threads", spec.threads, "", "threads (0: all cores)", min = 0 }
+  end
+  full.seed, full.threads = nil, nil
+  return full
 end
 
 -- the text `help` prints
 function M.usage(spec)
+  spec = withStandardRows(spec)
   local lines = { spec.name .. ": " .. (spec.summary or "") }
   local words = {}
   for _, p in ipairs(spec.positional or {}) do words[#words + 1] = "[" .. p[1] .. "]" end
@@ -88,7 +107,11 @@ function M.usage(spec)
   if spec.positional and #spec.positional > 0 then
     lines[#lines + 1] = "positional (in order):"
     for _, p in ipairs(spec.positional) do
-      lines[#lines + 1] = string.format("  %-36s %s (default %s)", p[1], p[3] or "", show(p[2]))
+      if p.parameter then
+        lines[#lines + 1] = string.format("  %-36s as %s= below", p[1], p[1])
+      else
+        lines[#lines + 1] = string.format("  %-36s %s (default %s)", p[1], p[3] or "", show(p[2]))
+      end
     end
   end
   local wordNames = {}
@@ -113,6 +136,7 @@ end
 -- usage when the first argument is `help` (or -h, --help).
 function M.start(spec)
   assert(type(spec) == "table" and spec.name, "experiment.start: give a table with a name")
+  spec = withStandardRows(spec)
   M.current = spec.name
   local args = spec.args or arg or {}
   if args[1] == "help" or args[1] == "-h" or args[1] == "--help" then
@@ -126,10 +150,18 @@ function M.start(spec)
   end
   for w in pairs(spec.words or {}) do known[#known + 1] = w end
   table.sort(known)
+  local function unknown(what, name)
+    local near = hd.nearest_names(name, known)
+    error(string.format("%s: unknown %s '%s'%s (help as the first argument lists them)", spec.name, what, name,
+                        #near > 0 and ("; did you mean '" .. table.concat(near, "' or '") .. "'?") or ""), 0)
+  end
   local run = { name = spec.name, words = {}, parameters = {}, given = {}, spec = spec }
   for _, p in ipairs(spec.parameters or {}) do run.parameters[p[1]] = p[2] end
   for w in pairs(spec.words or {}) do run.words[w] = false end
   local positional = spec.positional or {}
+  -- a positional's own spec: itself, or the parameter it gives by position
+  local function specOf(p) return p.parameter and assert(byName[p[1]], "no parameter " .. p[1]) or p end
+  local byPosition = {}  -- parameters given by position (a key=value of the same name wins)
   local k, used = 1, 0
   -- positional arguments: up to their count, and not a word or key=value
   while k <= #args and used < #positional do
@@ -138,37 +170,37 @@ function M.start(spec)
     -- a later positional's choice in an earlier place ("parachute.lua smoke"): the earlier
     -- ones were left out, which would take the word for, say, the output folder
     for j = used + 2, #positional do
-      for _, choice in ipairs(positional[j].choices or {}) do
-        if a == choice and not positional[used + 1].choices then
+      for _, choice in ipairs(specOf(positional[j]).choices or {}) do
+        if a == choice and not specOf(positional[used + 1]).choices then
           error(string.format("%s: '%s' is a %s; give the %s first (help lists the arguments)", spec.name, a,
                               positional[j][1], positional[used + 1][1]), 0)
         end
       end
     end
     used = used + 1
-    run[positional[used][1]] = convert(positional[used][1], a, positional[used])
+    local p = positional[used]
+    local value = convert(p[1], a, specOf(p))
+    if p.parameter then byPosition[p[1]] = value else run[p[1]] = value end
     k = k + 1
   end
-  for j = used + 1, #positional do run[positional[j][1]] = positional[j][2] end
+  for j = used + 1, #positional do
+    if not positional[j].parameter then run[positional[j][1]] = positional[j][2] end
+  end
   for j = k, #args do
     local a = args[j]
     local key, text = a:match("^([%w_]+)=(.*)$")
     if key then
-      local p = byName[key]
-      if not p then
-        local near = hd.nearest_names(key, known)
-        error(string.format("%s: unknown parameter '%s'%s (help as the first argument lists them)",
-                            spec.name, key, #near > 0 and ("; did you mean '" .. table.concat(near, "' or '") .. "'?") or ""), 0)
-      end
-      run.parameters[key] = convert(key, text, p)
+      if not byName[key] then unknown("parameter", key) end
+      run.parameters[key] = convert(key, text, byName[key])
       run.given[key] = true
     elseif spec.words and spec.words[a] then
       run.words[a] = true
     else
-      local near = hd.nearest_names(a, known)
-      error(string.format("%s: unknown argument '%s'%s (help as the first argument lists them)",
-                          spec.name, a, #near > 0 and ("; did you mean '" .. table.concat(near, "' or '") .. "'?") or ""), 0)
+      unknown("argument", a)
     end
+  end
+  for name, value in pairs(byPosition) do
+    if not run.given[name] then run.parameters[name], run.given[name] = value, true end
   end
   run.started = hd.wall_clock()
   setmetatable(run, { __index = M.Run })
@@ -191,7 +223,9 @@ function M.Run:write_info(status, extra)
   for w, on in pairs(self.words) do if on then words[#words + 1] = w end end
   table.sort(words)
   local positional = {}
-  for _, p in ipairs(self.spec.positional or {}) do positional[p[1]] = self[p[1]] end
+  for _, p in ipairs(self.spec.positional or {}) do
+    if not p.parameter then positional[p[1]] = self[p[1]] end
+  end
   local info = hd.run_info{ sim = self.sim, parameters = parameters }
   info.experiment = self.name
   info.status = status

@@ -191,7 +191,8 @@ struct Picture {
 
 TEST_CASE("walls drawn translucent, a constant colour, a field colour, a camera following a cell") {
   auto cell = mesh::biconcave(300, mesh::BiconcaveShape{}, 30);
-  auto [sim, m, pop] = cellsInBox({40, 16, 16}, cell, {cells::Vec3(8, 8, 8), cells::Vec3(30, 8, 8)});
+  auto [sim, m, pop] =
+      cellsInBox({40, 16, 16}, cell, {cells::Vec3(8, 8, 8), cells::Vec3(30, 8, 8)});
   std::vector<double> v;
   for (double cx : {8.0, 30.0})
     for (size_t k = 0; k < cell.vertices().size(); ++k)

@@ -4,6 +4,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <numeric>
 
@@ -11,6 +12,7 @@
 #include "bindings/lua_helpers.hpp"
 #include "core/analysis/cell_shape.hpp"
 #include "core/cells/cell_assembly.hpp"
+#include "core/cells/cell_packing.hpp"
 #include "core/cells/membrane_bounce.hpp"
 #include "core/cells/membrane_population.hpp"
 #include "core/forces/external/constant_force.hpp"
@@ -37,6 +39,12 @@ struct BounceRef {
 };
 template <>
 const char* typeName<BounceRef>() { return "hemodpd.MembraneBounce"; }
+template <>
+const char* typeName<cells::PackingResult>() {
+  return "hemodpd.CellPacking";
+}
+// defined in wrap_walls.cpp
+walls::ShapePtr shapeField(lua_State* L, int table, const char* key);
 // defined in wrap_mesh.cpp
 template <>
 const char* typeName<mesh::TriangleMesh>();
@@ -51,10 +59,28 @@ double numberField(lua_State* L, int t, const char* key) {
   return v;
 }
 
+// The cell model's parameters from a table of hd.rbc_parameters.
+cells::RbcParameters parametersTable(lua_State* L, int pt) {
+  cells::RbcParameters q{};
+  q.kBT = numberField(L, pt, "kBT");
+  q.mu0 = numberField(L, pt, "mu0");
+  q.x0 = numberField(L, pt, "x0");
+  q.n = numberField(L, pt, "n");
+  q.kb = numberField(L, pt, "kb");
+  q.ka = numberField(L, pt, "ka");
+  q.kd = numberField(L, pt, "kd");
+  q.kv = numberField(L, pt, "kv");
+  q.gammaT = numberField(L, pt, "gamma_T");
+  q.gammaC = numberField(L, pt, "gamma_C");
+  q.area0 = numberField(L, pt, "area0");
+  q.volume0 = numberField(L, pt, "volume0");
+  return q;
+}
+
 // ---------------------------------------------------------------- cells
 
-// sim:add_cells{ name, mesh, species, centers, rotations, parameters, stress_free, theta0,
-//                 per_edge_angles, forces }
+// sim:add_cells{ name, mesh, species, centers, rotations (or packing = hd.pack_cells{...}),
+//                 parameters, stress_free, theta0, per_edge_angles, forces }
 int addCells(lua_State* L) {
   auto& sim = check<Simulation>(L, 1);
   if (!lua_istable(L, 2)) fail("expected a table of keyword arguments");
@@ -64,11 +90,27 @@ int addCells(lua_State* L) {
   if (lua_isnil(L, -1)) fail("missing required key 'species'");
   setup.species = speciesArgument(L, lua_gettop(L), *sim);
   lua_pop(L, 1);
-  lua_getfield(L, 2, "centers");
-  std::vector<double> centers = toPoints(L, lua_gettop(L), "centers");
-  lua_pop(L, 1);
-  for (size_t c = 0; c < centers.size() / 3; ++c)
-    setup.centers.emplace_back(centers[3 * c], centers[3 * c + 1], centers[3 * c + 2]);
+  if (auto packing = objectField<cells::PackingResult>(L, 2, "packing", false)) {
+    lua_getfield(L, 2, "centers");
+    const bool both = !lua_isnil(L, -1);
+    lua_pop(L, 1);
+    lua_getfield(L, 2, "rotations");
+    const bool rotations = !lua_isnil(L, -1);
+    lua_pop(L, 1);
+    if (both || rotations) fail("give packing or centers (and rotations), not both");
+    if (packing->placed > 0 && packing->positions.size() !=
+                                   static_cast<size_t>(packing->placed) * setup.mesh.vertexCount())
+      fail("the packing's cells have ", packing->positions.size() / std::max(packing->placed, 1),
+           " vertices, the mesh ", setup.mesh.vertexCount(), ": pack and add the same mesh");
+    setup.centers = packing->centers;
+    setup.positions = packing->positions;
+  } else {
+    lua_getfield(L, 2, "centers");
+    std::vector<double> centers = toPoints(L, lua_gettop(L), "centers");
+    lua_pop(L, 1);
+    for (size_t c = 0; c < centers.size() / 3; ++c)
+      setup.centers.emplace_back(centers[3 * c], centers[3 * c + 1], centers[3 * c + 2]);
+  }
   lua_getfield(L, 2, "rotations");
   if (!lua_isnil(L, -1)) {
     int t = lua_gettop(L);
@@ -92,22 +134,10 @@ int addCells(lua_State* L) {
   lua_pop(L, 1);
   lua_getfield(L, 2, "parameters");
   if (!lua_istable(L, -1)) fail("missing required key 'parameters' (a table from hd.rbc_parameters)");
-  const int pt = lua_gettop(L);
-  cells::RbcParameters& q = setup.parameters;
-  q.kBT = numberField(L, pt, "kBT");
-  q.mu0 = numberField(L, pt, "mu0");
-  q.x0 = numberField(L, pt, "x0");
-  q.n = numberField(L, pt, "n");
-  q.kb = numberField(L, pt, "kb");
-  q.ka = numberField(L, pt, "ka");
-  q.kd = numberField(L, pt, "kd");
-  q.kv = numberField(L, pt, "kv");
-  q.gammaT = numberField(L, pt, "gamma_T");
-  q.gammaC = numberField(L, pt, "gamma_C");
-  q.area0 = numberField(L, pt, "area0");
-  q.volume0 = numberField(L, pt, "volume0");
+  setup.parameters = parametersTable(L, lua_gettop(L));
   lua_pop(L, 1);
-  Params p = toParams(L, 2, "add_cells", {"mesh", "species", "centers", "rotations", "parameters"});
+  Params p = toParams(L, 2, "add_cells",
+                      {"mesh", "species", "centers", "rotations", "parameters", "packing"});
   setup.name = p.string("name", "cells");
   setup.options.stressFree = p.boolean("stress_free", true);
   setup.options.theta0 = p.number("theta0", 0.0);
@@ -359,6 +389,25 @@ int cellsInside(lua_State* L) {
   return 1;
 }
 
+// cells:wrong_side{ outer = plasma, inner = cytosol } -> the particles of outer inside any cell
+// and of inner inside none
+int cellsWrongSide(lua_State* L) {
+  auto& c = cellsSelf(L);
+  if (!lua_istable(L, 2)) fail("expected a table {outer = species, inner = species}");
+  lua_getfield(L, 2, "outer");
+  if (lua_isnil(L, -1)) fail("missing required key 'outer'");
+  const int outer = speciesArgument(L, lua_gettop(L), *c.sim);
+  lua_pop(L, 1);
+  lua_getfield(L, 2, "inner");
+  if (lua_isnil(L, -1)) fail("missing required key 'inner'");
+  const int inner = speciesArgument(L, lua_gettop(L), *c.sim);
+  lua_pop(L, 1);
+  toParams(L, 2, "wrong_side", {"outer", "inner"}).checkAllUsed();
+  lua_pushinteger(L,
+                  static_cast<lua_Integer>(cells::wrongSide(*c.sim, *c.population, outer, inner)));
+  return 1;
+}
+
 int cellsToString(lua_State* L) {
   auto& c = cellsSelf(L);
   lua_pushstring(L, message("Cells '", c.population->name(), "': ", c.population->cellCount(), " of ",
@@ -366,6 +415,121 @@ int cellsToString(lua_State* L) {
   return 1;
 }
 
+// ---------------------------------------------------------------- packing
+
+// hd.pack_cells{ mesh, parameters, box, periodic, shape, hematocrit | count, gap, wall_gap,
+//                start_scale, scale_step, stage_iterations, final_iterations, seed, threads }
+int packCellsLua(lua_State* L) {
+  if (!lua_istable(L, 1)) fail("expected a table of keyword arguments");
+  cells::PackingSetup setup;
+  setup.mesh = *objectField<mesh::TriangleMesh>(L, 1, "mesh");
+  lua_getfield(L, 1, "parameters");
+  if (!lua_istable(L, -1))
+    fail("missing required key 'parameters' (a table from hd.rbc_parameters)");
+  setup.parameters = parametersTable(L, lua_gettop(L));
+  lua_pop(L, 1);
+  setup.shape = shapeField(L, 1, "shape");
+  Params p = toParams(L, 1, "pack_cells", {"mesh", "parameters", "shape"});
+  const auto box = p.numbers("box", 3);
+  for (int a = 0; a < 3; ++a) setup.box[a] = box[a];
+  const auto periodic = p.booleans("periodic", 3, {true, true, true});
+  for (int a = 0; a < 3; ++a) setup.periodic[a] = periodic[a];
+  setup.hematocrit = p.number("hematocrit", 0.0);
+  const long long count = p.integer("count", 0);
+  if (count < 0) fail("count must be >= 0, got ", count);
+  setup.count = static_cast<int>(count);
+  setup.gap = p.number("gap", setup.gap);
+  setup.wallGap = p.number("wall_gap", setup.wallGap);
+  setup.startScale = p.number("start_scale", setup.startScale);
+  setup.scaleStep = p.number("scale_step", setup.scaleStep);
+  setup.stageIterations = static_cast<int>(p.integer("stage_iterations", setup.stageIterations));
+  setup.finalIterations = static_cast<int>(p.integer("final_iterations", setup.finalIterations));
+  const long long seed = p.integer("seed", 1);
+  if (seed < 0) fail("seed must be >= 0, got ", seed);
+  setup.seed = static_cast<uint64_t>(seed);
+  setup.threads = static_cast<int>(p.integer("threads", 1));
+  if (p.boolean("verbose", false))
+    setup.progress = [](double scale, long iterations, double worst) {
+      std::printf("pack_cells: size %.3f, %ld relaxation steps, worst gap violation %.4f\n", scale,
+                  iterations, worst);
+      std::fflush(stdout);
+    };
+  p.checkAllUsed();
+  push(L, std::make_shared<cells::PackingResult>(cells::packCells(setup)));
+  return 1;
+}
+
+int packingProperty(lua_State* L) {
+  auto* block = static_cast<std::shared_ptr<cells::PackingResult>*>(
+      luaL_testudata(L, 1, typeName<cells::PackingResult>()));
+  const char* key = lua_tostring(L, 2);
+  if (!block || !*block || !key) return 0;
+  const cells::PackingResult& r = **block;
+  const std::string k = key;
+  if (k == "requested")
+    lua_pushinteger(L, r.requested);
+  else if (k == "placed")
+    lua_pushinteger(L, r.placed);
+  else if (k == "hematocrit")
+    lua_pushnumber(L, r.hematocrit);
+  else if (k == "target_hematocrit")
+    lua_pushnumber(L, r.targetHematocrit);
+  else if (k == "measured_hematocrit")
+    lua_pushnumber(L, r.measuredHematocrit);
+  else if (k == "fluid_volume")
+    lua_pushnumber(L, r.fluidVolume);
+  else if (k == "cell_volume")
+    lua_pushnumber(L, r.cellVolume);
+  else if (k == "scale")
+    lua_pushnumber(L, r.scale);
+  else if (k == "min_gap")
+    lua_pushnumber(L, r.minGap);
+  else if (k == "min_wall_distance")
+    lua_pushnumber(L, r.minWallDistance);
+  else if (k == "iterations")
+    lua_pushinteger(L, r.iterations);
+  else if (k == "vertices_inside_others")
+    lua_pushinteger(L, r.verticesInsideOthers);
+  else if (k == "complete")
+    lua_pushboolean(L, r.complete);
+  else if (k == "message")
+    lua_pushstring(L, r.message.c_str());
+  else
+    return 0;
+  return 1;
+}
+
+// packing:centers() -> {{x, y, z}, ...}, each cell's centroid
+int packingCenters(lua_State* L) {
+  auto& r = check<cells::PackingResult>(L, 1);
+  std::vector<double> xyz;
+  for (const auto& c : r->centers) xyz.insert(xyz.end(), {c.x(), c.y(), c.z()});
+  pushPoints(L, xyz);
+  return 1;
+}
+
+// packing:vertices(cell) -> {{x, y, z}, ...}, a cell's vertices as packed (wrapped into the box)
+int packingVertices(lua_State* L) {
+  auto& r = check<cells::PackingResult>(L, 1);
+  const long long cell = checkInteger(L, 2, "the cell number");
+  if (cell < 1 || cell > r->placed) fail("no cell ", cell, " (", r->placed, " placed)");
+  const size_t nv = r->positions.size() / r->placed;
+  std::vector<double> xyz;
+  for (size_t k = (cell - 1) * nv; k < static_cast<size_t>(cell) * nv; ++k)
+    xyz.insert(xyz.end(), {r->positions[k].x(), r->positions[k].y(), r->positions[k].z()});
+  pushPoints(L, xyz);
+  return 1;
+}
+
+int packingToString(lua_State* L) {
+  auto& r = check<cells::PackingResult>(L, 1);
+  std::string text = message("CellPacking: ", r->placed, " of ", r->requested,
+                             " cells, hematocrit ", r->hematocrit, " (asked ", r->targetHematocrit,
+                             "), smallest gap ", r->minGap, ", wall distance ", r->minWallDistance,
+                             r->complete ? "" : ", incomplete: " + r->message);
+  lua_pushstring(L, text.c_str());
+  return 1;
+}
 }  // namespace
 
 void openCells(lua_State* L) {
@@ -383,12 +547,19 @@ void openCells(lua_State* L) {
                                           {"split_inside", wrap<cellsSplitInside>},
                                           {"bounce_back", wrap<cellsBounceBack>},
                                           {"inside", wrap<cellsInside>},
+                                          {"wrong_side", wrap<cellsWrongSide>},
                                           {nullptr, nullptr}};
   defineType<CellsRef>(L, cellsMethods, wrap<cellsToString>, nullptr, "Cells:");
   static const Function forceMethods[] = {{"set", wrap<forceSet>}, {nullptr, nullptr}};
   defineType<ForceRef>(L, forceMethods, wrap<forceToString>, nullptr, "ConstantForce:");
   static const Function bounceMethods[] = {{"bounces", wrap<bounceCount>}, {nullptr, nullptr}};
   defineType<BounceRef>(L, bounceMethods, wrap<bounceToString>, nullptr, "MembraneBounce:");
+  static const Function packingMethods[] = {
+      {"centers", wrap<packingCenters>}, {"vertices", wrap<packingVertices>}, {nullptr, nullptr}};
+  defineType<cells::PackingResult>(L, packingMethods, wrap<packingToString>, packingProperty,
+                                   "CellPacking:");
+  static const Function functions[] = {{"pack_cells", wrap<packCellsLua>}, {nullptr, nullptr}};
+  setFunctions(L, functions, "hemodpd.");
 }
 
 // sim:add_cells lives with the other simulation methods' table

@@ -24,6 +24,12 @@ const char* typeName<WallRef>() {
   return "hemodpd.Wall";
 }
 
+// The wall shape under `key` of a keyword table (hd.walls.<shape>{...}), or null when missing.
+walls::ShapePtr shapeField(lua_State* L, int table, const char* key) {
+  auto ref = objectField<ShapeRef>(L, table, key, false);
+  return ref ? ref->shape : nullptr;
+}
+
 namespace {
 
 

@@ -18,6 +18,10 @@ std::shared_ptr<MembranePopulation> addCells(system::Simulation& sim, const Cell
   if (setup.centers.empty()) fail("centers must list at least one cell centre");
   if (!setup.rotations.empty() && setup.rotations.size() != setup.centers.size())
     fail("rotations and centers differ in count");
+  if (!setup.positions.empty() &&
+      setup.positions.size() != setup.centers.size() * setup.mesh.vertices().size())
+    fail("positions must hold ", setup.mesh.vertices().size(), " vertices for each of the ",
+         setup.centers.size(), " cells, got ", setup.positions.size());
   // each term once, in the registry's order (the order their forces are summed)
   std::string list;
   for (const auto& term : setup.terms) list += term + ",";
@@ -34,7 +38,8 @@ std::shared_ptr<MembranePopulation> addCells(system::Simulation& sim, const Cell
   const Vec3 centroid = setup.mesh.centroid();
   std::vector<double> x;
   x.reserve(3 * ref.size() * setup.centers.size());
-  for (size_t c = 0; c < setup.centers.size(); ++c) {
+  for (const auto& y : setup.positions) x.insert(x.end(), {y.x(), y.y(), y.z()});
+  for (size_t c = 0; c < setup.centers.size() && setup.positions.empty(); ++c) {
     const Eigen::Matrix3d R =
         setup.rotations.empty() ? Eigen::Matrix3d::Identity() : setup.rotations[c];
     for (const auto& r : ref) {

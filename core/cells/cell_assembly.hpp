@@ -24,6 +24,9 @@ struct CellSetup {
   std::vector<Vec3> centers;
   // one rotation per cell (about its centroid), or none: every cell as the mesh lies
   std::vector<Eigen::Matrix3d> rotations;
+  // every cell's vertices, cell after cell (a packing's deformed shapes), instead of the mesh
+  // placed at the centres; empty: the mesh at each centre and rotation
+  std::vector<Vec3> positions;
   // the cell model in model units (rbcParameters); area0 = volume0 = 0: the mesh's own targets
   RbcParameters parameters{};
   forces::MembraneTermOptions options;

@@ -404,4 +404,32 @@ size_t splitInside(system::Simulation& sim, const MembranePopulation& population
   return moved;
 }
 
+size_t wrongSide(const system::Simulation& sim, const MembranePopulation& population, int outer,
+                 int inner) {
+  if (outer < 0 || outer >= sim.speciesCount() || inner < 0 || inner >= sim.speciesCount())
+    fail("wrong_side: no such species");
+  if (outer == inner) fail("wrong_side: 'outer' and 'inner' are the same species");
+  const auto& p = sim.particles();
+  std::vector<char> inside(p.size(), 0);
+  std::vector<Vec3> v;
+  std::vector<uint32_t> index;
+  for (int c = 0; c < population.cellCount(); ++c) {
+    population.gather(c, sim.box(), p, v, nullptr, index);
+    const mesh::InsideTest test(v, population.mesh().triangles());
+    const Vec3 origin = 0.5 * (test.lower() + test.upper());
+#pragma omp parallel for schedule(dynamic, 256) num_threads(sim.threads())
+    for (size_t i = 0; i < p.size(); ++i) {
+      if ((p.species[i] != outer && p.species[i] != inner) || inside[i]) continue;
+      Vec3 q;
+      for (int a = 0; a < 3; ++a)
+        q[a] = origin[a] + sim.box().minimumImage(a, p.pos[3 * i + a] - origin[a]);
+      if (test.inside(q)) inside[i] = 1;
+    }
+  }
+  size_t wrong = 0;
+  for (size_t i = 0; i < p.size(); ++i)
+    if ((p.species[i] == outer && inside[i]) || (p.species[i] == inner && !inside[i])) ++wrong;
+  return wrong;
+}
+
 }  // namespace hemo::cells

@@ -69,6 +69,10 @@ std::shared_ptr<MembraneBounce> addBounceBack(system::Simulation& sim,
 // The particles of species `from` inside any cell of the population become species `to`;
 // returns how many did. Cells must be closed meshes smaller than half the box.
 size_t splitInside(system::Simulation& sim, const MembranePopulation& population, int from, int to);
+// The fluid on the wrong side of the membranes: particles of `outer` inside any cell of the
+// population and particles of `inner` inside none (bounce-back keeps this at 0).
+size_t wrongSide(const system::Simulation& sim, const MembranePopulation& population, int outer,
+                 int inner);
 // Whether point x (any periodic image) lies inside cell `cell`.
 bool insideCell(const system::Simulation& sim, const MembranePopulation& population, int cell,
                 const double* x);

@@ -35,6 +35,9 @@ local wrong = 0
 for _, x in ipairs(sim:positions(cytosol)) do if not cells:inside(1, x) then wrong = wrong + 1 end end
 for _, x in ipairs(sim:positions(plasma)) do if cells:inside(1, x) then wrong = wrong + 1 end end
 assert(wrong == 0, wrong .. " particles on the wrong side")
+-- the count in core agrees: none now, every fluid particle with the two species swapped
+assert(cells:wrong_side{ outer = plasma, inner = cytosol } == 0)
+assert(cells:wrong_side{ outer = cytosol, inner = plasma } == sim:count(plasma) + sim:count(cytosol))
 assert(sim:count(cytosol) == moved)
 
 local function expect(pattern, f)
@@ -50,6 +53,9 @@ expect("membrane's own species", function() cells:split_inside{ from = membrane,
 expect("give the fluid species", function() cells:bounce_back{} end)
 expect("unknown key 'speces'", function() cells:bounce_back{ species = { plasma }, speces = 1 } end)
 expect("no cell 2", function() cells:inside(2, { 1, 1, 1 }) end)
+expect("missing required key 'inner'", function() cells:wrong_side{ outer = plasma } end)
+expect("the same species", function() cells:wrong_side{ outer = plasma, inner = plasma } end)
+expect("unknown key 'iner'", function() cells:wrong_side{ outer = plasma, inner = cytosol, iner = 1 } end)
 -- the recipes of share/lua/hemodpd/fluids.lua
 assert(fluids.blood_solvent.viscosity == 64.9 and fluids.blood_solvent.dpd.k == 0.25)
 assert(fluids.dpd(fluids.blood_solvent, { kBT = 0.1 }).kBT == 0.1 and fluids.blood_solvent.dpd.kBT == 0.0945)

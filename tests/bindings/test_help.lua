@@ -22,7 +22,12 @@ assert(#unknown == 0, "documented but not registered: " .. table.concat(unknown,
 -- documented fields exist on real objects
 local sim = hd.Simulation{ box = { 6, 6, 6 }, threads = 1 }
 local water = sim:add_species{ name = "water", mass = 1 }
-local instances = { Simulation = sim, Species = water }
+-- a small packing (a coarse cell, no wall) for the CellPacking fields
+local coarse = hd.mesh.biconcave{ vertices = 60, relax = 10 }
+local packing = hd.pack_cells{ mesh = coarse, box = { 12, 12, 12 }, count = 1, final_iterations = 20,
+                               parameters = hd.rbc_parameters{ mesh = coarse, units = hd.Units{ length_um = 1,
+                                 model_length = 1, temperature = 310, model_kBT = 0.0945, time = 1 } } }
+local instances = { Simulation = sim, Species = water, CellPacking = packing }
 for n in pairs(documented) do
   local typeName, field = n:match("^(%u%w*)%.([%w_]+)$")
   if typeName then

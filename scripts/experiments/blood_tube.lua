@@ -1,0 +1,404 @@
+-- Blood in tubes (section 2.5, eq. (9) and (11), figure 8 of the chapter): red cells at a chosen
+-- tube hematocrit in Poiseuille flow through a tube of 10-40 um, the relative apparent viscosity
+-- against the in-vitro fit of Pries et al. (1992) at the measured discharge hematocrit, the
+-- Fahraeus effect (tube hematocrit below discharge hematocrit) and the cell-free layer.
+--
+--   hemodpd scripts/experiments/blood_tube.lua [output folder] [quick | full | smoke] [diameter_um hematocrit]
+--
+-- With a diameter and a hematocrit, that one case only. `help` as the first argument lists every
+-- parameter with its default and unit (key=value after the mode).
+--
+-- Physical units in, model units inside, as in the parachute experiment: 1 model length = 1 um,
+-- kBT = 0.0945 at 310 K, the time unit chosen so that the blood model's solvent is plasma of
+-- 1.2 mPa s. The cells: the healthy red cell (500 vertices, mu0 = 6.3e-6 N/m, k_c = 2.4e-19 J),
+-- springs, bending and area/volume terms (the membrane-viscosity term is left out, as in the
+-- parachute experiment: it needs dt = 0.0001). Each case:
+--   1. hd.pack_cells places N cells (N = Ht x tube volume / cell volume, the tube length chosen
+--      so that N is whole) at random positions and orientations, started at half size and grown
+--      to full size with the vertices of different cells and the wall kept `gap` apart;
+--   2. plasma fills the tube, the particles inside the cells become cytosol, bounce-back keeps
+--      each on its side, the no-slip gamma couples both to the membranes; the WCA contact force
+--      of core/forces/pair/contact.hpp (sigma 0.45 um, epsilon 10 kBT) acts between the vertices
+--      of different cells and between vertices and the wall particles;
+--   3. a body force f on every fluid particle drives the flow (the pressure gradient n f of
+--      eq. 11, n the fluid's number density), the same f as a run of the solvent alone in the
+--      same tube: the relative apparent viscosity of eq. (11) is then u_solvent / u_blood, with
+--      u the bulk velocity of eq. (9) (the mean axial velocity of the fluid, plasma and cytosol,
+--      whose density is uniform) and eta_o the solvent's viscosity measured in that tube at the
+--      same wall shear stress (the solvent is shear-thinning; wall slip cancels in the ratio).
+-- The discharge hematocrit is the flux of cell volume over the total volume flux: the cytosol's
+-- axial momentum over that of all the fluid (the volume integral of the velocity inside a closed
+-- cell is its volume times its centroid's velocity). The cell-free layer is R minus the largest
+-- radial distance of a membrane vertex in each of 12 angular sectors of each 1 um axial slice
+-- (slices and sectors with no vertex left out), averaged over the slices, sectors and samples; its
+-- spread is their standard deviation.
+--
+-- Writes to the output folder (default out/blood_tube):
+--   viscosity.csv  diameter_um,tube_hematocrit,discharge_hematocrit,relative_viscosity,
+--                  relative_viscosity_error,pries_relative_viscosity,cell_free_layer_um,wrong_side
+--                  (a contract), plus the cell-free layer's spread, H_T/H_D with the Fahraeus
+--                  relation's, the cells, the tube length, the mean velocities of the solvent and the
+--                  blood (um/s), the pseudo-shear rate u / D (1/s), the packing's smallest gaps
+--   series.csv     diameter_um,tube_hematocrit,time_ms,relative_viscosity,discharge_hematocrit,
+--                  cell_free_layer_um: the relative viscosity over time (each sample's mean over
+--                  its interval), the transient first
+--   profiles.csv   diameter_um,tube_hematocrit,r_um,velocity_um_s,hematocrit,solvent_velocity_um_s:
+--                  radial profiles of the fluid's axial velocity and of the local hematocrit (the
+--                  cytosol's share of the fluid), and of the solvent alone
+--   viscosity.png  relative apparent viscosity against diameter: ours with error bars, the Pries
+--                  fit at our discharge hematocrit, the fit's curves (figure 8); viscosity.svg
+--   profiles.png   the velocity profiles against the solvent's parabola
+--   series.png     the relative viscosity over time, with each case's steady value
+--   hematocrit.png the local hematocrit against r / R
+--   frames/        each tube at the end (side view: the cell core and the plasma layer)
+--   movie.mp4      the first case from the packing on; vtu/ its VTU series (cells)
+-- smoke: one small, short case that writes every output (the test of the outputs); check: D = 10 um
+-- at Ht 0.30 for 3 + 3 ms (tests/validation/test_blood_tube.lua, about 2 minutes on 2 cores).
+-- quick: D = 10 and 20 um at Ht = 0.30 and 0.45; full adds D = 40 um and Ht = 0.15.
+local hd = require "hemodpd"
+local fluids = require "hemodpd.fluids"
+local flow = require "hemodpd.flow"
+local experiment = require "hemodpd.experiment"
+
+local run = experiment.start{
+  name = "blood_tube", script = "scripts/experiments/blood_tube.lua",
+  summary = "red cells in tube flow: apparent viscosity, discharge hematocrit, cell-free layer (section 2.5, figure 8)",
+  positional = { { "out", "out/blood_tube", "output folder" },
+                 { "mode", "quick", "quick, full, smoke or check", choices = { "quick", "full", "smoke", "check" } },
+                 { "diameter_um", parameter = true }, { "hematocrit", parameter = true } },
+  words = { no_wall_contact = "no contact force between membranes and wall particles (bounce-back alone keeps the cells inside)" },
+  parameters = {
+    { "diameter_um", 0.0, "um", "tube diameter of the one case to run (0: the mode's cases)", min = 0 },
+    { "hematocrit", 0.0, "", "tube hematocrit of the one case (with diameter_um)", min = 0, max = 0.6 },
+    { "length_um", 0.0, "um", "least periodic tube length (0: the larger of 20 um and the diameter)", min = 0 },
+    { "pseudo_shear_rate_per_s", 100.0, "1/s", "the solvent's mean velocity over the diameter at the chosen force", above = 0 },
+    { "settle_ms", 0.0, "ms", "time before sampling (0: the mode's)", min = 0 },
+    { "sample_ms", 0.0, "ms", "sampling time (0: the mode's)", min = 0 },
+    { "vertices", 500, "", "membrane vertices per cell", min = 12 },
+    { "gap_um", 0.5, "um", "least distance between the vertices of different cells when packed", above = 0 },
+    { "wall_gap_um", 0.5, "um", "least distance from a vertex to the wall when packed (the cell-free layer the run starts from)", above = 0 },
+    { "contact_sigma_um", 0.45, "um", "sigma of the WCA contact force between cells and with the wall (its reach is 1.12 sigma)", above = 0 },
+    { "contact_epsilon_kBT", 10.0, "kBT", "epsilon of the contact force", above = 0 },
+    { "shear_modulus_N_m", 6.3e-6, "N/m", "membrane shear modulus mu0", above = 0 },
+    { "bending_rigidity_J", 2.4e-19, "J", "bending rigidity k_c", above = 0 },
+    { "plasma_viscosity_Pa_s", 1.2e-3, "Pa s", "plasma viscosity, which sets the time unit", above = 0 },
+  },
+  seed = 41, threads = 0,
+}
+if not run then return end
+local par, out, mode = run.parameters, run.out, run.mode
+local smoke = mode == "smoke"
+local check = mode == "check"  -- the validation test's short case
+
+-- ---------------------------------------------------------------- units and parameters
+local kBT, rho = 0.0945, 3
+local solvent = fluids.dpd(fluids.blood_solvent, { kBT = kBT })
+local etaModel = fluids.blood_solvent.viscosity  -- for the time unit only (the viscosity ratio is measured)
+local probe = hd.Units{ length_um = 1, model_length = 1, temperature = 310, model_kBT = kBT, time = 1 }
+local timeUnit = par.plasma_viscosity_Pa_s * probe:to_model(1, "Pa s") / etaModel
+local units = hd.Units{ length_um = 1, model_length = 1, temperature = 310, model_kBT = kBT, time = timeUnit }
+local dt = 0.002
+local msPerStep = units:to_physical(dt, "ms")
+print(string.format("model time unit %.3g s, dt = %.3g ms", timeUnit, msPerStep))
+
+local cell = hd.mesh.biconcave{ vertices = par.vertices, diameter = 7.82 }
+local params = hd.rbc_parameters{ units = units, mesh = cell, shear_modulus = par.shear_modulus_N_m,
+                                  bending_rigidity = par.bending_rigidity_J }
+local cellVolume = cell:volume()
+
+-- the cases: {diameter um, tube hematocrit}
+local cases
+if par.diameter_um > 0 or par.hematocrit > 0 then
+  if not (par.diameter_um > 0 and par.hematocrit > 0) then error("give both a diameter_um and a hematocrit", 0) end
+  cases = { { par.diameter_um, par.hematocrit } }
+elseif smoke or check then
+  cases = { { 10, 0.3 } }
+elseif mode == "quick" then
+  cases = { { 10, 0.30 }, { 10, 0.45 }, { 20, 0.30 }, { 20, 0.45 } }
+else
+  cases = { { 10, 0.15 }, { 10, 0.30 }, { 10, 0.45 }, { 20, 0.15 }, { 20, 0.30 }, { 20, 0.45 },
+            { 40, 0.15 }, { 40, 0.30 }, { 40, 0.45 } }
+end
+-- time to settle and to sample (ms): the cell-free layer forms over a few ms at these shear rates
+local settleMs = smoke and 0.1 or check and 3 or (mode == "quick" and 12 or 30)
+local sampleMs = smoke and 0.1 or check and 3 or (mode == "quick" and 12 or 30)
+if par.settle_ms > 0 then settleMs = par.settle_ms end
+if par.sample_ms > 0 then sampleMs = par.sample_ms end
+local settleSteps = math.max(1, math.floor(settleMs / msPerStep + 0.5))
+local sampleSteps = math.max(10, math.floor(sampleMs / msPerStep + 0.5))
+local sampleEvery = smoke and 10 or 200
+local progressEvery = 10  -- a line of progress every 10 samples
+
+-- ---------------------------------------------------------------- the reference fits
+-- Pries, Neuhaus & Gaehtgens (1992), in vitro, at discharge hematocrit hd (share/reference)
+local function pries(D, hd_)
+  local eta45 = 220 * math.exp(-1.3 * D) + 3.2 - 2.44 * math.exp(-0.06 * D ^ 0.645)
+  local C = (0.8 + math.exp(-0.075 * D)) * (-1 + 1 / (1 + 1e-11 * D ^ 12)) + 1 / (1 + 1e-11 * D ^ 12)
+  return 1 + (eta45 - 1) * ((1 - hd_) ^ C - 1) / ((1 - 0.45) ^ C - 1)
+end
+-- the Fahraeus relation (Pries, Secomb, Gaehtgens et al. 1990): H_T / H_D at discharge hematocrit hd
+local function fahraeus(D, hd_)
+  return hd_ + (1 - hd_) * (1 + 1.7 * math.exp(-0.415 * D) - 0.6 * math.exp(-0.011 * D))
+end
+
+-- ---------------------------------------------------------------- one tube
+local function makeTube(D, length)
+  local R = D / 2
+  local side = D + 2 * solvent.rc + 1
+  local c = side / 2
+  local shape = hd.walls.cylinder{ axis = "x", center = { 0, c, c }, radius = R }
+  return { R = R, side = side, c = c, shape = shape, length = length }
+end
+
+local function newSimulation(tube)
+  local sim = hd.Simulation{ box = { tube.length, tube.side, tube.side }, periodic = { true, true, true }, dt = dt,
+                             seed = par.seed, threads = run:threads() }
+  run:record(sim)
+  local plasma = sim:add_species{ name = "plasma" }
+  local cytosol = sim:add_species{ name = "cytosol" }
+  fluids.interact(sim, { plasma, cytosol }, solvent)
+  local wall = sim:add_wall{ shape = tube.shape, fluid = plasma, density = rho }
+  return sim, plasma, cytosol, wall
+end
+
+-- the body force that gives the solvent a mean velocity of the pseudo-shear rate times D
+local function bodyForce(tube)
+  local v = units:to_model(par.pseudo_shear_rate_per_s * 2 * tube.R * 1e-6, "m/s")
+  return 8 * etaModel * v / (rho * tube.R * tube.R)
+end
+
+local profileBins = 20
+local function radialProfile(sim, species, tube)
+  return hd.Profile{ sim = sim, species = species, radial = "x", center = { 0, tube.c, tube.c }, lower = 0,
+                     upper = tube.R, bins = profileBins }
+end
+
+-- the solvent alone in the tube at force f: its bulk velocity (model units) and radial profile
+local solventCache = {}
+local function solventRun(tube, f)
+  local key = string.format("%g_%g", 2 * tube.R, tube.length)
+  if solventCache[key] then return solventCache[key] end
+  local sim, plasma = newSimulation(tube)
+  sim:fill{ species = plasma, density = rho, kBT = kBT }
+  sim:set_body_force(plasma, { f, 0, 0 })
+  sim:run(math.floor(settleSteps / 2))
+  local profile = radialProfile(sim, plasma, tube)
+  local samples = {}
+  sim:every(sampleEvery, function()
+    samples[#samples + 1] = sim:momentum(plasma) / sim:count(plasma)
+    profile:sample()
+  end)
+  sim:run(math.max(sampleEvery, math.floor(sampleSteps / 2)))
+  local u, uError = flow.block_mean_and_error(samples, math.min(5, #samples))
+  solventCache[key] = { u = u, error = uError, profile = profile:result() }
+  return solventCache[key]
+end
+
+-- the cell-free layer of one configuration: R minus the outermost vertex radius per (axial slice,
+-- sector); appends every value to `values`
+local function cellFreeLayer(sim, membrane, tube, values)
+  local slices = math.max(1, math.floor(tube.length + 0.5))
+  local sectors = 12
+  local outer = {}
+  for _, x in ipairs(sim:positions(membrane)) do
+    local dy, dz = x[2] - tube.c, x[3] - tube.c
+    local r = math.sqrt(dy * dy + dz * dz)
+    local s = math.floor((x[1] % tube.length) / tube.length * slices)
+    local a = math.floor((math.atan(dz, dy) + math.pi) / (2 * math.pi) * sectors) % sectors
+    local k = s * sectors + a + 1
+    if not outer[k] or r > outer[k] then outer[k] = r end
+  end
+  for _, r in pairs(outer) do values[#values + 1] = tube.R - r end
+end
+
+local rows, seriesRows, profileRows, plotCases = {}, {}, {}, {}
+local function runCase(index, D, Ht)
+  local started = os.time()
+  -- the tube length that holds a whole number of cells at Ht
+  local least = par.length_um > 0 and par.length_um or math.max(20, D)
+  local R = D / 2
+  local count = math.max(1, math.floor(Ht * math.pi * R * R * least / cellVolume + 0.5))
+  local length = count * cellVolume / (Ht * math.pi * R * R)
+  local tube = makeTube(D, length)
+  local packing = hd.pack_cells{ mesh = cell, parameters = params, shape = tube.shape,
+                                 box = { tube.length, tube.side, tube.side }, count = count, gap = par.gap_um,
+                                 wall_gap = par.wall_gap_um, seed = par.seed + index, threads = run:threads() }
+  print(string.format("D = %g um, Ht = %.2f: tube %.2f um long, %s", D, Ht, tube.length, tostring(packing)))
+  if not packing.complete then error("the cells could not be packed: " .. packing.message, 0) end
+  local sim, plasma, cytosol, wall = newSimulation(tube)
+  local membrane = sim:add_species{ name = "membrane" }
+  local cells = sim:add_cells{ name = "rbc", mesh = cell, species = membrane, parameters = params, packing = packing,
+                               forces = "springs,bending,area_volume" }
+  fluids.cells_in_fluid{ sim = sim, cells = cells, outer = plasma, inner = cytosol, membrane = membrane,
+                         kBT = kBT, density = rho, viscosity = etaModel }
+  -- the contact force between the membranes of different cells and between membranes and wall
+  local contact = { epsilon = par.contact_epsilon_kBT * kBT, sigma = par.contact_sigma_um }
+  sim:add_interaction("contact", membrane, membrane, contact)
+  if not run.words.no_wall_contact then sim:add_interaction("contact", membrane, wall:species(), contact) end
+  local f = bodyForce(tube)
+  sim:set_body_force(plasma, { f, 0, 0 })
+  sim:set_body_force(cytosol, { f, 0, 0 })
+
+  local scene = hd.Scene{ sim = sim, cells = cells, walls = { wall }, width = 960, height = 420, view = "z",
+                          color_by = "cell", length_unit_um = 1 }
+  local first = index == 1
+  local frame, vtu = 0, nil
+  if first then
+    vtu = hd.VtuWriter{ sim = sim, cells = cells, folder = out .. "/vtu", name = "cells" }
+    sim:every(smoke and 20 or 1000, function()
+      scene:set_title(string.format("D = %g um, Ht = %.2f, t = %.1f ms", D, Ht, units:to_physical(sim.time, "ms")))
+      scene:frame(string.format("%s/movie_frames/frame_%04d.png", out, frame))
+      vtu:write()
+      frame = frame + 1
+    end)
+  end
+  -- bulk velocities over each sample interval (from the momentum: unit masses), the transient
+  -- included; profiles and the cell-free layer after it
+  local fluidCount = sim:count(plasma) + sim:count(cytosol)
+  local samples, hdSamples, cflSamples, cflValues = {}, {}, {}, {}
+  local sampling = false
+  local vProfile, cProfile = radialProfile(sim, plasma, tube), radialProfile(sim, cytosol, tube)
+  local solventRef = solventRun(tube, f)
+  sim:every(sampleEvery, function()
+    local pc = sim:momentum(cytosol)
+    local u = (sim:momentum(plasma) + pc) / fluidCount
+    local hdNow = pc / (sim:momentum(plasma) + pc)
+    local layer = {}
+    cellFreeLayer(sim, membrane, tube, layer)
+    local mean = flow.mean_and_error(layer)
+    seriesRows[#seriesRows + 1] = { D, Ht, units:to_physical(sim.time, "ms"), solventRef.u / u, hdNow, mean }
+    if #seriesRows % progressEvery == 0 then
+      print(string.format("  t = %5.2f ms: relative viscosity %.3f, H_D %.3f, cell-free layer %.2f um (%.0f s so far)",
+                          units:to_physical(sim.time, "ms"), solventRef.u / u, hdNow, mean, os.time() - started))
+    end
+    if sampling then
+      samples[#samples + 1], hdSamples[#hdSamples + 1], cflSamples[#cflSamples + 1] = u, hdNow, mean
+      for _, v in ipairs(layer) do cflValues[#cflValues + 1] = v end
+      vProfile:sample()
+      cProfile:sample()
+    end
+  end)
+  sim:run(settleSteps)
+  sampling = true
+  sim:run(sampleSteps)
+  local wrong = cells:wrong_side{ outer = plasma, inner = cytosol }
+  local blocks = math.min(5, #samples)
+  local u, uError = flow.block_mean_and_error(samples, blocks)
+  local lambda = solventRef.u / u
+  local lambdaError = lambda * math.sqrt((uError / u) ^ 2 + (solventRef.error / solventRef.u) ^ 2)
+  local HD = flow.block_mean_and_error(hdSamples, blocks)
+  local HT = sim:count(cytosol) / fluidCount  -- the tube hematocrit from the particles (cells' share of the fluid)
+  local cfl = flow.mean_and_error(cflValues)
+  local spread = 0
+  for _, v in ipairs(cflValues) do spread = spread + (v - cfl) ^ 2 end
+  spread = math.sqrt(spread / math.max(1, #cflValues - 1))
+  local pseudoShear = units:to_physical(u, "m/s") / (D * 1e-6)
+  local row = { D, packing.hematocrit, HD, lambda, lambdaError, pries(D, HD), cfl, wrong, spread,
+                packing.hematocrit / HD, fahraeus(D, HD), HT, count, tube.length,
+                units:to_physical(solventRef.u, "um/s"), units:to_physical(u, "um/s"), pseudoShear,
+                packing.min_gap, packing.min_wall_distance }
+  rows[#rows + 1] = row
+  hd.write_csv(out .. "/viscosity.csv", { "diameter_um", "tube_hematocrit", "discharge_hematocrit", "relative_viscosity",
+                                           "relative_viscosity_error", "pries_relative_viscosity", "cell_free_layer_um",
+                                           "wrong_side", "cell_free_layer_spread_um", "ht_over_hd", "fahraeus_ht_over_hd",
+                                           "particle_tube_hematocrit", "cells", "length_um", "solvent_velocity_um_s",
+                                           "blood_velocity_um_s", "pseudo_shear_rate_per_s", "packing_min_gap_um",
+                                           "packing_min_wall_distance_um" }, rows)
+  hd.write_csv(out .. "/series.csv", { "diameter_um", "tube_hematocrit", "time_ms", "relative_viscosity",
+                                        "discharge_hematocrit", "cell_free_layer_um" }, seriesRows)
+  -- radial profiles: the fluid's velocity (both species, weighted by their densities), the local
+  -- hematocrit, the solvent's
+  local vp, cp, sp = vProfile:result(), cProfile:result(), solventRef.profile
+  local caseProfile = { r = {}, v = {}, s = {}, h = {} }
+  for k = 1, #vp.r do
+    local np, nc = vp.density[k], cp.density[k]
+    local total = np + nc
+    local v = total > 0 and (np * vp.velocity_x[k] + nc * cp.velocity_x[k]) / total or 0
+    profileRows[#profileRows + 1] = { D, Ht, vp.r[k], units:to_physical(v, "um/s"), total > 0 and nc / total or 0,
+                                      units:to_physical(sp.velocity_x[k], "um/s") }
+    caseProfile.r[k], caseProfile.v[k], caseProfile.s[k] = vp.r[k] / tube.R, v / solventRef.u, sp.velocity_x[k] / solventRef.u
+    caseProfile.h[k] = total > 0 and nc / total or 0
+  end
+  hd.write_csv(out .. "/profiles.csv", { "diameter_um", "tube_hematocrit", "r_um", "velocity_um_s", "hematocrit",
+                                          "solvent_velocity_um_s" }, profileRows)
+  plotCases[#plotCases + 1] = { D = D, Ht = Ht, profile = caseProfile }
+  scene:set_title(string.format("D = %g um, Ht = %.2f: relative viscosity %.2f, cell-free layer %.2f um", D, Ht, lambda, cfl))
+  scene:frame(string.format("%s/frames/tube_%g_%.2f.png", out, D, Ht))
+  print(string.format("D = %g um, Ht %.3f (particles %.3f), H_D %.3f (H_T/H_D %.3f, Fahraeus %.3f): relative viscosity %.3f +- %.3f (Pries at H_D %.3f, at H_T %.3f), cell-free layer %.2f +- %.2f um, %d on the wrong side, %d s",
+                      D, packing.hematocrit, HT, HD, packing.hematocrit / HD, fahraeus(D, HD), lambda, lambdaError,
+                      pries(D, HD), pries(D, packing.hematocrit), cfl, spread, wrong, os.time() - started))
+end
+
+for k, case in ipairs(cases) do runCase(k, case[1], case[2]) end
+
+-- ---------------------------------------------------------------- figures
+local palette = { [0.15] = { 0.15, 0.55, 0.25 }, [0.30] = { 0.15, 0.35, 0.80 }, [0.45] = { 0.80, 0.15, 0.15 } }
+local function colorFor(Ht)
+  local best, color = 1, { 0.3, 0.3, 0.3 }
+  for h, c in pairs(palette) do if math.abs(h - Ht) < best then best, color = math.abs(h - Ht), c end end
+  return color
+end
+local series = {}
+for _, h in ipairs{ 0.15, 0.30, 0.45 } do
+  local xs, ys = {}, {}
+  for D = 6, 50, 1 do xs[#xs + 1], ys[#ys + 1] = D, pries(D, h) end
+  series[#series + 1] = { name = string.format("Pries 1992, H_D = %.2f", h), x = xs, y = ys, dashed = true, color = colorFor(h) }
+end
+local byHt = {}
+for _, r in ipairs(rows) do
+  local key = string.format("%.2f", r[2])
+  byHt[key] = byHt[key] or { Ht = r[2], x = {}, y = {}, err = {}, px = {}, py = {} }
+  local g = byHt[key]
+  g.x[#g.x + 1], g.y[#g.y + 1], g.err[#g.err + 1] = r[1], r[4], r[5]
+  g.px[#g.px + 1], g.py[#g.py + 1] = r[1], r[6]
+end
+for key, g in pairs(byHt) do
+  series[#series + 1] = { name = "hemodpd, H_T = " .. key, x = g.x, y = g.y, err = g.err, points = true,
+                          markers = true, color = colorFor(g.Ht) }
+  series[#series + 1] = { name = "Pries 1992 at our H_D (H_T = " .. key .. ")", x = g.px, y = g.py, points = true,
+                          color = { 0.45, 0.45, 0.45 } }
+end
+hd.plot{ path = out .. "/viscosity.png", series = series, title = "Blood in glass tubes: relative apparent viscosity",
+         xlabel = "tube diameter (um)", ylabel = "relative apparent viscosity", xrange = { 0, 50 }, vector = true }
+local profileSeries = {}
+for _, c in ipairs(plotCases) do
+  profileSeries[#profileSeries + 1] = { name = string.format("D = %g um, H_T = %.2f", c.D, c.Ht), x = c.profile.r,
+                                        y = c.profile.v, markers = true, color = colorFor(c.Ht) }
+end
+if #plotCases > 0 then
+  profileSeries[#profileSeries + 1] = { name = "solvent alone", x = plotCases[1].profile.r, y = plotCases[1].profile.s,
+                                        dashed = true, color = { 0.3, 0.3, 0.3 } }
+end
+hd.plot{ path = out .. "/profiles.png", series = profileSeries, title = "Velocity profiles over the solvent's mean velocity",
+         xlabel = "r / R", ylabel = "axial velocity / solvent mean velocity" }
+-- the relative viscosity over time, one line per case, the sampling window's mean as a marker
+local timeSeries, steady = {}, {}
+for _, r in ipairs(rows) do
+  local xs, ys = {}, {}
+  for _, s in ipairs(seriesRows) do
+    if s[1] == r[1] and math.abs(s[2] - r[2]) < 0.02 then xs[#xs + 1], ys[#ys + 1] = s[3], s[4] end
+  end
+  local color = colorFor(r[2])
+  timeSeries[#timeSeries + 1] = { name = string.format("D = %g um, H_T = %.2f", r[1], r[2]), x = xs, y = ys,
+                                  color = color, dashed = r[1] > 15 }
+  steady[#steady + 1] = { y = r[4], label = string.format("%.2f", r[4]), dashed = true, color = color }
+end
+hd.plot{ path = out .. "/series.png", series = timeSeries, hlines = steady, title = "Relative apparent viscosity over time",
+         xlabel = "time (ms)", ylabel = "relative apparent viscosity" }
+local hematocritSeries = {}
+for _, c in ipairs(plotCases) do
+  hematocritSeries[#hematocritSeries + 1] = { name = string.format("D = %g um, H_T = %.2f", c.D, c.Ht), x = c.profile.r,
+                                              y = c.profile.h, markers = true, color = colorFor(c.Ht), dashed = c.D > 15 }
+end
+hd.plot{ path = out .. "/hematocrit.png", series = hematocritSeries, title = "Local hematocrit (the cytosol's share of the fluid)",
+         xlabel = "r / R", ylabel = "local hematocrit", yrange = { 0, 1 } }
+local ok, err = pcall(hd.movie, { frames = out .. "/movie_frames/frame_%04d.png", output = out .. "/movie.mp4", fps = 8 })
+print(ok and ("written: " .. out .. "/movie.mp4") or ("no movie: " .. tostring(err)))
+print("written: " .. out .. "/viscosity.csv, " .. out .. "/viscosity.png, " .. out .. "/profiles.csv")
+local results = {}
+for _, r in ipairs(rows) do
+  results[#results + 1] = { diameter_um = r[1], tube_hematocrit = r[2], discharge_hematocrit = r[3], relative_viscosity = r[4],
+                            relative_viscosity_error = r[5], pries_relative_viscosity = r[6], cell_free_layer_um = r[7],
+                            wrong_side = r[8] }
+end
+run:finish{ model_parameters = experiment.numbers(params), results = { cases = results, time_unit_s = timeUnit } }

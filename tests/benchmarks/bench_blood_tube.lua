@@ -1,0 +1,81 @@
+-- Benchmark: blood in a tube (the blood-in-tubes experiment's set-up) against the plain solvent
+-- of the same particle count, alternately in the same run; medians of the repeats.
+--
+--   hemodpd tests/benchmarks/bench_blood_tube.lua [threads] [steps] [repeats] [diameter_um] [hematocrit]
+--
+-- Blood: red cells of 500 vertices packed by hd.pack_cells at the hematocrit (default 0.45) in a
+-- tube of the diameter (default 20 um; 1 model length = 1 um) with inner and outer fluid (the
+-- blood model's solvent), bounce-back, the no-slip coupling, the springs, bending and area/volume
+-- terms, the contact force between cells and with the wall, and a body force; the plain solvent:
+-- alone in a periodic box holding as many particles as the tube's fluid and vertices together.
+-- Prints particle-steps per second (membrane vertices counted as particles, wall particles not)
+-- and the ratio.
+local hd = require "hemodpd"
+local fluids = require "hemodpd.fluids"
+local threads = tonumber(arg and arg[1]) or 2
+local steps = tonumber(arg and arg[2]) or 200
+local repeats = tonumber(arg and arg[3]) or 3
+local D = tonumber(arg and arg[4]) or 20
+local Ht = tonumber(arg and arg[5]) or 0.45
+
+local kBT, rho = 0.0945, 3
+local solvent = fluids.blood_solvent.dpd
+local units = hd.Units{ length_um = 1, model_length = 1, temperature = 310, model_kBT = kBT, time = 1e-2 }
+local cell = hd.mesh.biconcave{ vertices = 500, diameter = 7.82 }
+local params = hd.rbc_parameters{ units = units, mesh = cell }
+
+local function bloodInTube()
+  local R = D / 2
+  local count = math.max(1, math.floor(Ht * math.pi * R * R * math.max(20, D) / cell:volume() + 0.5))
+  local length = count * cell:volume() / (Ht * math.pi * R * R)
+  local side = D + 2 * 1.5 + 1
+  local c = side / 2
+  local shape = hd.walls.cylinder{ axis = "x", center = { 0, c, c }, radius = R }
+  local packing = hd.pack_cells{ mesh = cell, parameters = params, shape = shape, box = { length, side, side },
+                                 count = count, seed = 3, threads = threads }
+  assert(packing.complete, tostring(packing))
+  local sim = hd.Simulation{ box = { length, side, side }, dt = 0.002, seed = 5, threads = threads }
+  local plasma = sim:add_species{ name = "plasma" }
+  local cytosol = sim:add_species{ name = "cytosol" }
+  local membrane = sim:add_species{ name = "membrane" }
+  fluids.interact(sim, { plasma, cytosol }, solvent)
+  local wall = sim:add_wall{ shape = shape, fluid = plasma, density = rho }
+  local cells = sim:add_cells{ name = "rbc", mesh = cell, species = membrane, parameters = params, packing = packing,
+                               forces = "springs,bending,area_volume" }
+  fluids.cells_in_fluid{ sim = sim, cells = cells, outer = plasma, inner = cytosol, membrane = membrane }
+  local contact = { epsilon = 10 * kBT, sigma = 0.45 }
+  sim:add_interaction("contact", membrane, membrane, contact)
+  sim:add_interaction("contact", membrane, wall:species(), contact)
+  for _, f in ipairs{ plasma, cytosol } do sim:set_body_force(f, { 0.2, 0, 0 }) end
+  return sim, sim:count(plasma) + sim:count(cytosol) + sim:count(membrane), packing.placed, sim:count(membrane)
+end
+
+local function plainFluid(count)
+  local L = (count / rho) ^ (1 / 3)
+  local sim = hd.Simulation{ box = { L, L, L }, dt = 0.002, seed = 5, threads = threads }
+  local fluid = sim:add_species{ name = "fluid" }
+  sim:add_interaction("dpd", fluid, fluid, solvent)
+  sim:fill{ species = fluid, count = count, kBT = kBT }
+  return sim, count
+end
+
+local a, na, ncells, nvertices = bloodInTube()
+local b, nb = plainFluid(na)
+a:run(100)
+b:run(100)
+local ta, tb = {}, {}
+for k = 1, repeats do
+  for _, case in ipairs{ { a, na, ta }, { b, nb, tb } } do
+    local t0 = hd.wall_clock()
+    case[1]:run(steps)
+    case[3][k] = case[2] * steps / (hd.wall_clock() - t0)
+  end
+end
+table.sort(ta)
+table.sort(tb)
+local ma, mb = ta[(repeats + 1) // 2], tb[(repeats + 1) // 2]
+print(string.format("threads %d, %d steps x %d repeats", threads, steps, repeats))
+print(string.format("blood, D = %g um, Ht = %.2f: %d cells, %d particles (fluid and %d vertices): %.3g particle-steps/s, %.2f ms per step",
+                    D, Ht, ncells, na, nvertices, ma, 1e3 * na / ma))
+print(string.format("plain solvent (%d particles): %.3g particle-steps/s", nb, mb))
+print(string.format("ratio %.2f (target >= 0.5)", ma / mb))

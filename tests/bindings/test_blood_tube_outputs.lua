@@ -1,0 +1,50 @@
+-- The blood-in-tubes experiment's outputs (a contract): one short case in smoke mode writes
+-- viscosity.csv with its columns, series.csv, profiles.csv, the plots, a frame of the tube, the
+-- VTU series and the movie frames.
+local here = debug.getinfo(1, "S").source:match("^@(.*)/tests/bindings/[^/]+$") or "."
+local out = "out_test_blood_tube"
+arg = { out, "smoke" }
+dofile(here .. "/scripts/experiments/blood_tube.lua")
+local function readCsv(path)
+  local file = assert(io.open(path))
+  local header = file:read("l")
+  local rows = {}
+  for line in file:lines() do
+    local row = {}
+    for v in line:gmatch("[^,]+") do row[#row + 1] = v end
+    rows[#rows + 1] = row
+  end
+  file:close()
+  local column, k = {}, 0
+  for name in header:gmatch("[^,]+") do k = k + 1; column[name] = k end
+  return header, column, rows
+end
+local header, column, rows = readCsv(out .. "/viscosity.csv")
+assert(header:find("^diameter_um,tube_hematocrit,discharge_hematocrit,relative_viscosity,relative_viscosity_error,pries_relative_viscosity,cell_free_layer_um,wrong_side"), header)
+assert(#rows == 1, "one case")
+local row = rows[1]
+local function value(name) return tonumber(row[column[name]]) end
+assert(value("diameter_um") == 10 and math.abs(value("tube_hematocrit") - 0.3) < 0.01, table.concat(row, ","))
+assert(value("wrong_side") == 0, "no fluid on the wrong side: " .. table.concat(row, ","))
+assert(value("relative_viscosity") > 0 and value("relative_viscosity_error") >= 0)
+-- the Pries fit at the measured discharge hematocrit, by hand (share/reference: 1.30 at H_D 0.425)
+local D, HD = 10, value("discharge_hematocrit")
+local eta45 = 220 * math.exp(-1.3 * D) + 3.2 - 2.44 * math.exp(-0.06 * D ^ 0.645)
+local C = (0.8 + math.exp(-0.075 * D)) * (-1 + 1 / (1 + 1e-11 * D ^ 12)) + 1 / (1 + 1e-11 * D ^ 12)
+local fit = 1 + (eta45 - 1) * ((1 - HD) ^ C - 1) / ((1 - 0.45) ^ C - 1)
+assert(math.abs(value("pries_relative_viscosity") - fit) < 1e-3, value("pries_relative_viscosity") .. " vs " .. fit)
+local function pries(h)
+  return 1 + (eta45 - 1) * ((1 - h) ^ C - 1) / ((1 - 0.45) ^ C - 1)
+end
+assert(math.abs(pries(0.425) - 1.30) < 0.01 and math.abs(pries(0.45) - 1.33) < 0.01, "the fit's published values")
+assert(value("cell_free_layer_um") > 0 and value("cell_free_layer_um") < 5)
+local _, scol, srows = readCsv(out .. "/series.csv")
+assert(#srows >= 2 and scol.relative_viscosity and scol.time_ms, "series")
+local pheader, _, prows = readCsv(out .. "/profiles.csv")
+assert(pheader == "diameter_um,tube_hematocrit,r_um,velocity_um_s,hematocrit,solvent_velocity_um_s", pheader)
+assert(#prows == 20, "20 radial bins")
+for _, path in ipairs{ "/viscosity.png", "/viscosity.svg", "/profiles.png", "/series.png", "/hematocrit.png", "/frames/tube_10_0.30.png",
+                       "/vtu/cells_000000.vtu", "/movie_frames/frame_0000.png", "/run.json" } do
+  assert(io.open(out .. path), "missing " .. out .. path):close()
+end
+print("blood tube outputs ok")

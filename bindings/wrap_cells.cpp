@@ -408,6 +408,14 @@ int cellsWrongSide(lua_State* L) {
   return 1;
 }
 
+// cells:crossings() -> the vertices of any cell inside another cell of the population
+int cellsCrossings(lua_State* L) {
+  auto& c = cellsSelf(L);
+  lua_pushinteger(L,
+                  static_cast<lua_Integer>(cells::verticesInsideOtherCells(*c.sim, *c.population)));
+  return 1;
+}
+
 int cellsToString(lua_State* L) {
   auto& c = cellsSelf(L);
   lua_pushstring(L, message("Cells '", c.population->name(), "': ", c.population->cellCount(), " of ",
@@ -548,6 +556,7 @@ void openCells(lua_State* L) {
                                           {"bounce_back", wrap<cellsBounceBack>},
                                           {"inside", wrap<cellsInside>},
                                           {"wrong_side", wrap<cellsWrongSide>},
+                                          {"crossings", wrap<cellsCrossings>},
                                           {nullptr, nullptr}};
   defineType<CellsRef>(L, cellsMethods, wrap<cellsToString>, nullptr, "Cells:");
   static const Function forceMethods[] = {{"set", wrap<forceSet>}, {nullptr, nullptr}};

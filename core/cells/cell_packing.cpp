@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <string>
 
 #include "core/base/error.hpp"
 #include "core/base/rng.hpp"
@@ -277,13 +278,22 @@ class Packer {
   double forcesAndViolation(std::vector<Vec3>& f, bool measureOnly = false) {
     const int n = cells();
     if (!measureOnly) {
+      // a term's error (a spring stretched to its maximum length) is carried out of the threads
+      std::string error;
 #pragma omp parallel for schedule(static) num_threads(s_.threads)
       for (int c = 0; c < n; ++c) {
         thread_local forces::CellGeometry g;
         std::fill(f.begin() + c * nv_, f.begin() + (c + 1) * nv_, Vec3::Zero());
-        g.compute(population_->mesh(), &x_[c * nv_]);
-        for (const auto& t : terms_) t->cellForces(g, &x_[c * nv_], nullptr, c, 0, 0, &f[c * nv_]);
+        try {
+          g.compute(population_->mesh(), &x_[c * nv_]);
+          for (const auto& t : terms_)
+            t->cellForces(g, &x_[c * nv_], nullptr, c, 0, 0, &f[c * nv_]);
+        } catch (const std::exception& e) {
+#pragma omp critical(packing_error)
+          if (error.empty()) error = e.what();
+        }
       }
+      if (!error.empty()) fail("pack_cells: ", error);
     }
     // a grid of bins at least the gap wide (and the measuring reach) over the box
     // the repulsion reaches 10% beyond the gaps, so that its balance with the membranes' forces

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -246,11 +247,12 @@ void MembraneBounce::afterDrift(system::Simulation& sim, Drift& drift) {
   const auto& box = sim.box();
   const auto& triangles = population_->mesh().triangles();
   const int cells = std::min<int>(population_->cellCount(), static_cast<int>(candidates_.size()));
-  std::vector<Meeting> meetings;
   std::vector<CellPath> paths(cells);
-  SweptBins bins;
-  for (int c = 0; c < cells; ++c) {
-    if (candidates_[c].empty()) continue;
+  std::vector<std::vector<Meeting>> found(cells);
+  // One cell: its path during the step, its triangles binned, and the earliest meeting of each
+  // of its candidates, in the candidates' order; a cell's candidates are shared among the
+  // threads when there are fewer cells than threads
+  auto oneCell = [&](int c, SweptBins& bins, int threads) {
     CellPath& cell = paths[c];
     population_->gather(c, box, p, cell.now, nullptr, cell.index);
     cell.before.resize(cell.now.size());
@@ -263,21 +265,46 @@ void MembraneBounce::afterDrift(system::Simulation& sim, Drift& drift) {
     bins.build(triangles, cell, binSize_);
     cell.origin = 0.5 * (bins.lo + bins.hi);
     const auto& list = candidates_[c];
-    const int threads = list.size() > 2048 ? sim.threads() : 1;
-    std::vector<std::vector<Meeting>> found(threads);
+    std::vector<std::vector<Meeting>> parts(threads);
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (size_t q = 0; q < list.size(); ++q) {
       const Meeting best = earliestMeeting(list[q], c, box, p, drift.positionBefore, cell, bins, triangles);
       if (best.triangle >= 0) {
 #ifdef _OPENMP
-        found[omp_get_thread_num()].push_back(best);
+        parts[omp_get_thread_num()].push_back(best);
 #else
-        found[0].push_back(best);
+        parts[0].push_back(best);
 #endif
       }
     }
-    for (auto& f : found) meetings.insert(meetings.end(), f.begin(), f.end());
+    for (auto& f : parts) found[c].insert(found[c].end(), f.begin(), f.end());
+  };
+  const int threads = sim.threads();
+  if (cells >= 2 * threads) {
+    // an error inside the threads (a missing vertex) is carried out of them and raised after
+    std::string error;
+#pragma omp parallel num_threads(threads)
+    {
+      SweptBins bins;
+#pragma omp for schedule(dynamic)
+      for (int c = 0; c < cells; ++c) {
+        if (candidates_[c].empty()) continue;
+        try {
+          oneCell(c, bins, 1);
+        } catch (const std::exception& e) {
+#pragma omp critical(membrane_bounce_error)
+          if (error.empty()) error = e.what();
+        }
+      }
+    }
+    if (!error.empty()) fail(error);
+  } else {
+    SweptBins bins;
+    for (int c = 0; c < cells; ++c)
+      if (!candidates_[c].empty()) oneCell(c, bins, candidates_[c].size() > 2048 ? threads : 1);
   }
+  std::vector<Meeting> meetings;
+  for (auto& f : found) meetings.insert(meetings.end(), f.begin(), f.end());
   if (meetings.empty()) return;
   // the earliest meeting of each particle, applied in a fixed order (any thread count)
   std::sort(meetings.begin(), meetings.end(), [](const Meeting& a, const Meeting& b) {
@@ -430,6 +457,41 @@ size_t wrongSide(const system::Simulation& sim, const MembranePopulation& popula
   for (size_t i = 0; i < p.size(); ++i)
     if ((p.species[i] == outer && inside[i]) || (p.species[i] == inner && !inside[i])) ++wrong;
   return wrong;
+}
+
+size_t verticesInsideOtherCells(const system::Simulation& sim,
+                                const MembranePopulation& population) {
+  const int n = population.cellCount();
+  const auto& p = sim.particles();
+  const auto& box = sim.box();
+  std::vector<std::vector<Vec3>> shapes(n);
+  std::vector<uint32_t> index;
+  std::vector<Vec3> centre(n);
+  double reach = 0;
+  for (int c = 0; c < n; ++c) {
+    population.gather(c, box, p, shapes[c], nullptr, index);
+    Vec3 s = Vec3::Zero();
+    for (const auto& x : shapes[c]) s += x;
+    centre[c] = s / static_cast<double>(shapes[c].size());
+    for (const auto& x : shapes[c]) reach = std::max(reach, (x - centre[c]).norm());
+  }
+  size_t inside = 0;
+#pragma omp parallel for schedule(dynamic) num_threads(sim.threads()) reduction(+ : inside)
+  for (int c = 0; c < n; ++c) {
+    const mesh::InsideTest test(shapes[c], population.mesh().triangles());
+    for (int o = 0; o < n; ++o) {
+      if (o == c) continue;
+      Vec3 d;
+      for (int a = 0; a < 3; ++a) d[a] = box.minimumImage(a, centre[o][a] - centre[c][a]);
+      if (d.norm() > 2 * reach) continue;
+      for (const auto& x : shapes[o]) {
+        Vec3 q;
+        for (int a = 0; a < 3; ++a) q[a] = centre[c][a] + box.minimumImage(a, x[a] - centre[c][a]);
+        if (test.inside(q)) ++inside;
+      }
+    }
+  }
+  return inside;
 }
 
 }  // namespace hemo::cells

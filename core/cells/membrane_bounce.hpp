@@ -73,6 +73,10 @@ size_t splitInside(system::Simulation& sim, const MembranePopulation& population
 // population and particles of `inner` inside none (bounce-back keeps this at 0).
 size_t wrongSide(const system::Simulation& sim, const MembranePopulation& population, int outer,
                  int inner);
+// The vertices of any cell of the population inside another of its cells: 0 while no two
+// membranes cross.
+size_t verticesInsideOtherCells(const system::Simulation& sim,
+                                const MembranePopulation& population);
 // Whether point x (any periodic image) lies inside cell `cell`.
 bool insideCell(const system::Simulation& sim, const MembranePopulation& population, int cell,
                 const double* x);

@@ -38,7 +38,9 @@
 --                  relative_viscosity_error,pries_relative_viscosity,cell_free_layer_um,wrong_side
 --                  (a contract), plus the cell-free layer's spread, H_T/H_D with the Fahraeus
 --                  relation's, the cells, the tube length, the mean velocities of the solvent and the
---                  blood (um/s), the pseudo-shear rate u / D (1/s), the packing's smallest gaps
+--                  blood (um/s), the pseudo-shear rate u / D (1/s), the packing's smallest gaps,
+--                  and crossed_vertices: the vertices inside another cell at the end (0 while no
+--                  two membranes cross)
 --   series.csv     diameter_um,tube_hematocrit,time_ms,relative_viscosity,discharge_hematocrit,
 --                  cell_free_layer_um: the relative viscosity over time (each sample's mean over
 --                  its interval), the transient first
@@ -76,7 +78,7 @@ local run = experiment.start{
     { "sample_ms", 0.0, "ms", "sampling time (0: the mode's)", min = 0 },
     { "vertices", 500, "", "membrane vertices per cell", min = 12 },
     { "gap_um", 0.5, "um", "least distance between the vertices of different cells when packed", above = 0 },
-    { "wall_gap_um", 0.5, "um", "least distance from a vertex to the wall when packed (the cell-free layer the run starts from)", above = 0 },
+    { "wall_gap_um", 0.8, "um", "least distance from a vertex to the wall when packed (the cell-free layer the run starts from)", above = 0 },
     { "contact_sigma_um", 0.45, "um", "sigma of the WCA contact force between cells and with the wall (its reach is 1.12 sigma)", above = 0 },
     { "contact_epsilon_kBT", 10.0, "kBT", "epsilon of the contact force", above = 0 },
     { "shear_modulus_N_m", 6.3e-6, "N/m", "membrane shear modulus mu0", above = 0 },
@@ -282,6 +284,7 @@ local function runCase(index, D, Ht)
   sampling = true
   sim:run(sampleSteps)
   local wrong = cells:wrong_side{ outer = plasma, inner = cytosol }
+  local crossed = cells:crossings()  -- vertices inside another cell: 0 while membranes do not cross
   local blocks = math.min(5, #samples)
   local u, uError = flow.block_mean_and_error(samples, blocks)
   local lambda = solventRef.u / u
@@ -296,14 +299,14 @@ local function runCase(index, D, Ht)
   local row = { D, packing.hematocrit, HD, lambda, lambdaError, pries(D, HD), cfl, wrong, spread,
                 packing.hematocrit / HD, fahraeus(D, HD), HT, count, tube.length,
                 units:to_physical(solventRef.u, "um/s"), units:to_physical(u, "um/s"), pseudoShear,
-                packing.min_gap, packing.min_wall_distance }
+                packing.min_gap, packing.min_wall_distance, crossed }
   rows[#rows + 1] = row
   hd.write_csv(out .. "/viscosity.csv", { "diameter_um", "tube_hematocrit", "discharge_hematocrit", "relative_viscosity",
                                            "relative_viscosity_error", "pries_relative_viscosity", "cell_free_layer_um",
                                            "wrong_side", "cell_free_layer_spread_um", "ht_over_hd", "fahraeus_ht_over_hd",
                                            "particle_tube_hematocrit", "cells", "length_um", "solvent_velocity_um_s",
                                            "blood_velocity_um_s", "pseudo_shear_rate_per_s", "packing_min_gap_um",
-                                           "packing_min_wall_distance_um" }, rows)
+                                           "packing_min_wall_distance_um", "crossed_vertices" }, rows)
   hd.write_csv(out .. "/series.csv", { "diameter_um", "tube_hematocrit", "time_ms", "relative_viscosity",
                                         "discharge_hematocrit", "cell_free_layer_um" }, seriesRows)
   -- radial profiles: the fluid's velocity (both species, weighted by their densities), the local
@@ -324,9 +327,9 @@ local function runCase(index, D, Ht)
   plotCases[#plotCases + 1] = { D = D, Ht = Ht, profile = caseProfile }
   scene:set_title(string.format("D = %g um, Ht = %.2f: relative viscosity %.2f, cell-free layer %.2f um", D, Ht, lambda, cfl))
   scene:frame(string.format("%s/frames/tube_%g_%.2f.png", out, D, Ht))
-  print(string.format("D = %g um, Ht %.3f (particles %.3f), H_D %.3f (H_T/H_D %.3f, Fahraeus %.3f): relative viscosity %.3f +- %.3f (Pries at H_D %.3f, at H_T %.3f), cell-free layer %.2f +- %.2f um, %d on the wrong side, %d s",
+  print(string.format("D = %g um, Ht %.3f (particles %.3f), H_D %.3f (H_T/H_D %.3f, Fahraeus %.3f): relative viscosity %.3f +- %.3f (Pries at H_D %.3f, at H_T %.3f), cell-free layer %.2f +- %.2f um, %d on the wrong side, %d vertices inside other cells, %d s",
                       D, packing.hematocrit, HT, HD, packing.hematocrit / HD, fahraeus(D, HD), lambda, lambdaError,
-                      pries(D, HD), pries(D, packing.hematocrit), cfl, spread, wrong, os.time() - started))
+                      pries(D, HD), pries(D, packing.hematocrit), cfl, spread, wrong, crossed, os.time() - started))
 end
 
 for k, case in ipairs(cases) do runCase(k, case[1], case[2]) end

@@ -26,6 +26,7 @@ local row = rows[1]
 local function value(name) return tonumber(row[column[name]]) end
 assert(value("diameter_um") == 10 and math.abs(value("tube_hematocrit") - 0.3) < 0.01, table.concat(row, ","))
 assert(value("wrong_side") == 0, "no fluid on the wrong side: " .. table.concat(row, ","))
+assert(value("crossed_vertices") == 0, "no membranes crossed: " .. table.concat(row, ","))
 assert(value("relative_viscosity") > 0 and value("relative_viscosity_error") >= 0)
 -- the Pries fit at the measured discharge hematocrit, by hand (share/reference: 1.30 at H_D 0.425)
 local D, HD = 10, value("discharge_hematocrit")

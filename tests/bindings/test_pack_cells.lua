@@ -37,6 +37,14 @@ for c = 1, cells:count() do
   assert(math.abs(cells:volume(c) - cell:volume()) < 0.03 * cell:volume(), "cell " .. c .. " volume " .. cells:volume(c))
 end
 
+-- no membranes cross in the packing; two cells on top of each other do
+assert(cells:crossings() == 0, "crossings " .. cells:crossings())
+local overlap = hd.Simulation{ box = box, dt = 0.002, threads = 2, seed = 4 }
+local m2 = overlap:add_species{ name = "membrane" }
+local twins = overlap:add_cells{ name = "twins", mesh = cell, species = m2, parameters = params,
+                                 centers = { { 8, 7, 7 }, { 8.5, 7, 7 } } }
+assert(twins:crossings() > 0, "two overlapping cells")
+
 local function expect(pattern, f)
   local ok, err = pcall(f)
   assert(not ok, "expected an error for " .. pattern)

@@ -48,12 +48,18 @@ struct ContactKernel {
   const int32_t* body;
   const ContactCoefficients* table;
   int ns;
+  const uint8_t* hasPartner;  // by species: any active pair
 
   struct Row {
     const ContactCoefficients* coefficients;
     int32_t body;
+    bool active;
   };
-  Row row(uint32_t i) const { return {table + species[i] * ns, body[i]}; }
+  Row row(uint32_t i) const {
+    return {table + species[i] * ns, body[i], hasPartner[species[i]] != 0};
+  }
+  // a species with no contact partner (the fluids, among cells) has no pairs to visit
+  bool skip(const Row& row) const { return !row.active; }
   // a pair within one cell is out of range (a cutoff of 0) unless same_cell
   double cutoff2(const Row& row, uint32_t j) const {
     const ContactCoefficients& c = row.coefficients[species[j]];
@@ -69,8 +75,13 @@ struct ContactKernel {
 
 void ContactForce::compute(ForceContext& ctx) {
   if (!ctx.neighbors.built() || cutoff() == 0) return;
-  ContactKernel k{ctx.particles.species.data(), ctx.particles.body.data(), table_.data(),
-                  table_.species()};
+  const int ns = table_.species();
+  hasPartner_.assign(ns, 0);
+  for (int a = 0; a < ns; ++a)
+    for (int b = 0; b < ns; ++b)
+      if (table_.data()[a * ns + b].active) hasPartner_[a] = 1;
+  ContactKernel k{ctx.particles.species.data(), ctx.particles.body.data(), table_.data(), ns,
+                  hasPartner_.data()};
   forEachPairInRange(ctx, k, slabEnergy_, slabVirial_);
 }
 

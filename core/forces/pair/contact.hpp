@@ -9,6 +9,7 @@
 // Two vertices of the same cell (the same `body`) do not interact unless same_cell = true: the
 // membrane's own terms hold a cell together.
 #include <string>
+#include <vector>
 
 #include "core/forces/pair/pair_force.hpp"
 
@@ -55,6 +56,7 @@ class ContactForce : public PairForce {
 
  private:
   PairTable<ContactCoefficients> table_;
+  std::vector<uint8_t> hasPartner_;  // by species, at the last compute
 };
 
 }  // namespace hemo::forces

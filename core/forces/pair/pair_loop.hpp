@@ -14,9 +14,14 @@
 //                  double dz, double& energy) const;
 //   };
 //
-// and the loop adds f e_ij to i, -f e_ij to j, f r to the virial.
+// and the loop adds f e_ij to i, -f e_ij to j, f r to the virial. A kernel whose force acts
+// between a few species only may also supply `bool skip(const Row&) const`: true for a row
+// whose particle has no partner at all, which the loop then passes over (its pairs are stored
+// once, so a skipped row's pairs are all inactive ones).
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "core/forces/force.hpp"
@@ -25,6 +30,13 @@
 #include "core/system/particles.hpp"
 
 namespace hemo::forces {
+
+template <typename K, typename = void>
+struct SkipsRows : std::false_type {};
+template <typename K>
+struct SkipsRows<
+    K, std::void_t<decltype(std::declval<const K&>().skip(std::declval<const typename K::Row&>()))>>
+    : std::true_type {};
 
 template <typename Kernel>
 void forEachPairInRange(ForceContext& ctx, const Kernel& kernel, std::vector<double>& slabEnergy,
@@ -57,6 +69,9 @@ void forEachPairInRange(ForceContext& ctx, const Kernel& kernel, std::vector<dou
           const uint32_t kEnd = slab.rowStart[i - slab.begin + 1];
           const double xi = pos[3 * i], yi = pos[3 * i + 1], zi = pos[3 * i + 2];
           const typename Kernel::Row row = kernel.row(i);
+          if constexpr (SkipsRows<Kernel>::value) {
+            if (kernel.skip(row)) continue;
+          }
           // pass 1: distances, keeping the pairs inside the cutoff (branch-free compaction)
           uint32_t m = 0;
           for (uint32_t k = kBegin; k < kEnd; ++k) {

@@ -10,6 +10,7 @@ void openSimulation(lua_State* L);
 void openIo(lua_State* L);
 void openMesh(lua_State* L);
 void openCells(lua_State* L);
+void openPacking(lua_State* L);
 void openRender(lua_State* L);
 void openWalls(lua_State* L);
 void openRun(lua_State* L);
@@ -43,6 +44,7 @@ extern "C" int luaopen_hemodpd(lua_State* L) {
   hemo::lua::openIo(L);
   hemo::lua::openMesh(L);
   hemo::lua::openCells(L);
+  hemo::lua::openPacking(L);
   hemo::lua::openRender(L);
   hemo::lua::openWalls(L);
   hemo::lua::openRun(L);

@@ -4,7 +4,6 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <numeric>
 
@@ -12,7 +11,7 @@
 #include "bindings/lua_helpers.hpp"
 #include "core/analysis/cell_shape.hpp"
 #include "core/cells/cell_assembly.hpp"
-#include "core/cells/cell_packing.hpp"
+#include "core/cells/cell_packing.hpp"  // the packing that add_cells takes
 #include "core/cells/membrane_bounce.hpp"
 #include "core/cells/membrane_population.hpp"
 #include "core/forces/external/constant_force.hpp"
@@ -39,19 +38,14 @@ struct BounceRef {
 };
 template <>
 const char* typeName<BounceRef>() { return "hemodpd.MembraneBounce"; }
+// defined in wrap_packing.cpp
 template <>
-const char* typeName<cells::PackingResult>() {
-  return "hemodpd.CellPacking";
-}
-// defined in wrap_walls.cpp
-walls::ShapePtr shapeField(lua_State* L, int table, const char* key);
+const char* typeName<cells::PackingResult>();
 // defined in wrap_mesh.cpp
 template <>
 const char* typeName<mesh::TriangleMesh>();
 
-namespace {
-
-double numberField(lua_State* L, int t, const char* key) {
+static double numberField(lua_State* L, int t, const char* key) {
   lua_getfield(L, t, key);
   if (lua_type(L, -1) != LUA_TNUMBER) fail("parameters.", key, " must be a number (use hd.rbc_parameters)");
   double v = lua_tonumber(L, -1);
@@ -59,7 +53,7 @@ double numberField(lua_State* L, int t, const char* key) {
   return v;
 }
 
-// The cell model's parameters from a table of hd.rbc_parameters.
+// The cell model's parameters from a table of hd.rbc_parameters (also read by wrap_packing.cpp).
 cells::RbcParameters parametersTable(lua_State* L, int pt) {
   cells::RbcParameters q{};
   q.kBT = numberField(L, pt, "kBT");
@@ -77,6 +71,8 @@ cells::RbcParameters parametersTable(lua_State* L, int pt) {
   return q;
 }
 
+namespace {
+
 // ---------------------------------------------------------------- cells
 
 // sim:add_cells{ name, mesh, species, centers, rotations (or packing = hd.pack_cells{...}),
@@ -91,13 +87,10 @@ int addCells(lua_State* L) {
   setup.species = speciesArgument(L, lua_gettop(L), *sim);
   lua_pop(L, 1);
   if (auto packing = objectField<cells::PackingResult>(L, 2, "packing", false)) {
-    lua_getfield(L, 2, "centers");
-    const bool both = !lua_isnil(L, -1);
-    lua_pop(L, 1);
-    lua_getfield(L, 2, "rotations");
-    const bool rotations = !lua_isnil(L, -1);
-    lua_pop(L, 1);
-    if (both || rotations) fail("give packing or centers (and rotations), not both");
+    const bool centers = lua_getfield(L, 2, "centers") != LUA_TNIL;
+    const bool rotations = lua_getfield(L, 2, "rotations") != LUA_TNIL;
+    lua_pop(L, 2);
+    if (centers || rotations) fail("give packing or centers (and rotations), not both");
     if (packing->placed > 0 && packing->positions.size() !=
                                    static_cast<size_t>(packing->placed) * setup.mesh.vertexCount())
       fail("the packing's cells have ", packing->positions.size() / std::max(packing->placed, 1),
@@ -423,121 +416,6 @@ int cellsToString(lua_State* L) {
   return 1;
 }
 
-// ---------------------------------------------------------------- packing
-
-// hd.pack_cells{ mesh, parameters, box, periodic, shape, hematocrit | count, gap, wall_gap,
-//                start_scale, scale_step, stage_iterations, final_iterations, seed, threads }
-int packCellsLua(lua_State* L) {
-  if (!lua_istable(L, 1)) fail("expected a table of keyword arguments");
-  cells::PackingSetup setup;
-  setup.mesh = *objectField<mesh::TriangleMesh>(L, 1, "mesh");
-  lua_getfield(L, 1, "parameters");
-  if (!lua_istable(L, -1))
-    fail("missing required key 'parameters' (a table from hd.rbc_parameters)");
-  setup.parameters = parametersTable(L, lua_gettop(L));
-  lua_pop(L, 1);
-  setup.shape = shapeField(L, 1, "shape");
-  Params p = toParams(L, 1, "pack_cells", {"mesh", "parameters", "shape"});
-  const auto box = p.numbers("box", 3);
-  for (int a = 0; a < 3; ++a) setup.box[a] = box[a];
-  const auto periodic = p.booleans("periodic", 3, {true, true, true});
-  for (int a = 0; a < 3; ++a) setup.periodic[a] = periodic[a];
-  setup.hematocrit = p.number("hematocrit", 0.0);
-  const long long count = p.integer("count", 0);
-  if (count < 0) fail("count must be >= 0, got ", count);
-  setup.count = static_cast<int>(count);
-  setup.gap = p.number("gap", setup.gap);
-  setup.wallGap = p.number("wall_gap", setup.wallGap);
-  setup.startScale = p.number("start_scale", setup.startScale);
-  setup.scaleStep = p.number("scale_step", setup.scaleStep);
-  setup.stageIterations = static_cast<int>(p.integer("stage_iterations", setup.stageIterations));
-  setup.finalIterations = static_cast<int>(p.integer("final_iterations", setup.finalIterations));
-  const long long seed = p.integer("seed", 1);
-  if (seed < 0) fail("seed must be >= 0, got ", seed);
-  setup.seed = static_cast<uint64_t>(seed);
-  setup.threads = static_cast<int>(p.integer("threads", 1));
-  if (p.boolean("verbose", false))
-    setup.progress = [](double scale, long iterations, double worst) {
-      std::printf("pack_cells: size %.3f, %ld relaxation steps, worst gap violation %.4f\n", scale,
-                  iterations, worst);
-      std::fflush(stdout);
-    };
-  p.checkAllUsed();
-  push(L, std::make_shared<cells::PackingResult>(cells::packCells(setup)));
-  return 1;
-}
-
-int packingProperty(lua_State* L) {
-  auto* block = static_cast<std::shared_ptr<cells::PackingResult>*>(
-      luaL_testudata(L, 1, typeName<cells::PackingResult>()));
-  const char* key = lua_tostring(L, 2);
-  if (!block || !*block || !key) return 0;
-  const cells::PackingResult& r = **block;
-  const std::string k = key;
-  if (k == "requested")
-    lua_pushinteger(L, r.requested);
-  else if (k == "placed")
-    lua_pushinteger(L, r.placed);
-  else if (k == "hematocrit")
-    lua_pushnumber(L, r.hematocrit);
-  else if (k == "target_hematocrit")
-    lua_pushnumber(L, r.targetHematocrit);
-  else if (k == "measured_hematocrit")
-    lua_pushnumber(L, r.measuredHematocrit);
-  else if (k == "fluid_volume")
-    lua_pushnumber(L, r.fluidVolume);
-  else if (k == "cell_volume")
-    lua_pushnumber(L, r.cellVolume);
-  else if (k == "scale")
-    lua_pushnumber(L, r.scale);
-  else if (k == "min_gap")
-    lua_pushnumber(L, r.minGap);
-  else if (k == "min_wall_distance")
-    lua_pushnumber(L, r.minWallDistance);
-  else if (k == "iterations")
-    lua_pushinteger(L, r.iterations);
-  else if (k == "vertices_inside_others")
-    lua_pushinteger(L, r.verticesInsideOthers);
-  else if (k == "complete")
-    lua_pushboolean(L, r.complete);
-  else if (k == "message")
-    lua_pushstring(L, r.message.c_str());
-  else
-    return 0;
-  return 1;
-}
-
-// packing:centers() -> {{x, y, z}, ...}, each cell's centroid
-int packingCenters(lua_State* L) {
-  auto& r = check<cells::PackingResult>(L, 1);
-  std::vector<double> xyz;
-  for (const auto& c : r->centers) xyz.insert(xyz.end(), {c.x(), c.y(), c.z()});
-  pushPoints(L, xyz);
-  return 1;
-}
-
-// packing:vertices(cell) -> {{x, y, z}, ...}, a cell's vertices as packed (wrapped into the box)
-int packingVertices(lua_State* L) {
-  auto& r = check<cells::PackingResult>(L, 1);
-  const long long cell = checkInteger(L, 2, "the cell number");
-  if (cell < 1 || cell > r->placed) fail("no cell ", cell, " (", r->placed, " placed)");
-  const size_t nv = r->positions.size() / r->placed;
-  std::vector<double> xyz;
-  for (size_t k = (cell - 1) * nv; k < static_cast<size_t>(cell) * nv; ++k)
-    xyz.insert(xyz.end(), {r->positions[k].x(), r->positions[k].y(), r->positions[k].z()});
-  pushPoints(L, xyz);
-  return 1;
-}
-
-int packingToString(lua_State* L) {
-  auto& r = check<cells::PackingResult>(L, 1);
-  std::string text = message("CellPacking: ", r->placed, " of ", r->requested,
-                             " cells, hematocrit ", r->hematocrit, " (asked ", r->targetHematocrit,
-                             "), smallest gap ", r->minGap, ", wall distance ", r->minWallDistance,
-                             r->complete ? "" : ", incomplete: " + r->message);
-  lua_pushstring(L, text.c_str());
-  return 1;
-}
 }  // namespace
 
 void openCells(lua_State* L) {
@@ -563,12 +441,6 @@ void openCells(lua_State* L) {
   defineType<ForceRef>(L, forceMethods, wrap<forceToString>, nullptr, "ConstantForce:");
   static const Function bounceMethods[] = {{"bounces", wrap<bounceCount>}, {nullptr, nullptr}};
   defineType<BounceRef>(L, bounceMethods, wrap<bounceToString>, nullptr, "MembraneBounce:");
-  static const Function packingMethods[] = {
-      {"centers", wrap<packingCenters>}, {"vertices", wrap<packingVertices>}, {nullptr, nullptr}};
-  defineType<cells::PackingResult>(L, packingMethods, wrap<packingToString>, packingProperty,
-                                   "CellPacking:");
-  static const Function functions[] = {{"pack_cells", wrap<packCellsLua>}, {nullptr, nullptr}};
-  setFunctions(L, functions, "hemodpd.");
 }
 
 // sim:add_cells lives with the other simulation methods' table

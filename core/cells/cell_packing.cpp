@@ -219,29 +219,14 @@ class Packer {
     }
   }
 
-  // Vertices of any cell inside another cell (generalised winding number; 0 when no membranes
-  // cross).
+  // Vertices of any cell inside another cell (0 when no membranes cross).
   int verticesInsideOthers() const {
-    const int n = cells();
-    double reach = 0;
-    for (int c = 0; c < n; ++c) {
-      const Vec3 centre = centroid(c);
-      for (int k = c * nv_; k < (c + 1) * nv_; ++k)
-        reach = std::max(reach, (x_[k] - centre).norm());
-    }
-    int inside = 0;
-#pragma omp parallel for schedule(dynamic) num_threads(s_.threads) reduction(+ : inside)
-    for (int c = 0; c < n; ++c) {
-      const std::vector<Vec3> shape(x_.begin() + c * nv_, x_.begin() + (c + 1) * nv_);
-      const mesh::InsideTest test(shape, s_.mesh.triangles());
-      const Vec3 centre = centroid(c);
-      for (int o = 0; o < n; ++o) {
-        if (o == c || separation(centre, centroid(o)).norm() > 2 * reach) continue;
-        for (int k = o * nv_; k < (o + 1) * nv_; ++k)
-          if (test.inside(centre + separation(centre, x_[k]))) ++inside;
-      }
-    }
-    return inside;
+    std::vector<std::vector<Vec3>> shapes(cells());
+    for (int c = 0; c < cells(); ++c)
+      shapes[c].assign(x_.begin() + c * nv_, x_.begin() + (c + 1) * nv_);
+    auto image = [this](const Vec3& d) { return separation(Vec3::Zero(), d); };
+    return static_cast<int>(
+        mesh::verticesInsideOthers(shapes, s_.mesh.triangles(), image, s_.threads));
   }
 
   Vec3 centroid(int c) const {

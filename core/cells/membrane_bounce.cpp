@@ -461,37 +461,15 @@ size_t wrongSide(const system::Simulation& sim, const MembranePopulation& popula
 
 size_t verticesInsideOtherCells(const system::Simulation& sim,
                                 const MembranePopulation& population) {
-  const int n = population.cellCount();
-  const auto& p = sim.particles();
   const auto& box = sim.box();
-  std::vector<std::vector<Vec3>> shapes(n);
+  std::vector<std::vector<Vec3>> shapes(population.cellCount());
   std::vector<uint32_t> index;
-  std::vector<Vec3> centre(n);
-  double reach = 0;
-  for (int c = 0; c < n; ++c) {
-    population.gather(c, box, p, shapes[c], nullptr, index);
-    Vec3 s = Vec3::Zero();
-    for (const auto& x : shapes[c]) s += x;
-    centre[c] = s / static_cast<double>(shapes[c].size());
-    for (const auto& x : shapes[c]) reach = std::max(reach, (x - centre[c]).norm());
-  }
-  size_t inside = 0;
-#pragma omp parallel for schedule(dynamic) num_threads(sim.threads()) reduction(+ : inside)
-  for (int c = 0; c < n; ++c) {
-    const mesh::InsideTest test(shapes[c], population.mesh().triangles());
-    for (int o = 0; o < n; ++o) {
-      if (o == c) continue;
-      Vec3 d;
-      for (int a = 0; a < 3; ++a) d[a] = box.minimumImage(a, centre[o][a] - centre[c][a]);
-      if (d.norm() > 2 * reach) continue;
-      for (const auto& x : shapes[o]) {
-        Vec3 q;
-        for (int a = 0; a < 3; ++a) q[a] = centre[c][a] + box.minimumImage(a, x[a] - centre[c][a]);
-        if (test.inside(q)) ++inside;
-      }
-    }
-  }
-  return inside;
+  for (int c = 0; c < population.cellCount(); ++c)
+    population.gather(c, box, sim.particles(), shapes[c], nullptr, index);
+  auto image = [&box](const Vec3& d) {
+    return Vec3(box.minimumImage(0, d[0]), box.minimumImage(1, d[1]), box.minimumImage(2, d[2]));
+  };
+  return mesh::verticesInsideOthers(shapes, population.mesh().triangles(), image, sim.threads());
 }
 
 }  // namespace hemo::cells

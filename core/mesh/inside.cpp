@@ -1,5 +1,6 @@
 #include "core/mesh/inside.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace hemo::mesh {
@@ -31,6 +32,31 @@ bool InsideTest::inside(const Vec3& p) const {
   for (int a = 0; a < 3; ++a)
     if (p[a] < lo_[a] || p[a] > hi_[a]) return false;
   return windingNumber(vertices_, triangles_, p) > 0.5;
+}
+
+size_t verticesInsideOthers(const std::vector<std::vector<Vec3>>& shapes,
+                            const std::vector<std::array<int, 3>>& triangles,
+                            const std::function<Vec3(const Vec3&)>& minimumImage, int threads) {
+  const int n = static_cast<int>(shapes.size());
+  std::vector<Vec3> centre(n);
+  double reach = 0;
+  for (int c = 0; c < n; ++c) {
+    Vec3 s = Vec3::Zero();
+    for (const auto& x : shapes[c]) s += x;
+    centre[c] = s / static_cast<double>(std::max<size_t>(1, shapes[c].size()));
+    for (const auto& x : shapes[c]) reach = std::max(reach, (x - centre[c]).norm());
+  }
+  size_t inside = 0;
+#pragma omp parallel for schedule(dynamic) num_threads(threads) reduction(+ : inside)
+  for (int c = 0; c < n; ++c) {
+    const InsideTest test(shapes[c], triangles);
+    for (int o = 0; o < n; ++o) {
+      if (o == c || minimumImage(centre[o] - centre[c]).norm() > 2 * reach) continue;
+      for (const auto& x : shapes[o])
+        if (test.inside(centre[c] + minimumImage(x - centre[c]))) ++inside;
+    }
+  }
+  return inside;
 }
 
 }  // namespace hemo::mesh

@@ -3,11 +3,12 @@
 // number: the solid angle the surface subtends at the point over 4 pi (Van Oosterom & Strackee's
 // formula per triangle). It is 1 inside and 0 outside, also for points next to a vertex or an
 // edge (no ray to cast, no special cases); only points on the surface itself give 1/2.
-#include <array>
-#include <vector>
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
+#include <cstddef>
+#include <functional>
+#include <vector>
 
 namespace hemo::mesh {
 
@@ -29,5 +30,13 @@ class InsideTest {
   const std::vector<std::array<int, 3>>& triangles_;
   Vec3 lo_, hi_;
 };
+
+// Several closed surfaces of one topology (cells): how many vertices of any of them lie inside
+// another (0 while no two surfaces cross). `minimumImage` maps a separation to the one to use
+// (periodic boxes); surfaces further apart than twice the largest centroid-vertex distance are
+// not compared.
+size_t verticesInsideOthers(const std::vector<std::vector<Vec3>>& shapes,
+                            const std::vector<std::array<int, 3>>& triangles,
+                            const std::function<Vec3(const Vec3&)>& minimumImage, int threads);
 
 }  // namespace hemo::mesh

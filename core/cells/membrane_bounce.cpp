@@ -155,6 +155,9 @@ struct SweptBins {
   Vec3 lo, hi;
   int dims[3];
   std::vector<int> start, members;
+  // each triangle's box over the step (lower corner, upper corner), a hair larger than the
+  // triangle: a path that misses it cannot meet the triangle, so the cubic is not solved
+  std::vector<std::array<double, 6>> boxes;
 
   int bin(int a, double v) const {
     return std::clamp(int((v - lo[a]) / (hi[a] - lo[a] + 1e-300) * dims[a]), 0, dims[a] - 1);
@@ -174,11 +177,19 @@ struct SweptBins {
     const size_t bins = size_t(dims[0]) * dims[1] * dims[2];
     start.assign(bins + 1, 0);
     std::vector<std::array<int, 6>> range(triangles.size());
+    boxes.resize(triangles.size());
     for (size_t t = 0; t < triangles.size(); ++t) {
       Vec3 tl = xo[triangles[t][0]], th = tl;
       for (int v = 0; v < 3; ++v) {
         tl = tl.cwiseMin(xo[triangles[t][v]]).cwiseMin(xn[triangles[t][v]]);
         th = th.cwiseMax(xo[triangles[t][v]]).cwiseMax(xn[triangles[t][v]]);
+      }
+      // the hair: a meeting is accepted up to weights of -1e-9 (sweptTriangleHit), just outside
+      // the triangle
+      const double hair = 1e-6 * (th - tl).maxCoeff() + 1e-9;
+      for (int a = 0; a < 3; ++a) {
+        boxes[t][a] = tl[a] - hair;
+        boxes[t][3 + a] = th[a] + hair;
       }
       for (int a = 0; a < 3; ++a) {
         range[t][a] = bin(a, tl[a]);
@@ -228,6 +239,10 @@ Meeting earliestMeeting(uint32_t i, int c, const system::Box& box, const system:
         const size_t b = bins.flat(bi, bj, bk);
         for (int m = bins.start[b]; m < bins.start[b + 1]; ++m) {
           const int t = bins.members[m];
+          const auto& tb = bins.boxes[t];
+          if (ph[0] < tb[0] || ph[1] < tb[1] || ph[2] < tb[2] || pl[0] > tb[3] || pl[1] > tb[4] ||
+              pl[2] > tb[5])
+            continue;
           const auto& tri = triangles[t];
           const Vec3 da = xn[tri[0]] - xo[tri[0]], db = xn[tri[1]] - xo[tri[1]], dc = xn[tri[2]] - xo[tri[2]];
           SweptHit hit;

@@ -18,7 +18,7 @@
 // skin + 3 max_displacement are listed at every neighbour-list rebuild (between rebuilds neither
 // they nor the vertices move further than that); each step the triangles are binned on a grid
 // over the space they sweep, and a candidate tests only the triangles of the bins its path
-// touches.
+// touches whose box over the step its path's box meets (the cubic is solved for those alone).
 #include <array>
 #include <memory>
 #include <string>

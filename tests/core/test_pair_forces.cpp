@@ -180,3 +180,83 @@ TEST_CASE("the contact pair of a species-pair goes with its copy (as walls copy 
   CHECK(!contact.active(w, a));
   CHECK(contact.pairCutoff(a, a) == 0);
 }
+
+TEST_CASE(
+    "contact's own short list: the brute-force forces through many rebuilds and a change of "
+    "sigma") {
+  // a gas of two species moving freely: contact between a and b (reach 0.34, then 1.01), and a
+  // DPD pair of a third species with no particles, which makes the neighbour list's cutoff 1.5
+  Params box("test");
+  box.set("box", std::vector<double>{8, 8, 8});
+  box.set("threads", 2.0);
+  box.set("dt", 0.01);
+  Simulation sim(box);
+  const int a = sim.addSpecies("a", 1), b = sim.addSpecies("b", 1), c = sim.addSpecies("c", 1);
+  sim.dpd().set(c, c, hemo::forces::DpdCoefficients::make(25, 4.5, 1, 1.5, 1));
+  auto& contact = static_cast<hemo::forces::ContactForce&>(sim.pairForce("contact"));
+  contact.set(a, b, ContactCoefficients::make(0.05, 0.3));
+  uint64_t state = 12345;
+  auto uniform = [&state]() {  // a small LCG: the test's own numbers
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return double(state >> 11) * 0x1.0p-53;
+  };
+  // a on the sites of a cubic lattice, b at the centres of its cells: none within reach at first
+  for (int s : {a, b}) {
+    std::vector<double> x, v;
+    for (int n = 0; n < 512; ++n)
+      for (int k = 0; k < 3; ++k) {
+        x.push_back((n >> (3 * k)) % 8 + (s == b ? 0.5 : 0.0));
+        v.push_back(2 * uniform() - 1);
+      }
+    sim.addParticles(s, x, v);
+  }
+  auto bruteForceMatches = [&](const ContactCoefficients& coefficients) {
+    const auto& q = sim.particles();
+    std::vector<double> expected(3 * q.size(), 0.0);
+    int pairs = 0;
+    for (size_t i = 0; i < q.size(); ++i)
+      for (size_t j = i + 1; j < q.size(); ++j) {
+        if (q.species[i] == q.species[j]) continue;
+        double d[3], r2 = 0;
+        for (int k = 0; k < 3; ++k) {
+          d[k] = q.pos[3 * i + k] - q.pos[3 * j + k];
+          d[k] -= 8 * std::round(d[k] / 8);
+          r2 += d[k] * d[k];
+        }
+        const double r = std::sqrt(r2);
+        if (r >= coefficients.rc) continue;
+        ++pairs;
+        for (int k = 0; k < 3; ++k) {
+          expected[3 * i + k] += coefficients.force(r) * d[k] / r;
+          expected[3 * j + k] -= coefficients.force(r) * d[k] / r;
+        }
+      }
+    double largest = 0;
+    for (double fk : expected) largest = std::max(largest, std::abs(fk));
+    int wrong = 0;
+    for (size_t k = 0; k < expected.size(); ++k)
+      wrong += std::abs(q.force[k] - expected[k]) > 1e-9 * largest;
+    return std::make_pair(pairs, wrong);
+  };
+  sim.prepare();
+  const long long builds = sim.neighborList().buildCount();
+  int pairsSeen = 0;
+  for (int round = 0; round < 20; ++round) {
+    sim.run(10);
+    const auto [pairs, wrong] = bruteForceMatches(contact.get(a, b));
+    pairsSeen += pairs;
+    CHECK(wrong == 0);
+  }
+  CHECK(pairsSeen > 20);
+  CHECK(sim.neighborList().buildCount() - builds >= 5);
+  // a longer reach without a rebuild (the contact force alone, on the list as it is): the pairs
+  // between the old reach plus the skin and the new reach come in at once
+  contact.set(a, b, ContactCoefficients::make(0.05, 0.9));
+  auto& q = sim.particles();
+  std::fill(q.force.begin(), q.force.end(), 0.0);
+  hemo::forces::ForceContext ctx{sim.box(), q, sim.neighborList(), 0, sim.dt(), 2};
+  contact.compute(ctx);
+  const auto [pairs, wrong] = bruteForceMatches(contact.get(a, b));
+  CHECK(pairs > 100);
+  CHECK(wrong == 0);
+}

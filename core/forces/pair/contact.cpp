@@ -82,7 +82,8 @@ void ContactForce::compute(ForceContext& ctx) {
       if (table_.data()[a * ns + b].active) hasPartner_[a] = 1;
   ContactKernel k{ctx.particles.species.data(), ctx.particles.body.data(), table_.data(), ns,
                   hasPartner_.data()};
-  forEachPairInRange(ctx, k, slabEnergy_, slabVirial_);
+  shortList_.update(ctx, k, version_);
+  forEachPairInSlabs(ctx, k, shortList_.slabs(), shortList_.maxRow(), slabEnergy_, slabVirial_);
 }
 
 }  // namespace hemo::forces

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/forces/pair/pair_force.hpp"
+#include "core/forces/pair/pair_loop.hpp"
 
 namespace hemo::forces {
 
@@ -41,7 +42,10 @@ class ContactForce : public PairForce {
   double cutoff() const override { return table_.cutoff(); }
   void compute(ForceContext& ctx) override;
 
-  void resize(int speciesCount) override { table_.resize(speciesCount); }
+  void resize(int speciesCount) override {
+    table_.resize(speciesCount);
+    ++version_;
+  }
   void setPair(int a, int b, Params& params) override {
     set(a, b, ContactCoefficients::fromParams(params));
   }
@@ -51,12 +55,18 @@ class ContactForce : public PairForce {
     if (get(fromA, fromB).active) set(toA, toB, get(fromA, fromB));
   }
 
-  void set(int a, int b, const ContactCoefficients& c) { table_.set(a, b, c, "contact"); }
+  void set(int a, int b, const ContactCoefficients& c) {
+    table_.set(a, b, c, "contact");
+    ++version_;
+  }
   const ContactCoefficients& get(int a, int b) const { return table_.get(a, b); }
 
  private:
   PairTable<ContactCoefficients> table_;
   std::vector<uint8_t> hasPartner_;  // by species, at the last compute
+  // the listed pairs of membranes (and walls) within reach: a few of the list's
+  ShortPairList shortList_;
+  uint64_t version_ = 1;  // counts changes of the table
 };
 
 }  // namespace hemo::forces

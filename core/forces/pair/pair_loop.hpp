@@ -18,6 +18,7 @@
 // between a few species only may also supply `bool skip(const Row&) const`: true for a row
 // whose particle has no partner at all, which the loop then passes over (its pairs are stored
 // once, so a skipped row's pairs are all inactive ones).
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <type_traits>
@@ -38,10 +39,12 @@ struct SkipsRows<
     K, std::void_t<decltype(std::declval<const K&>().skip(std::declval<const typename K::Row&>()))>>
     : std::true_type {};
 
+// The loop over the pairs of `slabs` (the neighbour list's, or a ShortPairList's): rows of at
+// most maxRow entries.
 template <typename Kernel>
-void forEachPairInRange(ForceContext& ctx, const Kernel& kernel, std::vector<double>& slabEnergy,
-                        std::vector<double>& slabVirial) {
-  const auto& slabs = ctx.neighbors.slabs();
+void forEachPairInSlabs(ForceContext& ctx, const Kernel& kernel,
+                        const std::vector<system::NeighborList::Slab>& slabs, uint32_t maxRow,
+                        std::vector<double>& slabEnergy, std::vector<double>& slabVirial) {
   const int slabCount = static_cast<int>(slabs.size());
   slabEnergy.assign(slabCount, 0);
   slabVirial.assign(slabCount, 0);
@@ -50,7 +53,6 @@ void forEachPairInRange(ForceContext& ctx, const Kernel& kernel, std::vector<dou
   double* force = ctx.particles.force.data();
   const double Lx = box.length(0), Ly = box.length(1), Lz = box.length(2);
   const double ix = box.inversePeriod(0), iy = box.inversePeriod(1), iz = box.inversePeriod(2);
-  const uint32_t maxRow = ctx.neighbors.maxRow();
   constexpr uint32_t kFlag = system::NeighborList::kMinimumImage;
   constexpr uint32_t kMask = system::NeighborList::kIndexMask;
 
@@ -121,5 +123,98 @@ void forEachPairInRange(ForceContext& ctx, const Kernel& kernel, std::vector<dou
     ctx.virial += slabVirial[s];
   }
 }
+
+template <typename Kernel>
+void forEachPairInRange(ForceContext& ctx, const Kernel& kernel, std::vector<double>& slabEnergy,
+                        std::vector<double>& slabVirial) {
+  forEachPairInSlabs(ctx, kernel, ctx.neighbors.slabs(), ctx.neighbors.maxRow(), slabEnergy,
+                     slabVirial);
+}
+
+// A pair force's own shorter list, for a force whose reach is much shorter than the list's
+// cutoff or whose pairs are few among the listed ones (the contact force: membrane pairs within
+// 0.5 um, in a list of all pairs within 1.5 um plus the skin). It keeps the list's pairs that
+// the kernel may reach before the next rebuild: those that were closer than the pair's cutoff
+// plus the skin where the list saw the particles (no particle moves further than half the skin
+// from there before a rebuild, so a pair closes in by less than the skin). Rows, slabs and the
+// order of the pairs within a row are the list's, so the forces are summed in the same order,
+// to the last bit, as a loop over the whole list. `update` builds it again after each rebuild of
+// the list and when the force's coefficients changed (a new `version`).
+class ShortPairList {
+ public:
+  template <typename Kernel>
+  void update(const ForceContext& ctx, const Kernel& kernel, uint64_t version) {
+    const system::NeighborList& list = ctx.neighbors;
+    if (&list == list_ && list.buildCount() == builtFor_ && version == version_) return;
+    const auto& whole = list.slabs();
+    const float* ref = list.reference().data();
+    const system::Box& box = ctx.box;
+    const double Lx = box.length(0), Ly = box.length(1), Lz = box.length(2);
+    const double ix = box.inversePeriod(0), iy = box.inversePeriod(1), iz = box.inversePeriod(2);
+    // the reference positions are floats: a hair for their rounding
+    const double hair = 1e-6 * (std::max({Lx, Ly, Lz}) + list.cutoff() + list.skin());
+    const double reach = list.skin() + hair;
+    constexpr uint32_t kFlag = system::NeighborList::kMinimumImage;
+    constexpr uint32_t kMask = system::NeighborList::kIndexMask;
+    slabs_.resize(whole.size());
+    std::vector<uint32_t> longest(whole.size(), 0);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(ctx.threads)
+    for (size_t s = 0; s < whole.size(); ++s) {
+      const system::NeighborList::Slab& from = whole[s];
+      system::NeighborList::Slab& to = slabs_[s];
+      to.begin = from.begin;
+      to.end = from.end;
+      to.rowStart.assign(from.end - from.begin + 1, 0);
+      to.neighbors.clear();
+      for (uint32_t i = from.begin; i < from.end; ++i) {
+        const typename Kernel::Row row = kernel.row(i);
+        bool visit = true;
+        if constexpr (SkipsRows<Kernel>::value) visit = !kernel.skip(row);
+        if (visit) {
+          const double xi = ref[3 * i], yi = ref[3 * i + 1], zi = ref[3 * i + 2];
+          for (uint32_t k = from.rowStart[i - from.begin]; k < from.rowStart[i - from.begin + 1];
+               ++k) {
+            const uint32_t entry = from.neighbors[k], j = entry & kMask;
+            const double c2 = kernel.cutoff2(row, j);
+            if (!(c2 > 0)) continue;
+            double dx = xi - ref[3 * j], dy = yi - ref[3 * j + 1], dz = zi - ref[3 * j + 2];
+            if (entry & kFlag) {
+              dx -= Lx * std::rint(dx * ix);
+              dy -= Ly * std::rint(dy * iy);
+              dz -= Lz * std::rint(dz * iz);
+            }
+            const double keep = std::sqrt(c2) + reach;
+            if (dx * dx + dy * dy + dz * dz < keep * keep) to.neighbors.push_back(entry);
+          }
+        }
+        to.rowStart[i - from.begin + 1] = static_cast<uint32_t>(to.neighbors.size());
+        longest[s] =
+            std::max(longest[s], to.rowStart[i - from.begin + 1] - to.rowStart[i - from.begin]);
+      }
+    }
+    maxRow_ = longest.empty() ? 0 : *std::max_element(longest.begin(), longest.end());
+    list_ = &list;
+    builtFor_ = list.buildCount();
+    version_ = version;
+  }
+  const std::vector<system::NeighborList::Slab>& slabs() const {
+    return slabs_;
+  }
+  uint32_t maxRow() const {
+    return maxRow_;
+  }
+  size_t pairCount() const {
+    size_t n = 0;
+    for (const auto& s : slabs_) n += s.neighbors.size();
+    return n;
+  }
+
+ private:
+  const system::NeighborList* list_ = nullptr;
+  long long builtFor_ = -1;
+  uint64_t version_ = 0;
+  uint32_t maxRow_ = 0;
+  std::vector<system::NeighborList::Slab> slabs_;
+};
 
 }  // namespace hemo::forces

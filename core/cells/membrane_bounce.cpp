@@ -95,28 +95,41 @@ MembraneBounce::MembraneBounce(std::shared_ptr<const MembranePopulation> populat
   for (int s : species_)
     if (s == population_->species())
       fail("membrane bounce-back: the membrane's own species cannot be bounced on it");
-  // bins of about two edge lengths: a few triangles each
+  // bins of about an edge length: a few triangles each, and most of a cell's box empty
   const auto stats = population_->mesh().edgeLengths();
-  binSize_ = std::max(2 * stats.mean, 1e-6);
+  binSize_ = std::max(stats.mean, 1e-6);
 }
 
 std::string MembraneBounce::name() const { return "bounce_back " + population_->name(); }
 
 void MembraneBounce::afterRebuild(system::Simulation& sim) {
+  listCandidates(sim, (1 + 2 * kStepAllowance) * sim.skin());
+}
+
+void MembraneBounce::listCandidates(system::Simulation& sim, double margin) {
   const auto& p = sim.particles();
   const auto& box = sim.box();
   const int cells = population_->cellCount();
   candidates_.assign(cells, {});
+  const auto& list = sim.neighborList();
+  const float* ref = list.reference().data();
+  listedFromReference_ = list.built() && list.reference().size() == p.pos.size();
+  // without the list's view of the particles, every particle of the bounced species is a
+  // candidate of every cell (until the next rebuild)
+  const bool all = !listedFromReference_;
+  listedMargin_ = margin;
   if (cells == 0) return;
-  // the half-step velocity of a drift may exceed the end-of-step one the run checks: a third
-  // max_displacement to spare
-  const double margin = sim.skin() + 3 * sim.maxDisplacement();
+  // where the list saw particle i
+  auto seen = [&](size_t i, int a) { return all ? p.pos[3 * i + a] : double(ref[3 * i + a]); };
   std::vector<Vec3> x;
   std::vector<uint32_t> index;
   std::vector<bool> bounced(sim.speciesCount(), false);
   for (int s : species_) bounced.at(s) = true;
   for (int c = 0; c < cells; ++c) {
     population_->gather(c, box, p, x, nullptr, index);
+    // the gathered image of each vertex, where the list saw it
+    for (size_t k = 0; k < x.size(); ++k)
+      for (int a = 0; a < 3; ++a) x[k][a] += seen(index[k], a) - p.pos[3 * size_t(index[k]) + a];
     Vec3 lo = x[0], hi = x[0];
     for (const auto& v : x) {
       lo = lo.cwiseMin(v);
@@ -127,11 +140,30 @@ void MembraneBounce::afterRebuild(system::Simulation& sim) {
     for (size_t i = 0; i < p.size(); ++i) {
       if (!bounced[p.species[i]]) continue;
       bool near = true;
-      for (int a = 0; a < 3 && near; ++a)
-        near = std::abs(box.minimumImage(a, p.pos[3 * i + a] - centre[a])) <= half[a];
+      for (int a = 0; a < 3 && near && !all; ++a)
+        near = std::abs(box.minimumImage(a, seen(i, a) - centre[a])) <= half[a];
       if (near) list.push_back(static_cast<uint32_t>(i));
     }
   }
+}
+
+double MembraneBounce::pathReach(const system::Simulation& sim, const Drift& drift) const {
+  const auto& p = sim.particles();
+  const float* ref = sim.neighborList().reference().data();
+  const size_t n = p.size();
+  double reach2 = 0;
+#pragma omp parallel for reduction(max : reach2) schedule(static) num_threads(sim.threads())
+  for (size_t i = 0; i < n; ++i) {
+    double before = 0, after = 0;
+    for (int a = 0; a < 3; ++a) {
+      const double r = ref[3 * i + a], b = drift.positionBefore[3 * i + a] - r,
+                   e = p.pos[3 * i + a] - r;
+      before += b * b;
+      after += e * e;
+    }
+    reach2 = std::max(reach2, std::max(before, after));
+  }
+  return std::sqrt(reach2);
 }
 
 namespace {
@@ -159,9 +191,11 @@ struct SweptBins {
   // triangle: a path that misses it cannot meet the triangle, so the cubic is not solved
   std::vector<std::array<double, 6>> boxes;
 
-  int bin(int a, double v) const {
-    return std::clamp(int((v - lo[a]) / (hi[a] - lo[a] + 1e-300) * dims[a]), 0, dims[a] - 1);
-  }
+  double scale[3];                        // bins per unit length along each axis
+  std::vector<std::array<int, 6>> range;  // scratch: each triangle's bins, lowest and highest
+  std::vector<int> fill;                  // scratch
+
+  int bin(int a, double v) const { return std::clamp(int((v - lo[a]) * scale[a]), 0, dims[a] - 1); }
   size_t flat(int i, int j, int k) const { return (size_t(i) * dims[1] + j) * dims[2] + k; }
 
   void build(const std::vector<std::array<int, 3>>& triangles, const CellPath& cell, double binSize) {
@@ -173,10 +207,13 @@ struct SweptBins {
       lo = lo.cwiseMin(xn[k]).cwiseMin(xo[k]);
       hi = hi.cwiseMax(xn[k]).cwiseMax(xo[k]);
     }
-    for (int a = 0; a < 3; ++a) dims[a] = std::clamp(int((hi[a] - lo[a]) / binSize) + 1, 1, 128);
+    for (int a = 0; a < 3; ++a) {
+      dims[a] = std::clamp(int((hi[a] - lo[a]) / binSize) + 1, 1, 128);
+      scale[a] = dims[a] / (hi[a] - lo[a] + 1e-300);
+    }
     const size_t bins = size_t(dims[0]) * dims[1] * dims[2];
     start.assign(bins + 1, 0);
-    std::vector<std::array<int, 6>> range(triangles.size());
+    range.resize(triangles.size());
     boxes.resize(triangles.size());
     for (size_t t = 0; t < triangles.size(); ++t) {
       Vec3 tl = xo[triangles[t][0]], th = tl;
@@ -201,7 +238,7 @@ struct SweptBins {
     }
     for (size_t b = 0; b < bins; ++b) start[b + 1] += start[b];
     members.resize(start[bins]);
-    std::vector<int> fill(start.begin(), start.end() - 1);
+    fill.assign(start.begin(), start.end() - 1);
     for (size_t t = 0; t < triangles.size(); ++t)
       for (int i = range[t][0]; i <= range[t][3]; ++i)
         for (int j = range[t][1]; j <= range[t][4]; ++j)
@@ -258,6 +295,19 @@ Meeting earliestMeeting(uint32_t i, int c, const system::Box& box, const system:
 }  // namespace
 
 void MembraneBounce::afterDrift(system::Simulation& sim, Drift& drift) {
+  // A particle meets a triangle during the step only if its path comes within the path's reach
+  // of where the list saw it and so do the triangle's vertices: the candidates listed then
+  // within twice that reach of the cell's box are all there can be. A step that reaches further
+  // (a particle moved faster than the allowance) lists them again, with the room it needs.
+  if (!listedFromReference_ ||
+      sim.neighborList().reference().size() != sim.particles().pos.size()) {
+    listCandidates(sim, 0);
+  } else {
+    // floats of the list's view: a hair for their rounding
+    const double hair = 1e-6 * (sim.box().length(0) + sim.box().length(1) + sim.box().length(2));
+    const double reach = pathReach(sim, drift) + 2 * hair;
+    if (2 * reach > listedMargin_) listCandidates(sim, 2 * reach * (1 + 1e-6) + sim.skin());
+  }
   auto& p = sim.particles();
   const auto& box = sim.box();
   const auto& triangles = population_->mesh().triangles();

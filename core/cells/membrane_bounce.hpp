@@ -15,8 +15,11 @@
 // triangle where it is at the end of the step, a hair off the surface on the side it came from.
 //
 // Candidates: the particles of the bounced species within the cell's bounding box plus
-// skin + 3 max_displacement are listed at every neighbour-list rebuild (between rebuilds neither
-// they nor the vertices move further than that); each step the triangles are binned on a grid
+// 1.5 skin are listed at every neighbour-list rebuild, from where the list saw them. A step's
+// path of a particle or a vertex stays within half the skin of there plus the step's
+// displacement, so the list holds every particle that can meet the cell while no path reaches
+// further than 0.75 skin (checked every step; a step that reaches further lists the candidates
+// again with the room it needs). Each step the triangles are binned on a grid
 // over the space they sweep, and a candidate tests only the triangles of the bins its path
 // touches whose box over the step its path's box meets (the cubic is solved for those alone).
 #include <array>
@@ -55,7 +58,19 @@ class MembraneBounce : public system::Boundary {
               const SweptHit& hit);
   std::shared_ptr<const MembranePopulation> population_;
   std::vector<int> species_;
+  // Lists, per cell, the particles of the bounced species that the neighbour list saw within
+  // `margin` of the box of the cell's vertices as it saw them (every such particle when the
+  // list has no view of them).
+  void listCandidates(system::Simulation& sim, double margin);
+  // The furthest any particle's path of this step (its start or its end) is from where the
+  // neighbour list saw it.
+  double pathReach(const system::Simulation& sim, const Drift& drift) const;
+  // the margin of the candidates is (1 + 2 allowance) skin: room for paths reaching half the skin
+  // plus allowance times the skin in one step
+  static constexpr double kStepAllowance = 0.25;
   std::vector<std::vector<uint32_t>> candidates_;  // per cell, particle indices
+  double listedMargin_ = 0;
+  bool listedFromReference_ = false;
   double binSize_;
   long long bounces_ = 0;
   long long bouncesBeforeStep_ = 0;

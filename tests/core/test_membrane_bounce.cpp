@@ -15,6 +15,7 @@
 #include "core/forces/membrane/area_volume_constraint.hpp"
 #include "core/forces/membrane/kantor_bending.hpp"
 #include "core/forces/membrane/wlc_pow_spring.hpp"
+#include "core/forces/pair/dpd.hpp"
 #include "core/mesh/generators.hpp"
 #include "core/mesh/inside.hpp"
 #include "core/system/simulation.hpp"
@@ -213,6 +214,42 @@ TEST_CASE("one particle bounces off a moving cell: an elastic, no-slip collision
   CHECK(xf[0] > 6 - 2.0 + 0.005 - 1e-9);
   CHECK(xf[0] < 6 - 2.0 * std::cos(0.2) + 0.005);
   CHECK_FALSE(cells::insideCell(sim, *pop, 0, xf.data()));
+}
+
+TEST_CASE(
+    "a particle and a cell closing in faster than the candidates' margin in one step: bounced all "
+    "the same") {
+  Params p;
+  p.set("box", std::vector<double>{12, 12, 12});
+  p.set("dt", 0.1);
+  p.set("threads", 1.0);
+  system::Simulation sim(p);
+  const int fluid = sim.addSpecies("fluid", 1), membrane = sim.addSpecies("membrane", 1);
+  // a fluid pair (no partner: one particle) gives the neighbour list, from whose view of the
+  // particles the candidates are listed: within 1.5 skin = 0.525 of the cell's box
+  sim.dpd().set(fluid, fluid, forces::DpdCoefficients::make(25, 4.5, 0, 1, 1));
+  auto sphere = mesh::icosphere(2, 2.0);  // a vertex at (2, 0, 0) from its centre
+  cells::CellSetup cell;
+  cell.name = "cell";
+  cell.mesh = sphere;
+  cell.species = membrane;
+  cell.terms = {};
+  cell.centers = {sphere.centroid() + Vec3(6, 6, 6)};
+  auto pop = cells::addCells(sim, cell);
+  std::vector<double> v;
+  for (size_t k = 0; k < sphere.vertices().size(); ++k) v.insert(v.end(), {3, 0, 0});
+  sim.setVelocities(membrane, v);  // 0.3 along +x in the step
+  // 0.55 off the cell's box, beside the vertex at x = 8, coming at 0.3 in the step: they close
+  // in by 0.6 and meet
+  sim.addParticles(fluid, {8.55, 6.05, 6}, {-3, 0, 0});
+  auto bounce = std::make_shared<cells::MembraneBounce>(pop, std::vector<int>{fluid});
+  sim.addBoundary(bounce);
+  sim.run(1);
+  CHECK(sim.neighborList().built());
+  CHECK(bounce->bounces() == 1);
+  const auto xf = sim.positions(fluid);
+  CHECK_FALSE(cells::insideCell(sim, *pop, 0, xf.data()));
+  CHECK(sim.velocities(fluid)[0] > 0);
 }
 
 TEST_CASE("a deforming cell in a hot, sheared fluid: no particle changes side, momentum conserved") {

@@ -1,6 +1,7 @@
 // DPD pair force (eq. 16-19) against hand-computed values, antisymmetry and the noise.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <tuple>
 
@@ -130,4 +131,86 @@ TEST_CASE("pair noise: symmetric, a pure function of its key, zero mean and unit
   CHECK(sum2 / n == within(1.0, 0.005));  // var of x^2 is 0.8: s.e. 6e-4
   CHECK(std::abs(lag / n) < 5 * 7.1e-4);
   CHECK(maxAbs <= std::sqrt(3.0));
+}
+
+TEST_CASE(
+    "pairs of several reaches (the force's own short list): brute-force forces through rebuilds "
+    "and a longer rc") {
+  // two species whose pairs reach 1.5, 0.8 and 1.0; no noise (kBT = 0), so the forces follow from
+  // positions and velocities alone
+  hemo::Params p;
+  p.set("box", std::vector<double>{7, 7, 7});
+  p.set("dt", 0.01);
+  p.set("threads", 2.0);
+  Simulation sim(p);
+  const int a = sim.addSpecies("a", 1), b = sim.addSpecies("b", 1);
+  sim.dpd().set(a, a, DpdCoefficients::make(5, 0.5, 0, 1.5, 0.25));
+  sim.dpd().set(a, b, DpdCoefficients::make(8, 0.3, 0, 0.8, 1));
+  sim.dpd().set(b, b, DpdCoefficients::make(3, 0.2, 0, 1.0, 0.5));
+  // (sim.dpd() marks the list stale: the force is taken once here, and changed later behind the
+  // list's back)
+  hemo::forces::DpdForce& dpd = sim.dpd();
+  uint64_t state = 777;
+  auto uniform = [&state]() {  // a small LCG: the test's own numbers
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return double(state >> 11) * 0x1.0p-53;
+  };
+  for (int s : {a, b}) {
+    std::vector<double> x, v;
+    for (int n = 0; n < 500; ++n)
+      for (int k = 0; k < 3; ++k) {
+        x.push_back(7 * uniform());
+        v.push_back(3 * (2 * uniform() - 1));
+      }
+    sim.addParticles(s, x, v);
+  }
+  auto wrongComponents = [&]() {
+    const auto& q = sim.particles();
+    std::vector<double> expected(3 * q.size(), 0.0);
+    for (size_t i = 0; i < q.size(); ++i)
+      for (size_t j = i + 1; j < q.size(); ++j) {
+        const DpdCoefficients& c = dpd.get(q.species[i], q.species[j]);
+        double d[3], r2 = 0;
+        for (int k = 0; k < 3; ++k) {
+          d[k] = q.pos[3 * i + k] - q.pos[3 * j + k];
+          d[k] -= 7 * std::round(d[k] / 7);
+          r2 += d[k] * d[k];
+        }
+        const double r = std::sqrt(r2);
+        if (r >= c.rc) continue;
+        double vDotE = 0, energy = 0;
+        for (int k = 0; k < 3; ++k) vDotE += (q.vel[3 * i + k] - q.vel[3 * j + k]) * d[k] / r;
+        const double f = c.force(r, vDotE, 0, 10, energy);
+        for (int k = 0; k < 3; ++k) {
+          expected[3 * i + k] += f * d[k] / r;
+          expected[3 * j + k] -= f * d[k] / r;
+        }
+      }
+    double largest = 0;
+    for (double fk : expected) largest = std::max(largest, std::abs(fk));
+    int wrong = 0;
+    for (size_t k = 0; k < expected.size(); ++k)
+      wrong += std::abs(q.force[k] - expected[k]) > 1e-9 * largest;
+    return wrong;
+  };
+  // the DPD force alone on the list as it is, with the velocities as they are (a step's forces
+  // see the integrator's predicted velocities)
+  auto dpdAlone = [&sim, &dpd]() {
+    auto& q = sim.particles();
+    std::fill(q.force.begin(), q.force.end(), 0.0);
+    hemo::forces::ForceContext ctx{sim.box(), q, sim.neighborList(), 0, sim.dt(), 2};
+    dpd.compute(ctx);
+  };
+  sim.prepare();
+  const long long builds = sim.neighborList().buildCount();
+  for (int round = 0; round < 10; ++round) {
+    sim.run(10);
+    dpdAlone();
+    CHECK(wrongComponents() == 0);
+  }
+  CHECK(sim.neighborList().buildCount() - builds >= 5);
+  // a longer reach of a-b without a rebuild: its pairs beyond the old reach plus the skin come in
+  dpd.set(a, b, DpdCoefficients::make(8, 0.3, 0, 1.45, 1));
+  dpdAlone();
+  CHECK(wrongComponents() == 0);
 }

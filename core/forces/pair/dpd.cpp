@@ -141,7 +141,16 @@ void DpdForce::compute(ForceContext& ctx) {
       default: return runDpd<3>(ctx, table_, uniform, slabEnergy_, slabVirial_);
     }
   }
-  runDpd<4>(ctx, table_, table_.get(0, 0), slabEnergy_, slabVirial_);
+  // species pairs of different reaches (cells in fluid: the solvent's 1.5, the membrane
+  // coupling's 1): the force's own list drops the listed pairs beyond each pair's reach plus the
+  // skin, in the list's order (the same sums, to the last bit)
+  DpdKernel<4> k{ctx.particles.vel.data(), ctx.particles.species.data(),
+                 ctx.particles.id.data(),  table_.data(),
+                 table_.get(0, 0),         0,
+                 table_.species(),         ctx.noiseKey,
+                 1 / std::sqrt(ctx.dt)};
+  shortList_.update(ctx, k, version_);
+  forEachPairInSlabs(ctx, k, shortList_.slabs(), shortList_.maxRow(), slabEnergy_, slabVirial_);
 }
 
 }  // namespace hemo::forces

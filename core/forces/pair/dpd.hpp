@@ -10,6 +10,7 @@
 
 #include "core/base/params.hpp"
 #include "core/forces/pair/pair_force.hpp"
+#include "core/forces/pair/pair_loop.hpp"
 
 namespace hemo::forces {
 
@@ -65,13 +66,19 @@ class DpdForce : public PairForce {
   double cutoff() const override { return table_.cutoff(); }
   void compute(ForceContext& ctx) override;
 
-  void resize(int speciesCount) override { table_.resize(speciesCount); }
+  void resize(int speciesCount) override {
+    table_.resize(speciesCount);
+    ++version_;
+  }
   void setPair(int a, int b, Params& params) override { set(a, b, DpdCoefficients::fromParams(params)); }
   bool active(int a, int b) const override { return get(a, b).active; }
   double pairCutoff(int a, int b) const override { return get(a, b).active ? get(a, b).rc : 0; }
   void copyPair(int fromA, int fromB, int toA, int toB, double dissipationFactor) override;
 
-  void set(int speciesA, int speciesB, const DpdCoefficients& c) { table_.set(speciesA, speciesB, c, "dpd"); }
+  void set(int speciesA, int speciesB, const DpdCoefficients& c) {
+    table_.set(speciesA, speciesB, c, "dpd");
+    ++version_;
+  }
   const DpdCoefficients& get(int speciesA, int speciesB) const { return table_.get(speciesA, speciesB); }
 
  private:
@@ -79,6 +86,8 @@ class DpdForce : public PairForce {
   const DpdCoefficients* uniformCoefficients(const std::vector<uint8_t>& skipped) const;
 
   PairTable<DpdCoefficients> table_;
+  ShortPairList shortList_;  // for a table of several reaches
+  uint64_t version_ = 1;     // counts changes of the table
 };
 
 }  // namespace hemo::forces

@@ -79,14 +79,11 @@ namespace {
 
 // eq. (16)-(19) for forEachPairInRange. Mode 0-3: every listed pair has the same coefficients,
 // of weight kind Mode (coefficients in registers, the weight fixed at compile time); 4: the
-// species-pair table; 5-8: the table, every pair of weight kind Mode - 5.
+// species-pair table.
 template <int Mode>
 struct DpdKernel {
   static constexpr bool kUniform = Mode < 4;
-  static constexpr bool kFixedWeight = Mode != 4;
-  static constexpr auto kWeight = static_cast<DpdCoefficients::Weight>(Mode < 4   ? Mode
-                                                                       : Mode > 4 ? Mode - 5
-                                                                                  : 0);
+  static constexpr auto kWeight = static_cast<DpdCoefficients::Weight>(Mode < 4 ? Mode : 0);
   const double* vel;
   const uint8_t* species;
   const uint32_t* id;
@@ -114,8 +111,8 @@ struct DpdKernel {
     const double vDotE = ((row.vx - vel[3 * j]) * dx + (row.vy - vel[3 * j + 1]) * dy +
                           (row.vz - vel[3 * j + 2]) * dz) * inverseR;
     const double xiNoise = pairNoise(key, row.id, id[j]);
-    return kFixedWeight ? c.forceFixed<kWeight>(r, vDotE, xiNoise, noiseScale, energy)
-                        : c.force(r, vDotE, xiNoise, noiseScale, energy);
+    return kUniform ? c.forceFixed<kWeight>(r, vDotE, xiNoise, noiseScale, energy)
+                    : c.force(r, vDotE, xiNoise, noiseScale, energy);
   }
 };
 
@@ -126,20 +123,6 @@ void runDpd(ForceContext& ctx, const PairTable<DpdCoefficients>& table, const Dp
                     table.data(), uniform, uniform.rc2, table.species(), ctx.noiseKey,
                     1 / std::sqrt(ctx.dt)};
   forEachPairInRange(ctx, k, slabEnergy, slabVirial);
-}
-
-// The table's pairs (Mode 4-8) on the force's own short list.
-template <int Mode>
-void runTable(ForceContext& ctx, const PairTable<DpdCoefficients>& table, uint64_t version,
-              ShortPairList& shortList, std::vector<double>& slabEnergy,
-              std::vector<double>& slabVirial) {
-  DpdKernel<Mode> k{ctx.particles.vel.data(), ctx.particles.species.data(),
-                    ctx.particles.id.data(),  table.data(),
-                    table.get(0, 0),          0,
-                    table.species(),          ctx.noiseKey,
-                    1 / std::sqrt(ctx.dt)};
-  shortList.update(ctx, k, version);
-  forEachPairInSlabs(ctx, k, shortList.slabs(), shortList.maxRow(), slabEnergy, slabVirial);
 }
 
 }  // namespace
@@ -160,23 +143,14 @@ void DpdForce::compute(ForceContext& ctx) {
   }
   // species pairs of different reaches (cells in fluid: the solvent's 1.5, the membrane
   // coupling's 1): the force's own list drops the listed pairs beyond each pair's reach plus the
-  // skin, in the list's order (the same sums, to the last bit); the weight fixed at compile time
-  // when every pair has the same kind (the experiments: k = 0.25 throughout)
-  int weight = -1;
-  for (const auto& c : table_.all())
-    if (c.active) weight = weight == -1 || weight == int(c.weight) ? int(c.weight) : -2;
-  switch (weight) {
-    case int(DpdCoefficients::Weight::Linear):
-      return runTable<5>(ctx, table_, version_, shortList_, slabEnergy_, slabVirial_);
-    case int(DpdCoefficients::Weight::Sqrt):
-      return runTable<6>(ctx, table_, version_, shortList_, slabEnergy_, slabVirial_);
-    case int(DpdCoefficients::Weight::QuarterRoot):
-      return runTable<7>(ctx, table_, version_, shortList_, slabEnergy_, slabVirial_);
-    case int(DpdCoefficients::Weight::Power):
-      return runTable<8>(ctx, table_, version_, shortList_, slabEnergy_, slabVirial_);
-    default:
-      return runTable<4>(ctx, table_, version_, shortList_, slabEnergy_, slabVirial_);
-  }
+  // skin, in the list's order (the same sums, to the last bit)
+  DpdKernel<4> k{ctx.particles.vel.data(), ctx.particles.species.data(),
+                 ctx.particles.id.data(),  table_.data(),
+                 table_.get(0, 0),         0,
+                 table_.species(),         ctx.noiseKey,
+                 1 / std::sqrt(ctx.dt)};
+  shortList_.update(ctx, k, version_);
+  forEachPairInSlabs(ctx, k, shortList_.slabs(), shortList_.maxRow(), slabEnergy_, slabVirial_);
 }
 
 }  // namespace hemo::forces

@@ -9,7 +9,6 @@
 
 #include "core/base/error.hpp"
 #include "core/cells/membrane_population.hpp"
-#include "core/mesh/inside.hpp"
 #include "core/system/simulation.hpp"
 
 namespace hemo::cells {
@@ -435,17 +434,6 @@ void MembraneBounce::bounce(system::Simulation& sim, Drift& drift, uint32_t part
   ++bounces_;
 }
 
-bool insideCell(const system::Simulation& sim, const MembranePopulation& population, int cell, const double* x) {
-  std::vector<Vec3> v;
-  std::vector<uint32_t> index;
-  population.gather(cell, sim.box(), sim.particles(), v, nullptr, index);
-  const mesh::InsideTest test(v, population.mesh().triangles());
-  const Vec3 centre = 0.5 * (test.lower() + test.upper());
-  Vec3 q;
-  for (int a = 0; a < 3; ++a) q[a] = centre[a] + sim.box().minimumImage(a, x[a] - centre[a]);
-  return test.inside(q);
-}
-
 std::shared_ptr<MembraneBounce> addBounceBack(system::Simulation& sim,
                                               std::shared_ptr<const MembranePopulation> population,
                                               std::vector<int> species) {
@@ -461,80 +449,6 @@ std::shared_ptr<MembraneBounce> addBounceBack(system::Simulation& sim,
   auto bounce = std::make_shared<MembraneBounce>(std::move(population), std::move(species));
   sim.addBoundary(bounce);
   return bounce;
-}
-
-size_t splitInside(system::Simulation& sim, const MembranePopulation& population, int from, int to) {
-  if (from < 0 || from >= sim.speciesCount() || to < 0 || to >= sim.speciesCount())
-    fail("split_inside: no such species");
-  if (from == to) fail("split_inside: 'from' and 'to' are the same species");
-  if (sim.species(to).frozen || sim.species(from).frozen) fail("split_inside: wall species cannot be split");
-  if (from == population.species() || to == population.species())
-    fail("split_inside: the membrane's own species cannot be split");
-  auto& p = sim.particles();
-  std::vector<Vec3> v;
-  std::vector<uint32_t> index;
-  size_t moved = 0;
-  for (int c = 0; c < population.cellCount(); ++c) {
-    population.gather(c, sim.box(), p, v, nullptr, index);
-    const mesh::InsideTest test(v, population.mesh().triangles());
-    const Vec3 origin = 0.5 * (test.lower() + test.upper());
-    std::vector<char> inside(p.size(), 0);
-#pragma omp parallel for schedule(dynamic, 256) num_threads(sim.threads())
-    for (size_t i = 0; i < p.size(); ++i) {
-      if (p.species[i] != from) continue;
-      Vec3 q;
-      for (int a = 0; a < 3; ++a) q[a] = origin[a] + sim.box().minimumImage(a, p.pos[3 * i + a] - origin[a]);
-      inside[i] = test.inside(q);
-    }
-    for (size_t i = 0; i < p.size(); ++i)
-      if (inside[i]) {
-        p.species[i] = static_cast<uint8_t>(to);
-        ++moved;
-      }
-  }
-  sim.invalidate();
-  return moved;
-}
-
-size_t wrongSide(const system::Simulation& sim, const MembranePopulation& population, int outer,
-                 int inner) {
-  if (outer < 0 || outer >= sim.speciesCount() || inner < 0 || inner >= sim.speciesCount())
-    fail("wrong_side: no such species");
-  if (outer == inner) fail("wrong_side: 'outer' and 'inner' are the same species");
-  const auto& p = sim.particles();
-  std::vector<char> inside(p.size(), 0);
-  std::vector<Vec3> v;
-  std::vector<uint32_t> index;
-  for (int c = 0; c < population.cellCount(); ++c) {
-    population.gather(c, sim.box(), p, v, nullptr, index);
-    const mesh::InsideTest test(v, population.mesh().triangles());
-    const Vec3 origin = 0.5 * (test.lower() + test.upper());
-#pragma omp parallel for schedule(dynamic, 256) num_threads(sim.threads())
-    for (size_t i = 0; i < p.size(); ++i) {
-      if ((p.species[i] != outer && p.species[i] != inner) || inside[i]) continue;
-      Vec3 q;
-      for (int a = 0; a < 3; ++a)
-        q[a] = origin[a] + sim.box().minimumImage(a, p.pos[3 * i + a] - origin[a]);
-      if (test.inside(q)) inside[i] = 1;
-    }
-  }
-  size_t wrong = 0;
-  for (size_t i = 0; i < p.size(); ++i)
-    if ((p.species[i] == outer && inside[i]) || (p.species[i] == inner && !inside[i])) ++wrong;
-  return wrong;
-}
-
-size_t verticesInsideOtherCells(const system::Simulation& sim,
-                                const MembranePopulation& population) {
-  const auto& box = sim.box();
-  std::vector<std::vector<Vec3>> shapes(population.cellCount());
-  std::vector<uint32_t> index;
-  for (int c = 0; c < population.cellCount(); ++c)
-    population.gather(c, box, sim.particles(), shapes[c], nullptr, index);
-  auto image = [&box](const Vec3& d) {
-    return Vec3(box.minimumImage(0, d[0]), box.minimumImage(1, d[1]), box.minimumImage(2, d[2]));
-  };
-  return mesh::verticesInsideOthers(shapes, population.mesh().triangles(), image, sim.threads());
 }
 
 }  // namespace hemo::cells

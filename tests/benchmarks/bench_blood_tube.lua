@@ -20,35 +20,12 @@ local Ht = tonumber(arg and arg[5]) or 0.45
 
 local kBT, rho = 0.0945, 3
 local solvent = fluids.blood_solvent.dpd
-local units = hd.Units{ length_um = 1, model_length = 1, temperature = 310, model_kBT = kBT, time = 1e-2 }
-local cell = hd.mesh.biconcave{ vertices = 500, diameter = 7.82 }
-local params = hd.rbc_parameters{ units = units, mesh = cell }
+local bloodSetUp = dofile(((arg and arg[0] or ""):match("^(.*/)") or "./") .. "blood_in_tube.lua")
 
 local function bloodInTube()
-  local R = D / 2
-  local count = math.max(1, math.floor(Ht * math.pi * R * R * math.max(20, D) / cell:volume() + 0.5))
-  local length = count * cell:volume() / (Ht * math.pi * R * R)
-  local side = D + 2 * 1.5 + 1
-  local c = side / 2
-  local shape = hd.walls.cylinder{ axis = "x", center = { 0, c, c }, radius = R }
-  local packing = hd.pack_cells{ mesh = cell, parameters = params, shape = shape, box = { length, side, side },
-                                 count = count, seed = 3, threads = threads }
-  assert(packing.complete, tostring(packing))
-  local sim = hd.Simulation{ box = { length, side, side }, dt = 0.002, seed = 5, threads = threads }
-  local plasma = sim:add_species{ name = "plasma" }
-  local cytosol = sim:add_species{ name = "cytosol" }
-  local membrane = sim:add_species{ name = "membrane" }
-  fluids.interact(sim, { plasma, cytosol }, solvent)
-  local wall = sim:add_wall{ shape = shape, fluid = plasma, density = rho }
-  local cells = sim:add_cells{ name = "rbc", mesh = cell, species = membrane, parameters = params, packing = packing,
-                               forces = "springs,bending,area_volume" }
-  fluids.cells_in_fluid{ sim = sim, cells = cells, outer = plasma, inner = cytosol, membrane = membrane,
-                         walls = { wall }, coupling_rc = 1.0 }  -- the experiment's (1 um)
-  local contact = { epsilon = 10 * kBT, sigma = 0.45 }
-  sim:add_interaction("contact", membrane, membrane, contact)
-  sim:add_interaction("contact", membrane, wall:species(), contact)
-  for _, f in ipairs{ plasma, cytosol } do sim:set_body_force(f, { 0.2, 0, 0 }) end
-  return sim, sim:count(plasma) + sim:count(cytosol) + sim:count(membrane), packing.placed, sim:count(membrane)
+  local b = bloodSetUp(D, Ht, threads)
+  local sim = b.sim
+  return sim, sim:count(b.plasma) + sim:count(b.cytosol) + sim:count(b.membrane), b.placed, sim:count(b.membrane)
 end
 
 local function plainFluid(count)

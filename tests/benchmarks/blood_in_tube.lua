@@ -1,0 +1,42 @@
+-- The blood-in-tubes set-up the benchmark (bench_blood_tube.lua) and the fingerprint
+-- (fingerprint_blood.lua) share: red cells of 500 vertices packed by hd.pack_cells at a tube
+-- hematocrit in a tube of diameter D (1 model length = 1 um) with inner and outer fluid (the
+-- blood model's solvent), bounce-back, the no-slip coupling at the experiment's reach (1 um),
+-- the springs, bending and area/volume terms, the contact force between cells and with the
+-- wall, and a body force. Loaded with dofile; returns function(D, Ht, threads) -> a table
+-- {sim, plasma, cytosol, membrane, cells, placed}.
+local hd = require "hemodpd"
+local fluids = require "hemodpd.fluids"
+
+local kBT, rho = 0.0945, 3
+local solvent = fluids.blood_solvent.dpd
+local units = hd.Units{ length_um = 1, model_length = 1, temperature = 310, model_kBT = kBT, time = 1e-2 }
+local cell = hd.mesh.biconcave{ vertices = 500, diameter = 7.82 }
+local params = hd.rbc_parameters{ units = units, mesh = cell }
+
+return function(D, Ht, threads)
+  local R = D / 2
+  local count = math.max(1, math.floor(Ht * math.pi * R * R * math.max(20, D) / cell:volume() + 0.5))
+  local length = count * cell:volume() / (Ht * math.pi * R * R)
+  local side = D + 2 * 1.5 + 1
+  local c = side / 2
+  local shape = hd.walls.cylinder{ axis = "x", center = { 0, c, c }, radius = R }
+  local packing = hd.pack_cells{ mesh = cell, parameters = params, shape = shape, box = { length, side, side },
+                                 count = count, seed = 3, threads = threads }
+  assert(packing.complete, tostring(packing))
+  local sim = hd.Simulation{ box = { length, side, side }, dt = 0.002, seed = 5, threads = threads }
+  local plasma = sim:add_species{ name = "plasma" }
+  local cytosol = sim:add_species{ name = "cytosol" }
+  local membrane = sim:add_species{ name = "membrane" }
+  fluids.interact(sim, { plasma, cytosol }, solvent)
+  local wall = sim:add_wall{ shape = shape, fluid = plasma, density = rho }
+  local cells = sim:add_cells{ name = "rbc", mesh = cell, species = membrane, parameters = params, packing = packing,
+                               forces = "springs,bending,area_volume" }
+  fluids.cells_in_fluid{ sim = sim, cells = cells, outer = plasma, inner = cytosol, membrane = membrane,
+                         walls = { wall }, coupling_rc = 1.0 }  -- the experiment's (1 um)
+  local contact = { epsilon = 10 * kBT, sigma = 0.45 }
+  sim:add_interaction("contact", membrane, membrane, contact)
+  sim:add_interaction("contact", membrane, wall:species(), contact)
+  for _, f in ipairs{ plasma, cytosol } do sim:set_body_force(f, { 0.2, 0, 0 }) end
+  return { sim = sim, plasma = plasma, cytosol = cytosol, membrane = membrane, cells = cells, placed = packing.placed }
+end

@@ -7,6 +7,7 @@ namespace hemo::system {
 class Box;
 class Particles;
 class NeighborList;
+struct BodyTopology;
 }  // namespace hemo::system
 
 namespace hemo::forces {
@@ -22,6 +23,7 @@ struct ForceContext {
   uint64_t evaluation = 0;  // counts force evaluations: a key for data gathered once per evaluation
   double energy = 0;  // potential energy added by the forces
   double virial = 0;  // sum over pairs of r_ij . F_ij (all pair forces)
+  const system::BodyTopology* bodies = nullptr;  // the cells' vertex ids and edges (or none)
 };
 
 class Force {

@@ -229,6 +229,28 @@ void Simulation::assignBodies() {
   bodiesAssigned_ = 0;
   for (const auto& p : populations_) bodiesAssigned_ += p->cellCount();
   std::fill(particles_.body.begin(), particles_.body.end(), -1);
+  // each population's mesh edges, and each body's first id and mesh
+  bodyTopology_ = BodyTopology{};
+  for (const auto& p : populations_) {
+    BodyTopology::Mesh m;
+    const auto& mesh = p->mesh();
+    std::vector<std::vector<uint32_t>> rows(mesh.vertexCount());
+    for (const auto& e : mesh.edges()) {
+      rows[e.a].push_back(static_cast<uint32_t>(e.b));
+      rows[e.b].push_back(static_cast<uint32_t>(e.a));
+    }
+    m.start.push_back(0);
+    for (const auto& row : rows) {
+      m.neighbours.insert(m.neighbours.end(), row.begin(), row.end());
+      m.start.push_back(static_cast<uint32_t>(m.neighbours.size()));
+    }
+    const uint32_t index = static_cast<uint32_t>(bodyTopology_.meshes.size());
+    bodyTopology_.meshes.push_back(std::move(m));
+    for (int c = 0; c < p->cellCount(); ++c) {
+      bodyTopology_.firstId.push_back(p->firstId(c));
+      bodyTopology_.mesh.push_back(index);
+    }
+  }
   int32_t body = 0;
   for (const auto& p : populations_)
     for (int c = 0; c < p->cellCount(); ++c, ++body)
@@ -372,6 +394,7 @@ void Simulation::computeForces(uint64_t noiseStep, bool startFromBodyForce) {
   }
   forces::ForceContext ctx{box_, particles_, neighbors_, stepKey(seed_, noiseStep), dt_, threads_};
   ctx.evaluation = ++evaluations_;
+  ctx.bodies = &bodyTopology_;
   forceTimes_.resize(forces_.size());
   for (size_t k = 0; k < forces_.size(); ++k) {
     StopWatch watch;

@@ -13,6 +13,7 @@
 #include "core/forces/force.hpp"
 #include "core/forces/pair/dpd.hpp"
 #include "core/forces/pair/pair_force.hpp"
+#include "core/system/body_topology.hpp"
 #include "core/system/boundary.hpp"
 #include "core/system/box.hpp"
 #include "core/system/component.hpp"
@@ -234,6 +235,7 @@ class Simulation {
   std::vector<std::shared_ptr<cells::MembranePopulation>> populations_;
   std::vector<std::shared_ptr<Boundary>> boundaries_;
   long bodiesAssigned_ = 0;  // cells numbered by assignBodies
+  BodyTopology bodyTopology_;  // their vertex ids and edges, for pair forces
   long speciesVersion_ = 0;  // counts changes of the species' flags (the run's masses follow)
   std::vector<uint8_t> frozenMask_;  // by species, for the neighbour list
   ComponentList components_;

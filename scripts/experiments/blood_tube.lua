@@ -72,6 +72,7 @@ local run = experiment.start{
                  { "mode", "quick", "quick, full, smoke or check", choices = { "quick", "full", "smoke", "check" } },
                  { "diameter_um", parameter = true }, { "hematocrit", parameter = true } },
   words = { no_wall_contact = "no contact force between membranes and wall particles (bounce-back alone keeps the cells inside)",
+            contact_within_cells = "the contact force also between vertices of one cell that share no edge (same_cell_beyond_edges): a crowded cell's faces are kept apart",
             fluid_across_membranes = fluids.across_word },
   parameters = {
     { "diameter_um", 0.0, "um", "tube diameter of the one case to run (0: the mode's cases)", min = 0 },
@@ -245,7 +246,9 @@ local function runCase(index, D, Ht)
                          coupling_rc = par.coupling_rc_um > 0 and par.coupling_rc_um / lengthUnit or nil }
   -- the contact force between the membranes of different cells and between membranes and wall
   local contact = { epsilon = par.contact_epsilon_kBT * kBT, sigma = par.contact_sigma_um / lengthUnit }
-  sim:add_interaction("contact", membrane, membrane, contact)
+  sim:add_interaction("contact", membrane, membrane,
+                      { epsilon = contact.epsilon, sigma = contact.sigma,
+                        same_cell_beyond_edges = run.words.contact_within_cells and true or false })
   if not run.words.no_wall_contact then sim:add_interaction("contact", membrane, wall:species(), contact) end
   local f = bodyForce(tube)
   sim:set_body_force(plasma, { f, 0, 0 })

@@ -260,3 +260,71 @@ TEST_CASE(
   CHECK(pairs > 100);
   CHECK(wrong == 0);
 }
+
+TEST_CASE(
+    "contact within a cell beyond its edges: the pairs of one cell that share no edge repel") {
+  Simulation sim = makeBox(20);
+  const int m = sim.addSpecies("membrane", 1);
+  hemo::cells::CellSetup setup;
+  setup.mesh =
+      hemo::mesh::icosphere(1, 1.0);  // 42 vertices: edges 0.55-0.65, the next ring about 1.1
+  setup.species = m;
+  setup.terms = {};
+  setup.centers = {{5, 5, 5}, {7.4, 5, 5}};
+  const auto pop = hemo::cells::addCells(sim, setup);
+  // a reach of 1.07: every edge within it, and some pairs of one cell that share no edge
+  const auto c = ContactCoefficients::make(0.01, 0.95, false, true);
+  static_cast<hemo::forces::ContactForce&>(sim.pairForce("contact")).set(m, m, c);
+  sim.prepare();
+  const auto& q = sim.particles();
+  auto local = [&](size_t i, int& cell) {
+    for (int k = 0; k < pop->cellCount(); ++k)
+      if (q.id[i] >= pop->firstId(k) && q.id[i] < pop->firstId(k) + 42u) {
+        cell = k;
+        return int(q.id[i] - pop->firstId(k));
+      }
+    return -1;
+  };
+  auto shareEdge = [&](int a, int b) {
+    for (const auto& e : setup.mesh.edges())
+      if ((e.a == a && e.b == b) || (e.a == b && e.b == a)) return true;
+    return false;
+  };
+  std::vector<double> expected(3 * q.size(), 0.0);
+  int edgesInReach = 0, beyondEdges = 0, across = 0;
+  for (size_t i = 0; i < q.size(); ++i)
+    for (size_t j = i + 1; j < q.size(); ++j) {
+      double d[3], r2 = 0;
+      for (int k = 0; k < 3; ++k) {
+        d[k] = q.pos[3 * i + k] - q.pos[3 * j + k];
+        r2 += d[k] * d[k];
+      }
+      const double r = std::sqrt(r2);
+      if (r >= c.rc) continue;
+      int ci = -1, cj = -1;
+      const int li = local(i, ci), lj = local(j, cj);
+      if (ci == cj && shareEdge(li, lj)) {
+        ++edgesInReach;
+        continue;
+      }
+      ++(ci == cj ? beyondEdges : across);
+      for (int k = 0; k < 3; ++k) {
+        expected[3 * i + k] += c.force(r) * d[k] / r;
+        expected[3 * j + k] -= c.force(r) * d[k] / r;
+      }
+    }
+  CHECK(edgesInReach > 100);
+  CHECK(beyondEdges > 0);
+  CHECK(across > 0);
+  double largest = 0;
+  for (double fk : expected) largest = std::max(largest, std::abs(fk));
+  REQUIRE(largest > 0);
+  for (size_t k = 0; k < expected.size(); ++k)
+    CHECK(std::abs(q.force[k] - expected[k]) < 1e-9 * largest);
+  // both ways of taking pairs within a cell at once is refused
+  Params both = contactParams(1, 0.5);
+  both.set("same_cell", true);
+  both.set("same_cell_beyond_edges", true);
+  CHECK_THROWS_WITH_AS(sim.pairForce("contact").setPair(m, m, both),
+                       doctest::Contains("give one of them"), hemo::Error);
+}

@@ -4,10 +4,16 @@
 
 #include "core/base/error.hpp"
 #include "core/forces/pair/pair_loop.hpp"
+#include "core/system/body_topology.hpp"
 
 namespace hemo::forces {
 
-ContactCoefficients ContactCoefficients::make(double epsilon, double sigma, bool sameCell) {
+ContactCoefficients ContactCoefficients::make(double epsilon, double sigma, bool sameCell,
+                                              bool sameCellBeyondEdges) {
+  if (sameCell && sameCellBeyondEdges)
+    fail(
+        "contact: same_cell = true already takes every pair of one cell; same_cell_beyond_edges "
+        "leaves out those that share an edge: give one of them");
   if (!(epsilon > 0) || !std::isfinite(epsilon))
     fail("contact: epsilon must be > 0, got ", epsilon);
   if (!(sigma > 0) || !std::isfinite(sigma)) fail("contact: sigma must be > 0, got ", sigma);
@@ -19,6 +25,7 @@ ContactCoefficients ContactCoefficients::make(double epsilon, double sigma, bool
   c.rc = std::pow(2.0, 1.0 / 6.0) * sigma;  // the minimum of the full Lennard-Jones potential
   c.rc2 = c.rc * c.rc;
   c.sameCell = sameCell;
+  c.sameCellBeyondEdges = sameCellBeyondEdges;
   return c;
 }
 
@@ -26,8 +33,9 @@ ContactCoefficients ContactCoefficients::fromParams(Params& p) {
   if (p.context().empty()) p.setContext("contact");
   const double epsilon = p.number("epsilon"), sigma = p.number("sigma");
   const bool sameCell = p.boolean("same_cell", false);
+  const bool beyondEdges = p.boolean("same_cell_beyond_edges", false);
   p.checkAllUsed();
-  return make(epsilon, sigma, sameCell);
+  return make(epsilon, sigma, sameCell, beyondEdges);
 }
 
 double ContactCoefficients::energy(double r) const {
@@ -49,21 +57,27 @@ struct ContactKernel {
   const ContactCoefficients* table;
   int ns;
   const uint8_t* hasPartner;  // by species: any active pair
+  const uint32_t* id;
+  const system::BodyTopology* bodies;  // nullptr: no cells' edges known
 
   struct Row {
     const ContactCoefficients* coefficients;
     int32_t body;
+    uint32_t id;
     bool active;
   };
   Row row(uint32_t i) const {
-    return {table + species[i] * ns, body[i], hasPartner[species[i]] != 0};
+    return {table + species[i] * ns, body[i], id[i], hasPartner[species[i]] != 0};
   }
   // a species with no contact partner (the fluids, among cells) has no pairs to visit
   bool skip(const Row& row) const { return !row.active; }
-  // a pair within one cell is out of range (a cutoff of 0) unless same_cell
+  // a pair within one cell is out of range (a cutoff of 0) unless same_cell, or
+  // same_cell_beyond_edges and the two share no edge
   double cutoff2(const Row& row, uint32_t j) const {
     const ContactCoefficients& c = row.coefficients[species[j]];
-    return (row.body < 0 || row.body != body[j] || c.sameCell) ? c.rc2 : 0.0;
+    if (row.body < 0 || row.body != body[j] || c.sameCell) return c.rc2;
+    if (!c.sameCellBeyondEdges || !bodies || size_t(row.body) >= bodies->firstId.size()) return 0.0;
+    return bodies->shareEdge(row.body, row.id, id[j]) ? 0.0 : c.rc2;
   }
   double force(const Row& row, uint32_t j, double, double inverseR, double, double, double,
                double& energy) const {
@@ -81,7 +95,7 @@ void ContactForce::compute(ForceContext& ctx) {
     for (int b = 0; b < ns; ++b)
       if (table_.data()[a * ns + b].active) hasPartner_[a] = 1;
   ContactKernel k{ctx.particles.species.data(), ctx.particles.body.data(), table_.data(), ns,
-                  hasPartner_.data()};
+                  hasPartner_.data(),           ctx.particles.id.data(),   ctx.bodies};
   shortList_.update(ctx, k, version_);
   forEachPairInSlabs(ctx, k, shortList_.slabs(), shortList_.maxRow(), slabEnergy_, slabVirial_);
 }

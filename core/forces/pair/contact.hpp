@@ -7,7 +7,10 @@
 //   U(r) = 4 eps [(sigma / r)^12 - (sigma / r)^6] + eps   for r < rc = 2^(1/6) sigma, 0 beyond,
 //   F(r) = -dU/dr = (24 eps / r) [2 (sigma / r)^12 - (sigma / r)^6]   (repulsive, F(rc) = 0).
 // Two vertices of the same cell (the same `body`) do not interact unless same_cell = true: the
-// membrane's own terms hold a cell together.
+// membrane's own terms hold a cell together. same_cell_beyond_edges = true lets those that share
+// no edge of the mesh repel: a crowded cell's two faces are then kept apart as two cells are
+// (without it they can be pressed through each other, and the fluid between them ends up on the
+// wrong side).
 #include <string>
 #include <vector>
 
@@ -20,10 +23,12 @@ struct ContactCoefficients {
   bool active = false;
   double epsilon = 0, sigma = 0, sigma2 = 0, rc = 0, rc2 = 0;
   bool sameCell = false;
+  bool sameCellBeyondEdges = false;
 
-  // Keys: epsilon (energy), sigma (length), same_cell = false.
+  // Keys: epsilon (energy), sigma (length), same_cell = false, same_cell_beyond_edges = false.
   static ContactCoefficients fromParams(Params& params);
-  static ContactCoefficients make(double epsilon, double sigma, bool sameCell = false);
+  static ContactCoefficients make(double epsilon, double sigma, bool sameCell = false,
+                                  bool sameCellBeyondEdges = false);
   // -dU/dr at 1/r = inverseR (r < rc), adding U to energy: the one place of the formula.
   double forceAt(double inverseR, double& energy) const {
     const double s2 = sigma2 * inverseR * inverseR, s6 = s2 * s2 * s2;

@@ -20,7 +20,7 @@ const std::vector<PairForceEntry>& pairForceRegistry() {
       {"contact",
        "short-range repulsion between membranes of different cells and walls (WCA, cut at 2^(1/6) "
        "sigma)",
-       "epsilon, sigma, same_cell = false", makePair<ContactForce>},
+       "epsilon, sigma, same_cell = false, same_cell_beyond_edges = false", makePair<ContactForce>},
   };
   return entries;
 }

@@ -72,7 +72,7 @@ local run = experiment.start{
                  { "mode", "quick", "quick, full, smoke or check", choices = { "quick", "full", "smoke", "check" } },
                  { "diameter_um", parameter = true }, { "hematocrit", parameter = true } },
   words = { no_wall_contact = "no contact force between membranes and wall particles (bounce-back alone keeps the cells inside)",
-            contact_within_cells = "the contact force also between vertices of one cell that share no edge (same_cell_beyond_edges): a crowded cell's faces are kept apart",
+            no_contact_within_cells = "no contact force between vertices of one cell that share no edge (same_cell_beyond_edges = false): a crowded cell's faces may then be pressed through each other, leaving fluid on the wrong side",
             fluid_across_membranes = fluids.across_word },
   parameters = {
     { "diameter_um", 0.0, "um", "tube diameter of the one case to run (0: the mode's cases)", min = 0 },
@@ -244,11 +244,12 @@ local function runCase(index, D, Ht)
                          kBT = kBT, density = rho, viscosity = etaModel,
                          across = run.words.fluid_across_membranes and "fluid" or "membrane", walls = { wall },
                          coupling_rc = par.coupling_rc_um > 0 and par.coupling_rc_um / lengthUnit or nil }
-  -- the contact force between the membranes of different cells and between membranes and wall
+  -- the contact force between the membranes of different cells, between the faces of one cell
+  -- (vertices that share no edge) and between membranes and wall
   local contact = { epsilon = par.contact_epsilon_kBT * kBT, sigma = par.contact_sigma_um / lengthUnit }
   sim:add_interaction("contact", membrane, membrane,
                       { epsilon = contact.epsilon, sigma = contact.sigma,
-                        same_cell_beyond_edges = run.words.contact_within_cells and true or false })
+                        same_cell_beyond_edges = not run.words.no_contact_within_cells })
   if not run.words.no_wall_contact then sim:add_interaction("contact", membrane, wall:species(), contact) end
   local f = bodyForce(tube)
   sim:set_body_force(plasma, { f, 0, 0 })

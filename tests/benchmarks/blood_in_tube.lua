@@ -2,9 +2,9 @@
 -- (fingerprint_blood.lua) share: red cells of 500 vertices packed by hd.pack_cells at a tube
 -- hematocrit in a tube of diameter D (1 model length = 1 um) with inner and outer fluid (the
 -- blood model's solvent), bounce-back, the no-slip coupling at the experiment's reach (1 um),
--- the springs, bending and area/volume terms, the contact force between cells and with the
--- wall, and a body force. Loaded with dofile; returns function(D, Ht, threads) -> a table
--- {sim, plasma, cytosol, membrane, cells, placed}.
+-- the springs, bending and area/volume terms, the contact force between cells, within a cell
+-- beyond its edges and with the wall, and a body force. Loaded with dofile; returns
+-- function(D, Ht, threads) -> a table {sim, plasma, cytosol, membrane, cells, placed}.
 local hd = require "hemodpd"
 local fluids = require "hemodpd.fluids"
 
@@ -35,7 +35,9 @@ return function(D, Ht, threads)
   fluids.cells_in_fluid{ sim = sim, cells = cells, outer = plasma, inner = cytosol, membrane = membrane,
                          walls = { wall }, coupling_rc = 1.0 }  -- the experiment's (1 um)
   local contact = { epsilon = 10 * kBT, sigma = 0.45 }
-  sim:add_interaction("contact", membrane, membrane, contact)
+  -- as the experiment: also between the faces of one cell (vertices that share no edge)
+  sim:add_interaction("contact", membrane, membrane, { epsilon = contact.epsilon, sigma = contact.sigma,
+                                                      same_cell_beyond_edges = true })
   sim:add_interaction("contact", membrane, wall:species(), contact)
   for _, f in ipairs{ plasma, cytosol } do sim:set_body_force(f, { 0.2, 0, 0 }) end
   return { sim = sim, plasma = plasma, cytosol = cytosol, membrane = membrane, cells = cells, placed = packing.placed }

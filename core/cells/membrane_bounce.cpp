@@ -110,9 +110,9 @@ void MembraneBounce::listCandidates(system::Simulation& sim, double margin) {
   const auto& box = sim.box();
   const int cells = population_->cellCount();
   candidates_.assign(cells, {});
-  const auto& list = sim.neighborList();
-  const float* ref = list.reference().data();
-  listedFromReference_ = list.built() && list.reference().size() == p.pos.size();
+  const auto& neighbours = sim.neighborList();
+  const float* ref = neighbours.reference().data();
+  listedFromReference_ = neighbours.built() && neighbours.reference().size() == p.pos.size();
   // without the list's view of the particles, every particle of the bounced species is a
   // candidate of every cell (until the next rebuild)
   const bool all = !listedFromReference_;
@@ -298,14 +298,16 @@ void MembraneBounce::afterDrift(system::Simulation& sim, Drift& drift) {
   // of where the list saw it and so do the triangle's vertices: the candidates listed then
   // within twice that reach of the cell's box are all there can be. A step that reaches further
   // (a particle moved faster than the allowance) lists them again, with the room it needs.
-  if (!listedFromReference_ ||
-      sim.neighborList().reference().size() != sim.particles().pos.size()) {
-    listCandidates(sim, 0);
+  const auto& neighbours = sim.neighborList();
+  if (!neighbours.built() || neighbours.reference().size() != sim.particles().pos.size()) {
+    listCandidates(sim, 0);  // no view of the particles: every one is a candidate
   } else {
     // floats of the list's view: a hair for their rounding
     const double hair = 1e-6 * (sim.box().length(0) + sim.box().length(1) + sim.box().length(2));
     const double reach = pathReach(sim, drift) + 2 * hair;
-    if (2 * reach > listedMargin_) listCandidates(sim, 2 * reach * (1 + 1e-6) + sim.skin());
+    if (!listedFromReference_ || 2 * reach > listedMargin_)
+      listCandidates(sim, std::max((1 + 2 * kStepAllowance) * sim.skin(),
+                                   2 * reach * (1 + 1e-6) + sim.skin()));
   }
   auto& p = sim.particles();
   const auto& box = sim.box();

@@ -96,7 +96,7 @@ void ContactForce::compute(ForceContext& ctx) {
       if (table_.data()[a * ns + b].active) hasPartner_[a] = 1;
   ContactKernel k{ctx.particles.species.data(), ctx.particles.body.data(), table_.data(), ns,
                   hasPartner_.data(),           ctx.particles.id.data(),   ctx.bodies};
-  shortList_.update(ctx, k, version_);
+  shortList_.update(ctx, k, table_.version());
   forEachPairInSlabs(ctx, k, shortList_.slabs(), shortList_.maxRow(), slabEnergy_, slabVirial_);
 }
 

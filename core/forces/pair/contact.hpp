@@ -47,10 +47,7 @@ class ContactForce : public PairForce {
   double cutoff() const override { return table_.cutoff(); }
   void compute(ForceContext& ctx) override;
 
-  void resize(int speciesCount) override {
-    table_.resize(speciesCount);
-    ++version_;
-  }
+  void resize(int speciesCount) override { table_.resize(speciesCount); }
   void setPair(int a, int b, Params& params) override {
     set(a, b, ContactCoefficients::fromParams(params));
   }
@@ -60,10 +57,7 @@ class ContactForce : public PairForce {
     if (get(fromA, fromB).active) set(toA, toB, get(fromA, fromB));
   }
 
-  void set(int a, int b, const ContactCoefficients& c) {
-    table_.set(a, b, c, "contact");
-    ++version_;
-  }
+  void set(int a, int b, const ContactCoefficients& c) { table_.set(a, b, c, "contact"); }
   const ContactCoefficients& get(int a, int b) const { return table_.get(a, b); }
 
  private:
@@ -71,7 +65,6 @@ class ContactForce : public PairForce {
   std::vector<uint8_t> hasPartner_;  // by species, at the last compute
   // the listed pairs of membranes (and walls) within reach: a few of the list's
   ShortPairList shortList_;
-  uint64_t version_ = 1;  // counts changes of the table
 };
 
 }  // namespace hemo::forces

@@ -117,12 +117,23 @@ struct DpdKernel {
 };
 
 template <int Mode>
+DpdKernel<Mode> dpdKernel(const ForceContext& ctx, const PairTable<DpdCoefficients>& table,
+                          const DpdCoefficients& uniform) {
+  return {ctx.particles.vel.data(),
+          ctx.particles.species.data(),
+          ctx.particles.id.data(),
+          table.data(),
+          uniform,
+          uniform.rc2,
+          table.species(),
+          ctx.noiseKey,
+          1 / std::sqrt(ctx.dt)};
+}
+
+template <int Mode>
 void runDpd(ForceContext& ctx, const PairTable<DpdCoefficients>& table, const DpdCoefficients& uniform,
             std::vector<double>& slabEnergy, std::vector<double>& slabVirial) {
-  DpdKernel<Mode> k{ctx.particles.vel.data(), ctx.particles.species.data(), ctx.particles.id.data(),
-                    table.data(), uniform, uniform.rc2, table.species(), ctx.noiseKey,
-                    1 / std::sqrt(ctx.dt)};
-  forEachPairInRange(ctx, k, slabEnergy, slabVirial);
+  forEachPairInRange(ctx, dpdKernel<Mode>(ctx, table, uniform), slabEnergy, slabVirial);
 }
 
 }  // namespace
@@ -144,12 +155,8 @@ void DpdForce::compute(ForceContext& ctx) {
   // species pairs of different reaches (cells in fluid: the solvent's 1.5, the membrane
   // coupling's 1): the force's own list drops the listed pairs beyond each pair's reach plus the
   // skin, in the list's order (the same sums, to the last bit)
-  DpdKernel<4> k{ctx.particles.vel.data(), ctx.particles.species.data(),
-                 ctx.particles.id.data(),  table_.data(),
-                 table_.get(0, 0),         0,
-                 table_.species(),         ctx.noiseKey,
-                 1 / std::sqrt(ctx.dt)};
-  shortList_.update(ctx, k, version_);
+  const DpdKernel<4> k = dpdKernel<4>(ctx, table_, table_.get(0, 0));
+  shortList_.update(ctx, k, table_.version());
   forEachPairInSlabs(ctx, k, shortList_.slabs(), shortList_.maxRow(), slabEnergy_, slabVirial_);
 }
 

@@ -66,10 +66,7 @@ class DpdForce : public PairForce {
   double cutoff() const override { return table_.cutoff(); }
   void compute(ForceContext& ctx) override;
 
-  void resize(int speciesCount) override {
-    table_.resize(speciesCount);
-    ++version_;
-  }
+  void resize(int speciesCount) override { table_.resize(speciesCount); }
   void setPair(int a, int b, Params& params) override { set(a, b, DpdCoefficients::fromParams(params)); }
   bool active(int a, int b) const override { return get(a, b).active; }
   double pairCutoff(int a, int b) const override { return get(a, b).active ? get(a, b).rc : 0; }
@@ -77,7 +74,6 @@ class DpdForce : public PairForce {
 
   void set(int speciesA, int speciesB, const DpdCoefficients& c) {
     table_.set(speciesA, speciesB, c, "dpd");
-    ++version_;
   }
   const DpdCoefficients& get(int speciesA, int speciesB) const { return table_.get(speciesA, speciesB); }
 
@@ -87,7 +83,6 @@ class DpdForce : public PairForce {
 
   PairTable<DpdCoefficients> table_;
   ShortPairList shortList_;  // for a table of several reaches
-  uint64_t version_ = 1;     // counts changes of the table
 };
 
 }  // namespace hemo::forces

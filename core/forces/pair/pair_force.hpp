@@ -7,6 +7,7 @@
 // forEachPairInRange (pair_loop.hpp), a class deriving from PairForce, one line in
 // pair_registry.cpp, one test.
 #include <algorithm>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -43,13 +44,17 @@ class PairTable {
         grown[a * speciesCount + b] = table_[a * species_ + b];
     table_.swap(grown);
     species_ = speciesCount;
+    ++version_;
   }
   void set(int a, int b, const Coefficients& c, const char* force) {
     if (a < 0 || b < 0 || a >= species_ || b >= species_)
       fail(force, ": species index out of range");
     table_[a * species_ + b] = c;
     table_[b * species_ + a] = c;
+    ++version_;
   }
+  // counts the changes (a force's ShortPairList is built again after one)
+  uint64_t version() const { return version_; }
   const Coefficients& get(int a, int b) const { return table_[a * species_ + b]; }
   int species() const { return species_; }
   const Coefficients* data() const { return table_.data(); }
@@ -64,6 +69,7 @@ class PairTable {
  private:
   int species_ = 0;
   std::vector<Coefficients> table_;
+  uint64_t version_ = 1;
 };
 
 }  // namespace hemo::forces

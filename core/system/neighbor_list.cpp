@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 
 #include "core/base/error.hpp"
 
@@ -20,6 +23,77 @@ Offsets axisOffsets(int n, bool periodic) {
   if (n == 2 && periodic) return {{0, 1, 0}, 2};
   return {{-1, 0, 1}, 3};
 }
+
+#if defined(__AVX512F__)
+// Lane l of component k (x, y, z) is element 3l + k of the 48 floats of 16 particles: the first
+// permutation takes those below 32 from the first two registers, the second the rest from the
+// third.
+struct Deinterleave {
+  alignas(64) int first[3][16];
+  alignas(64) int second[3][16];
+  constexpr Deinterleave() : first{}, second{} {
+    for (int k = 0; k < 3; ++k)
+      for (int l = 0; l < 16; ++l) {
+        const int e = 3 * l + k;
+        first[k][l] = e < 32 ? e : 0;
+        second[k][l] = e < 32 ? l : 16 + (e - 32);
+      }
+  }
+};
+constexpr Deinterleave kDeinterleave;
+
+// The search's distance test, 16 particles at a time on the float positions of the last build:
+// appends to out[used...] the entries j | flag of the particles j in [jBegin, jEnd) whose
+// position (ref, xyz interleaved), shifted by (sx, sy, sz) = image shift - position of i, lies
+// within sqrt(loose2). Returns the new count. out needs 16 entries of room beyond the appended
+// ones.
+size_t appendNearInFloats(const float* ref, uint32_t jBegin, uint32_t jEnd, float sx, float sy,
+                          float sz, float loose2, uint32_t flag, uint32_t* out, size_t used) {
+  const __m512i f0 = _mm512_load_si512(kDeinterleave.first[0]),
+                f1 = _mm512_load_si512(kDeinterleave.first[1]),
+                f2 = _mm512_load_si512(kDeinterleave.first[2]);
+  const __m512i s0 = _mm512_load_si512(kDeinterleave.second[0]),
+                s1 = _mm512_load_si512(kDeinterleave.second[1]),
+                s2 = _mm512_load_si512(kDeinterleave.second[2]);
+  const __m512 vsx = _mm512_set1_ps(sx), vsy = _mm512_set1_ps(sy), vsz = _mm512_set1_ps(sz);
+  const __m512 vloose2 = _mm512_set1_ps(loose2);
+  const __m512i lanes = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const __m512i vflag = _mm512_set1_epi32(static_cast<int>(flag));
+  for (uint32_t j = jBegin; j < jEnd; j += 16) {
+    const uint32_t count = std::min<uint32_t>(16, jEnd - j);
+    const float* base = ref + 3 * size_t(j);
+    __m512 a, b, c;
+    if (count == 16) {
+      a = _mm512_loadu_ps(base);
+      b = _mm512_loadu_ps(base + 16);
+      c = _mm512_loadu_ps(base + 32);
+    } else {
+      // masked loads never touch the floats past the last particle
+      const uint32_t floats = 3 * count;
+      auto part = [&](uint32_t from) -> __mmask16 {
+        if (floats <= from) return 0;
+        const uint32_t k = std::min<uint32_t>(16, floats - from);
+        return static_cast<__mmask16>(k == 16 ? 0xffffu : (1u << k) - 1);
+      };
+      a = _mm512_maskz_loadu_ps(part(0), base);
+      b = _mm512_maskz_loadu_ps(part(16), base + 16);
+      c = _mm512_maskz_loadu_ps(part(32), base + 32);
+    }
+    const __m512 x = _mm512_permutex2var_ps(_mm512_permutex2var_ps(a, f0, b), s0, c);
+    const __m512 y = _mm512_permutex2var_ps(_mm512_permutex2var_ps(a, f1, b), s1, c);
+    const __m512 z = _mm512_permutex2var_ps(_mm512_permutex2var_ps(a, f2, b), s2, c);
+    const __m512 dx = _mm512_add_ps(x, vsx), dy = _mm512_add_ps(y, vsy), dz = _mm512_add_ps(z, vsz);
+    const __m512 r2 = _mm512_fmadd_ps(dz, dz, _mm512_fmadd_ps(dy, dy, _mm512_mul_ps(dx, dx)));
+    const __mmask16 valid = static_cast<__mmask16>(count == 16 ? 0xffffu : (1u << count) - 1);
+    const __mmask16 near = _mm512_mask_cmp_ps_mask(valid, r2, vloose2, _CMP_LT_OQ);
+    const __m512i entries =
+        _mm512_or_si512(_mm512_add_epi32(_mm512_set1_epi32(static_cast<int>(j)), lanes), vflag);
+    _mm512_storeu_si512(out + used, _mm512_maskz_compress_epi32(near, entries));
+    used += static_cast<size_t>(__builtin_popcount(near));
+  }
+  return used;
+}
+#endif
 }  // namespace
 
 void NeighborList::build(const Box& box, Particles& p, double cutoff, double skin, int threads,
@@ -48,15 +122,15 @@ void NeighborList::build(const Box& box, Particles& p, double cutoff, double ski
     slabs_[s].begin = cellBegin(size_t(firstPlane) * nB * nC);
     slabs_[s].end = cellBegin(size_t(endPlane) * nB * nC);
   }
+  // the reference positions first: the search's first test reads them
+  reference_.resize(3 * n);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (size_t k = 0; k < 3 * n; ++k) reference_[k] = static_cast<float>(p.pos[k]);
   maxRow_ = 0;
   uint32_t maxRow = 0;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads) reduction(max : maxRow)
   for (int s = 0; s < slabCount; ++s) maxRow = std::max(maxRow, buildSlab(s, box, p));
   maxRow_ = maxRow;
-
-  reference_.resize(3 * n);
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (size_t k = 0; k < 3 * n; ++k) reference_[k] = static_cast<float>(p.pos[k]);
   built_ = true;
   ++builds_;
 }
@@ -176,12 +250,59 @@ uint32_t NeighborList::buildSlab(int s, const Box& box, const Particles& p) {
   const bool smallBox = (box.periodic(axisA) && nA < 3) || (box.periodic(axisB) && nB < 3) ||
                         (box.periodic(axisC) && nC < 3);
   const uint8_t* skip = skipped_.empty() ? nullptr : skipped_.data();
+#if defined(__AVX512F__)
+  // the test in floats keeps every pair within the reach, and some a hair beyond (a float
+  // position is off by at most half an ulp of the box's largest coordinate): those stay beyond
+  // every cutoff until the next build, so the forces are the same as with an exact list
+  const double longest = std::max({box.length(0), box.length(1), box.length(2)});
+  const double loose = reach + 1e-6 * (longest + reach);
+  const float loose2 = static_cast<float>(loose * loose);
+  const float* ref = reference_.data();
+#endif
   uint32_t maxRow = 0;
   Slab& slab = slabs_[s];
   slab.rowStart.assign(slab.end - slab.begin + 1, 0);
   size_t used = 0;
   int firstPlane = s, endPlane = (s == slabCount - 1) ? nA : s + 1;
   slab.neighbors.reserve(static_cast<size_t>(expectedPairs * (endPlane - firstPlane) / nA * 1.1) + 64);
+  // Appends the pairs of i with the particles [jBegin, jEnd) of one neighbour cell, or of a run
+  // of consecutive cells with the same image shift, in index order
+  auto appendPairs = [&](uint32_t i, uint32_t jBegin, uint32_t jEnd, const NeighbourCell& cell) {
+    if (jBegin >= jEnd) return;
+    if (slab.neighbors.size() < used + (jEnd - jBegin) + 16) {
+      // use the reserved capacity first, then grow by a quarter (memory per particle)
+      size_t need = used + (jEnd - jBegin) + 64;
+      if (need > slab.neighbors.capacity())
+        slab.neighbors.reserve(std::max(need, slab.neighbors.capacity() * 5 / 4));
+      slab.neighbors.resize(slab.neighbors.capacity());
+    }
+    uint32_t* out = slab.neighbors.data();
+    const double xi = p.pos[3 * i], yi = p.pos[3 * i + 1], zi = p.pos[3 * i + 2];
+    const uint32_t flag = cell.flag;
+    if (smallBox) {
+      // one cell stands for several images: take the nearest
+      for (uint32_t j = jBegin; j < jEnd; ++j) {
+        const double dx = box.minimumImage(0, p.pos[3 * j] - xi),
+                     dy = box.minimumImage(1, p.pos[3 * j + 1] - yi),
+                     dz = box.minimumImage(2, p.pos[3 * j + 2] - zi);
+        out[used] = j | flag;
+        used += (dx * dx + dy * dy + dz * dz < reach2);
+      }
+      return;
+    }
+    // positions are wrapped here, so the image is the cell's shift: no rounding
+    const double sx = cell.shift[0] - xi, sy = cell.shift[1] - yi, sz = cell.shift[2] - zi;
+#if defined(__AVX512F__)
+    used = appendNearInFloats(ref, jBegin, jEnd, static_cast<float>(sx), static_cast<float>(sy),
+                              static_cast<float>(sz), loose2, flag, out, used);
+#else
+    for (uint32_t j = jBegin; j < jEnd; ++j) {
+      const double dx = p.pos[3 * j] + sx, dy = p.pos[3 * j + 1] + sy, dz = p.pos[3 * j + 2] + sz;
+      out[used] = j | flag;
+      used += (dx * dx + dy * dy + dz * dz < reach2);
+    }
+#endif
+  };
   for (int pa = firstPlane; pa < endPlane; ++pa)
     for (int pb = 0; pb < nB; ++pb)
       for (int pc = 0; pc < nC; ++pc) {
@@ -189,43 +310,37 @@ uint32_t NeighborList::buildSlab(int s, const Box& box, const Particles& p) {
         // the distinct neighbour cells of c that this slab owns pairs with
         NeighbourCell nb[27];
         const int nbCount = neighbourCells(box, s, pa, pb, pc, nb);
+        // runs of them that lie next to each other in memory (consecutive cells along the
+        // last axis, with the same shift): their particles are one index range
+        int runFirst[27], runLast[27], runCount = 0;
+        for (int q = 0; q < nbCount; ++q) {
+          const NeighbourCell& prev = nb[q > 0 ? q - 1 : 0];
+          const bool joins = q > 0 && nb[q].cell == prev.cell + 1 && nb[q].same == prev.same &&
+                             nb[q].flag == prev.flag && nb[q].shift[0] == prev.shift[0] &&
+                             nb[q].shift[1] == prev.shift[1] && nb[q].shift[2] == prev.shift[2];
+          if (joins) {
+            runLast[runCount - 1] = q;
+          } else {
+            runFirst[runCount] = runLast[runCount] = q;
+            ++runCount;
+          }
+        }
         const uint32_t frozenBegin = unflaggedEnd(c);
         for (uint32_t i = cellBegin(c); i < cellEnd(c); ++i) {
-          const double xi = p.pos[3 * i], yi = p.pos[3 * i + 1], zi = p.pos[3 * i + 2];
-          // a frozen particle pairs only with the unflagged particles of each cell
-          const bool skipI = skip && i >= frozenBegin;
           const size_t rowBegin = used;
-          for (int q = 0; q < nbCount; ++q) {
-            const uint32_t jBegin = nb[q].same ? std::max(cellBegin(nb[q].cell), i + 1) : cellBegin(nb[q].cell);
-            const uint32_t jEnd = skipI ? unflaggedEnd(nb[q].cell) : cellEnd(nb[q].cell);
-            if (jBegin >= jEnd) continue;
-            if (slab.neighbors.size() < used + (jEnd - jBegin)) {
-              // use the reserved capacity first, then grow by a quarter (memory per particle)
-              size_t need = used + (jEnd - jBegin) + 64;
-              if (need > slab.neighbors.capacity())
-                slab.neighbors.reserve(std::max(need, slab.neighbors.capacity() * 5 / 4));
-              slab.neighbors.resize(slab.neighbors.capacity());
+          if (skip && i >= frozenBegin) {
+            // a frozen particle pairs only with the unflagged particles of each cell
+            for (int q = 0; q < nbCount; ++q) {
+              const uint32_t jBegin =
+                  nb[q].same ? std::max(cellBegin(nb[q].cell), i + 1) : cellBegin(nb[q].cell);
+              appendPairs(i, jBegin, unflaggedEnd(nb[q].cell), nb[q]);
             }
-            uint32_t* out = slab.neighbors.data();
-            const double sx = nb[q].shift[0] - xi, sy = nb[q].shift[1] - yi, sz = nb[q].shift[2] - zi;
-            const uint32_t flag = nb[q].flag;
-            if (smallBox) {
-              // one cell stands for several images: take the nearest
-              for (uint32_t j = jBegin; j < jEnd; ++j) {
-                const double dx = box.minimumImage(0, p.pos[3 * j] - xi),
-                             dy = box.minimumImage(1, p.pos[3 * j + 1] - yi),
-                             dz = box.minimumImage(2, p.pos[3 * j + 2] - zi);
-                out[used] = j | flag;
-                used += (dx * dx + dy * dy + dz * dz < reach2);
-              }
-              continue;
-            }
-            // positions are wrapped here, so the image is the cell's shift: no rounding
-            for (uint32_t j = jBegin; j < jEnd; ++j) {
-              const double dx = p.pos[3 * j] + sx, dy = p.pos[3 * j + 1] + sy,
-                           dz = p.pos[3 * j + 2] + sz;
-              out[used] = j | flag;
-              used += (dx * dx + dy * dy + dz * dz < reach2);
+          } else {
+            for (int r = 0; r < runCount; ++r) {
+              const NeighbourCell& first = nb[runFirst[r]];
+              const uint32_t jBegin =
+                  first.same ? std::max(cellBegin(first.cell), i + 1) : cellBegin(first.cell);
+              appendPairs(i, jBegin, cellEnd(nb[runLast[r]].cell), first);
             }
           }
           slab.rowStart[i - slab.begin + 1] = static_cast<uint32_t>(used);

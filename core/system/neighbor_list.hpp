@@ -1,6 +1,9 @@
 #pragma once
 // Cell-list neighbour search with a Verlet skin. At each build the particles are re-sorted by
-// cell (locality), and every pair closer than cutoff + skin is stored once (a half list).
+// cell (locality), and every pair closer than cutoff + skin is stored once (a half list). With
+// AVX-512 the distances are tested in floats, 16 at a time, so the list may also hold pairs up
+// to 1e-6 (longest box side + cutoff + skin) beyond: they stay beyond every cutoff until the
+// next build, and the force loops test each pair's own cutoff.
 // Particles of skipped (frozen) species come after the others within each cell, so their
 // search covers only the unfrozen part of the neighbouring cells.
 //

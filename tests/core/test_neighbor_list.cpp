@@ -1,6 +1,8 @@
 // The cell-list neighbour search against an O(N^2) brute force.
 #include <doctest/doctest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 #include <set>
 
@@ -59,7 +61,11 @@ void compare(const Box& box, size_t n, double cutoff, double skin, int threads, 
     for (size_t i = 0; i < n; ++i) p.species[i] = (i % frozenEvery == 0) ? 1 : 0;
   NeighborList list;
   list.build(box, p, cutoff, skin, threads, frozenEvery > 0 ? &skip : nullptr);
+  // every pair within the reach, and none beyond the hair that the search in floats may add
+  const double longest = std::max({box.length(0), box.length(1), box.length(2)});
+  const double hair = 1e-6 * (longest + cutoff + skin);
   auto expected = bruteForce(box, p, cutoff + skin, frozenEvery == 0);
+  auto allowed = bruteForce(box, p, cutoff + skin + 2 * hair, frozenEvery == 0);
   std::set<std::pair<uint32_t, uint32_t>> found;
   size_t stored = 0;
   list.forEachPair([&](uint32_t i, uint32_t j) {
@@ -67,7 +73,8 @@ void compare(const Box& box, size_t n, double cutoff, double skin, int threads, 
     ++stored;
   });
   CHECK(stored == found.size());  // no pair twice
-  CHECK(found == expected);
+  CHECK(std::includes(found.begin(), found.end(), expected.begin(), expected.end()));
+  CHECK(std::includes(allowed.begin(), allowed.end(), found.begin(), found.end()));
   // slab ownership: a pair lies within one slab or between a slab and the next
   const auto& slabs = list.slabs();
   auto slabOf = [&](uint32_t i) {
@@ -115,6 +122,36 @@ TEST_CASE("frozen particles pair with the others only") {
   compare(Box({2.7, 3.0, 2.9}, {true, true, true}), 80, 1.0, 0.3, 2, 24, 2);    // two cells
   compare(Box({2.2, 2.1, 2.5}, {true, true, true}), 60, 1.0, 0.3, 1, 25, 3);    // one cell
   compare(Box({7.0, 7.0, 7.0}, {true, true, true}), 1000, 1.0, 0.3, 2, 26, 1);  // all frozen
+}
+
+TEST_CASE("pairs just inside the reach are found far from the origin (the search in floats)") {
+  // x near 900 in a box 1000 long: a float position is off by up to 3e-5 there
+  Box box({1000, 4, 4}, {true, false, false});
+  const double reach = 1.35;
+  std::mt19937 gen(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int trial = 0; trial < 200; ++trial) {
+    double d[3] = {u(gen), u(gen), u(gen)};
+    const double norm = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    Particles p;
+    p.resize(3);
+    const double inside = reach * (1 - 1e-9), outside = reach + 3e-3;  // the hair is 1e-3
+    for (int a = 0; a < 3; ++a) {
+      p.pos[a] = a == 0 ? 900.123456789 : 2.0 + 0.01 * a;
+      p.pos[3 + a] = p.pos[a] + inside * d[a] / norm;
+      p.pos[6 + a] = p.pos[a] - outside * d[a] / norm;
+    }
+    for (uint32_t k = 0; k < 3; ++k) p.id[k] = k;
+    p.reindex();
+    NeighborList list;
+    list.build(box, p, 1.0, reach - 1.0, 1);
+    std::set<std::pair<uint32_t, uint32_t>> found;
+    list.forEachPair([&](uint32_t i, uint32_t j) {
+      found.insert({std::min(p.id[i], p.id[j]), std::max(p.id[i], p.id[j])});
+    });
+    CHECK(found.count({0, 1}) == 1);
+    CHECK(found.count({0, 2}) == 0);
+  }
 }
 
 TEST_CASE("a periodic axis shorter than twice the cutoff is rejected") {

@@ -1,10 +1,12 @@
-// Benchmark: particle-steps per second of the Groot-Warren fluid (rho = 3, a = 25,
-// gamma = 4.5, kBT = 1, rc = 1, dt = 0.01, k = 1), the system of ../shared/tools/lammps-baseline,
-// and peak memory per particle. Each configuration runs in its own child process so that its
-// peak resident memory is its own.
+// Benchmark: particle-steps per second of a DPD fluid, and peak memory per particle. Two
+// fluids: the Groot-Warren fluid (rho = 3, a = 25, gamma = 4.5, kBT = 1, rc = 1, k = 1,
+// dt = 0.01), the system of ../shared/tools/lammps-baseline, and the blood model's solvent
+// (rho = 3, a = 4, gamma = 30, kBT = 0.0945, rc = 1.5, k = 0.25, dt = 0.005; hemodpd.fluids'
+// blood_solvent). Each configuration runs in its own child process so that its peak resident
+// memory is its own.
 //
 //   bench_dpd                      # 32k and 256k particles, 1 and 2 threads, 1e6 memory
-//   bench_dpd N THREADS [STEPS] [REPEATS] [SKIN]
+//   bench_dpd N THREADS [STEPS] [REPEATS] [SKIN] [gw|blood]
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -39,12 +41,19 @@ double peakMiB() {
   return usage.ru_maxrss / 1024.0;
 }
 
-void runOne(long n, int threads, long steps, int repeats, double skin) {
+struct Fluid {
+  const char* name;
+  double a, gamma, kBT, rc, k, dt;
+};
+const Fluid kGrootWarren{"gw", 25, 4.5, 1, 1, 1, 0.01};
+const Fluid kBloodSolvent{"blood", 4, 30, 0.0945, 1.5, 0.25, 0.005};
+
+void runOne(long n, int threads, long steps, int repeats, double skin, const Fluid& fluid) {
   const double before = residentMiB();
   const double L = std::cbrt(n / 3.0);
   Params p;
   p.set("box", std::vector<double>{L, L, L});
-  p.set("dt", 0.01);
+  p.set("dt", fluid.dt);
   p.set("seed", 7.0);
   p.set("threads", double(threads));
   p.set("skin", skin);
@@ -52,9 +61,11 @@ void runOne(long n, int threads, long steps, int repeats, double skin) {
   int w = sim.addSpecies("water", 1);
   Params fill;
   fill.set("count", double(n));
-  fill.set("kBT", 1.0);
+  fill.set("kBT", fluid.kBT);
   sim.fill(w, fill);
-  sim.dpd().set(w, w, hemo::forces::DpdCoefficients::make(25, 4.5, 1, 1, 1));
+  sim.dpd().set(
+      w, w,
+      hemo::forces::DpdCoefficients::make(fluid.a, fluid.gamma, fluid.kBT, fluid.rc, fluid.k));
   sim.run(200);  // warm-up: the random start relaxes, the list settles
   std::vector<double> rates;
   long builds0 = sim.neighborList().buildCount();
@@ -68,21 +79,23 @@ void runOne(long n, int threads, long steps, int repeats, double skin) {
   double median = rates[rates.size() / 2];
   double perStep = double(sim.neighborList().buildCount() - builds0) / (double(steps) * repeats);
   std::printf(
-      "hemodpd particles: %ld threads: %d particle-steps/s: %.4g (median of %d x %ld steps, "
+      "hemodpd fluid: %s particles: %ld threads: %d particle-steps/s: %.4g (median of %d x %ld "
+      "steps, "
       "min %.4g max %.4g)  ms/step: %.3f  list builds/step: %.3f  T: %.4f  P: %.3f  "
       "peak bytes/particle: %.0f (%.0f above start)  skin: %.2f\n",
-      n, threads, median, repeats, steps, rates.front(), rates.back(), 1e3 * n / median,
+      fluid.name, n, threads, median, repeats, steps, rates.front(), rates.back(), 1e3 * n / median,
       perStep, sim.temperature(), sim.pressure(), peakMiB() * 1048576.0 / n,
       (peakMiB() - before) * 1048576.0 / n, skin);
   std::fflush(stdout);
 }
 
 // Runs the configuration in a child process (for a clean peak-memory figure).
-void runChild(long n, int threads, long steps, int repeats, double skin = 0.35) {
+void runChild(long n, int threads, long steps, int repeats, double skin = 0.35,
+              const Fluid& fluid = kGrootWarren) {
   std::fflush(stdout);
   pid_t pid = fork();
   if (pid == 0) {
-    runOne(n, threads, steps, repeats, skin);
+    runOne(n, threads, steps, repeats, skin, fluid);
     std::fflush(stdout);
     _exit(0);
   }
@@ -99,7 +112,12 @@ int main(int argc, char** argv) {
     long steps = argc > 3 ? std::atol(argv[3]) : 1000;
     int repeats = argc > 4 ? std::atoi(argv[4]) : 3;
     double skin = argc > 5 ? std::atof(argv[5]) : 0.35;
-    runChild(n, threads, steps, repeats, skin);
+    const std::string name = argc > 6 ? argv[6] : "gw";
+    if (name != "gw" && name != "blood") {
+      std::fprintf(stderr, "bench_dpd: unknown fluid '%s' (gw or blood)\n", name.c_str());
+      return 2;
+    }
+    runChild(n, threads, steps, repeats, skin, name == "gw" ? kGrootWarren : kBloodSolvent);
     return 0;
   }
   for (long n : {32000L, 256000L})

@@ -214,3 +214,79 @@ TEST_CASE(
   dpdAlone();
   CHECK(wrongComponents() == 0);
 }
+
+TEST_CASE(
+    "one coefficient set (the batched rows of 12 pairs and more, and the short ones): forces, "
+    "energy and virial with noise against a brute-force sum") {
+  // the blood solvent's weight and reach (rows of about 21 pairs: batched) and Groot-Warren's
+  // (about 6: pair by pair), with the noise on
+  for (const DpdCoefficients& c :
+       {DpdCoefficients::make(4, 30, 0.0945, 1.5, 0.25), DpdCoefficients::make(25, 4.5, 1, 1, 1)}) {
+    hemo::Params p;
+    p.set("box", std::vector<double>{7, 7, 7});
+    p.set("dt", 0.005);
+    p.set("threads", 2.0);
+    Simulation sim(p);
+    const int a = sim.addSpecies("a", 1);
+    sim.dpd().set(a, a, c);
+    hemo::forces::DpdForce& dpd = sim.dpd();  // (sim.dpd() marks the list stale: taken once)
+    uint64_t state = 4242;
+    auto uniform = [&state]() {  // a small LCG: the test's own numbers
+      state = state * 6364136223846793005ull + 1442695040888963407ull;
+      return double(state >> 11) * 0x1.0p-53;
+    };
+    std::vector<double> x, v;
+    for (int n = 0; n < 1029; ++n)  // density 3
+      for (int k = 0; k < 3; ++k) {
+        x.push_back(7 * uniform());
+        v.push_back(2 * uniform() - 1);
+      }
+    sim.addParticles(a, x, v);
+    sim.prepare();
+    auto& q = sim.particles();
+    std::fill(q.force.begin(), q.force.end(), 0.0);
+    const uint64_t key = hemo::stepKey(11, 3);
+    hemo::forces::ForceContext ctx{sim.box(), q, sim.neighborList(), key, sim.dt(), 2};
+    dpd.compute(ctx);
+
+    std::vector<double> expected(3 * q.size(), 0.0);
+    double energy = 0, virial = 0;
+    long pairs = 0, batchedRows = 0;
+    std::vector<int> rowLength(q.size(), 0);
+    for (size_t i = 0; i < q.size(); ++i)
+      for (size_t j = i + 1; j < q.size(); ++j) {
+        double d[3], r2 = 0;
+        for (int k = 0; k < 3; ++k) {
+          d[k] = q.pos[3 * i + k] - q.pos[3 * j + k];
+          d[k] -= 7 * std::round(d[k] / 7);
+          r2 += d[k] * d[k];
+        }
+        const double r = std::sqrt(r2);
+        if (r >= c.rc) continue;
+        ++pairs;
+        ++rowLength[std::min(i, j)];
+        double vDotE = 0;
+        for (int k = 0; k < 3; ++k) vDotE += (q.vel[3 * i + k] - q.vel[3 * j + k]) * d[k] / r;
+        const double xi = hemo::pairNoise(key, q.id[i], q.id[j]);
+        const double f = c.force(r, vDotE, xi, 1 / std::sqrt(sim.dt()), energy);
+        virial += f * r;
+        for (int k = 0; k < 3; ++k) {
+          expected[3 * i + k] += f * d[k] / r;
+          expected[3 * j + k] -= f * d[k] / r;
+        }
+      }
+    for (int length : rowLength) batchedRows += length >= 12;
+    double largest = 0;
+    for (double fk : expected) largest = std::max(largest, std::abs(fk));
+    int wrong = 0;
+    for (size_t k = 0; k < expected.size(); ++k)
+      wrong += std::abs(q.force[k] - expected[k]) > 1e-11 * largest;
+    CHECK(pairs > 2000);
+    CHECK(wrong == 0);
+    CHECK(ctx.energy == within(energy, 1e-12));
+    CHECK(ctx.virial == within(virial, 1e-12));
+    // the brute force's rows are not the list's, but both kinds are present
+    CHECK(batchedRows > 0);
+    CHECK(batchedRows < long(q.size()));
+  }
+}

@@ -114,6 +114,36 @@ struct DpdKernel {
     return kUniform ? c.forceFixed<kWeight>(r, vDotE, xiNoise, noiseScale, energy)
                     : c.force(r, vDotE, xiNoise, noiseScale, energy);
   }
+  // The same for a long row at once (uniform coefficients): a loop the compiler vectorises,
+  // gathering the partners' velocities and ids (forEachPairInSlabs)
+  static constexpr bool kBatch = kUniform;
+  void batch(const Row& row, const uint32_t* __restrict near, const double* __restrict dx,
+             const double* __restrict dy, const double* __restrict dz, const double* __restrict r2,
+             uint32_t m, double* __restrict f, double* __restrict r, double* __restrict fr,
+             double* __restrict energy) const {
+    // the members in locals: the stores below cannot change them
+    const double* __restrict v = vel;
+    const uint32_t* __restrict ids = id;
+    const DpdCoefficients c = uniform;
+    const uint64_t k = key;
+    const double scale = noiseScale;
+    const double vx = row.vx, vy = row.vy, vz = row.vz;
+    const uint32_t idI = row.id;
+    for (uint32_t q = 0; q < m; ++q) {
+      const uint32_t j = near[q];
+      const double rq = std::sqrt(r2[q]), inverseR = 1 / rq;
+      const double vDotE =
+          ((vx - v[3 * j]) * dx[q] + (vy - v[3 * j + 1]) * dy[q] + (vz - v[3 * j + 2]) * dz[q]) *
+          inverseR;
+      const double xiNoise = pairNoise(k, idI, ids[j]);
+      double e = 0;
+      const double fq = c.forceFixed<kWeight>(rq, vDotE, xiNoise, scale, e);
+      f[q] = fq;
+      r[q] = rq;
+      fr[q] = fq * inverseR;
+      energy[q] = e;
+    }
+  }
 };
 
 template <int Mode>

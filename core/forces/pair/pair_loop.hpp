@@ -32,6 +32,26 @@
 
 namespace hemo::forces {
 
+// A kernel may also compute the magnitudes of a long row in one call, in a loop the compiler
+// vectorises (the loop uses it for rows of at least kBatchFrom pairs in range):
+//
+//   static constexpr bool kBatch = true;
+//   // for q < m: f[q] (as force() returns it), r[q], fr[q] = f[q] * (1 / r[q]) and energy[q]
+//   // (the pair's potential energy)
+//   void batch(const Row&, const uint32_t* j, const double* dx, const double* dy,
+//              const double* dz, const double* r2, uint32_t m, double* f, double* r,
+//              double* fr, double* energy) const;
+//
+// and the loop then adds them up pair by pair, in the same order as with force(). The compiler
+// contracts the same expressions into the same fused multiply-adds in both, so the forces are
+// the same to the last bit (fingerprint_fluid.lua checks it); the energy's sum may differ in
+// the last bits.
+template <typename K, typename = void>
+struct BatchesRows : std::false_type {};
+template <typename K>
+struct BatchesRows<K, std::void_t<decltype(K::kBatch)>> : std::bool_constant<K::kBatch> {};
+constexpr uint32_t kBatchFrom = 12;
+
 template <typename K, typename = void>
 struct SkipsRows : std::false_type {};
 template <typename K>
@@ -58,9 +78,15 @@ void forEachPairInSlabs(ForceContext& ctx, const Kernel& kernel,
 
 #pragma omp parallel num_threads(ctx.threads)
   {
-    // per-thread scratch: the row's pairs within their cutoff
-    std::vector<uint32_t> near(maxRow + 1);
-    std::vector<double> nearD(4 * (maxRow + 1));
+    // per-thread scratch: the row's pairs within their cutoff, their distance vectors and
+    // squared distances, and for a kernel that batches, their magnitudes
+    const size_t width = maxRow + 8;  // room to pad a row to a multiple of 8
+    std::vector<uint32_t> near(width);
+    std::vector<double> scratch((BatchesRows<Kernel>::value ? 8 : 4) * width);
+    double* nearX = scratch.data();
+    double* nearY = nearX + width;
+    double* nearZ = nearY + width;
+    double* nearR2 = nearZ + width;
     for (int phase = 0; phase < 2; ++phase) {
 #pragma omp for schedule(dynamic, 1)
       for (int s = phase; s < slabCount; s += 2) {
@@ -86,18 +112,49 @@ void forEachPairInSlabs(ForceContext& ctx, const Kernel& kernel,
             }
             const double r2 = dx * dx + dy * dy + dz * dz;
             near[m] = j;
-            nearD[4 * m] = dx;
-            nearD[4 * m + 1] = dy;
-            nearD[4 * m + 2] = dz;
-            nearD[4 * m + 3] = r2;
+            nearX[m] = dx;
+            nearY[m] = dy;
+            nearZ[m] = dz;
+            nearR2[m] = r2;
             m += (r2 < kernel.cutoff2(row, j));
           }
           // pass 2: the kernel's force on the pairs in range
           double fxi = 0, fyi = 0, fzi = 0;
+          if constexpr (BatchesRows<Kernel>::value) {
+            if (m >= kBatchFrom) {
+              double* const f = nearR2 + width;
+              double* const r = f + width;
+              double* const fr = r + width;
+              double* const e = fr + width;
+              // padded to whole vectors of 8 with copies of the first pair, never summed
+              const uint32_t padded = (m + 7) & ~7u;
+              for (uint32_t q = m; q < padded; ++q) {
+                near[q] = near[0];
+                nearX[q] = nearX[0];
+                nearY[q] = nearY[0];
+                nearZ[q] = nearZ[0];
+                nearR2[q] = nearR2[0];
+              }
+              kernel.batch(row, near.data(), nearX, nearY, nearZ, nearR2, padded, f, r, fr, e);
+              for (uint32_t q = 0; q < m; ++q) {
+                const uint32_t j = near[q];
+                energy += e[q];
+                virial += f[q] * r[q];
+                const double fx = fr[q] * nearX[q], fy = fr[q] * nearY[q], fz = fr[q] * nearZ[q];
+                fxi += fx;
+                fyi += fy;
+                fzi += fz;
+                force[3 * j] -= fx;
+                force[3 * j + 1] -= fy;
+                force[3 * j + 2] -= fz;
+              }
+              m = 0;  // done: the loop below has nothing left
+            }
+          }
           for (uint32_t q = 0; q < m; ++q) {
             const uint32_t j = near[q];
-            const double dx = nearD[4 * q], dy = nearD[4 * q + 1], dz = nearD[4 * q + 2];
-            const double r = std::sqrt(nearD[4 * q + 3]), inverseR = 1 / r;
+            const double dx = nearX[q], dy = nearY[q], dz = nearZ[q];
+            const double r = std::sqrt(nearR2[q]), inverseR = 1 / r;
             const double f = kernel.force(row, j, r, inverseR, dx, dy, dz, energy);
             virial += f * r;
             const double fr = f * inverseR;

@@ -111,7 +111,7 @@ void NeighborList::build(const Box& box, Particles& p, double cutoff, double ski
   threshold2_ = 0.25 * skin * skin * (1 - 1e-4);
   const size_t n = p.size();
   sortByCell(box, p, threads, skipBoth);
-  // slabs: one plane each, an even count (the last takes two planes when nA is odd)
+  // slabs: one plane each, an even count (the last takes two planes when nA is 3)
   const int nA = cells_[axes_[0]], nB = cells_[axes_[1]], nC = cells_[axes_[2]];
   const int slabCount = (nA == 1) ? 1 : (nA % 2 == 0 ? nA : nA - 1);
   slabOfPlane_.resize(nA);
@@ -153,6 +153,13 @@ void NeighborList::sortByCell(const Box& box, Particles& p, int threads,
   int axisA = 2;
   for (int a : {1, 0})
     if (cells_[a] > cells_[axisA]) axisA = a;
+  // an even number of planes along the slab axis: one slab each, and the even and odd phases
+  // of the force loops hold as many planes (an odd count would give the last slab two planes,
+  // and the phase that holds it more work than the threads can share evenly)
+  if (cells_[axisA] >= 5 && cells_[axisA] % 2 == 1) {
+    --cells_[axisA];
+    inverseCell[axisA] = cells_[axisA] / box.length(axisA);
+  }
   const int axisB = (axisA + 1) % 3, axisC = (axisA + 2) % 3;
   axes_ = {axisA, axisB, axisC};
   const int nB = cells_[axisB], nC = cells_[axisC];

@@ -329,17 +329,20 @@ TEST_CASE("a cell pressed onto a wall: both bounce-backs in one step, no particl
   REQUIRE(wrongSide(s, s.inner, true) == 0);
   REQUIRE(wrongSide(s, s.outer, false) == 0);
   long wrong = 0;
+  // the cell reaches the wall: its lowest vertex comes to the surface (it moves off and back by
+  // up to 0.3 from block to block), and never passes it
+  double lowest = 1e9;
   for (int block = 0; block < 8; ++block) {
     s.sim->run(100);
     wrong += wrongSide(s, s.inner, true) + wrongSide(s, s.outer, false);
+    std::vector<Vec3> xv;
+    std::vector<uint32_t> index;
+    s.pop->gather(0, s.sim->box(), s.sim->particles(), xv, nullptr, index);
+    double now = 1e9;
+    for (const auto& q : xv) now = std::min(now, q.z());
+    lowest = std::min(lowest, now);
   }
   CHECK(wrong == 0);
-  // the cell reached the wall: its lowest vertex is at the surface
-  std::vector<Vec3> xv;
-  std::vector<uint32_t> index;
-  s.pop->gather(0, s.sim->box(), s.sim->particles(), xv, nullptr, index);
-  double lowest = 1e9;
-  for (const auto& q : xv) lowest = std::min(lowest, q.z());
   CHECK(lowest < 2.3);
   CHECK(lowest > 2.2 - 1e-9);
   MESSAGE("lowest vertex at z = ", lowest, " (the wall at 2.2), ", s.bounce->bounces(), " bounces");

@@ -154,6 +154,25 @@ TEST_CASE("pairs just inside the reach are found far from the origin (the search
   }
 }
 
+TEST_CASE("an odd plane count along the slab axis becomes even: one plane per slab") {
+  // 17.6 / 1.85 = 9.5: nine planes of at least the reach fit, eight are used (the pairs are
+  // still all found: the random-configuration tests above have odd counts too)
+  Box box({17.6, 17.6, 17.6}, {true, true, true});
+  Particles p = randomParticles(box, 3000, 31);
+  NeighborList list;
+  list.build(box, p, 1.5, 0.35, 2);
+  CHECK(list.cellsPerAxis()[2] == 8);
+  CHECK(list.cellsPerAxis()[0] == 9);
+  CHECK(list.slabs().size() == 8);
+  // three planes stay three (two would make every pair take the minimum image)
+  Box narrow({5.7, 5.7, 5.7}, {true, true, true});
+  Particles q = randomParticles(narrow, 300, 32);
+  list.build(narrow, q, 1.5, 0.35, 1);
+  CHECK(list.cellsPerAxis()[2] == 3);
+  CHECK(list.slabs().size() == 2);
+  compare(box, 3000, 1.5, 0.35, 2, 33);
+}
+
 TEST_CASE("a periodic axis shorter than twice the cutoff is rejected") {
   Box box({1.5, 8, 8}, {true, true, true});
   Particles p = randomParticles(box, 20, 1);

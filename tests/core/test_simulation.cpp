@@ -5,6 +5,7 @@
 #include <climits>
 #include <cmath>
 #include <functional>
+#include <memory>
 
 #include "core/base/error.hpp"
 #include "core/system/simulation.hpp"
@@ -254,12 +255,18 @@ namespace {
 // `when` accepts; returns the step the error left the simulation at.
 long failOnce(Simulation& sim, Stage stage, long from, long steps,
               std::function<bool(const Simulation&, long long builds)> when) {
-  bool thrown = false;
-  long long builds = sim.neighborList().buildCount();
-  sim.addHook(Stage::EndOfStep, 1, [&](Simulation& s) { builds = s.neighborList().buildCount(); });
-  sim.addHook(stage, 1, [&](Simulation& s) {
-    if (!thrown && s.step() >= from && when(s, builds)) {
-      thrown = true;
+  // the hooks stay with the simulation after this returns: their state is shared, not local
+  struct State {
+    bool thrown = false;
+    long long builds = 0;
+  };
+  auto state = std::make_shared<State>();
+  state->builds = sim.neighborList().buildCount();
+  sim.addHook(Stage::EndOfStep, 1,
+              [state](Simulation& s) { state->builds = s.neighborList().buildCount(); });
+  sim.addHook(stage, 1, [state, from, when](Simulation& s) {
+    if (!state->thrown && s.step() >= from && when(s, state->builds)) {
+      state->thrown = true;
       throw hemo::Error("a failing callback");
     }
   });
@@ -270,7 +277,7 @@ long failOnce(Simulation& sim, Stage stage, long from, long steps,
     CHECK(std::string(e.what()).find("a failing callback") != std::string::npos);
     at = sim.step();
   }
-  REQUIRE(thrown);
+  REQUIRE(state->thrown);
   return at;
 }
 }  // namespace

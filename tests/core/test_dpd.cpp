@@ -8,6 +8,7 @@
 #include "core/base/error.hpp"
 #include "core/base/rng.hpp"
 #include "core/system/simulation.hpp"
+#include "tests/pair_separation.hpp"
 #include "tests/relative_tolerance.hpp"
 
 using hemo::testing::within;
@@ -170,13 +171,8 @@ TEST_CASE(
     for (size_t i = 0; i < q.size(); ++i)
       for (size_t j = i + 1; j < q.size(); ++j) {
         const DpdCoefficients& c = dpd.get(q.species[i], q.species[j]);
-        double d[3], r2 = 0;
-        for (int k = 0; k < 3; ++k) {
-          d[k] = q.pos[3 * i + k] - q.pos[3 * j + k];
-          d[k] -= 7 * std::round(d[k] / 7);
-          r2 += d[k] * d[k];
-        }
-        const double r = std::sqrt(r2);
+        double d[3];
+        const double r = hemo::testing::separation(q, i, j, 7, d);
         if (r >= c.rc) continue;
         double vDotE = 0, energy = 0;
         for (int k = 0; k < 3; ++k) vDotE += (q.vel[3 * i + k] - q.vel[3 * j + k]) * d[k] / r;
@@ -255,16 +251,11 @@ TEST_CASE(
     std::vector<int> rowLength(q.size(), 0);
     for (size_t i = 0; i < q.size(); ++i)
       for (size_t j = i + 1; j < q.size(); ++j) {
-        double d[3], r2 = 0;
-        for (int k = 0; k < 3; ++k) {
-          d[k] = q.pos[3 * i + k] - q.pos[3 * j + k];
-          d[k] -= 7 * std::round(d[k] / 7);
-          r2 += d[k] * d[k];
-        }
-        const double r = std::sqrt(r2);
+        double d[3];
+        const double r = hemo::testing::separation(q, i, j, 7, d);
         if (r >= c.rc) continue;
         ++pairs;
-        ++rowLength[std::min(i, j)];
+        ++rowLength[i];  // i < j: the row of the pair in a half list by index
         double vDotE = 0;
         for (int k = 0; k < 3; ++k) vDotE += (q.vel[3 * i + k] - q.vel[3 * j + k]) * d[k] / r;
         const double xi = hemo::pairNoise(key, q.id[i], q.id[j]);

@@ -10,6 +10,7 @@
 #include "core/forces/pair/pair_registry.hpp"
 #include "core/mesh/generators.hpp"
 #include "core/system/simulation.hpp"
+#include "tests/pair_separation.hpp"
 #include "tests/relative_tolerance.hpp"
 
 using hemo::testing::within;
@@ -138,12 +139,8 @@ TEST_CASE("contact between cells: vertices of one cell do not repel each other u
     int across = 0, inCell = 0;
     for (size_t i = 0; i < q.size(); ++i)
       for (size_t j = i + 1; j < q.size(); ++j) {
-        double d[3], r2 = 0;
-        for (int k = 0; k < 3; ++k) {
-          d[k] = q.pos[3 * i + k] - q.pos[3 * j + k];
-          r2 += d[k] * d[k];
-        }
-        const double r = std::sqrt(r2);
+        double d[3];
+        const double r = hemo::testing::separation(q, i, j, 0, d);
         if (r >= c.rc) continue;
         if (cellOf(i) == cellOf(j)) {
           ++inCell;
@@ -217,13 +214,8 @@ TEST_CASE(
     for (size_t i = 0; i < q.size(); ++i)
       for (size_t j = i + 1; j < q.size(); ++j) {
         if (q.species[i] == q.species[j]) continue;
-        double d[3], r2 = 0;
-        for (int k = 0; k < 3; ++k) {
-          d[k] = q.pos[3 * i + k] - q.pos[3 * j + k];
-          d[k] -= 8 * std::round(d[k] / 8);
-          r2 += d[k] * d[k];
-        }
-        const double r = std::sqrt(r2);
+        double d[3];
+        const double r = hemo::testing::separation(q, i, j, 8, d);
         if (r >= coefficients.rc) continue;
         ++pairs;
         for (int k = 0; k < 3; ++k) {
@@ -294,12 +286,8 @@ TEST_CASE(
   int edgesInReach = 0, beyondEdges = 0, across = 0;
   for (size_t i = 0; i < q.size(); ++i)
     for (size_t j = i + 1; j < q.size(); ++j) {
-      double d[3], r2 = 0;
-      for (int k = 0; k < 3; ++k) {
-        d[k] = q.pos[3 * i + k] - q.pos[3 * j + k];
-        r2 += d[k] * d[k];
-      }
-      const double r = std::sqrt(r2);
+      double d[3];
+      const double r = hemo::testing::separation(q, i, j, 0, d);
       if (r >= c.rc) continue;
       int ci = -1, cj = -1;
       const int li = local(i, ci), lj = local(j, cj);

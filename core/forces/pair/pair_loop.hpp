@@ -118,8 +118,20 @@ void forEachPairInSlabs(ForceContext& ctx, const Kernel& kernel,
             nearR2[m] = r2;
             m += (r2 < kernel.cutoff2(row, j));
           }
-          // pass 2: the kernel's force on the pairs in range
+          // pass 2: the kernel's force on the pairs in range; each pair adds f e_ij to i,
+          // -f e_ij to j and f r to the virial (fr = f / r as f * (1 / r))
           double fxi = 0, fyi = 0, fzi = 0;
+          auto add = [&](uint32_t q, double f, double r, double fr) {
+            const uint32_t j = near[q];
+            virial += f * r;
+            const double fx = fr * nearX[q], fy = fr * nearY[q], fz = fr * nearZ[q];
+            fxi += fx;
+            fyi += fy;
+            fzi += fz;
+            force[3 * j] -= fx;
+            force[3 * j + 1] -= fy;
+            force[3 * j + 2] -= fz;
+          };
           if constexpr (BatchesRows<Kernel>::value) {
             if (m >= kBatchFrom) {
               double* const f = nearR2 + width;
@@ -137,34 +149,17 @@ void forEachPairInSlabs(ForceContext& ctx, const Kernel& kernel,
               }
               kernel.batch(row, near.data(), nearX, nearY, nearZ, nearR2, padded, f, r, fr, e);
               for (uint32_t q = 0; q < m; ++q) {
-                const uint32_t j = near[q];
                 energy += e[q];
-                virial += f[q] * r[q];
-                const double fx = fr[q] * nearX[q], fy = fr[q] * nearY[q], fz = fr[q] * nearZ[q];
-                fxi += fx;
-                fyi += fy;
-                fzi += fz;
-                force[3 * j] -= fx;
-                force[3 * j + 1] -= fy;
-                force[3 * j + 2] -= fz;
+                add(q, f[q], r[q], fr[q]);
               }
               m = 0;  // done: the loop below has nothing left
             }
           }
           for (uint32_t q = 0; q < m; ++q) {
-            const uint32_t j = near[q];
-            const double dx = nearX[q], dy = nearY[q], dz = nearZ[q];
             const double r = std::sqrt(nearR2[q]), inverseR = 1 / r;
-            const double f = kernel.force(row, j, r, inverseR, dx, dy, dz, energy);
-            virial += f * r;
-            const double fr = f * inverseR;
-            const double fx = fr * dx, fy = fr * dy, fz = fr * dz;
-            fxi += fx;
-            fyi += fy;
-            fzi += fz;
-            force[3 * j] -= fx;
-            force[3 * j + 1] -= fy;
-            force[3 * j + 2] -= fz;
+            const double f =
+                kernel.force(row, near[q], r, inverseR, nearX[q], nearY[q], nearZ[q], energy);
+            add(q, f, r, f * inverseR);
           }
           force[3 * i] += fxi;
           force[3 * i + 1] += fyi;

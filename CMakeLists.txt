@@ -11,6 +11,7 @@ endif()
 
 option(HEMODPD_NATIVE "Optimise for this machine's processor (-march=native)" ON)
 option(HEMODPD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(HEMODPD_MPI "Run one simulation over several MPI ranks (Open MPI; off: one rank only)" ON)
 
 add_compile_options(-Wall -Wextra -fno-math-errno)
 if(HEMODPD_NATIVE)
@@ -33,15 +34,23 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(LUA REQUIRED IMPORTED_TARGET lua5.4-c++)
 pkg_check_modules(EDIT REQUIRED IMPORTED_TARGET libedit)
 find_path(DOCTEST_INCLUDE_DIR doctest/doctest.h REQUIRED)
+if(HEMODPD_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+endif()
 
 # ---- the physics core: no Lua, VTK or HDF5 below core/ except core/io and core/render
 file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS
      core/base/*.cpp core/system/*.cpp core/forces/*.cpp core/analysis/*.cpp core/mesh/*.cpp
      core/cells/*.cpp core/walls/*.cpp core/adhesion/*.cpp
-     core/bodies/*.cpp)
+     core/bodies/*.cpp core/parallel/*.cpp)
 add_library(hemodpd_core STATIC ${CORE_SOURCES})
 target_include_directories(hemodpd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hemodpd_core PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen)
+if(HEMODPD_MPI)
+  # only core/parallel/communicator.cpp includes mpi.h
+  target_link_libraries(hemodpd_core PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(hemodpd_core PRIVATE HEMODPD_HAVE_MPI)
+endif()
 
 # ---- output: its own target, the one that links HDF5 and VTK
 file(GLOB_RECURSE IO_SOURCES CONFIGURE_DEPENDS core/io/*.cpp)

@@ -11,6 +11,7 @@
 #include "bindings/interpreter.hpp"
 #include "bindings/lua_helpers.hpp"
 #include "bindings/module.hpp"
+#include "core/parallel/communicator.hpp"
 
 namespace hemo::app {
 
@@ -150,6 +151,19 @@ void setUpState(lua_State* L, int argc, char** argv, int script) {
     lua_rawseti(L, -2, i - first);
   }
   lua_setglobal(L, "arg");
+  // over several MPI ranks every rank runs the script: print writes on rank 0 only
+  if (hemo::parallel::rank() > 0) {
+    lua_pushcfunction(L, [](lua_State*) { return 0; });
+    lua_setglobal(L, "print");
+  }
+}
+
+// An error on one rank of several would leave the others waiting in a collective: end them all.
+int endRun(lua_State* L, int code) {
+  lua_close(L);
+  if (code != 0 && hemo::parallel::decomposed()) hemo::parallel::abortAll(code);
+  hemo::parallel::finalize();
+  return code;
 }
 
 // Runs the script at argv[script] ("-": standard input) with its arguments.
@@ -169,8 +183,12 @@ int runScript(lua_State* L, int argc, char** argv, int script) {
 
 int main(int argc, char** argv) {
   using namespace hemo::app;
+  hemo::parallel::initialize(argc, argv);  // only under mpirun
   Options o;
-  if (int code = parseOptions(argc, argv, o); code >= 0) return code;
+  if (int code = parseOptions(argc, argv, o); code >= 0) {
+    hemo::parallel::finalize();
+    return code;
+  }
   lua_State* L = luaL_newstate();
   if (!L) {
     std::fprintf(stderr, "hemodpd: cannot create a Lua state (out of memory)\n");
@@ -184,21 +202,22 @@ int main(int argc, char** argv) {
     if (status == LUA_OK) status = protectedRun(L, 0, 0);
     if (status != LUA_OK) {
       reportError(L);
-      lua_close(L);
-      return 1;
+      return endRun(L, 1);
     }
   }
   if (o.script) {
     status = runScript(L, argc, argv, o.script);
     if (status != LUA_OK) {
       reportError(L);
-      if (!o.interactive) {
-        lua_close(L);
-        return 1;
-      }
+      if (!o.interactive || hemo::parallel::decomposed()) return endRun(L, 1);
     }
   }
-  if (o.interactive || (!o.script && o.chunks.empty() && !o.version)) runRepl(L);
-  lua_close(L);
-  return status == LUA_OK ? 0 : 1;
+  if (o.interactive || (!o.script && o.chunks.empty() && !o.version)) {
+    if (hemo::parallel::decomposed()) {
+      std::fprintf(stderr, "hemodpd: the REPL runs on one rank; under mpirun give a script\n");
+      return endRun(L, 1);
+    }
+    runRepl(L);
+  }
+  return endRun(L, status == LUA_OK ? 0 : 1);
 }

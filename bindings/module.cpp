@@ -20,6 +20,7 @@ void openFlow(lua_State* L);
 void openCellModels(lua_State* L);
 void openAnalysis(lua_State* L);
 void openRunInfo(lua_State* L);
+void openMpi(lua_State* L);
 extern const char* const kHelpLua;
 extern const char* const kApiLua;
 
@@ -56,6 +57,7 @@ extern "C" int luaopen_hemodpd(lua_State* L) {
   hemo::lua::openCellModels(L);
   hemo::lua::openAnalysis(L);
   hemo::lua::openRunInfo(L);
+  hemo::lua::openMpi(L);
   lua_pushstring(L, HEMODPD_VERSION);
   lua_setfield(L, -2, "version");
   if (!hemo::lua::shareDirectory().empty()) {

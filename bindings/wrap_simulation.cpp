@@ -6,6 +6,7 @@
 #include "bindings/lua_helpers.hpp"
 #include "core/forces/pair/dpd.hpp"
 #include "core/forces/pair/pair_registry.hpp"
+#include "core/parallel/communicator.hpp"
 #include "core/system/simulation.hpp"
 
 namespace hemo::lua {
@@ -183,6 +184,34 @@ int count(lua_State* L) {
   return 1;
 }
 
+// sim:domain() -> nil on one rank, else this rank's slab: {axis, lower, upper, rank, ranks,
+// owned, ghosts}
+int domain(lua_State* L) {
+  Simulation& sim = self(L);
+  const hemo::system::Domain* d = sim.domain();
+  if (!d) {
+    lua_pushnil(L);
+    return 1;
+  }
+  lua_createtable(L, 0, 7);
+  const char axis[2] = {static_cast<char>('x' + d->axis()), 0};
+  lua_pushstring(L, axis);
+  lua_setfield(L, -2, "axis");
+  lua_pushnumber(L, d->lower());
+  lua_setfield(L, -2, "lower");
+  lua_pushnumber(L, d->upper());
+  lua_setfield(L, -2, "upper");
+  lua_pushinteger(L, hemo::parallel::rank());
+  lua_setfield(L, -2, "rank");
+  lua_pushinteger(L, hemo::parallel::size());
+  lua_setfield(L, -2, "ranks");
+  lua_pushinteger(L, static_cast<lua_Integer>(sim.ownedCount()));
+  lua_setfield(L, -2, "owned");
+  lua_pushinteger(L, static_cast<lua_Integer>(sim.particles().size() - sim.ownedCount()));
+  lua_setfield(L, -2, "ghosts");
+  return 1;
+}
+
 int positions(lua_State* L) {
   Simulation& sim = self(L);
   pushPoints(L, sim.positions(speciesArg(L, 2, sim, true)));
@@ -320,29 +349,29 @@ int speciesEq(lua_State* L) {
 }  // namespace
 
 void openSimulation(lua_State* L) {
-  static const Function simulationMethods[] = {
-      {"add_species", wrap<addSpecies>},
-      {"species", wrap<speciesByName>},
-      {"fill", wrap<fill>},
-      {"add_particles", wrap<addParticles>},
-      {"add_interaction", wrap<addInteraction>},
-      {"set_body_force", wrap<setBodyForce>},
-      {"body_force", wrap<bodyForce>},
-      {"count", wrap<count>},
-      {"positions", wrap<positions>},
-      {"unwrapped_positions", wrap<unwrappedPositions>},
-      {"velocities", wrap<velocities>},
-      {"ids", wrap<ids>},
-      {"set_positions", wrap<setPositions>},
-      {"set_velocities", wrap<setVelocities>},
-      {"temperature", wrap<temperature>},
-      {"kinetic_energy", wrap<kineticEnergy>},
-      {"pressure", wrap<pressure>},
-      {"potential_energy", wrap<potentialEnergy>},
-      {"momentum", wrap<momentum>},
-      {"add_cells", addCellsFunction()},
-      {"add_wall", addWallFunction()},
-      {nullptr, nullptr}};
+  static const Function simulationMethods[] = {{"add_species", wrap<addSpecies>},
+                                               {"species", wrap<speciesByName>},
+                                               {"fill", wrap<fill>},
+                                               {"add_particles", wrap<addParticles>},
+                                               {"add_interaction", wrap<addInteraction>},
+                                               {"set_body_force", wrap<setBodyForce>},
+                                               {"body_force", wrap<bodyForce>},
+                                               {"count", wrap<count>},
+                                               {"domain", wrap<domain>},
+                                               {"positions", wrap<positions>},
+                                               {"unwrapped_positions", wrap<unwrappedPositions>},
+                                               {"velocities", wrap<velocities>},
+                                               {"ids", wrap<ids>},
+                                               {"set_positions", wrap<setPositions>},
+                                               {"set_velocities", wrap<setVelocities>},
+                                               {"temperature", wrap<temperature>},
+                                               {"kinetic_energy", wrap<kineticEnergy>},
+                                               {"pressure", wrap<pressure>},
+                                               {"potential_energy", wrap<potentialEnergy>},
+                                               {"momentum", wrap<momentum>},
+                                               {"add_cells", addCellsFunction()},
+                                               {"add_wall", addWallFunction()},
+                                               {nullptr, nullptr}};
   // the methods of the other files (wrap_run.cpp, wrap_analysis.cpp) join the table
   static std::vector<Function> methods;
   if (methods.empty()) {

@@ -47,6 +47,20 @@ add_test(NAME bindings.command_line
                  -DSTDIN=${CMAKE_CURRENT_SOURCE_DIR}/bindings/repl_session.txt
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/bindings/check_cli.cmake)
 
+# One simulation over several MPI ranks, against the same simulation whole on every rank: on 2
+# and on 3 ranks of mpirun (oversubscribed on a 2-core machine; Open MPI's flags).
+if(HEMODPD_MPI)
+  foreach(ranks 2 3)
+    add_test(NAME mpi.test_decomposed_fluid_${ranks}
+             COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe
+                     ${MPIEXEC_NUMPROC_FLAG} ${ranks} $<TARGET_FILE:hemodpd>
+                     ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_decomposed_fluid.lua
+             WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(mpi.test_decomposed_fluid_${ranks} PROPERTIES PROCESSORS ${ranks}
+                         ENVIRONMENT "OMP_NUM_THREADS=1;ASAN_OPTIONS=detect_leaks=0")
+  endforeach()
+endif()
+
 # Benchmarks print figures; they are not tests and ctest does not run them.
 add_executable(bench_dpd benchmarks/bench_dpd.cpp)
 target_link_libraries(bench_dpd PRIVATE hemodpd_core)

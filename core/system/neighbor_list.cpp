@@ -177,7 +177,9 @@ void NeighborList::sortByCell(const Box& box, Particles& p, int threads,
     skipped_.clear();
   const uint8_t* skip = skipped_.empty() ? nullptr : skipped_.data();
   const uint8_t* species = p.species.data();
-  stride_ = skip ? 2 : 1;
+  // over several MPI ranks, ghosts are flagged too: no pair of two ghosts is listed
+  const uint8_t* ghost = p.ghost.empty() ? nullptr : p.ghost.data();
+  stride_ = (skip || ghost) ? 2 : 1;
   const size_t stride = stride_;
   std::vector<uint32_t> binOf(n);
   binStart_.assign(cellCount * stride + 1, 0);
@@ -186,7 +188,7 @@ void NeighborList::sortByCell(const Box& box, Particles& p, int threads,
     binOf[i] = static_cast<uint32_t>(
         ((size_t(cellCoord(i, axisA)) * nB + cellCoord(i, axisB)) * nC + cellCoord(i, axisC)) *
             stride +
-        (skip && skip[species[i]] ? 1 : 0));
+        ((skip && skip[species[i]]) || (ghost && ghost[i]) ? 1 : 0));
   for (size_t i = 0; i < n; ++i) ++binStart_[size_t(binOf[i]) + 1];
   for (size_t b = 0; b < cellCount * stride; ++b) binStart_[b + 1] += binStart_[b];
   order_.resize(n);
@@ -256,7 +258,9 @@ uint32_t NeighborList::buildSlab(int s, const Box& box, const Particles& p) {
   const double expectedPairs = double(n) * n / box.volume() * 4.18879 * reach2 * reach / 2;
   const bool smallBox = (box.periodic(axisA) && nA < 3) || (box.periodic(axisB) && nB < 3) ||
                         (box.periodic(axisC) && nC < 3);
-  const uint8_t* skip = skipped_.empty() ? nullptr : skipped_.data();
+  const bool flagged = stride_ == 2;  // frozen particles or ghosts after the others in a cell
+  const uint8_t* ghost = p.ghost.empty() ? nullptr : p.ghost.data();
+  const uint32_t* id = p.id.data();
 #if defined(__AVX512F__)
   // the test in floats keeps every pair within the reach, and some a hair beyond (a float
   // position is off by at most half an ulp of the box's largest coordinate): those stay beyond
@@ -335,7 +339,7 @@ uint32_t NeighborList::buildSlab(int s, const Box& box, const Particles& p) {
         const uint32_t frozenBegin = unflaggedEnd(c);
         for (uint32_t i = cellBegin(c); i < cellEnd(c); ++i) {
           const size_t rowBegin = used;
-          if (skip && i >= frozenBegin) {
+          if (flagged && i >= frozenBegin) {
             // a frozen particle pairs only with the unflagged particles of each cell
             for (int q = 0; q < nbCount; ++q) {
               const uint32_t jBegin =
@@ -349,6 +353,19 @@ uint32_t NeighborList::buildSlab(int s, const Box& box, const Particles& p) {
                   first.same ? std::max(cellBegin(first.cell), i + 1) : cellBegin(first.cell);
               appendPairs(i, jBegin, cellEnd(nb[runLast[r]].cell), first);
             }
+          }
+          if (ghost) {
+            // a pair of a particle and a ghost is listed on the rank that owns the particle of
+            // the smaller id only (domain.hpp): the other rank drops it here
+            uint32_t* out = slab.neighbors.data();
+            size_t kept = rowBegin;
+            for (size_t e = rowBegin; e < used; ++e) {
+              const uint32_t j = out[e] & kIndexMask;
+              const bool keep = ghost[i] == ghost[j] || (ghost[i] ? id[j] < id[i] : id[i] < id[j]);
+              out[kept] = out[e];
+              kept += keep;
+            }
+            used = kept;
           }
           slab.rowStart[i - slab.begin + 1] = static_cast<uint32_t>(used);
           maxRow = std::max(maxRow, static_cast<uint32_t>(used - rowBegin));

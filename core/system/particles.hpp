@@ -54,6 +54,8 @@ class Particles {
   std::vector<uint8_t> species;     // N: index into the simulation's species table
   std::vector<uint32_t> id;         // N: global id, stable for the particle's life
   std::vector<int32_t> body;        // N: the cell (or body) a particle belongs to, -1 for none
+  std::vector<uint8_t> ghost;       // N, only over several MPI ranks: 1 for a copy of a particle
+                                    // another rank owns (domain.hpp), 0 for one of this rank's
   std::vector<uint32_t> indexOfId;  // by id: current index (not a per-particle field)
 
   // Calls f(const FieldInfo&, std::vector<T>&) for every per-particle array.
@@ -68,6 +70,7 @@ class Particles {
     f(FieldInfo{"species", 1, true, false, true}, species);
     f(FieldInfo{"id", 1, true, false, true}, id);
     f(FieldInfo{"body", 1, false, false, true}, body);
+    f(FieldInfo{"ghost", 1, false, true, false}, ghost);
   }
   template <typename F>
   void forEachField(F&& f) const {

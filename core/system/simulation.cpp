@@ -10,6 +10,7 @@
 #include "core/base/rng.hpp"
 #include "core/cells/membrane_population.hpp"
 #include "core/forces/pair/pair_registry.hpp"
+#include "core/parallel/communicator.hpp"
 
 namespace hemo::system {
 
@@ -33,7 +34,26 @@ Simulation::Simulation(Params p) {
   maxDisplacement_ = p.number("max_displacement", 0.5);
   if (!(maxDisplacement_ > 0)) fail("Simulation: max_displacement must be > 0, got ", maxDisplacement_);
   blowUpCheckpoint_ = p.string("blowup_checkpoint", "blowup_last_good_step.h5");
+  int axis = 0;
+  for (int a = 1; a < 3; ++a)
+    if (L[a] > L[axis]) axis = a;
+  const std::string decompose = p.string("decompose", "");
+  if (!decompose.empty() && decompose != "none") {
+    if (decompose != "x" && decompose != "y" && decompose != "z")
+      fail("Simulation: decompose must be \"x\", \"y\", \"z\" or \"none\", got \"", decompose,
+           "\"");
+    axis = decompose[0] - 'x';
+  }
   p.checkAllUsed();
+  // "none": every rank runs the whole simulation by itself (a serial reference beside a
+  // decomposed run, or an ensemble of independent runs)
+  if (parallel::decomposed() && decompose != "none") domain_ = std::make_shared<Domain>(box_, axis);
+}
+
+void Simulation::requireOneRank(const char* what) const {
+  if (domain_)
+    fail(what, ": not yet available over several MPI ranks (this run has ", parallel::size(),
+         "); the decomposition runs plain fluids with pair forces and body forces so far");
 }
 
 // ---------------------------------------------------------------- set-up
@@ -155,6 +175,14 @@ uint32_t Simulation::addParticles(int s, const std::vector<double>& x, const std
     particles_.id[k] = nextId_++;
     particles_.body[k] = -1;
   }
+  if (domain_) {
+    // every rank is given all the particles (the script runs on each): it keeps its own
+    if (!particles_.ghost.empty()) particles_.ghost.resize(particles_.size(), 0);
+    std::vector<bool> keep(particles_.size(), true);
+    for (size_t k = first; k < first + n; ++k)
+      keep[k] = domain_->ownerOf(particles_.pos[3 * k + domain_->axis()]) == parallel::rank();
+    particles_.compact(keep);
+  }
   particles_.reindex();
   invalidate();
   return nextId_ - static_cast<uint32_t>(n);
@@ -202,6 +230,7 @@ std::array<double, 3> Simulation::bodyForce(int s) const {
 
 void Simulation::addBoundary(std::shared_ptr<Boundary> boundary) {
   checkNotMidStep("add a wall");
+  requireOneRank("a wall or bounce-back");
   addComponent(boundary);  // first: if it throws, the boundary is in neither list
   boundaries_.push_back(std::move(boundary));
   invalidate();
@@ -221,6 +250,7 @@ void Simulation::compact(const std::vector<bool>& keep) {
 }
 
 void Simulation::addPopulation(std::shared_ptr<cells::MembranePopulation> population) {
+  requireOneRank("cells");
   populations_.push_back(std::move(population));
   assignBodies();
 }
@@ -263,6 +293,7 @@ void Simulation::assignBodies() {
 
 void Simulation::settleForCheckpoint() {
   checkNotMidStep("checkpoint");
+  requireOneRank("checkpoints");
   prepare();
   if (neighbors_.built()) {
     neighbors_.invalidate();
@@ -273,6 +304,7 @@ void Simulation::settleForCheckpoint() {
 void Simulation::restoreState(const State& state, Particles particles,
                               const std::vector<std::vector<uint32_t>>& firstIds) {
   checkNotMidStep("restore");
+  requireOneRank("restoring a checkpoint");
   if (!firstIds.empty() && firstIds.size() != populations_.size())
     fail("restore: ", firstIds.size(), " populations' ids for ", populations_.size(),
          " populations");
@@ -355,6 +387,12 @@ void Simulation::rebuildNeighbors() {
   for (const auto& p : populations_) cells += p->cellCount();
   if (cells != bodiesAssigned_) assignBodies();
   double rc = pairCutoff();
+  if (domain_) {
+    // over several ranks: migration and new ghosts before the list (domain.hpp)
+    StopWatch watch;
+    domain_->redistribute(box_, particles_, rc + skin_, !particles_.velHalf.empty(), threads_);
+    neighborTime_.add(watch.lap());
+  }
   if (rc > 0) {
     StopWatch watch;
     frozenMask_.assign(species_.size(), 0);
@@ -392,6 +430,7 @@ void Simulation::computeForces(uint64_t noiseStep, bool startFromBodyForce) {
       f[3 * i + 2] = body[sp[i]][2];
     }
   }
+  if (domain_) domain_->zeroGhostForces(particles_);
   forces::ForceContext ctx{box_, particles_, neighbors_, stepKey(seed_, noiseStep), dt_, threads_};
   ctx.evaluation = ++evaluations_;
   ctx.bodies = &bodyTopology_;
@@ -403,6 +442,14 @@ void Simulation::computeForces(uint64_t noiseStep, bool startFromBodyForce) {
   }
   energy_ = ctx.energy;
   virial_ = ctx.virial;
+  if (domain_) {
+    // the ghosts' forces to their owners; energy and virial over all ranks (each pair once)
+    domain_->reverse(particles_);
+    double sums[2] = {energy_, virial_};
+    parallel::sum(sums, 2);
+    energy_ = sums[0];
+    virial_ = sums[1];
+  }
   forcesValid_ = true;
 }
 

@@ -18,6 +18,7 @@
 #include "core/system/box.hpp"
 #include "core/system/component.hpp"
 #include "core/system/component_list.hpp"
+#include "core/system/domain.hpp"
 #include "core/system/integrator.hpp"
 #include "core/system/neighbor_list.hpp"
 #include "core/system/particles.hpp"
@@ -32,7 +33,9 @@ class Simulation {
  public:
   using Hook = std::function<void(Simulation&)>;
 
-  // Keys: box, periodic, dt, seed, threads, lambda, skin, max_displacement.
+  // Keys: box, periodic, dt, seed, threads, lambda, skin, max_displacement, decompose (the
+  // axis cut into slabs over several MPI ranks: "x", "y" or "z", by default the one with the
+  // longest side; "none": each rank runs the whole simulation alone).
   explicit Simulation(Params params);
 
   // --- set-up
@@ -156,8 +159,15 @@ class Simulation {
   const NeighborList& neighborList() const { return neighbors_; }
   // Where the bindings write the last good step when a run blows up ("" : nowhere).
   const std::string& blowUpCheckpoint() const { return blowUpCheckpoint_; }
-  size_t count() const { return particles_.size(); }
+  // The particles of a species (or all, -1) over every rank; ghosts are not counted.
+  size_t count() const { return count(-1); }
   size_t count(int species) const;
+  // Over several MPI ranks, the decomposition (else nullptr); a set-up it cannot take yet
+  // (walls, cells, checkpoints) is refused with a message naming `what`.
+  const Domain* domain() const { return domain_.get(); }
+  // This rank's own particles (no ghosts); count() over one rank.
+  size_t ownedCount() const;
+  void requireOneRank(const char* what) const;
 
   // Positions (wrapped), unwrapped positions and velocities of a species (or all, -1),
   // ordered by particle id, 3 values per particle.
@@ -209,6 +219,10 @@ class Simulation {
   long long freePoints(int s, long long m) const;
   void checkNotMidStep(const char* what) const;
   std::vector<uint32_t> indicesById(int species) const;
+  std::vector<uint32_t> localIds(int species) const;  // this rank's, by id
+  // this rank's particles of a species by id (idx) and the place of each among all ranks'
+  std::vector<uint32_t> globalRanks(int species, std::vector<uint32_t>& idx) const;
+  bool isGhost(size_t i) const { return !particles_.ghost.empty() && particles_.ghost[i]; }
   void checkRemovable(int species) const;
   void compact(const std::vector<bool>& keep);
   void assignBodies();
@@ -259,6 +273,7 @@ class Simulation {
     uint64_t evaluations = 0;
   } backup_;
   bool inStep_ = false;  // a step is under way: a re-sort must be recorded in backup_
+  std::shared_ptr<Domain> domain_;  // over several MPI ranks (a copy shares it)
   bool resumeAfterUndo_ =
       false;  // an undone step had re-sorted: its retry rebuilds after the drift
   void beginStep();

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/base/error.hpp"
+#include "core/parallel/communicator.hpp"
 #include "core/system/integrator.hpp"
 #include "core/system/simulation.hpp"
 
@@ -30,7 +31,9 @@ void Simulation::run(long steps, const RunControl& control) {
     if (control.interrupt && control.interrupt->load())
       throw Interrupted(message("run interrupted at step ", step_, " (", done, " of ", steps,
                                 " steps done); the simulation is intact"));
-    // end_of_step callbacks may add species or particles: take the sizes afresh
+    // end_of_step callbacks may add species or particles, and over several ranks the list's
+    // build moves particles between them: take the sizes afresh, after prepare
+    prepare();
     const size_t n = particles_.size();
     if (inverseMass.size() != species_.size() || massesOf != speciesVersion_) {
       massesOf = speciesVersion_;
@@ -39,7 +42,6 @@ void Simulation::run(long steps, const RunControl& control) {
         inverseMass[s] = species_[s].integrated ? 1 / species_[s].mass : 0;
     }
     if (modified && particles_.velHalf.size() != 3 * n) particles_.velHalf.resize(3 * n);
-    prepare();
     auto arrays = [&] {
       return IntegratorArrays{particles_.pos.data(),
                               particles_.vel.data(),
@@ -70,22 +72,29 @@ void Simulation::run(long steps, const RunControl& control) {
       // the boundaries move particles that ended inside them, each from where it started
       if (!boundaries_.empty() && bounceBack(a, backup_.pos, moved, modified, check))
         rebuild = true;
+      // over several ranks, one rank's rebuild is every rank's (migration is collective)
+      if (domain_) rebuild = parallel::any(rebuild || !check);
       if (rebuild || !check) neighbors_.invalidate();
       midStep_ = true;  // until the final kick, particles and species must not change
 
       runStage(Stage::BeforeForces);  // a component that changes the state invalidates the forces
       const bool reset = forcesValid_;
+      if (domain_ && neighbors_.built()) domain_->forward(particles_);  // the ghosts' new state
       if (!neighbors_.built()) rebuildNeighbors();
       computeForces(static_cast<uint64_t>(step_ + 1), reset);
       runStage(Stage::AfterForces);
 
       // final half kick, and a watch for blow-ups
       watch.lap();
-      const size_t bad = integrator.finalKick(arrays(), 0, n, limit2, threads_);
+      const size_t now = particles_.size();  // over several ranks, migration changes the count
+      const size_t bad = integrator.finalKick(arrays(), 0, now, limit2, threads_);
       integratorTime_.add(watch.lap());
-      if (bad < n) reportBlowUp(n);
+      bool blownUp = bad < now;
+      if (domain_) blownUp = parallel::any(blownUp);
+      if (blownUp) reportBlowUp(now);
     } catch (...) {
-      undoStep();
+      // over several ranks the step cannot be undone on one rank alone: the bindings end the run
+      if (!domain_) undoStep();
       throw;
     }
     midStep_ = inStep_ = false;

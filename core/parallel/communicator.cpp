@@ -1,0 +1,175 @@
+#include "core/parallel/communicator.hpp"
+
+#include <cstdlib>
+#include <cstring>
+
+#include "core/base/error.hpp"
+
+#if defined(HEMODPD_HAVE_MPI)
+#include <mpi.h>
+#endif
+
+namespace hemo::parallel {
+
+namespace {
+bool started = false;
+int myRank = 0, ranks = 1;
+
+bool launchedByMpirun() {
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK", "MPI_LOCALNRANKS"})
+    if (std::getenv(name)) return true;
+  return false;
+}
+}  // namespace
+
+bool compiledWithMpi() {
+#if defined(HEMODPD_HAVE_MPI)
+  return true;
+#else
+  return false;
+#endif
+}
+
+void initialize(int& argc, char**& argv) {
+#if defined(HEMODPD_HAVE_MPI)
+  if (started || !launchedByMpirun()) return;
+  int provided = 0;
+  // threads within a rank (OpenMP) never call MPI: the main thread does all communication
+  MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
+  started = true;
+  MPI_Comm_rank(MPI_COMM_WORLD, &myRank);
+  MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+#else
+  (void)argc;
+  (void)argv;
+#endif
+}
+
+void finalize() {
+#if defined(HEMODPD_HAVE_MPI)
+  if (started) MPI_Finalize();
+#endif
+  started = false;
+}
+
+void abortAll(int code) {
+#if defined(HEMODPD_HAVE_MPI)
+  if (started && ranks > 1) MPI_Abort(MPI_COMM_WORLD, code);
+#endif
+  std::exit(code);
+}
+
+int rank() {
+  return myRank;
+}
+int size() {
+  return ranks;
+}
+
+void barrier() {
+#if defined(HEMODPD_HAVE_MPI)
+  if (ranks > 1) MPI_Barrier(MPI_COMM_WORLD);
+#endif
+}
+
+void sum(double* values, int n) {
+#if defined(HEMODPD_HAVE_MPI)
+  if (ranks > 1) MPI_Allreduce(MPI_IN_PLACE, values, n, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+#else
+  (void)values;
+  (void)n;
+#endif
+}
+
+void sum(long long* values, int n) {
+#if defined(HEMODPD_HAVE_MPI)
+  if (ranks > 1) MPI_Allreduce(MPI_IN_PLACE, values, n, MPI_LONG_LONG, MPI_SUM, MPI_COMM_WORLD);
+#else
+  (void)values;
+  (void)n;
+#endif
+}
+
+void maximum(double* values, int n) {
+#if defined(HEMODPD_HAVE_MPI)
+  if (ranks > 1) MPI_Allreduce(MPI_IN_PLACE, values, n, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+#else
+  (void)values;
+  (void)n;
+#endif
+}
+
+bool any(bool flag) {
+#if defined(HEMODPD_HAVE_MPI)
+  if (ranks > 1) {
+    int v = flag ? 1 : 0;
+    MPI_Allreduce(MPI_IN_PLACE, &v, 1, MPI_INT, MPI_LOR, MPI_COMM_WORLD);
+    return v != 0;
+  }
+#endif
+  return flag;
+}
+
+void exchangeBytes(const std::vector<std::vector<uint8_t>>& send, std::vector<uint8_t>& received,
+                   std::vector<size_t>& from) {
+  if (send.size() != size_t(ranks)) fail("exchange: one buffer per rank expected");
+  from.assign(ranks + 1, 0);
+  if (ranks == 1) {
+    received = send[0];
+    from[1] = received.size();
+    return;
+  }
+#if defined(HEMODPD_HAVE_MPI)
+  // MPI counts are ints: a part over 2 GiB is refused rather than truncated
+  std::vector<int> sendCount(ranks), recvCount(ranks), sendAt(ranks), recvAt(ranks);
+  size_t total = 0;
+  for (int r = 0; r < ranks; ++r) {
+    if (send[r].size() > size_t(1) << 30) fail("exchange: a message over 1 GiB to rank ", r);
+    sendCount[r] = static_cast<int>(send[r].size());
+    sendAt[r] = static_cast<int>(total);
+    total += send[r].size();
+  }
+  if (total > size_t(1) << 30) fail("exchange: over 1 GiB sent by one rank in one exchange");
+  std::vector<uint8_t> packed(total);
+  for (int r = 0; r < ranks; ++r)
+    if (!send[r].empty()) std::memcpy(packed.data() + sendAt[r], send[r].data(), send[r].size());
+  MPI_Alltoall(sendCount.data(), 1, MPI_INT, recvCount.data(), 1, MPI_INT, MPI_COMM_WORLD);
+  size_t in = 0;
+  for (int r = 0; r < ranks; ++r) {
+    recvAt[r] = static_cast<int>(in);
+    from[r] = in;
+    in += size_t(recvCount[r]);
+  }
+  from[ranks] = in;
+  received.resize(in);
+  MPI_Alltoallv(packed.data(), sendCount.data(), sendAt.data(), MPI_BYTE, received.data(),
+                recvCount.data(), recvAt.data(), MPI_BYTE, MPI_COMM_WORLD);
+#endif
+}
+
+namespace {
+template <typename T>
+std::vector<T> gatherAllOf(const std::vector<T>& mine) {
+  if (ranks == 1) return mine;
+  std::vector<std::vector<uint8_t>> send(ranks);
+  for (int r = 0; r < ranks; ++r) {
+    send[r].resize(mine.size() * sizeof(T));
+    if (!mine.empty()) std::memcpy(send[r].data(), mine.data(), send[r].size());
+  }
+  std::vector<uint8_t> received;
+  std::vector<size_t> from;
+  exchangeBytes(send, received, from);
+  std::vector<T> out(received.size() / sizeof(T));
+  if (!out.empty()) std::memcpy(out.data(), received.data(), received.size());
+  return out;
+}
+}  // namespace
+
+std::vector<double> gatherAll(const std::vector<double>& mine) {
+  return gatherAllOf(mine);
+}
+std::vector<uint32_t> gatherAll(const std::vector<uint32_t>& mine) {
+  return gatherAllOf(mine);
+}
+
+}  // namespace hemo::parallel

@@ -1,0 +1,47 @@
+#pragma once
+// The MPI ranks of a run, behind one small interface: the rest of the code never includes
+// mpi.h. A build without MPI, or a run not started by mpirun, is one rank (rank 0 of 1) and
+// every collective below is then the identity.
+//
+// MPI is started only when the program was launched by an MPI launcher (mpirun sets
+// OMPI_COMM_WORLD_SIZE, PMI_SIZE or PMIX_RANK): a plain `hemodpd` run does not pay for
+// MPI_Init, and never needs an MPI daemon.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace hemo::parallel {
+
+// Starts MPI if launched under mpirun (call once, first thing in main); safe to call without.
+void initialize(int& argc, char**& argv);
+// Ends MPI if it was started (at a normal exit).
+void finalize();
+// Ends every rank at once with this exit code (an error on one rank would otherwise leave the
+// others waiting in a collective).
+[[noreturn]] void abortAll(int code);
+// Whether this build was compiled with MPI.
+bool compiledWithMpi();
+
+int rank();
+int size();
+inline bool decomposed() {
+  return size() > 1;
+}
+void barrier();
+
+// Sums (or takes the maximum of) n values over all ranks, in place.
+void sum(double* values, int n);
+void sum(long long* values, int n);
+void maximum(double* values, int n);
+// True on every rank when true on any.
+bool any(bool flag);
+
+// Every rank sends bytes[r] to rank r and receives what each rank sent it, concatenated in rank
+// order into `received`; `from[r]` is where rank r's part starts (size() + 1 offsets).
+void exchangeBytes(const std::vector<std::vector<uint8_t>>& send, std::vector<uint8_t>& received,
+                   std::vector<size_t>& from);
+// Every rank's values, concatenated in rank order, on every rank.
+std::vector<double> gatherAll(const std::vector<double>& mine);
+std::vector<uint32_t> gatherAll(const std::vector<uint32_t>& mine);
+
+}  // namespace hemo::parallel

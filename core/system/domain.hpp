@@ -1,0 +1,56 @@
+#pragma once
+// Domain decomposition over MPI ranks (issue 20, first step): the box is cut into P slabs of
+// equal width along one axis, and each rank owns the particles whose position lies in its
+// slab. Each rank also holds ghosts: copies of the particles of the neighbouring slabs that lie
+// within the pair reach (cutoff + skin) of its faces. Between neighbour-list builds the owners
+// send their ghosts' positions and velocities every step (forward), and the ghosts' forces go
+// back to their owners (reverse). At each build, particles that left their slab move to the
+// rank that owns their position (migration) and the ghosts are chosen again.
+//
+// Each pair between a particle and a ghost is computed on one rank only: the one that owns the
+// particle of the smaller id (NeighborList drops the other rank's copy of the pair), so every
+// pair force acts once, equal and opposite, and the energy and virial sum over ranks without
+// double counting. Random numbers depend on (seed, step, ids) alone, so the physics does not
+// depend on the decomposition.
+#include <cstdint>
+#include <vector>
+
+#include "core/system/box.hpp"
+#include "core/system/particles.hpp"
+
+namespace hemo::system {
+
+class Domain {
+ public:
+  // The slabs along `axis` (0-2) of the box for parallel::size() ranks.
+  Domain(const Box& box, int axis);
+  int axis() const { return axis_; }
+  double lower() const { return lower_; }
+  double upper() const { return upper_; }
+  // The rank that owns a (wrapped) coordinate along the axis.
+  int ownerOf(double x) const;
+
+  // Removes the ghosts, moves every particle to the rank that owns its position and copies the
+  // particles within `reach` of the slab's faces to the neighbouring ranks as ghosts. Wraps the
+  // positions into the box. `halfVelocities`: the modified velocity-Verlet's velHalf travels too.
+  // Collective: every rank calls it at the same time.
+  void redistribute(const Box& box, Particles& p, double reach, bool halfVelocities, int threads);
+  // The owners' positions and velocities (and velHalf) into their ghosts here. Collective.
+  void forward(Particles& p);
+  // Adds the ghosts' forces into their owners' on the other ranks and zeroes them here.
+  // Collective.
+  void reverse(Particles& p);
+  // Sets the ghosts' forces to zero (before a force evaluation).
+  void zeroGhostForces(Particles& p) const;
+  size_t ghostCount() const { return ghostIds_.size(); }
+
+ private:
+  int axis_ = 0, ranks_ = 1, rank_ = 0;
+  bool periodic_ = true;
+  double length_ = 1, width_ = 1, lower_ = 0, upper_ = 1;
+  std::vector<std::vector<uint32_t>> sentIds_;  // by rank: the ids of the ghosts sent there
+  std::vector<uint32_t> ghostIds_;              // the ghosts received, in rank order
+  std::vector<size_t> ghostFrom_;               // where each rank's part of ghostIds_ starts
+};
+
+}  // namespace hemo::system

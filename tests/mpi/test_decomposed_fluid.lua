@@ -1,0 +1,111 @@
+-- A Groot-Warren fluid cut over the ranks of mpirun (ctest runs it on 2 and on 3 ranks) against
+-- the same fluid run whole on every rank (decompose = "none"), in one script. Fails by raising
+-- an error (which ends every rank).
+--
+-- - 300 steps: the decomposed trajectory is the serial one to round-off growth (positions
+--   within 1e-7: the pair sums differ in the last bits, and the difference grows by chaos);
+-- - 3000 steps with many migrations: every id present exactly once over the ranks, each rank's
+--   owned particles inside its slab after a build, the total momentum kept to round-off;
+-- - temperature and pressure means over the long run against the serial run's, within their
+--   noise (block means);
+-- - what is not decomposed yet is refused with a clear error (walls, checkpoints), and a slab
+--   thinner than the pair reach too.
+local hd = require "hemodpd"
+local ranks, rank = hd.mpi.size(), hd.mpi.rank()
+assert(ranks > 1, "run under mpirun -np 2 or more")
+
+local function make(decompose, L)
+  local sim = hd.Simulation{ box = L or { 12, 8, 8 }, dt = 0.01, seed = 3, threads = 1,
+                             decompose = decompose }
+  local f = sim:add_species{ name = "fluid" }
+  sim:add_interaction("dpd", f, f, { a = 25, gamma = 4.5, kBT = 1, rc = 1 })
+  sim:fill{ species = f, density = 3, kBT = 1 }
+  return sim, f
+end
+
+local whole, fw = make("none")
+local cut, fc = make(nil)
+local n = whole:count()
+assert(cut:count() == n, "count over the ranks " .. cut:count() .. ", expected " .. n)
+local d = cut:domain()
+assert(d and d.ranks == ranks and d.axis == "x", "the domain of this rank")
+assert(whole:domain() == nil, "decompose = 'none' runs whole")
+
+-- one trajectory to round-off
+whole:run(300)
+cut:run(300)
+local a, b = whole:positions(fw), cut:positions(fc)
+local worst = 0
+for i = 1, n do
+  for k = 1, 3 do worst = math.max(worst, math.abs(a[i][k] - b[i][k])) end
+end
+assert(worst < 1e-7, "positions after 300 steps differ from the whole run's by " .. worst)
+local tw, tc = whole:temperature(), cut:temperature()
+assert(math.abs(tw - tc) < 1e-9 * tw, string.format("temperature %.15g against %.15g", tc, tw))
+print(string.format("%d ranks: 300 steps, positions within %.2g of the whole run's", ranks, worst))
+
+-- many migrations: ids, slabs, momentum; temperature and pressure against the whole run
+local p0 = { cut:momentum() }
+local blocks, per = 10, 270
+local sums = { whole = { T = {}, P = {} }, cut = { T = {}, P = {} } }
+for k = 1, blocks do
+  for name, sim in pairs{ whole = whole, cut = cut } do
+    local T, P = 0, 0
+    for _ = 1, per / 30 do
+      sim:run(30)
+      T, P = T + sim:temperature(), P + sim:pressure()
+    end
+    sums[name].T[k], sums[name].P[k] = T / (per / 30), P / (per / 30)
+  end
+end
+local p1 = { cut:momentum() }
+for k = 1, 3 do
+  assert(math.abs(p1[k] - p0[k]) < 1e-9, "momentum " .. k .. " drifted by " .. (p1[k] - p0[k]))
+end
+local ids = cut:ids()
+assert(#ids == n, "ids over the ranks: " .. #ids .. " for " .. n .. " particles")
+for i = 1, n do assert(ids[i] == i - 1, "id " .. (i - 1) .. " missing or duplicated") end
+d = cut:domain()
+local owned = d.owned
+assert(owned > 0 and d.ghosts > 0, "this rank owns " .. owned .. " and holds " .. d.ghosts .. " ghosts")
+
+-- every pair once after the migrations: the cut run's potential energy at its present state
+-- against the whole simulation's at the same positions (the pressure would differ: its virial
+-- holds the random forces, which depend on the step)
+local check, fk = make("none")
+check:set_positions(fk, cut:positions(fc))
+check:set_velocities(fk, cut:velocities(fc))
+local ec, ew = cut:potential_energy(), check:potential_energy()
+assert(math.abs(ec - ew) < 1e-9 * math.abs(ew),
+       string.format("potential energy %.15g over the ranks, %.15g whole", ec, ew))
+
+local function meanAndError(v)
+  local m, s = 0, 0
+  for _, x in ipairs(v) do m = m + x end
+  m = m / #v
+  for _, x in ipairs(v) do s = s + (x - m) ^ 2 end
+  return m, math.sqrt(s / (#v - 1) / #v)
+end
+for _, q in ipairs{ "T", "P" } do
+  local mw, ew = meanAndError(sums.whole[q])
+  local mc, ec = meanAndError(sums.cut[q])
+  local sigma = math.sqrt(ew ^ 2 + ec ^ 2)
+  print(string.format("%s: whole %.4f +- %.4f, cut %.4f +- %.4f", q, mw, ew, mc, ec))
+  assert(math.abs(mw - mc) < 4 * sigma + 1e-12, q .. " differs by more than 4 standard errors")
+end
+assert(math.abs(sums.cut.T[blocks] - 1) < 0.05, "temperature " .. sums.cut.T[blocks] .. ", kBT 1")
+
+-- refused: walls and checkpoints over several ranks, slabs thinner than the reach
+local ok, err = pcall(function()
+  cut:add_wall{ shape = hd.walls.channel{ axis = "y", lower = 1, upper = 7 }, fluid = fc, density = 3 }
+end)
+assert(not ok and err:find("not yet available over several MPI ranks"), tostring(err))
+ok, err = pcall(function() cut:checkpoint("never.h5") end)
+assert(not ok and err:find("several MPI ranks"), tostring(err))
+ok, err = pcall(function()
+  local thin = make("y", { 8, 1.2 * ranks, 8 })
+  thin:run(1)
+end)
+assert(not ok and err:find("shorter than the pair reach"), tostring(err))
+print(string.format("%d ranks: %d particles, ids whole, momentum kept, rank %d owns %d", ranks, n,
+                    rank, owned))

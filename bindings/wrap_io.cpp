@@ -7,6 +7,7 @@
 #include "core/io/csv.hpp"
 #include "core/io/trajectory.hpp"
 #include "core/io/vtu_writer.hpp"
+#include "core/parallel/communicator.hpp"
 
 namespace hemo::lua {
 
@@ -35,6 +36,7 @@ namespace {
 // hd.write_csv(path, {"col1", "col2"}, {{1, 2}, {3, 4}} [, {"comment line", ...}])
 int writeCsv(lua_State* L) {
   std::string path = checkString(L, 1, "the path (argument #1)");
+  if (parallel::rank() > 0) return 0;  // over several ranks, rank 0 writes the file
   if (!lua_istable(L, 2)) fail("the header (argument #2) must be a table of column names");
   if (!lua_istable(L, 3)) fail("the rows (argument #3) must be a table of rows");
   std::vector<std::string> header;
@@ -96,6 +98,7 @@ std::shared_ptr<const cells::MembranePopulation> cellsField(lua_State* L, int ta
 int newVtuWriter(lua_State* L) {
   if (!lua_istable(L, 1)) fail("expected a table of keyword arguments");
   auto sim = objectField<system::Simulation>(L, 1, "sim");
+  sim->requireOneRank("VTU output");
   auto membranes = cellsField(L, 1, sim);
   std::vector<int> species = speciesListField(L, 1, "species", *sim);
   if (membranes && !species.empty()) fail("give either 'species' or 'cells', not both");
@@ -143,6 +146,7 @@ int vtuToString(lua_State* L) {
 int newTrajectory(lua_State* L) {
   if (!lua_istable(L, 1)) fail("expected a table of keyword arguments");
   auto sim = objectField<system::Simulation>(L, 1, "sim");
+  sim->requireOneRank("trajectories");
   auto membranes = cellsField(L, 1, sim);
   std::vector<int> species = speciesListField(L, 1, "species", *sim);
   if (membranes && !species.empty()) fail("give either 'species' or 'cells', not both");

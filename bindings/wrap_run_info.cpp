@@ -17,6 +17,7 @@
 #include "bindings/handles.hpp"
 #include "bindings/lua_helpers.hpp"
 #include "core/base/atomic_file.hpp"
+#include "core/parallel/communicator.hpp"
 
 namespace hemo::lua {
 
@@ -227,6 +228,7 @@ void writeJsonValue(lua_State* L, int index, std::ostream& out, int depth,
 // hd.write_json(path, table): a JSON file, written to a temporary name and renamed
 int writeJson(lua_State* L) {
   const std::string path = checkString(L, 1, "the path (argument #1)");
+  if (parallel::rank() > 0) return 0;  // over several ranks, rank 0 writes the file
   if (!lua_istable(L, 2))
     fail("the value (argument #2) must be a table, got ", luaL_typename(L, 2));
   std::ostringstream text;

@@ -47,6 +47,7 @@ void FlowProfile::reset() {
 }
 
 void FlowProfile::sample(const system::Simulation& sim) {
+  sim.requireOneRank("flow profiles");
   const system::Particles& p = sim.particles();
   const int b = (setup_.axis + 1) % 3, c = (setup_.axis + 2) % 3;
   const double inverseWidth = setup_.bins / (setup_.upper - setup_.lower);

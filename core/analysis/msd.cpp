@@ -17,6 +17,7 @@ void MsdTracker::reset(const system::Simulation& sim) {
 }
 
 double MsdTracker::value(const system::Simulation& sim) const {
+  sim.requireOneRank("mean squared displacements");
   const auto& p = sim.particles();
   const auto& box = sim.box();
   if (ids_.empty()) return 0;

@@ -36,6 +36,7 @@ std::array<double, 3> BodyLoad::torqueAt(double t) const {
 }
 
 std::shared_ptr<RigidBody> RigidBody::add(system::Simulation& sim, RigidBodySetup setup) {
+  sim.requireOneRank("rigid bodies");
   std::shared_ptr<RigidBody> b(new RigidBody(std::move(setup)));
   const RigidBodySetup& s = b->setup_;
   if (s.name.empty()) fail("rigid body: the name must not be empty");

@@ -318,6 +318,7 @@ uint32_t NeighborList::buildSlab(int s, const Box& box, const Particles& p) {
     for (int pb = 0; pb < nB; ++pb)
       for (int pc = 0; pc < nC; ++pc) {
         const size_t c = (size_t(pa) * nB + pb) * nC + pc;
+        if (cellBegin(c) == cellEnd(c)) continue;  // (over several ranks, most of the box)
         // the distinct neighbour cells of c that this slab owns pairs with
         NeighbourCell nb[27];
         const int nbCount = neighbourCells(box, s, pa, pb, pc, nb);

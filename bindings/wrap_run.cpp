@@ -210,7 +210,8 @@ int run(lua_State* L) {
   } catch (const BlowUp& e) {
     // the simulation is back at the last good step: keep it for a look, or to go on from
     const std::string& path = sim.blowUpCheckpoint();
-    if (path.empty()) throw;
+    // (over several ranks a failed step is not undone: there is no good step to write)
+    if (path.empty() || sim.domain()) throw;
     try {
       io::writeCheckpoint(path, sim);
     } catch (const std::exception& w) {

@@ -59,6 +59,20 @@ if(HEMODPD_MPI)
     set_tests_properties(mpi.test_decomposed_fluid_${ranks} PROPERTIES PROCESSORS ${ranks}
                          ENVIRONMENT "OMP_NUM_THREADS=1;ASAN_OPTIONS=detect_leaks=0")
   endforeach()
+  # the checkpoint written on 2 ranks, restored on 3 and on 1
+  set_tests_properties(mpi.test_decomposed_fluid_2 PROPERTIES FIXTURES_SETUP decomposed_checkpoint)
+  add_test(NAME mpi.test_restore_decomposed_3
+           COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe
+                   ${MPIEXEC_NUMPROC_FLAG} 3 $<TARGET_FILE:hemodpd>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_restore_decomposed.lua decomposed_2.h5
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  add_test(NAME mpi.test_restore_decomposed_1
+           COMMAND hemodpd ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_restore_decomposed.lua decomposed_2.h5
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(mpi.test_restore_decomposed_3 mpi.test_restore_decomposed_1 PROPERTIES
+                       FIXTURES_REQUIRED decomposed_checkpoint
+                       ENVIRONMENT "OMP_NUM_THREADS=1;ASAN_OPTIONS=detect_leaks=0")
+  set_tests_properties(mpi.test_restore_decomposed_3 PROPERTIES PROCESSORS 3)
 endif()
 
 # Benchmarks print figures; they are not tests and ctest does not run them.

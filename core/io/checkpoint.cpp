@@ -12,6 +12,7 @@
 #include "core/base/error.hpp"
 #include "core/cells/membrane_population.hpp"
 #include "core/io/hdf5_file.hpp"
+#include "core/parallel/communicator.hpp"
 #include "core/system/simulation.hpp"
 
 namespace hemo::io {
@@ -314,9 +315,41 @@ void checkRestoredValues(const std::string& path, const system::Simulation& sim,
 
 }  // namespace
 
+namespace {
+void writeParticles(const std::string& path, system::Simulation& sim,
+                    const system::Particles& particles);
+}  // namespace
+
 void writeCheckpoint(const std::string& path, system::Simulation& sim) {
   quietErrors();
   sim.settleForCheckpoint();
+  const bool cut = sim.domain() != nullptr;
+  if (cut) {
+    // over several ranks: every rank's particles gathered, and rank 0 writes the same file as
+    // one rank would (any number of ranks restores it); the others learn whether it worked
+    system::Particles all = sim.ownedParticles();
+    all.forEachField([&](const system::FieldInfo& f, auto& array) {
+      if (f.saved) array = parallel::gatherAll(array);
+    });
+    std::string error;
+    if (parallel::rank() == 0) {
+      try {
+        writeParticles(path, sim, all);
+      } catch (const std::exception& e) {
+        error = e.what();
+        if (error.empty()) error = "checkpoint: writing '" + path + "' failed";
+      }
+    }
+    parallel::broadcast(error);
+    if (!error.empty()) fail(error);
+    return;
+  }
+  writeParticles(path, sim, sim.particles());
+}
+
+namespace {
+void writeParticles(const std::string& path, system::Simulation& sim,
+                    const system::Particles& particles) {
   writeThroughTemporary(path, [&](const std::string& tmp) {
     const Where w{"checkpoint", path, /*checksummed=*/true};
     Handle file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
@@ -336,7 +369,7 @@ void writeCheckpoint(const std::string& path, system::Simulation& sim) {
     writeText(w, root.id, "populations", populationSignature(sim));
     Handle group(H5Gcreate2(file.id, "particles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
     // every saved per-particle field, under its own name
-    sim.particles().forEachField([&](const system::FieldInfo& f, const auto& array) {
+    particles.forEachField([&](const system::FieldInfo& f, const auto& array) {
       if (f.saved) writeArray(w, group.id, f.name, array, f.width);
     });
     // the boundaries' own state (walls: force sums, image-velocity means), in their order; the
@@ -349,6 +382,7 @@ void writeCheckpoint(const std::string& path, system::Simulation& sim) {
     if (H5Fflush(file.id, H5F_SCOPE_GLOBAL) < 0) fail("checkpoint: writing '", path, "' failed");
   });
 }
+}  // namespace
 
 void readCheckpoint(const std::string& path, system::Simulation& sim) {
   const Where w{"checkpoint", path};

@@ -147,29 +147,38 @@ void exchangeBytes(const std::vector<std::vector<uint8_t>>& send, std::vector<ui
 #endif
 }
 
-namespace {
-template <typename T>
-std::vector<T> gatherAllOf(const std::vector<T>& mine) {
+std::vector<uint8_t> gatherBytes(const std::vector<uint8_t>& mine) {
   if (ranks == 1) return mine;
-  std::vector<std::vector<uint8_t>> send(ranks);
+#if defined(HEMODPD_HAVE_MPI)
+  if (mine.size() > size_t(1) << 30) fail("gather: over 1 GiB from one rank");
+  const int count = static_cast<int>(mine.size());
+  std::vector<int> counts(ranks), at(ranks);
+  MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+  size_t total = 0;
   for (int r = 0; r < ranks; ++r) {
-    send[r].resize(mine.size() * sizeof(T));
-    if (!mine.empty()) std::memcpy(send[r].data(), mine.data(), send[r].size());
+    at[r] = static_cast<int>(total);
+    total += size_t(counts[r]);
   }
-  std::vector<uint8_t> received;
-  std::vector<size_t> from;
-  exchangeBytes(send, received, from);
-  std::vector<T> out(received.size() / sizeof(T));
-  if (!out.empty()) std::memcpy(out.data(), received.data(), received.size());
+  if (total > size_t(1) << 31) fail("gather: over 2 GiB in all");
+  std::vector<uint8_t> out(total);
+  MPI_Allgatherv(mine.data(), count, MPI_BYTE, out.data(), counts.data(), at.data(), MPI_BYTE,
+                 MPI_COMM_WORLD);
   return out;
+#else
+  return mine;
+#endif
 }
-}  // namespace
 
-std::vector<double> gatherAll(const std::vector<double>& mine) {
-  return gatherAllOf(mine);
-}
-std::vector<uint32_t> gatherAll(const std::vector<uint32_t>& mine) {
-  return gatherAllOf(mine);
+void broadcast(std::string& text) {
+#if defined(HEMODPD_HAVE_MPI)
+  if (ranks == 1) return;
+  long long length = static_cast<long long>(text.size());
+  MPI_Bcast(&length, 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
+  text.resize(static_cast<size_t>(length));
+  if (length > 0) MPI_Bcast(text.data(), static_cast<int>(length), MPI_CHAR, 0, MPI_COMM_WORLD);
+#else
+  (void)text;
+#endif
 }
 
 }  // namespace hemo::parallel

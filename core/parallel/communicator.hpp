@@ -8,6 +8,8 @@
 // MPI_Init, and never needs an MPI daemon.
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
+#include <string>
 #include <vector>
 
 namespace hemo::parallel {
@@ -40,8 +42,20 @@ bool any(bool flag);
 // order into `received`; `from[r]` is where rank r's part starts (size() + 1 offsets).
 void exchangeBytes(const std::vector<std::vector<uint8_t>>& send, std::vector<uint8_t>& received,
                    std::vector<size_t>& from);
+// Every rank's bytes, concatenated in rank order, on every rank.
+std::vector<uint8_t> gatherBytes(const std::vector<uint8_t>& mine);
 // Every rank's values, concatenated in rank order, on every rank.
-std::vector<double> gatherAll(const std::vector<double>& mine);
-std::vector<uint32_t> gatherAll(const std::vector<uint32_t>& mine);
+template <typename T>
+std::vector<T> gatherAll(const std::vector<T>& mine) {
+  if (size() == 1) return mine;
+  std::vector<uint8_t> bytes(mine.size() * sizeof(T));
+  if (!mine.empty()) std::memcpy(bytes.data(), mine.data(), bytes.size());
+  const std::vector<uint8_t> all = gatherBytes(bytes);
+  std::vector<T> out(all.size() / sizeof(T));
+  if (!out.empty()) std::memcpy(out.data(), all.data(), out.size() * sizeof(T));
+  return out;
+}
+// Rank 0's text on every rank.
+void broadcast(std::string& text);
 
 }  // namespace hemo::parallel

@@ -293,18 +293,33 @@ void Simulation::assignBodies() {
 
 void Simulation::settleForCheckpoint() {
   checkNotMidStep("checkpoint");
-  requireOneRank("checkpoints");
   prepare();
   if (neighbors_.built()) {
     neighbors_.invalidate();
     rebuildNeighbors();  // permutes the particles with their forces: still valid
+    if (domain_) {
+      // over several ranks, once more: the ghosts are then sent in the order a restart sends
+      // them (from the sorted order), so the same ranks continue bitwise
+      neighbors_.invalidate();
+      rebuildNeighbors();
+    }
   }
+}
+
+Particles Simulation::ownedParticles() const {
+  if (!domain_) return particles_;
+  Particles out = particles_;
+  std::vector<bool> keep(out.size());
+  for (size_t i = 0; i < out.size(); ++i) keep[i] = !isGhost(i);
+  out.compact(keep);
+  out.ghost.clear();
+  out.reindex();
+  return out;
 }
 
 void Simulation::restoreState(const State& state, Particles particles,
                               const std::vector<std::vector<uint32_t>>& firstIds) {
   checkNotMidStep("restore");
-  requireOneRank("restoring a checkpoint");
   if (!firstIds.empty() && firstIds.size() != populations_.size())
     fail("restore: ", firstIds.size(), " populations' ids for ", populations_.size(),
          " populations");
@@ -314,6 +329,18 @@ void Simulation::restoreState(const State& state, Particles particles,
     if (particles.species[i] >= species_.size())
       fail("restore: particle ", particles.id[i], " has an unknown species index");
   particles.velHalf.clear();
+  particles.ghost.clear();
+  if (domain_) {
+    // every rank reads the whole file (written from any number of ranks): it keeps its own
+    std::vector<bool> keep(particles.size());
+    for (size_t i = 0; i < particles.size(); ++i) {
+      double x = particles.pos[3 * i + domain_->axis()];
+      int image = 0;
+      box_.wrap(domain_->axis(), x, image);
+      keep[i] = domain_->ownerOf(x) == parallel::rank();
+    }
+    particles.compact(keep);
+  }
   particles.body.assign(particles.size(), -1);  // derived: numbered again from the populations
   particles.reindex();
   particles_ = std::move(particles);

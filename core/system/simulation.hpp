@@ -97,6 +97,8 @@ class Simulation {
   // Re-sorts the particles and rebuilds the neighbour list now, keeping the forces: a restart
   // from this state rebuilds the same list, so the continuation is bitwise the same.
   void settleForCheckpoint();
+  // This rank's particles without the ghosts (all of them on one rank), in their order.
+  Particles ownedParticles() const;
   // Replaces particles and state with a checkpoint's (same species and counts as the set-up);
   // the stored forces are taken as current.
   // The checkpoint's state and particles replace the simulation's; `firstIds`, when given, are

@@ -215,12 +215,14 @@ void Simulation::reportBlowUp(size_t n) const {
   double speed = std::sqrt(vb[0] * vb[0] + vb[1] * vb[1] + vb[2] * vb[2]);
   const char* what =
       std::isfinite(speed) ? "a runaway velocity" : "a non-finite velocity or position";
-  throw BlowUp(message("run stopped at step ", step_ + 1, ": particle ", particles_.id[bad],
-                       " (species '", species_[particles_.species[bad]].name, "') has ", what,
-                       ", |v| = ", speed, ", so |v| dt = ", speed * dt_,
-                       " exceeds max_displacement = ", maxDisplacement_,
-                       "; reduce dt or check the forces. The simulation is back at step ", step_,
-                       ", the last good one"));
+  throw BlowUp(
+      message("run stopped at step ", step_ + 1, ": particle ", particles_.id[bad], " (species '",
+              species_[particles_.species[bad]].name, "') has ", what, ", |v| = ", speed,
+              ", so |v| dt = ", speed * dt_, " exceeds max_displacement = ", maxDisplacement_,
+              "; reduce dt or check the forces. ",
+              domain_ ? message("Over several ranks the step is not undone (rank ",
+                                parallel::rank(), " reports its fastest particle)")
+                      : message("The simulation is back at step ", step_, ", the last good one")));
 }
 
 }  // namespace hemo::system

@@ -8,8 +8,11 @@
 --   owned particles inside its slab after a build, the total momentum kept to round-off;
 -- - temperature and pressure means over the long run against the serial run's, within their
 --   noise (block means);
--- - what is not decomposed yet is refused with a clear error (walls, checkpoints), and a slab
---   thinner than the pair reach too.
+-- - a checkpoint written on these ranks restores whole (decompose = "none": the same state to
+--   the last bit) and on the same ranks (the continuation bitwise the same); it is kept as
+--   decomposed_<ranks>.h5 for test_restore_decomposed.lua (other rank counts);
+-- - what is not decomposed yet is refused with a clear error (walls), and a slab thinner than
+--   the pair reach too.
 local hd = require "hemodpd"
 local ranks, rank = hd.mpi.size(), hd.mpi.rank()
 assert(ranks > 1, "run under mpirun -np 2 or more")
@@ -95,13 +98,38 @@ for _, q in ipairs{ "T", "P" } do
 end
 assert(math.abs(sums.cut.T[blocks] - 1) < 0.05, "temperature " .. sums.cut.T[blocks] .. ", kBT 1")
 
--- refused: walls and checkpoints over several ranks, slabs thinner than the reach
+-- a checkpoint: whole and on these ranks again
+local file = "decomposed_" .. ranks .. ".h5"
+cut:checkpoint(file)
+local restoredWhole, fr = make("none")
+restoredWhole:restore(file)
+local again, fa = make(nil)
+again:restore(file)
+local function largestDifference(x, y)
+  local m = 0
+  for i = 1, n do
+    for k = 1, 3 do m = math.max(m, math.abs(x[i][k] - y[i][k])) end
+  end
+  return m
+end
+local xc = cut:positions(fc)
+assert(largestDifference(restoredWhole:positions(fr), xc) == 0, "restored whole: other positions")
+assert(largestDifference(again:positions(fa), xc) == 0, "restored on these ranks: other positions")
+cut:run(200)
+again:run(200)
+restoredWhole:run(200)
+local same = largestDifference(again:positions(fa), cut:positions(fc))
+assert(same == 0, "the restored run on these ranks differs by " .. same)
+local close = largestDifference(restoredWhole:positions(fr), cut:positions(fc))
+assert(close < 1e-7, "the restored run on one rank differs by " .. close)
+print(string.format("%d ranks: checkpoint restored on these ranks (bitwise) and whole (within %.2g)",
+                    ranks, close))
+
+-- refused: walls over several ranks, slabs thinner than the reach
 local ok, err = pcall(function()
   cut:add_wall{ shape = hd.walls.channel{ axis = "y", lower = 1, upper = 7 }, fluid = fc, density = 3 }
 end)
 assert(not ok and err:find("not yet available over several MPI ranks"), tostring(err))
-ok, err = pcall(function() cut:checkpoint("never.h5") end)
-assert(not ok and err:find("several MPI ranks"), tostring(err))
 ok, err = pcall(function()
   local thin = make("y", { 8, 1.2 * ranks, 8 })
   thin:run(1)

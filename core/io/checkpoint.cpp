@@ -329,7 +329,7 @@ void writeCheckpoint(const std::string& path, system::Simulation& sim) {
     // one rank would (any number of ranks restores it); the others learn whether it worked
     system::Particles all = sim.ownedParticles();
     all.forEachField([&](const system::FieldInfo& f, auto& array) {
-      if (f.saved) array = parallel::gatherAll(array);
+      if (f.saved) array = parallel::gatherToRoot(array);
     });
     std::string error;
     if (parallel::rank() == 0) {

@@ -169,6 +169,29 @@ std::vector<uint8_t> gatherBytes(const std::vector<uint8_t>& mine) {
 #endif
 }
 
+std::vector<uint8_t> gatherBytesToRoot(const std::vector<uint8_t>& mine) {
+  if (ranks == 1) return mine;
+#if defined(HEMODPD_HAVE_MPI)
+  if (mine.size() > size_t(1) << 30) fail("gather: over 1 GiB from one rank");
+  const int count = static_cast<int>(mine.size());
+  std::vector<int> counts(ranks), at(ranks);
+  // every rank learns the counts, so that all of them refuse an oversized gather together
+  MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+  size_t total = 0;
+  for (int r = 0; r < ranks; ++r) {
+    at[r] = static_cast<int>(total);
+    total += size_t(counts[r]);
+  }
+  if (total > size_t(1) << 31) fail("gather: over 2 GiB in all");
+  std::vector<uint8_t> out(myRank == 0 ? total : 0);
+  MPI_Gatherv(mine.data(), count, MPI_BYTE, out.data(), counts.data(), at.data(), MPI_BYTE, 0,
+              MPI_COMM_WORLD);
+  return out;
+#else
+  return mine;
+#endif
+}
+
 void broadcast(std::string& text) {
 #if defined(HEMODPD_HAVE_MPI)
   if (ranks == 1) return;

@@ -55,6 +55,19 @@ std::vector<T> gatherAll(const std::vector<T>& mine) {
   if (!out.empty()) std::memcpy(out.data(), all.data(), out.size() * sizeof(T));
   return out;
 }
+// The same, on rank 0 only (the others get an empty vector): what a writer on rank 0 needs,
+// without every rank holding the whole system.
+std::vector<uint8_t> gatherBytesToRoot(const std::vector<uint8_t>& mine);
+template <typename T>
+std::vector<T> gatherToRoot(const std::vector<T>& mine) {
+  if (size() == 1) return mine;
+  std::vector<uint8_t> bytes(mine.size() * sizeof(T));
+  if (!mine.empty()) std::memcpy(bytes.data(), mine.data(), bytes.size());
+  const std::vector<uint8_t> all = gatherBytesToRoot(bytes);
+  std::vector<T> out(all.size() / sizeof(T));
+  if (!out.empty()) std::memcpy(out.data(), all.data(), out.size() * sizeof(T));
+  return out;
+}
 // Rank 0's text on every rank.
 void broadcast(std::string& text);
 

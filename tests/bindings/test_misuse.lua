@@ -24,6 +24,8 @@ local cases = {
   { "threads must be between", function() return hd.Simulation{ box = {5, 5, 5}, threads = 0 } end },
   { "key 'seed' must be an integer", function() return hd.Simulation{ box = {5, 5, 5}, seed = 1.5 } end },
   { "key 'dt' must be a number", function() return hd.Simulation{ box = {5, 5, 5}, dt = "x" } end },
+  { 'decompose must be "x", "y", "z" or "none", got "w"',
+    function() return hd.Simulation{ box = {5, 5, 5}, decompose = "w" } end },
   { "Simulation:add_species: missing required key 'name'", function() return sim:add_species{} end },
   { "exists already", function() return sim:add_species{ name = "water" } end },
   { "mass must be > 0", function() return sim:add_species{ name = "x", mass = -1 } end },
@@ -135,4 +137,8 @@ h:remove()
 sim:every(1, function(s) s:fill{ species = water, count = 1 } end)
 ok, err = pcall(sim.run, sim, 3)
 assert(not ok and err:find("test_misuse.lua:%d+: Simulation:fill: missing required key 'kBT'"), err)
+-- one rank without mpirun: no decomposition, whatever decompose says
+assert(hd.mpi.size() == 1 and hd.mpi.rank() == 0, "one rank without mpirun")
+assert(sim:domain() == nil and hd.Simulation{ box = {5, 5, 5}, decompose = "y" }:domain() == nil,
+       "no domain on one rank")
 print(#cases .. " misuse cases ok")

@@ -8,6 +8,8 @@
 --   owned particles inside its slab after a build, the total momentum kept to round-off;
 -- - temperature and pressure means over the long run against the serial run's, within their
 --   noise (block means);
+-- - two species of other masses and reaches with a body force and lambda = 0.65: the same
+--   trajectory to round-off;
 -- - a checkpoint written on these ranks restores whole (decompose = "none": the same state to
 --   the last bit) and on the same ranks (the continuation bitwise the same); it is kept as
 --   decomposed_<ranks>.h5 for test_restore_decomposed.lua (other rank counts);
@@ -97,6 +99,32 @@ for _, q in ipairs{ "T", "P" } do
   assert(math.abs(mw - mc) < 4 * sigma + 1e-12, q .. " differs by more than 4 standard errors")
 end
 assert(math.abs(sums.cut.T[blocks] - 1) < 0.05, "temperature " .. sums.cut.T[blocks] .. ", kBT 1")
+
+-- two species of other masses and reaches, a body force and the modified velocity-Verlet
+-- (lambda 0.65: the half-step velocities travel with the particles): the same to round-off
+local function mixture(decompose)
+  local sim = hd.Simulation{ box = { 12, 8, 8 }, dt = 0.01, seed = 9, threads = 1, lambda = 0.65,
+                             decompose = decompose }
+  local s1 = sim:add_species{ name = "a" }
+  local s2 = sim:add_species{ name = "b", mass = 2 }
+  sim:add_interaction("dpd", s1, s1, { a = 25, gamma = 4.5, kBT = 1, rc = 1 })
+  sim:add_interaction("dpd", s2, s2, { a = 25, gamma = 4.5, kBT = 1, rc = 1 })
+  sim:add_interaction("dpd", s1, s2, { a = 35, gamma = 4.5, kBT = 1, rc = 1.2, k = 0.5 })
+  sim:fill{ species = s1, density = 1.5, kBT = 1 }
+  sim:fill{ species = s2, density = 1.5, kBT = 1 }
+  sim:set_body_force(s1, { 0.3, 0.1, 0 })
+  sim:run(300)
+  return sim
+end
+local mw, mc = mixture("none"), mixture(nil)
+local xw, xc2 = mw:positions(), mc:positions()
+local m = 0
+for i = 1, #xw do
+  for k = 1, 3 do m = math.max(m, math.abs(xw[i][k] - xc2[i][k])) end
+end
+assert(#xw == #xc2 and m < 1e-7, "the mixture after 300 steps differs by " .. m)
+local pw, pc = { mw:momentum() }, { mc:momentum() }
+assert(math.abs(pw[1] - pc[1]) < 1e-9 * math.abs(pw[1]), "the driven momentum differs")
 
 -- a checkpoint: whole and on these ranks again
 local file = "decomposed_" .. ranks .. ".h5"

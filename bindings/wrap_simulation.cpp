@@ -184,8 +184,8 @@ int count(lua_State* L) {
   return 1;
 }
 
-// sim:domain() -> nil on one rank, else this rank's slab: {axis, lower, upper, rank, ranks,
-// owned, ghosts}
+// sim:domain() -> nil on one rank, else this rank's box: {grid, lower, upper, axis (when one
+// axis only is cut), rank, ranks, owned, ghosts}
 int domain(lua_State* L) {
   Simulation& sim = self(L);
   const hemo::system::Domain* d = sim.domain();
@@ -193,14 +193,26 @@ int domain(lua_State* L) {
     lua_pushnil(L);
     return 1;
   }
-  lua_createtable(L, 0, 7);
-  const char axis[2] = {static_cast<char>('x' + d->axis()), 0};
-  lua_pushstring(L, axis);
-  lua_setfield(L, -2, "axis");
-  lua_pushnumber(L, d->lower());
-  lua_setfield(L, -2, "lower");
-  lua_pushnumber(L, d->upper());
-  lua_setfield(L, -2, "upper");
+  lua_createtable(L, 0, 8);
+  auto vector3 = [&](auto value, const char* name) {
+    lua_createtable(L, 3, 0);
+    for (int a = 0; a < 3; ++a) {
+      lua_pushnumber(L, value(a));
+      lua_rawseti(L, -2, a + 1);
+    }
+    lua_setfield(L, -2, name);
+  };
+  vector3([&](int a) { return double(d->grid()[a]); }, "grid");
+  vector3([&](int a) { return d->lower(a); }, "lower");
+  vector3([&](int a) { return d->upper(a); }, "upper");
+  int cut = -1, cuts = 0;
+  for (int a = 0; a < 3; ++a)
+    if (d->grid()[a] > 1) cut = a, ++cuts;
+  if (cuts == 1) {
+    const char axis[2] = {static_cast<char>('x' + cut), 0};
+    lua_pushstring(L, axis);
+    lua_setfield(L, -2, "axis");
+  }
   lua_pushinteger(L, hemo::parallel::rank());
   lua_setfield(L, -2, "rank");
   lua_pushinteger(L, hemo::parallel::size());

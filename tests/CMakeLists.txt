@@ -59,6 +59,14 @@ if(HEMODPD_MPI)
     set_tests_properties(mpi.test_decomposed_fluid_${ranks} PROPERTIES PROCESSORS ${ranks}
                          ENVIRONMENT "OMP_NUM_THREADS=1;ASAN_OPTIONS=detect_leaks=0")
   endforeach()
+  # 4 ranks in a grid of 2 x 2 x 1 boxes: ghosts across edges and corners
+  add_test(NAME mpi.test_decomposed_fluid_2x2x1
+           COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe
+                   ${MPIEXEC_NUMPROC_FLAG} 4 $<TARGET_FILE:hemodpd>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_decomposed_fluid.lua 2x2x1
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(mpi.test_decomposed_fluid_2x2x1 PROPERTIES PROCESSORS 4
+                       ENVIRONMENT "OMP_NUM_THREADS=1;ASAN_OPTIONS=detect_leaks=0")
   # the checkpoint written on 2 ranks, restored on 3 and on 1
   set_tests_properties(mpi.test_decomposed_fluid_2 PROPERTIES FIXTURES_SETUP decomposed_checkpoint)
   add_test(NAME mpi.test_restore_decomposed_3

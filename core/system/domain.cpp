@@ -68,32 +68,90 @@ void appendRecords(Particles& p, const std::vector<uint8_t>& bytes, bool half, u
 }
 }  // namespace
 
-Domain::Domain(const Box& box, int axis)
-    : axis_(axis),
-      ranks_(parallel::size()),
-      rank_(parallel::rank()),
-      periodic_(box.periodic(axis)),
-      length_(box.length(axis)) {
-  if (axis < 0 || axis > 2) fail("domain: the axis must be 0, 1 or 2, got ", axis);
-  width_ = length_ / ranks_;
-  lower_ = rank_ * width_;
-  upper_ = rank_ == ranks_ - 1 ? length_ : (rank_ + 1) * width_;
+Domain::Domain(const Box& box, std::array<int, 3> grid)
+    : ranks_(parallel::size()), rank_(parallel::rank()), grid_(grid) {
+  if (grid[0] < 1 || grid[1] < 1 || grid[2] < 1 || grid[0] * grid[1] * grid[2] != ranks_)
+    fail("domain: a grid of ", grid[0], " x ", grid[1], " x ", grid[2], " boxes for ", ranks_,
+         " ranks: the product must be the number of ranks");
+  coords_ = {rank_ / (grid[1] * grid[2]), (rank_ / grid[2]) % grid[1], rank_ % grid[2]};
+  for (int a = 0; a < 3; ++a) {
+    periodic_[a] = box.periodic(a);
+    length_[a] = box.length(a);
+    width_[a] = length_[a] / grid_[a];
+    lower_[a] = coords_[a] * width_[a];
+    upper_[a] = coords_[a] == grid_[a] - 1 ? length_[a] : (coords_[a] + 1) * width_[a];
+  }
   sentIds_.assign(ranks_, {});
   ghostFrom_.assign(ranks_ + 1, 0);
 }
 
-int Domain::ownerOf(double x) const {
-  const double c = std::floor(x / width_);
+std::array<int, 3> Domain::chooseGrid(const Box& box, int ranks, int axis) {
+  if (axis >= 0) {
+    std::array<int, 3> g{1, 1, 1};
+    g[axis] = ranks;
+    return g;
+  }
+  // the cut faces of one rank's box: the ghosts it holds grow with their area
+  std::array<int, 3> best{1, 1, 1};
+  double bestArea = -1;
+  int bestCuts = 4;
+  for (int px = 1; px <= ranks; ++px) {
+    if (ranks % px) continue;
+    for (int py = 1; py <= ranks / px; ++py) {
+      if ((ranks / px) % py) continue;
+      const std::array<int, 3> g{px, py, ranks / px / py};
+      double area = 0;
+      int cuts = 0;
+      for (int a = 0; a < 3; ++a) {
+        if (g[a] == 1) continue;
+        const int b = (a + 1) % 3, c = (a + 2) % 3;
+        area += 2 * (box.length(b) / g[b]) * (box.length(c) / g[c]);
+        ++cuts;
+      }
+      // the smallest area; then the fewest cut axes (fewer neighbours); then the longest axis cut
+      const bool better =
+          bestArea < 0 || area < bestArea * (1 - 1e-9) ||
+          (area <= bestArea * (1 + 1e-9) &&
+           (cuts < bestCuts || (cuts == bestCuts && cuts == 1 &&
+                                box.length(g[0] > 1   ? 0
+                                           : g[1] > 1 ? 1
+                                                      : 2) > box.length(best[0] > 1   ? 0
+                                                                        : best[1] > 1 ? 1
+                                                                                      : 2))));
+      if (better) {
+        best = g;
+        bestArea = area;
+        bestCuts = cuts;
+      }
+    }
+  }
+  return best;
+}
+
+int Domain::cellAlong(int a, double x) const {
+  const double c = std::floor(x / width_[a]);
   if (!(c > 0)) return 0;
-  return c >= ranks_ - 1 ? ranks_ - 1 : static_cast<int>(c);
+  return c >= grid_[a] - 1 ? grid_[a] - 1 : static_cast<int>(c);
+}
+
+int Domain::ownerOf(const Box& box, const double* position) const {
+  std::array<int, 3> c;
+  for (int a = 0; a < 3; ++a) {
+    double x = position[a];
+    int image = 0;
+    box.wrap(a, x, image);
+    c[a] = cellAlong(a, x);
+  }
+  return rankAt(c);
 }
 
 void Domain::redistribute(const Box& box, Particles& p, double reach, bool half, int threads) {
-  if (width_ < reach)
-    fail("domain: ", ranks_, " ranks cut the box's ", "xyz"[axis_], " length ", length_,
-         " into slabs of ", width_, ", shorter than the pair reach (cutoff + skin) ", reach,
-         ": use at most ", std::max(1, static_cast<int>(std::floor(length_ / reach))),
-         " ranks for this box");
+  for (int a = 0; a < 3; ++a)
+    if (grid_[a] > 1 && width_[a] < reach)
+      fail("domain: ", grid_[a], " ranks along ", "xyz"[a], " cut the box's length ", length_[a],
+           " into boxes ", width_[a], " wide, shorter than the pair reach (cutoff + skin) ", reach,
+           ": use at most ", std::max(1, static_cast<int>(std::floor(length_[a] / reach))),
+           " ranks along ", "xyz"[a], " for this box");
   // 1. the ghosts go; every particle is wrapped into the box
   if (!p.ghost.empty()) {
     std::vector<bool> keep(p.size());
@@ -110,7 +168,7 @@ void Domain::redistribute(const Box& box, Particles& p, double reach, bool half,
   std::vector<bool> keep(p.size(), true);
   bool leaving = false;
   for (size_t i = 0; i < p.size(); ++i) {
-    const int owner = ownerOf(p.pos[3 * i + axis_]);
+    const int owner = ownerOf(box, &p.pos[3 * i]);
     if (owner == rank_) continue;
     const Record r = recordOf(p, i, half);
     append(send[owner], &r, sizeof r);
@@ -123,19 +181,41 @@ void Domain::redistribute(const Box& box, Particles& p, double reach, bool half,
   parallel::exchangeBytes(send, received, from);
   appendRecords(p, received, half, 0);
 
-  // 3. ghosts: the particles within reach of a face, to the rank across it (once to a rank that
-  //    lies across both faces, as with two ranks on a periodic axis)
-  const int left = rank_ > 0 ? rank_ - 1 : (periodic_ ? ranks_ - 1 : -1);
-  const int right = rank_ < ranks_ - 1 ? rank_ + 1 : (periodic_ ? 0 : -1);
+  // 3. ghosts: the particles within reach of a face, to the ranks across it, and across the
+  //    edges and corners they are near (once to each rank, as with two ranks on a periodic
+  //    axis, where the rank across both faces is the same)
   for (auto& s : send) s.clear();
   for (auto& ids : sentIds_) ids.clear();
   for (size_t i = 0; i < p.size(); ++i) {
-    const double x = p.pos[3 * i + axis_];
-    const bool nearLower = x - lower_ < reach, nearUpper = upper_ - x < reach;
-    int to[2], targets = 0;
-    if (nearLower && left >= 0 && left != rank_) to[targets++] = left;
-    if (nearUpper && right >= 0 && right != rank_ && !(targets == 1 && to[0] == right))
-      to[targets++] = right;
+    int near[3][3], counts[3];  // per axis: the offsets to the boxes within reach (0 first)
+    for (int a = 0; a < 3; ++a) {
+      const double x = p.pos[3 * i + a];
+      counts[a] = 0;
+      near[a][counts[a]++] = 0;
+      if (grid_[a] == 1) continue;
+      if (x - lower_[a] < reach) near[a][counts[a]++] = -1;
+      if (upper_[a] - x < reach) near[a][counts[a]++] = 1;
+    }
+    int to[27], targets = 0;
+    for (int ia = 0; ia < counts[0]; ++ia)
+      for (int ib = 0; ib < counts[1]; ++ib)
+        for (int ic = 0; ic < counts[2]; ++ic) {
+          const int d[3] = {near[0][ia], near[1][ib], near[2][ic]};
+          std::array<int, 3> c = coords_;
+          bool inside = true;
+          for (int a = 0; a < 3; ++a) {
+            c[a] += d[a];
+            if (c[a] < 0 || c[a] >= grid_[a]) {
+              if (!periodic_[a]) inside = false;
+              c[a] = (c[a] + grid_[a]) % grid_[a];
+            }
+          }
+          if (!inside) continue;
+          const int r = rankAt(c);
+          if (r == rank_ || std::find(to, to + targets, r) != to + targets) continue;
+          to[targets++] = r;
+        }
+    std::sort(to, to + targets);
     for (int t = 0; t < targets; ++t) {
       const Record r = recordOf(p, i, half);
       append(send[to[t]], &r, sizeof r);

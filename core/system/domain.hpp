@@ -1,7 +1,8 @@
 #pragma once
-// Domain decomposition over MPI ranks (issue 20, first step): the box is cut into P slabs of
-// equal width along one axis, and each rank owns the particles whose position lies in its
-// slab. Each rank also holds ghosts: copies of the particles of the neighbouring slabs that lie
+// Domain decomposition over MPI ranks (issue 20, first step): the box is cut into a Cartesian
+// grid of px x py x pz boxes of equal size (slabs when only one axis is cut), one per rank, and
+// each rank owns the particles whose position lies in its box. Each rank also holds ghosts:
+// copies of the particles of the neighbouring boxes (across faces, edges and corners) that lie
 // within the pair reach (cutoff + skin) of its faces. Between neighbour-list builds the owners
 // send their ghosts' positions and velocities every step (forward), and the ghosts' forces go
 // back to their owners (reverse). At each build, particles that left their slab move to the
@@ -12,6 +13,7 @@
 // pair force acts once, equal and opposite, and the energy and virial sum over ranks without
 // double counting. Random numbers depend on (seed, step, ids) alone, so the physics does not
 // depend on the decomposition.
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -22,13 +24,16 @@ namespace hemo::system {
 
 class Domain {
  public:
-  // The slabs along `axis` (0-2) of the box for parallel::size() ranks.
-  Domain(const Box& box, int axis);
-  int axis() const { return axis_; }
-  double lower() const { return lower_; }
-  double upper() const { return upper_; }
-  // The rank that owns a (wrapped) coordinate along the axis.
-  int ownerOf(double x) const;
+  // The grid of ranks (px * py * pz = parallel::size()) over the box.
+  Domain(const Box& box, std::array<int, 3> grid);
+  // The grid with the smallest cut surface per rank for `ranks` ranks (slabs when that ties),
+  // or the slabs along `axis` (0-2) when it is given.
+  static std::array<int, 3> chooseGrid(const Box& box, int ranks, int axis = -1);
+  const std::array<int, 3>& grid() const { return grid_; }
+  double lower(int a) const { return lower_[a]; }
+  double upper(int a) const { return upper_[a]; }
+  // The rank that owns a position (wrapped into the box on periodic axes here).
+  int ownerOf(const Box& box, const double* position) const;
 
   // Removes the ghosts, moves every particle to the rank that owns its position and copies the
   // particles within `reach` of the slab's faces to the neighbouring ranks as ghosts. Wraps the
@@ -45,9 +50,14 @@ class Domain {
   size_t ghostCount() const { return ghostIds_.size(); }
 
  private:
-  int axis_ = 0, ranks_ = 1, rank_ = 0;
-  bool periodic_ = true;
-  double length_ = 1, width_ = 1, lower_ = 0, upper_ = 1;
+  int ranks_ = 1, rank_ = 0;
+  std::array<int, 3> grid_{1, 1, 1}, coords_{0, 0, 0};
+  std::array<bool, 3> periodic_{true, true, true};
+  std::array<double, 3> length_{1, 1, 1}, width_{1, 1, 1}, lower_{0, 0, 0}, upper_{1, 1, 1};
+  int rankAt(const std::array<int, 3>& c) const {
+    return (c[0] * grid_[1] + c[1]) * grid_[2] + c[2];
+  }
+  int cellAlong(int a, double x) const;
   std::vector<std::vector<uint32_t>> sentIds_;  // by rank: the ids of the ghosts sent there
   std::vector<uint32_t> ghostIds_;              // the ghosts received, in rank order
   std::vector<size_t> ghostFrom_;               // where each rank's part of ghostIds_ starts

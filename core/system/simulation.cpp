@@ -34,20 +34,34 @@ Simulation::Simulation(Params p) {
   maxDisplacement_ = p.number("max_displacement", 0.5);
   if (!(maxDisplacement_ > 0)) fail("Simulation: max_displacement must be > 0, got ", maxDisplacement_);
   blowUpCheckpoint_ = p.string("blowup_checkpoint", "blowup_last_good_step.h5");
-  int axis = 0;
-  for (int a = 1; a < 3; ++a)
-    if (L[a] > L[axis]) axis = a;
-  const std::string decompose = p.string("decompose", "");
-  if (!decompose.empty() && decompose != "none") {
+  // over several MPI ranks: a grid of boxes with the smallest cut surface ("auto"), slabs
+  // along one axis, or a grid given (`grid`)
+  const std::string decompose = p.string("decompose", "auto");
+  int axis = -1;
+  if (decompose != "auto" && decompose != "none") {
     if (decompose != "x" && decompose != "y" && decompose != "z")
-      fail("Simulation: decompose must be \"x\", \"y\", \"z\" or \"none\", got \"", decompose,
-           "\"");
+      fail("Simulation: decompose must be \"auto\", \"x\", \"y\", \"z\" or \"none\", got \"",
+           decompose, "\"");
     axis = decompose[0] - 'x';
+  }
+  std::array<int, 3> grid{0, 0, 0};
+  if (p.has("grid")) {
+    const std::vector<double> g = p.numbers("grid", 3);
+    for (int a = 0; a < 3; ++a) {
+      if (!(g[a] >= 1) || g[a] != std::floor(g[a]) || g[a] > 1e6)
+        fail("Simulation: grid must be 3 whole numbers of ranks per axis, >= 1, got ", g[a]);
+      grid[a] = static_cast<int>(g[a]);
+    }
+    if (axis >= 0)
+      fail("Simulation: give either decompose = \"", decompose, "\" or grid, not both");
   }
   p.checkAllUsed();
   // "none": every rank runs the whole simulation by itself (a serial reference beside a
   // decomposed run, or an ensemble of independent runs)
-  if (parallel::decomposed() && decompose != "none") domain_ = std::make_shared<Domain>(box_, axis);
+  if (parallel::decomposed() && decompose != "none") {
+    if (grid[0] == 0) grid = Domain::chooseGrid(box_, parallel::size(), axis);
+    domain_ = std::make_shared<Domain>(box_, grid);
+  }
 }
 
 void Simulation::requireOneRank(const char* what) const {
@@ -180,7 +194,7 @@ uint32_t Simulation::addParticles(int s, const std::vector<double>& x, const std
     if (!particles_.ghost.empty()) particles_.ghost.resize(particles_.size(), 0);
     std::vector<bool> keep(particles_.size(), true);
     for (size_t k = first; k < first + n; ++k)
-      keep[k] = domain_->ownerOf(particles_.pos[3 * k + domain_->axis()]) == parallel::rank();
+      keep[k] = domain_->ownerOf(box_, &particles_.pos[3 * k]) == parallel::rank();
     particles_.compact(keep);
   }
   particles_.reindex();
@@ -334,10 +348,7 @@ void Simulation::restoreState(const State& state, Particles particles,
     // every rank reads the whole file (written from any number of ranks): it keeps its own
     std::vector<bool> keep(particles.size());
     for (size_t i = 0; i < particles.size(); ++i) {
-      double x = particles.pos[3 * i + domain_->axis()];
-      int image = 0;
-      box_.wrap(domain_->axis(), x, image);
-      keep[i] = domain_->ownerOf(x) == parallel::rank();
+      keep[i] = domain_->ownerOf(box_, &particles.pos[3 * i]) == parallel::rank();
     }
     particles.compact(keep);
   }

@@ -33,9 +33,9 @@ class Simulation {
  public:
   using Hook = std::function<void(Simulation&)>;
 
-  // Keys: box, periodic, dt, seed, threads, lambda, skin, max_displacement, decompose (the
-  // axis cut into slabs over several MPI ranks: "x", "y" or "z", by default the one with the
-  // longest side; "none": each rank runs the whole simulation alone).
+  // Keys: box, periodic, dt, seed, threads, lambda, skin, max_displacement; over several MPI
+  // ranks decompose ("auto": the grid of boxes with the smallest cut surface; "x", "y", "z":
+  // slabs; "none": each rank runs the whole simulation alone) or grid ({px, py, pz}).
   explicit Simulation(Params params);
 
   // --- set-up

@@ -15,13 +15,22 @@
 --   decomposed_<ranks>.h5 for test_restore_decomposed.lua (other rank counts);
 -- - what is not decomposed yet is refused with a clear error (walls), and a slab thinner than
 --   the pair reach too.
+--
+-- With an argument such as 2x2x1, the ranks form that grid of boxes (cut along several axes:
+-- ghosts across edges and corners) instead of the default slabs.
 local hd = require "hemodpd"
 local ranks, rank = hd.mpi.size(), hd.mpi.rank()
 assert(ranks > 1, "run under mpirun -np 2 or more")
+local grid
+if arg and arg[1] then
+  grid = {}
+  for v in arg[1]:gmatch("%d+") do grid[#grid + 1] = tonumber(v) end
+  assert(#grid == 3, "a grid such as 2x2x1, got " .. arg[1])
+end
 
 local function make(decompose, L)
   local sim = hd.Simulation{ box = L or { 12, 8, 8 }, dt = 0.01, seed = 3, threads = 1,
-                             decompose = decompose }
+                             decompose = decompose, grid = (decompose == nil) and grid or nil }
   local f = sim:add_species{ name = "fluid" }
   sim:add_interaction("dpd", f, f, { a = 25, gamma = 4.5, kBT = 1, rc = 1 })
   sim:fill{ species = f, density = 3, kBT = 1 }
@@ -33,7 +42,12 @@ local cut, fc = make(nil)
 local n = whole:count()
 assert(cut:count() == n, "count over the ranks " .. cut:count() .. ", expected " .. n)
 local d = cut:domain()
-assert(d and d.ranks == ranks and d.axis == "x", "the domain of this rank")
+assert(d and d.ranks == ranks, "the domain of this rank")
+if grid then
+  for a = 1, 3 do assert(d.grid[a] == grid[a], "the grid asked for") end
+else
+  assert(d.axis == "x" and d.grid[1] == ranks, "slabs along the longest axis by default")
+end
 assert(whole:domain() == nil, "decompose = 'none' runs whole")
 
 -- one trajectory to round-off
@@ -127,7 +141,7 @@ local pw, pc = { mw:momentum() }, { mc:momentum() }
 assert(math.abs(pw[1] - pc[1]) < 1e-9 * math.abs(pw[1]), "the driven momentum differs")
 
 -- a checkpoint: whole and on these ranks again
-local file = "decomposed_" .. ranks .. ".h5"
+local file = "decomposed_" .. (grid and table.concat(grid, "x") or ranks) .. ".h5"
 cut:checkpoint(file)
 local restoredWhole, fr = make("none")
 restoredWhole:restore(file)
@@ -163,5 +177,7 @@ ok, err = pcall(function()
   thin:run(1)
 end)
 assert(not ok and err:find("shorter than the pair reach"), tostring(err))
+ok, err = pcall(function() return hd.Simulation{ box = { 12, 8, 8 }, grid = { ranks + 1, 1, 1 } } end)
+assert(not ok and err:find("the product must be the number of ranks"), tostring(err))
 print(string.format("%d ranks: %d particles, ids whole, momentum kept, rank %d owns %d", ranks, n,
                     rank, owned))

@@ -85,6 +85,31 @@ Domain::Domain(const Box& box, std::array<int, 3> grid)
   ghostFrom_.assign(ranks_ + 1, 0);
 }
 
+std::shared_ptr<Domain> Domain::fromKeys(const Box& box, Params& p) {
+  const std::string decompose = p.string("decompose", "auto");
+  int axis = -1;
+  if (decompose != "auto" && decompose != "none") {
+    if (decompose != "x" && decompose != "y" && decompose != "z")
+      fail("Simulation: decompose must be \"auto\", \"x\", \"y\", \"z\" or \"none\", got \"",
+           decompose, "\"");
+    axis = decompose[0] - 'x';
+  }
+  std::array<int, 3> grid{0, 0, 0};
+  if (p.has("grid")) {
+    const std::vector<double> g = p.numbers("grid", 3);
+    for (int a = 0; a < 3; ++a) {
+      if (!(g[a] >= 1) || g[a] != std::floor(g[a]) || g[a] > 1e6)
+        fail("Simulation: grid must be 3 whole numbers of ranks per axis, >= 1, got ", g[a]);
+      grid[a] = static_cast<int>(g[a]);
+    }
+    if (axis >= 0)
+      fail("Simulation: give either decompose = \"", decompose, "\" or grid, not both");
+  }
+  if (!parallel::decomposed() || decompose == "none") return nullptr;
+  if (grid[0] == 0) grid = chooseGrid(box, parallel::size(), axis);
+  return std::make_shared<Domain>(box, grid);
+}
+
 std::array<int, 3> Domain::chooseGrid(const Box& box, int ranks, int axis) {
   if (axis >= 0) {
     std::array<int, 3> g{1, 1, 1};

@@ -15,8 +15,10 @@
 // depend on the decomposition.
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
+#include "core/base/params.hpp"
 #include "core/system/box.hpp"
 #include "core/system/particles.hpp"
 
@@ -26,6 +28,10 @@ class Domain {
  public:
   // The grid of ranks (px * py * pz = parallel::size()) over the box.
   Domain(const Box& box, std::array<int, 3> grid);
+  // The simulation's keys: decompose ("auto": chooseGrid; "x", "y", "z": slabs; "none": every
+  // rank runs the whole simulation by itself) and grid ({px, py, pz}). Nullptr on one rank and
+  // for "none".
+  static std::shared_ptr<Domain> fromKeys(const Box& box, Params& params);
   // The grid with the smallest cut surface per rank for `ranks` ranks (slabs when that ties),
   // or the slabs along `axis` (0-2) when it is given.
   static std::array<int, 3> chooseGrid(const Box& box, int ranks, int axis = -1);

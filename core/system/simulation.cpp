@@ -34,40 +34,8 @@ Simulation::Simulation(Params p) {
   maxDisplacement_ = p.number("max_displacement", 0.5);
   if (!(maxDisplacement_ > 0)) fail("Simulation: max_displacement must be > 0, got ", maxDisplacement_);
   blowUpCheckpoint_ = p.string("blowup_checkpoint", "blowup_last_good_step.h5");
-  // over several MPI ranks: a grid of boxes with the smallest cut surface ("auto"), slabs
-  // along one axis, or a grid given (`grid`)
-  const std::string decompose = p.string("decompose", "auto");
-  int axis = -1;
-  if (decompose != "auto" && decompose != "none") {
-    if (decompose != "x" && decompose != "y" && decompose != "z")
-      fail("Simulation: decompose must be \"auto\", \"x\", \"y\", \"z\" or \"none\", got \"",
-           decompose, "\"");
-    axis = decompose[0] - 'x';
-  }
-  std::array<int, 3> grid{0, 0, 0};
-  if (p.has("grid")) {
-    const std::vector<double> g = p.numbers("grid", 3);
-    for (int a = 0; a < 3; ++a) {
-      if (!(g[a] >= 1) || g[a] != std::floor(g[a]) || g[a] > 1e6)
-        fail("Simulation: grid must be 3 whole numbers of ranks per axis, >= 1, got ", g[a]);
-      grid[a] = static_cast<int>(g[a]);
-    }
-    if (axis >= 0)
-      fail("Simulation: give either decompose = \"", decompose, "\" or grid, not both");
-  }
+  domain_ = Domain::fromKeys(box_, p);  // over several MPI ranks (else none)
   p.checkAllUsed();
-  // "none": every rank runs the whole simulation by itself (a serial reference beside a
-  // decomposed run, or an ensemble of independent runs)
-  if (parallel::decomposed() && decompose != "none") {
-    if (grid[0] == 0) grid = Domain::chooseGrid(box_, parallel::size(), axis);
-    domain_ = std::make_shared<Domain>(box_, grid);
-  }
-}
-
-void Simulation::requireOneRank(const char* what) const {
-  if (domain_)
-    fail(what, ": not yet available over several MPI ranks (this run has ", parallel::size(),
-         "); the decomposition runs plain fluids with pair forces and body forces so far");
 }
 
 // ---------------------------------------------------------------- set-up
@@ -318,17 +286,6 @@ void Simulation::settleForCheckpoint() {
       rebuildNeighbors();
     }
   }
-}
-
-Particles Simulation::ownedParticles() const {
-  if (!domain_) return particles_;
-  Particles out = particles_;
-  std::vector<bool> keep(out.size());
-  for (size_t i = 0; i < out.size(); ++i) keep[i] = !isGhost(i);
-  out.compact(keep);
-  out.ghost.clear();
-  out.reindex();
-  return out;
 }
 
 void Simulation::restoreState(const State& state, Particles particles,

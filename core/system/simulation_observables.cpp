@@ -22,6 +22,23 @@ size_t Simulation::count(int s) const {
   return static_cast<size_t>(n);
 }
 
+void Simulation::requireOneRank(const char* what) const {
+  if (domain_)
+    fail(what, ": not yet available over several MPI ranks (this run has ", parallel::size(),
+         "); the decomposition runs plain fluids with pair forces and body forces so far");
+}
+
+Particles Simulation::ownedParticles() const {
+  if (!domain_) return particles_;
+  Particles out = particles_;
+  std::vector<bool> keep(out.size());
+  for (size_t i = 0; i < out.size(); ++i) keep[i] = !isGhost(i);
+  out.compact(keep);
+  out.ghost.clear();
+  out.reindex();
+  return out;
+}
+
 size_t Simulation::ownedCount() const {
   if (particles_.ghost.empty()) return particles_.size();
   return static_cast<size_t>(std::count(particles_.ghost.begin(), particles_.ghost.end(), 0));

@@ -430,16 +430,31 @@ void Simulation::computeForces(uint64_t noiseStep, bool startFromBodyForce) {
   ctx.evaluation = ++evaluations_;
   ctx.bodies = &bodyTopology_;
   forceTimes_.resize(forces_.size());
-  for (size_t k = 0; k < forces_.size(); ++k) {
+  auto evaluate = [&](size_t k) {
     StopWatch watch;
     forces_[k]->compute(ctx);
     forceTimes_[k].add(watch.lap());
+  };
+  if (!domain_) {
+    for (size_t k = 0; k < forces_.size(); ++k) evaluate(k);
+  } else {
+    // over several ranks: the pair forces, then the ghosts' share of them back to their owners,
+    // then the forces that act on particles one by one (a driver, a constant force): those act
+    // on each particle on its own rank (what they give the ghosts is dropped)
+    auto isPair = [&](size_t k) {
+      return std::find(pairForces_.begin(), pairForces_.end(), forces_[k].get()) !=
+             pairForces_.end();
+    };
+    for (size_t k = 0; k < forces_.size(); ++k)
+      if (isPair(k)) evaluate(k);
+    domain_->reverse(particles_);
+    for (size_t k = 0; k < forces_.size(); ++k)
+      if (!isPair(k)) evaluate(k);
   }
   energy_ = ctx.energy;
   virial_ = ctx.virial;
   if (domain_) {
-    // the ghosts' forces to their owners; energy and virial over all ranks (each pair once)
-    domain_->reverse(particles_);
+    // energy and virial over all ranks (each pair once)
     double sums[2] = {energy_, virial_};
     parallel::sum(sums, 2);
     energy_ = sums[0];

@@ -8,8 +8,8 @@
 --   owned particles inside its slab after a build, the total momentum kept to round-off;
 -- - temperature and pressure means over the long run against the serial run's, within their
 --   noise (block means);
--- - two species of other masses and reaches with a body force and lambda = 0.65: the same
---   trajectory to round-off;
+-- - two species of other masses and reaches with a body force and lambda = 0.65, and a
+--   reverse-Poiseuille driver: the same trajectories to round-off;
 -- - a checkpoint written on these ranks restores whole (decompose = "none": the same state to
 --   the last bit) and on the same ranks (the continuation bitwise the same); it is kept as
 --   decomposed_<ranks>.h5 for test_restore_decomposed.lua (other rank counts);
@@ -140,13 +140,6 @@ assert(#xw == #xc2 and m < 1e-7, "the mixture after 300 steps differs by " .. m)
 local pw, pc = { mw:momentum() }, { mc:momentum() }
 assert(math.abs(pw[1] - pc[1]) < 1e-9 * math.abs(pw[1]), "the driven momentum differs")
 
--- a checkpoint: whole and on these ranks again
-local file = "decomposed_" .. (grid and table.concat(grid, "x") or ranks) .. ".h5"
-cut:checkpoint(file)
-local restoredWhole, fr = make("none")
-restoredWhole:restore(file)
-local again, fa = make(nil)
-again:restore(file)
 local function largestDifference(x, y)
   local m = 0
   for i = 1, n do
@@ -154,6 +147,29 @@ local function largestDifference(x, y)
   end
   return m
 end
+
+-- a driver acting on particles one by one (the reverse-Poiseuille flow): once per particle, on
+-- its own rank, not again through its ghosts
+local function driven(decompose)
+  local sim, s1 = make(decompose)
+  hd.ReversePoiseuille{ sim = sim, species = s1, force = 0.3, flow = "x", across = "z" }
+  sim:run(300)
+  local x, v, u = sim:positions(s1), sim:velocities(s1), 0
+  for i = 1, #x do u = u + (x[i][3] < 4 and v[i][1] or -v[i][1]) end
+  return x, u / #x
+end
+local dx, du = driven("none")
+local cx, cu = driven(nil)
+assert(largestDifference(dx, cx) < 1e-7, "the driven flow's positions differ")
+assert(du > 0.3 and math.abs(cu - du) < 1e-9 * du, string.format("driven flow %.12g against %.12g", cu, du))
+
+-- a checkpoint: whole and on these ranks again
+local file = "decomposed_" .. (grid and table.concat(grid, "x") or ranks) .. ".h5"
+cut:checkpoint(file)
+local restoredWhole, fr = make("none")
+restoredWhole:restore(file)
+local again, fa = make(nil)
+again:restore(file)
 local xc = cut:positions(fc)
 assert(largestDifference(restoredWhole:positions(fr), xc) == 0, "restored whole: other positions")
 assert(largestDifference(again:positions(fa), xc) == 0, "restored on these ranks: other positions")

@@ -7,6 +7,7 @@
 #include "core/analysis/flow_profile.hpp"
 #include "core/forces/external/reverse_poiseuille.hpp"
 #include "core/io/csv.hpp"
+#include "core/parallel/communicator.hpp"
 #include "core/system/simulation.hpp"
 
 namespace hemo::lua {
@@ -185,7 +186,7 @@ int profileWriteCsv(lua_State* L) {
     for (int k = 0; k < 5; ++k) row.emplace_back(column(r, k)[b]);
     rows.push_back(std::move(row));
   }
-  io::writeCsv(path, header, rows);
+  if (parallel::rank() == 0) io::writeCsv(path, header, rows);  // over several ranks, rank 0
   return 0;
 }
 

@@ -3,11 +3,13 @@
 #include <cmath>
 
 #include "core/base/error.hpp"
+#include "core/parallel/communicator.hpp"
 #include "core/system/simulation.hpp"
 
 namespace hemo::analysis {
 
-FlowProfile::FlowProfile(const system::Simulation& sim, Setup s) : setup_(s) {
+FlowProfile::FlowProfile(const system::Simulation& sim, Setup s)
+    : setup_(s), decomposed_(sim.domain() != nullptr) {
   const system::Box& box = sim.box();
   if (s.species < 0 || s.species >= sim.speciesCount())
     fail("profile: no species with index ", s.species);
@@ -47,12 +49,12 @@ void FlowProfile::reset() {
 }
 
 void FlowProfile::sample(const system::Simulation& sim) {
-  sim.requireOneRank("flow profiles");
   const system::Particles& p = sim.particles();
+  const uint8_t* ghost = p.ghost.empty() ? nullptr : p.ghost.data();  // (their owners count them)
   const int b = (setup_.axis + 1) % 3, c = (setup_.axis + 2) % 3;
   const double inverseWidth = setup_.bins / (setup_.upper - setup_.lower);
   for (size_t i = 0; i < p.size(); ++i) {
-    if (p.species[i] != setup_.species) continue;
+    if (p.species[i] != setup_.species || (ghost && ghost[i])) continue;
     double coordinate;
     auto wrapped = [&](int a) {
       double x = p.pos[3 * i + a];
@@ -80,12 +82,20 @@ FlowProfile::Result FlowProfile::result() const {
   Result r;
   const double width = (setup_.upper - setup_.lower) / setup_.bins;
   r.samples = samples_;
+  // over several ranks each holds the sums of its own particles: the profile is their total
+  // (collective: every rank asks for it)
+  std::vector<double> count = count_;
+  std::array<std::vector<double>, 3> velocitySum = velocitySum_;
+  if (decomposed_) {
+    parallel::sum(count.data(), static_cast<int>(count.size()));
+    for (auto& v : velocitySum) parallel::sum(v.data(), static_cast<int>(v.size()));
+  }
   for (int k = 0; k < setup_.bins; ++k) {
     r.position.push_back(setup_.lower + (k + 0.5) * width);
-    const double n = count_[k];
+    const double n = count[k];
     r.count.push_back(samples_ ? n / samples_ : 0);
     r.density.push_back(samples_ ? n / (samples_ * binVolume_[k]) : 0);
-    for (int a = 0; a < 3; ++a) r.velocity[a].push_back(n > 0 ? velocitySum_[a][k] / n : 0);
+    for (int a = 0; a < 3; ++a) r.velocity[a].push_back(n > 0 ? velocitySum[a][k] / n : 0);
   }
   return r;
 }

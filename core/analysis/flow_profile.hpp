@@ -42,6 +42,7 @@ class FlowProfile {
   std::vector<double> count_;
   std::array<std::vector<double>, 3> velocitySum_;
   long samples_ = 0;
+  bool decomposed_ = false;  // the simulation is cut over MPI ranks: result() sums over them
 };
 
 }  // namespace hemo::analysis

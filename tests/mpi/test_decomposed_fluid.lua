@@ -9,7 +9,7 @@
 -- - temperature and pressure means over the long run against the serial run's, within their
 --   noise (block means);
 -- - two species of other masses and reaches with a body force and lambda = 0.65, and a
---   reverse-Poiseuille driver: the same trajectories to round-off;
+--   reverse-Poiseuille driver with its velocity profile: the same to round-off;
 -- - a checkpoint written on these ranks restores whole (decompose = "none": the same state to
 --   the last bit) and on the same ranks (the continuation bitwise the same); it is kept as
 --   decomposed_<ranks>.h5 for test_restore_decomposed.lua (other rank counts);
@@ -150,18 +150,27 @@ end
 
 -- a driver acting on particles one by one (the reverse-Poiseuille flow): once per particle, on
 -- its own rank, not again through its ghosts
+-- and its velocity profile, summed over the ranks
 local function driven(decompose)
   local sim, s1 = make(decompose)
   hd.ReversePoiseuille{ sim = sim, species = s1, force = 0.3, flow = "x", across = "z" }
+  local profile = hd.Profile{ sim = sim, species = s1, axis = "z", bins = 8, every = 10 }
   sim:run(300)
   local x, v, u = sim:positions(s1), sim:velocities(s1), 0
   for i = 1, #x do u = u + (x[i][3] < 4 and v[i][1] or -v[i][1]) end
-  return x, u / #x
+  return x, u / #x, profile:result()
 end
-local dx, du = driven("none")
-local cx, cu = driven(nil)
+local dx, du, dp = driven("none")
+local cx, cu, cp = driven(nil)
 assert(largestDifference(dx, cx) < 1e-7, "the driven flow's positions differ")
 assert(du > 0.3 and math.abs(cu - du) < 1e-9 * du, string.format("driven flow %.12g against %.12g", cu, du))
+for b = 1, 8 do
+  assert(math.abs(cp.density[b] - dp.density[b]) < 1e-9 * dp.density[b] and
+         math.abs(cp.velocity_x[b] - dp.velocity_x[b]) < 1e-6,
+         string.format("profile bin %d: density %.10g, u %.10g over the ranks; %.10g, %.10g whole", b,
+                       cp.density[b], cp.velocity_x[b], dp.density[b], dp.velocity_x[b]))
+end
+assert(dp.velocity_x[2] > 0.2 and dp.velocity_x[6] < -0.2, "the reverse-Poiseuille profile")
 
 -- a checkpoint: whole and on these ranks again
 local file = "decomposed_" .. (grid and table.concat(grid, "x") or ranks) .. ".h5"

@@ -55,8 +55,9 @@ void finalize() {
 void abortAll(int code) {
 #if defined(HEMODPD_HAVE_MPI)
   if (started && ranks > 1) MPI_Abort(MPI_COMM_WORLD, code);
+#else
+  (void)code;
 #endif
-  std::exit(code);
 }
 
 int rank() {
@@ -90,15 +91,6 @@ void sum(long long* values, int n) {
 #endif
 }
 
-void maximum(double* values, int n) {
-#if defined(HEMODPD_HAVE_MPI)
-  if (ranks > 1) MPI_Allreduce(MPI_IN_PLACE, values, n, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
-#else
-  (void)values;
-  (void)n;
-#endif
-}
-
 bool any(bool flag) {
 #if defined(HEMODPD_HAVE_MPI)
   if (ranks > 1) {
@@ -111,7 +103,7 @@ bool any(bool flag) {
 }
 
 void exchangeBytes(const std::vector<std::vector<uint8_t>>& send, std::vector<uint8_t>& received,
-                   std::vector<size_t>& from) {
+                   std::vector<size_t>& from, const std::vector<size_t>* expected) {
   if (send.size() != size_t(ranks)) fail("exchange: one buffer per rank expected");
   from.assign(ranks + 1, 0);
   if (ranks == 1) {
@@ -133,7 +125,12 @@ void exchangeBytes(const std::vector<std::vector<uint8_t>>& send, std::vector<ui
   std::vector<uint8_t> packed(total);
   for (int r = 0; r < ranks; ++r)
     if (!send[r].empty()) std::memcpy(packed.data() + sendAt[r], send[r].data(), send[r].size());
-  MPI_Alltoall(sendCount.data(), 1, MPI_INT, recvCount.data(), 1, MPI_INT, MPI_COMM_WORLD);
+  if (expected) {
+    if (expected->size() != size_t(ranks)) fail("exchange: one expected size per rank");
+    for (int r = 0; r < ranks; ++r) recvCount[r] = static_cast<int>((*expected)[r]);
+  } else {
+    MPI_Alltoall(sendCount.data(), 1, MPI_INT, recvCount.data(), 1, MPI_INT, MPI_COMM_WORLD);
+  }
   size_t in = 0;
   for (int r = 0; r < ranks; ++r) {
     recvAt[r] = static_cast<int>(in);
@@ -147,7 +144,10 @@ void exchangeBytes(const std::vector<std::vector<uint8_t>>& send, std::vector<ui
 #endif
 }
 
-std::vector<uint8_t> gatherBytes(const std::vector<uint8_t>& mine) {
+namespace {
+// Every rank's bytes in rank order, on every rank or (toRoot) on rank 0 only. Every rank learns
+// the counts, so that all of them refuse an oversized gather together.
+std::vector<uint8_t> gather(const std::vector<uint8_t>& mine, bool toRoot) {
   if (ranks == 1) return mine;
 #if defined(HEMODPD_HAVE_MPI)
   if (mine.size() > size_t(1) << 30) fail("gather: over 1 GiB from one rank");
@@ -160,36 +160,26 @@ std::vector<uint8_t> gatherBytes(const std::vector<uint8_t>& mine) {
     total += size_t(counts[r]);
   }
   if (total > size_t(1) << 31) fail("gather: over 2 GiB in all");
-  std::vector<uint8_t> out(total);
-  MPI_Allgatherv(mine.data(), count, MPI_BYTE, out.data(), counts.data(), at.data(), MPI_BYTE,
-                 MPI_COMM_WORLD);
+  std::vector<uint8_t> out(!toRoot || myRank == 0 ? total : 0);
+  if (toRoot)
+    MPI_Gatherv(mine.data(), count, MPI_BYTE, out.data(), counts.data(), at.data(), MPI_BYTE, 0,
+                MPI_COMM_WORLD);
+  else
+    MPI_Allgatherv(mine.data(), count, MPI_BYTE, out.data(), counts.data(), at.data(), MPI_BYTE,
+                   MPI_COMM_WORLD);
   return out;
 #else
+  (void)toRoot;
   return mine;
 #endif
 }
+}  // namespace
 
+std::vector<uint8_t> gatherBytes(const std::vector<uint8_t>& mine) {
+  return gather(mine, false);
+}
 std::vector<uint8_t> gatherBytesToRoot(const std::vector<uint8_t>& mine) {
-  if (ranks == 1) return mine;
-#if defined(HEMODPD_HAVE_MPI)
-  if (mine.size() > size_t(1) << 30) fail("gather: over 1 GiB from one rank");
-  const int count = static_cast<int>(mine.size());
-  std::vector<int> counts(ranks), at(ranks);
-  // every rank learns the counts, so that all of them refuse an oversized gather together
-  MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
-  size_t total = 0;
-  for (int r = 0; r < ranks; ++r) {
-    at[r] = static_cast<int>(total);
-    total += size_t(counts[r]);
-  }
-  if (total > size_t(1) << 31) fail("gather: over 2 GiB in all");
-  std::vector<uint8_t> out(myRank == 0 ? total : 0);
-  MPI_Gatherv(mine.data(), count, MPI_BYTE, out.data(), counts.data(), at.data(), MPI_BYTE, 0,
-              MPI_COMM_WORLD);
-  return out;
-#else
-  return mine;
-#endif
+  return gather(mine, true);
 }
 
 void broadcast(std::string& text) {

@@ -274,12 +274,13 @@ void Domain::forward(Particles& p) {
       out += values;
     }
   }
+  // each rank sends here as many updates as it sent ghosts at the build
+  std::vector<size_t> expected(ranks_);
+  for (int r = 0; r < ranks_; ++r)
+    expected[r] = (ghostFrom_[r + 1] - ghostFrom_[r]) * values * sizeof(double);
   std::vector<uint8_t> received;
   std::vector<size_t> from;
-  parallel::exchangeBytes(send, received, from);
-  if (received.size() != ghostIds_.size() * values * sizeof(double))
-    fail("domain: ", received.size() / (values * sizeof(double)), " ghost updates for ",
-         ghostIds_.size(), " ghosts");
+  parallel::exchangeBytes(send, received, from, &expected);
   const double* in = reinterpret_cast<const double*>(received.data());
   for (uint32_t id : ghostIds_) {
     const size_t k = p.indexOfId[id];
@@ -305,17 +306,15 @@ void Domain::reverse(Particles& p) {
       }
     }
   }
+  // each rank sends back the forces on the ghosts this rank sent it, in the order sent
+  std::vector<size_t> expected(ranks_);
+  for (int r = 0; r < ranks_; ++r) expected[r] = sentIds_[r].size() * 3 * sizeof(double);
   std::vector<uint8_t> received;
   std::vector<size_t> from;
-  parallel::exchangeBytes(send, received, from);
-  // each rank's part holds the forces on the ghosts this rank sent it, in the order sent
+  parallel::exchangeBytes(send, received, from, &expected);
   for (int r = 0; r < ranks_; ++r) {
     const double* in = reinterpret_cast<const double*>(received.data() + from[r]);
-    const size_t count = (from[r + 1] - from[r]) / (3 * sizeof(double));
-    if (count != sentIds_[r].size())
-      fail("domain: ", count, " ghost forces back from rank ", r, " for ", sentIds_[r].size(),
-           " ghosts sent");
-    for (size_t q = 0; q < count; ++q) {
+    for (size_t q = 0; q < sentIds_[r].size(); ++q) {
       const size_t k = p.indexOfId[sentIds_[r][q]];
       for (int a = 0; a < 3; ++a) p.force[3 * k + a] += in[3 * q + a];
     }

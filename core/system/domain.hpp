@@ -53,7 +53,6 @@ class Domain {
   void reverse(Particles& p);
   // Sets the ghosts' forces to zero (before a force evaluation).
   void zeroGhostForces(Particles& p) const;
-  size_t ghostCount() const { return ghostIds_.size(); }
 
  private:
   int ranks_ = 1, rank_ = 0;

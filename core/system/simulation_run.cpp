@@ -1,10 +1,14 @@
 // The run loop: one step is the integrator's half kick and drift, the boundaries' bounce-back,
 // the before_forces components, the forces, the after_forces components, the final half kick
 // (with the blow-up watch) and the end_of_step components. Everything up to the final kick is
-// all or nothing: a step that throws is undone (beginStep/undoStep).
+// all or nothing: a step that throws is undone (beginStep/undoStep). Also here: the neighbour
+// list's rebuild and the force evaluation that every step and prepare() share.
+#include <algorithm>
 #include <cmath>
 
 #include "core/base/error.hpp"
+#include "core/base/rng.hpp"
+#include "core/cells/membrane_population.hpp"
 #include "core/parallel/communicator.hpp"
 #include "core/system/integrator.hpp"
 #include "core/system/simulation.hpp"
@@ -223,6 +227,113 @@ void Simulation::reportBlowUp(size_t n) const {
               domain_ ? message("Over several ranks the step is not undone (rank ",
                                 parallel::rank(), " reports its fastest particle)")
                       : message("The simulation is back at step ", step_, ", the last good one")));
+}
+
+// ---------------------------------------------------------------- running
+
+double Simulation::pairCutoff() const {
+  double rc = 0;
+  for (const auto& f : forces_) rc = std::max(rc, f->cutoff());
+  return rc;
+}
+
+void Simulation::invalidate() {
+  resumeAfterUndo_ = false;
+  forcesValid_ = false;
+  neighbors_.invalidate();
+}
+
+void Simulation::rebuildNeighbors() {
+  long cells = 0;  // cells added to a population since it was added here get their numbers
+  for (const auto& p : populations_) cells += p->cellCount();
+  if (cells != bodiesAssigned_) assignBodies();
+  double rc = pairCutoff();
+  if (domain_) {
+    // over several ranks: migration and new ghosts before the list (domain.hpp)
+    StopWatch watch;
+    domain_->redistribute(box_, particles_, rc + skin_, !particles_.velHalf.empty(), threads_);
+    neighborTime_.add(watch.lap());
+  }
+  if (rc > 0) {
+    StopWatch watch;
+    frozenMask_.assign(species_.size(), 0);
+    for (size_t k = 0; k < species_.size(); ++k) frozenMask_[k] = !species_[k].pairsAmongThemselves;
+    // within a step, what an undo needs: the image counts before the wrap, and the re-sort
+    if (inStep_ && !backup_.resorted) backup_.image = particles_.image;
+    neighbors_.build(box_, particles_, rc, skin_, threads_, anyUnpaired() ? &frozenMask_ : nullptr);
+    resumeAfterUndo_ = false;
+    if (inStep_) {
+      const auto& order = neighbors_.lastOrder();
+      if (!backup_.resorted) {
+        backup_.order = order;
+      } else {  // a second re-sort in one step: new k took old backup_.order[order[k]]
+        std::vector<uint32_t> combined(order.size());
+        for (size_t k = 0; k < order.size(); ++k) combined[k] = backup_.order[order[k]];
+        backup_.order.swap(combined);
+      }
+      backup_.resorted = true;
+    }
+    neighborTime_.add(watch.lap());
+  }
+  components_.afterRebuild(*this);
+}
+
+void Simulation::computeForces(uint64_t noiseStep, bool startFromBodyForce) {
+  const size_t n = particles_.size();
+  double* f = particles_.force.data();
+  const uint8_t* sp = particles_.species.data();
+  const auto* body = bodyForce_.data();
+  if (!startFromBodyForce) {
+#pragma omp parallel for schedule(static) num_threads(threads_)
+    for (size_t i = 0; i < n; ++i) {
+      f[3 * i] = body[sp[i]][0];
+      f[3 * i + 1] = body[sp[i]][1];
+      f[3 * i + 2] = body[sp[i]][2];
+    }
+  }
+  if (domain_) domain_->zeroGhostForces(particles_);
+  forces::ForceContext ctx{box_, particles_, neighbors_, stepKey(seed_, noiseStep), dt_, threads_};
+  ctx.evaluation = ++evaluations_;
+  ctx.bodies = &bodyTopology_;
+  forceTimes_.resize(forces_.size());
+  auto evaluate = [&](size_t k) {
+    StopWatch watch;
+    forces_[k]->compute(ctx);
+    forceTimes_[k].add(watch.lap());
+  };
+  if (!domain_) {
+    for (size_t k = 0; k < forces_.size(); ++k) evaluate(k);
+  } else {
+    // over several ranks: the pair forces, then the ghosts' share of them back to their owners,
+    // then the forces that act on particles one by one (a driver, a constant force): those act
+    // on each particle on its own rank (what they give the ghosts is dropped)
+    auto isPair = [&](size_t k) {
+      return std::find(pairForces_.begin(), pairForces_.end(), forces_[k].get()) !=
+             pairForces_.end();
+    };
+    for (size_t k = 0; k < forces_.size(); ++k)
+      if (isPair(k)) evaluate(k);
+    domain_->reverse(particles_);
+    for (size_t k = 0; k < forces_.size(); ++k)
+      if (!isPair(k)) evaluate(k);
+  }
+  energy_ = ctx.energy;
+  virial_ = ctx.virial;
+  if (domain_) {
+    // energy and virial over all ranks (each pair once)
+    double sums[2] = {energy_, virial_};
+    parallel::sum(sums, 2);
+    energy_ = sums[0];
+    virial_ = sums[1];
+  }
+  forcesValid_ = true;
+}
+
+void Simulation::prepare() {
+  // after an undone step that had re-sorted the particles, the list is rebuilt where that step
+  // rebuilt it, after the drift (the forces are the restored ones): the retried step is the same
+  if (!neighbors_.built() && !(resumeAfterUndo_ && forcesValid_)) rebuildNeighbors();
+  if (!forcesValid_) computeForces(static_cast<uint64_t>(step_));
 }
 
 }  // namespace hemo::system

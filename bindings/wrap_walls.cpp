@@ -4,6 +4,7 @@
 
 #include "bindings/handles.hpp"
 #include "bindings/lua_helpers.hpp"
+#include "core/parallel/communicator.hpp"
 #include "core/walls/wall.hpp"
 
 namespace hemo::lua {
@@ -260,10 +261,13 @@ int wallDistance(lua_State* L) {
 int wallInside(lua_State* L) {
   auto& w = check<WallRef>(L, 1);
   const auto& p = w->sim->particles();
-  lua_Integer n = 0;
+  long long n = 0;  // over several ranks: each rank's own particles, summed over the ranks
   for (size_t i = 0; i < p.size(); ++i)
-    if (!w->sim->species(p.species[i]).frozen && w->wall->distance(&p.pos[3 * i]) > 0) ++n;
-  lua_pushinteger(L, n);
+    if (!(!p.ghost.empty() && p.ghost[i]) && !w->sim->species(p.species[i]).frozen &&
+        w->wall->distance(&p.pos[3 * i]) > 0)
+      ++n;
+  if (w->sim->domain()) parallel::sum(&n, 1);
+  lua_pushinteger(L, static_cast<lua_Integer>(n));
   return 1;
 }
 

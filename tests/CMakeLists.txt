@@ -81,6 +81,32 @@ if(HEMODPD_MPI)
                        FIXTURES_REQUIRED decomposed_checkpoint
                        ENVIRONMENT "OMP_NUM_THREADS=1;ASAN_OPTIONS=detect_leaks=0")
   set_tests_properties(mpi.test_restore_decomposed_3 PROPERTIES PROCESSORS 3)
+  # walls: plane Poiseuille flow, slabs along the flow on 2 ranks and across it on 3; the 2-rank
+  # checkpoint restored on 3 ranks and on 1
+  foreach(cut x_2 z_3)
+    string(REGEX MATCH "^[xyz]" axis ${cut})
+    string(REGEX MATCH "[0-9]+$" ranks ${cut})
+    add_test(NAME mpi.test_decomposed_wall_${cut}
+             COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe
+                     ${MPIEXEC_NUMPROC_FLAG} ${ranks} $<TARGET_FILE:hemodpd>
+                     ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_decomposed_wall.lua ${axis}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(mpi.test_decomposed_wall_${cut} PROPERTIES PROCESSORS ${ranks}
+                         ENVIRONMENT "OMP_NUM_THREADS=1;ASAN_OPTIONS=detect_leaks=0")
+  endforeach()
+  set_tests_properties(mpi.test_decomposed_wall_x_2 PROPERTIES FIXTURES_SETUP decomposed_wall_checkpoint)
+  add_test(NAME mpi.test_restore_decomposed_wall_3
+           COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe
+                   ${MPIEXEC_NUMPROC_FLAG} 3 $<TARGET_FILE:hemodpd>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_decomposed_wall.lua z decomposed_wall_2.h5
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  add_test(NAME mpi.test_restore_decomposed_wall_1
+           COMMAND hemodpd ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_decomposed_wall.lua x decomposed_wall_2.h5
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(mpi.test_restore_decomposed_wall_3 mpi.test_restore_decomposed_wall_1 PROPERTIES
+                       FIXTURES_REQUIRED decomposed_wall_checkpoint
+                       ENVIRONMENT "OMP_NUM_THREADS=1;ASAN_OPTIONS=detect_leaks=0")
+  set_tests_properties(mpi.test_restore_decomposed_wall_3 PROPERTIES PROCESSORS 3)
 endif()
 
 # Benchmarks print figures; they are not tests and ctest does not run them.

@@ -439,6 +439,7 @@ void MembraneBounce::bounce(system::Simulation& sim, Drift& drift, uint32_t part
 std::shared_ptr<MembraneBounce> addBounceBack(system::Simulation& sim,
                                               std::shared_ptr<const MembranePopulation> population,
                                               std::vector<int> species) {
+  sim.requireOneRank("membrane bounce-back");
   if (species.empty())
     fail("bounce_back: give the fluid species to keep off the membranes, species = {...}");
   for (int s : species)

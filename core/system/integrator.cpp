@@ -19,6 +19,7 @@ bool VelocityVerlet::kickAndDrift(const IntegratorArrays& arrays, size_t begin, 
   const uint8_t* sp = arrays.species;
   const double* inverseMass = arrays.inverseMass;
   const auto* body = arrays.body;
+  const uint8_t* ghost = arrays.ghost;
   int rebuild = 0;
 #pragma omp parallel for schedule(static) reduction(| : rebuild) num_threads(threads)
   for (size_t i = begin; i < end; ++i) {
@@ -36,7 +37,7 @@ bool VelocityVerlet::kickAndDrift(const IntegratorArrays& arrays, size_t begin, 
         d2 += d * d;
       }
     }
-    if (d2 > threshold2) rebuild = 1;
+    if (d2 > threshold2 && !(ghost && ghost[i])) rebuild = 1;
   }
   return rebuild != 0;
 }
@@ -50,6 +51,7 @@ size_t VelocityVerlet::finalKick(const IntegratorArrays& arrays, size_t begin, s
   const double* f = arrays.f;
   const uint8_t* sp = arrays.species;
   const double* inverseMass = arrays.inverseMass;
+  const uint8_t* ghost = arrays.ghost;
   size_t bad = end;
 #pragma omp parallel for schedule(static) reduction(min : bad) num_threads(threads)
   for (size_t i = begin; i < end; ++i) {
@@ -60,7 +62,8 @@ size_t VelocityVerlet::finalKick(const IntegratorArrays& arrays, size_t begin, s
       v[k] = vh[k] + h * f[k] * im;
       v2 += v[k] * v[k];
     }
-    if (!(v2 <= limit2) || !std::isfinite(x[3 * i] + x[3 * i + 1] + x[3 * i + 2]))
+    if ((!(v2 <= limit2) || !std::isfinite(x[3 * i] + x[3 * i + 1] + x[3 * i + 2])) &&
+        !(ghost && ghost[i]))
       bad = std::min(bad, i);
   }
   return bad;

@@ -24,6 +24,10 @@ struct IntegratorArrays {
   const uint8_t* species;
   const double* inverseMass;          // by species
   const std::array<double, 3>* body;  // body force by species: where the next force starts
+  // Over several MPI ranks, the ghost flags (else null): a ghost drifts with a kick of only
+  // this rank's share of its force, and its state is its owner's again before the forces, so it
+  // takes no part in the rebuild and blow-up checks (its owner's rank checks it)
+  const uint8_t* ghost = nullptr;
 };
 
 class VelocityVerlet {

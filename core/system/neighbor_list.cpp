@@ -261,6 +261,8 @@ uint32_t NeighborList::buildSlab(int s, const Box& box, const Particles& p) {
   const bool flagged = stride_ == 2;  // frozen particles or ghosts after the others in a cell
   const uint8_t* ghost = p.ghost.empty() ? nullptr : p.ghost.data();
   const uint32_t* id = p.id.data();
+  const uint8_t* skip = skipped_.empty() ? nullptr : skipped_.data();  // frozen species
+  const uint8_t* species = p.species.data();
 #if defined(__AVX512F__)
   // the test in floats keeps every pair within the reach, and some a hair beyond (a float
   // position is off by at most half an ulp of the box's largest coordinate): those stay beyond
@@ -357,12 +359,16 @@ uint32_t NeighborList::buildSlab(int s, const Box& box, const Particles& p) {
           }
           if (ghost) {
             // a pair of a particle and a ghost is listed on the rank that owns the particle of
-            // the smaller id only (domain.hpp): the other rank drops it here
+            // the smaller id only (domain.hpp): the other rank drops it here. A frozen ghost (a
+            // wall particle) is the exception: its owner flags both it and the other ghost and
+            // never lists the pair, so the rank of the moving particle keeps it
             uint32_t* out = slab.neighbors.data();
             size_t kept = rowBegin;
             for (size_t e = rowBegin; e < used; ++e) {
               const uint32_t j = out[e] & kIndexMask;
-              const bool keep = ghost[i] == ghost[j] || (ghost[i] ? id[j] < id[i] : id[i] < id[j]);
+              const bool keep =
+                  ghost[i] == ghost[j] || (ghost[i] ? (skip && skip[species[i]]) || id[j] < id[i]
+                                                    : (skip && skip[species[j]]) || id[i] < id[j]);
               out[kept] = out[e];
               kept += keep;
             }

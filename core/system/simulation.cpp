@@ -210,7 +210,6 @@ std::array<double, 3> Simulation::bodyForce(int s) const {
 
 void Simulation::addBoundary(std::shared_ptr<Boundary> boundary) {
   checkNotMidStep("add a wall");
-  requireOneRank("a wall or bounce-back");
   addComponent(boundary);  // first: if it throws, the boundary is in neither list
   boundaries_.push_back(std::move(boundary));
   invalidate();

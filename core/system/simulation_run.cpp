@@ -56,7 +56,8 @@ void Simulation::run(long steps, const RunControl& control) {
                               nullptr,
                               particles_.species.data(),
                               inverseMass.data(),
-                              bodyForce_.data()};
+                              bodyForce_.data(),
+                              particles_.ghost.empty() ? nullptr : particles_.ghost.data()};
     };
     const bool check = neighbors_.built() && neighbors_.reference().size() == 3 * n;
     const double threshold2 = neighbors_.rebuildThreshold2();

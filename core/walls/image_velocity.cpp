@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/base/error.hpp"
+#include "core/parallel/communicator.hpp"
 #include "core/system/simulation.hpp"
 #include "core/walls/wall.hpp"
 
@@ -66,6 +67,17 @@ void ImageVelocities::rebuild(const system::Simulation& sim, const Wall& wall,
   // (a resting wall's particles keep their entries: they are looked up by id; a moving wall's
   // particles move through the cells)
   const bool moving = setup_.velocity[0] != 0 || setup_.velocity[1] != 0 || setup_.velocity[2] != 0;
+  // Over several ranks every rank keeps the same table (the same entries at the same places),
+  // so that the step's sums can be added over the ranks entry by entry: the cells new to any
+  // rank are made on all, in the order of their keys, after this loop.
+  const bool cut = sim.domain() != nullptr;
+  struct Deferred {
+    size_t k;
+    uint64_t key;
+    int band;
+  };
+  std::vector<Deferred> deferred;
+  std::vector<uint64_t> newKeys;
   frozenEntry_.assign(frozen.size(), -1);
   for (size_t k = 0; k < frozen.size(); ++k) {
     const size_t i = frozen[k];
@@ -83,10 +95,34 @@ void ImageVelocities::rebuild(const system::Simulation& sim, const Wall& wall,
     }
     const double* x = &p.pos[3 * i];
     const double d = wall.distance(x);
-    if (d > 0 && d < setup_.reach) frozenEntry_[k] = int64_t(entry(cellKey(wall, x, d))) + band(d);
+    if (cut && d > 0 && d < setup_.reach) {
+      const uint64_t key = cellKey(wall, x, d);
+      auto it = cellBase_.find(key);
+      if (it == cellBase_.end()) {
+        deferred.push_back({k, key, band(d)});
+        newKeys.push_back(key);
+        continue;
+      }
+      frozenEntry_[k] = int64_t(it->second) + band(d);
+    } else if (d > 0 && d < setup_.reach) {
+      frozenEntry_[k] = int64_t(entry(cellKey(wall, x, d))) + band(d);
+    }
     if (!moving) {
       if (slot >= entryById_.size()) entryById_.resize(slot + 1, kUnknown);
       entryById_[slot] = frozenEntry_[k];
+    }
+  }
+  if (cut) {
+    std::vector<uint64_t> keys = parallel::gatherAll(newKeys);
+    std::sort(keys.begin(), keys.end());
+    keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+    for (uint64_t key : keys) entry(key);
+    for (const Deferred& q : deferred) {
+      frozenEntry_[q.k] = int64_t(cellBase_.at(q.key)) + q.band;
+      if (moving) continue;
+      const size_t slot = size_t(p.id[frozen[q.k]] - firstId_);
+      if (slot >= entryById_.size()) entryById_.resize(slot + 1, kUnknown);
+      entryById_[slot] = frozenEntry_[q.k];
     }
   }
   // the fluid near the surface: its cell (looked up on all threads; the table is only read)
@@ -137,6 +173,18 @@ void ImageVelocities::apply(system::Simulation& sim, const std::vector<uint32_t>
     const size_t e = nearBase_[k] + band(depth);
     for (int a = 0; a < 3; ++a) sum_[3 * e + a] += p.vel[3 * i + a];
     ++count_[e];
+  }
+  if (sim.domain()) {
+    // over several ranks: each sampled its own fluid; the sums of all, entry by entry (the
+    // tables are the same on every rank, see rebuild)
+    const size_t entries = count_.size();
+    reduced_.resize(4 * entries);
+    std::copy(sum_.begin(), sum_.end(), reduced_.begin());
+    for (size_t e = 0; e < entries; ++e) reduced_[3 * entries + e] = double(count_[e]);
+    parallel::sum(reduced_.data(), static_cast<int>(reduced_.size()));
+    std::copy(reduced_.begin(), reduced_.begin() + 3 * entries, sum_.begin());
+    for (size_t e = 0; e < entries; ++e)
+      count_[e] = static_cast<uint32_t>(reduced_[3 * entries + e]);
   }
   const double rate = 1.0 / double(std::max<long>(1, setup_.memory));
   for (size_t e = 0; e < count_.size(); ++e) {

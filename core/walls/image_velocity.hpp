@@ -100,6 +100,7 @@ class ImageVelocities {
   std::vector<long> samplesBeforeStep_;
   std::vector<double> sum_;    // scratch of a step: 3 per entry
   std::vector<uint32_t> count_;
+  std::vector<double> reduced_;       // over several ranks: sums and counts, added over ranks
   std::vector<uint32_t> near_;        // fluid particles near the surface (since the last rebuild)
   std::vector<uint32_t> nearBase_;    // and their cells' first entries
   std::vector<double> nearPlane_;     // and the surface's tangent plane at them (4 each)

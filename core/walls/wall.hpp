@@ -117,6 +117,9 @@ class Wall : public system::Boundary {
   std::array<double, 3> forceSum_{0, 0, 0}, impulse_{0, 0, 0};
   long samples_ = 0;
   long long bounces_ = 0;
+  // over several ranks: this rank's bounces of the step, until the sum over ranks
+  std::array<double, 3> pendingImpulse_{0, 0, 0};
+  long long pendingBounces_ = 0;
   struct Sums {  // at the start of the step
     std::array<double, 3> force, impulse;
     long samples;

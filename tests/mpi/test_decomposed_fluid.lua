@@ -13,8 +13,8 @@
 -- - a checkpoint written on these ranks restores whole (decompose = "none": the same state to
 --   the last bit) and on the same ranks (the continuation bitwise the same); it is kept as
 --   decomposed_<ranks>.h5 for test_restore_decomposed.lua (other rank counts);
--- - what is not decomposed yet is refused with a clear error (walls), and a slab thinner than
---   the pair reach too.
+-- - what is not decomposed yet is refused with a clear error (VTU output), and a slab thinner
+--   than the pair reach too.
 --
 -- With an argument such as 2x2x1, the ranks form that grid of boxes (cut along several axes:
 -- ghosts across edges and corners) instead of the default slabs.
@@ -192,10 +192,8 @@ assert(close < 1e-7, "the restored run on one rank differs by " .. close)
 print(string.format("%d ranks: checkpoint restored on these ranks (bitwise) and whole (within %.2g)",
                     ranks, close))
 
--- refused: walls over several ranks, slabs thinner than the reach
-local ok, err = pcall(function()
-  cut:add_wall{ shape = hd.walls.channel{ axis = "y", lower = 1, upper = 7 }, fluid = fc, density = 3 }
-end)
+-- refused: VTU output over several ranks (not decomposed yet), slabs thinner than the reach
+local ok, err = pcall(function() hd.VtuWriter{ sim = cut, species = { fc }, folder = "vtu_refused" } end)
 assert(not ok and err:find("not yet available over several MPI ranks"), tostring(err))
 ok, err = pcall(function()
   local thin = make("y", { 8, 1.2 * ranks, 8 })

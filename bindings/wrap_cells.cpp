@@ -151,11 +151,10 @@ int cellArg(lua_State* L, int index, const CellsRef& c) {
   return static_cast<int>(i - 1);
 }
 
+// (over several ranks from the rank that owns the cell: every rank calls it)
 std::vector<mesh::Vec3> cellPositions(const CellsRef& c, int cell) {
-  std::vector<mesh::Vec3> x;
-  std::vector<uint32_t> index;
-  c.population->gather(cell, c.sim->box(), c.sim->particles(), x, nullptr, index);
-  return x;
+  return c.population->gatherWhole(c.sim->box(), c.sim->particles(), c.sim->domain() != nullptr,
+                                   {cell})[0];
 }
 
 int cellsCount(lua_State* L) {

@@ -107,6 +107,30 @@ if(HEMODPD_MPI)
                        FIXTURES_REQUIRED decomposed_wall_checkpoint
                        ENVIRONMENT "OMP_NUM_THREADS=1;ASAN_OPTIONS=detect_leaks=0")
   set_tests_properties(mpi.test_restore_decomposed_wall_3 PROPERTIES PROCESSORS 3)
+  # cells kept whole on the rank of their centre: slabs along x on 2 and 3 ranks; the 2-rank
+  # checkpoint restored on 3 ranks and on 1
+  foreach(ranks 2 3)
+    add_test(NAME mpi.test_decomposed_cells_${ranks}
+             COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe
+                     ${MPIEXEC_NUMPROC_FLAG} ${ranks} $<TARGET_FILE:hemodpd>
+                     ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_decomposed_cells.lua x
+             WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(mpi.test_decomposed_cells_${ranks} PROPERTIES PROCESSORS ${ranks}
+                         ENVIRONMENT "OMP_NUM_THREADS=1;ASAN_OPTIONS=detect_leaks=0")
+  endforeach()
+  set_tests_properties(mpi.test_decomposed_cells_2 PROPERTIES FIXTURES_SETUP decomposed_cells_checkpoint)
+  add_test(NAME mpi.test_restore_decomposed_cells_3
+           COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe
+                   ${MPIEXEC_NUMPROC_FLAG} 3 $<TARGET_FILE:hemodpd>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_decomposed_cells.lua y decomposed_cells_2.h5
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  add_test(NAME mpi.test_restore_decomposed_cells_1
+           COMMAND hemodpd ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_decomposed_cells.lua x decomposed_cells_2.h5
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(mpi.test_restore_decomposed_cells_3 mpi.test_restore_decomposed_cells_1 PROPERTIES
+                       FIXTURES_REQUIRED decomposed_cells_checkpoint
+                       ENVIRONMENT "OMP_NUM_THREADS=1;ASAN_OPTIONS=detect_leaks=0")
+  set_tests_properties(mpi.test_restore_decomposed_cells_3 PROPERTIES PROCESSORS 3)
 endif()
 
 # Benchmarks print figures; they are not tests and ctest does not run them.

@@ -91,6 +91,7 @@ double BondParameters::offRate(double length) const {
 }
 
 std::shared_ptr<BondKinetics> BondKinetics::add(system::Simulation& sim, AdhesionSetup setup) {
+  sim.requireOneRank("adhesion kinetics");
   std::shared_ptr<BondKinetics> k(new BondKinetics(std::move(setup)));
   for (int a = 0; a < 3; ++a) {
     k->boxLength_[a] = sim.box().length(a);

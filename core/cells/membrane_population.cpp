@@ -1,11 +1,11 @@
 #include "core/cells/membrane_population.hpp"
 
-#include <exception>
-
 #include <algorithm>
 #include <cmath>
+#include <exception>
 
 #include "core/base/error.hpp"
+#include "core/parallel/communicator.hpp"
 #include "core/system/box.hpp"
 #include "core/system/particles.hpp"
 
@@ -111,6 +111,11 @@ const MembranePopulation::Gathered& MembranePopulation::gatherAll(uint64_t evalu
   gathered_.x.resize(size_t(nv) * cells);
   gathered_.v.resize(size_t(nv) * cells);
   gathered_.index.resize(size_t(nv) * cells);
+  gathered_.owned.clear();
+  if (!p.ghost.empty()) {
+    gathered_.owned.resize(cells);
+    for (int c = 0; c < cells; ++c) gathered_.owned[c] = ownsCell(c, p);
+  }
   // a missing vertex is an error; it must not leave the OpenMP region (that would end the
   // process): the first is kept and thrown after it
   std::exception_ptr failure;
@@ -120,6 +125,7 @@ const MembranePopulation::Gathered& MembranePopulation::gatherAll(uint64_t evalu
     std::vector<uint32_t> index;
 #pragma omp for schedule(static)
     for (int c = 0; c < cells; ++c) {
+      if (!gathered_.owned.empty() && !gathered_.owned[c]) continue;
       try {
         gather(c, box, p, x, &v, index);
       } catch (...) {
@@ -135,6 +141,58 @@ const MembranePopulation::Gathered& MembranePopulation::gatherAll(uint64_t evalu
   if (failure) std::rethrow_exception(failure);
   gatheredAt_ = evaluation;
   return gathered_;
+}
+
+bool MembranePopulation::ownsCell(int cell, const system::Particles& p) const {
+  if (p.ghost.empty()) return true;
+  const uint32_t id = firstId_.at(cell);
+  return id < p.indexOfId.size() && p.indexOfId[id] != UINT32_MAX && !p.ghost[p.indexOfId[id]];
+}
+
+std::vector<std::vector<Vec3>> MembranePopulation::gatherWhole(
+    const system::Box& box, const system::Particles& p, bool decomposed,
+    const std::vector<int>& cells) const {
+  std::vector<int> chosen = cells;
+  if (chosen.empty())
+    for (int c = 0; c < cellCount(); ++c) chosen.push_back(c);
+  const int nv = verticesPerCell();
+  std::vector<std::vector<Vec3>> out(chosen.size());
+  std::vector<uint32_t> index;
+  if (!decomposed) {
+    for (size_t k = 0; k < chosen.size(); ++k) gather(chosen[k], box, p, out[k], nullptr, index);
+    return out;
+  }
+  // over several ranks: each rank's own vertices of the chosen cells as (k, vertex, x, y, z)
+  std::vector<double> mine;
+  for (size_t k = 0; k < chosen.size(); ++k)
+    for (int v = 0; v < nv; ++v) {
+      const uint32_t id = firstId_.at(chosen[k]) + uint32_t(v);
+      if (id >= p.indexOfId.size() || p.indexOfId[id] == UINT32_MAX) continue;
+      const uint32_t i = p.indexOfId[id];
+      if (!p.ghost.empty() && p.ghost[i]) continue;
+      mine.insert(mine.end(),
+                  {double(k), double(v), p.pos[3 * i], p.pos[3 * i + 1], p.pos[3 * i + 2]});
+    }
+  const std::vector<double> all = parallel::gatherAll(mine);
+  std::vector<std::vector<uint8_t>> found(chosen.size(), std::vector<uint8_t>(nv, 0));
+  for (auto& x : out) x.resize(nv);
+  for (size_t q = 0; q + 4 < all.size(); q += 5) {
+    const size_t k = size_t(all[q]);
+    const int v = int(all[q + 1]);
+    out[k][v] = Vec3(all[q + 2], all[q + 3], all[q + 4]);
+    found[k][v] = 1;
+  }
+  for (size_t k = 0; k < chosen.size(); ++k) {
+    for (int v = 0; v < nv; ++v)
+      if (!found[k][v])
+        fail("membrane '", name_, "': vertex ", v, " of cell ", chosen[k], " (particle ",
+             firstId_[chosen[k]] + uint32_t(v), ") is missing");
+    // unwrapped around vertex 0, as gather does
+    for (int v = 1; v < nv; ++v)
+      for (int a = 0; a < 3; ++a)
+        out[k][v][a] = out[k][0][a] + box.minimumImage(a, out[k][v][a] - out[k][0][a]);
+  }
+  return out;
 }
 
 }  // namespace hemo::cells

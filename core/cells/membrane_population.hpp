@@ -50,11 +50,23 @@ class MembranePopulation {
   void gather(int cell, const system::Box& box, const system::Particles& p, std::vector<Vec3>& x,
               std::vector<Vec3>* v, std::vector<uint32_t>& indices) const;
 
+  // Over several MPI ranks (domain.hpp) a cell is kept whole on the rank that owns its centre:
+  // whether this rank owns it (always true on one rank).
+  bool ownsCell(int cell, const system::Particles& p) const;
+  // The positions of the chosen cells (all when `cells` is empty), unwrapped around each one's
+  // vertex 0 as gather does, wherever their vertices are: over several ranks, from every rank's
+  // own vertices (a cell just added may still lie on several) when `decomposed`. Collective
+  // over the ranks then.
+  std::vector<std::vector<Vec3>> gatherWhole(const system::Box& box, const system::Particles& p,
+                                             bool decomposed,
+                                             const std::vector<int>& cells = {}) const;
   // Every cell gathered at once (cell c's vertices at [c Nv, (c + 1) Nv)), kept until the next
-  // force evaluation so the membrane terms share one gather.
+  // force evaluation so the membrane terms share one gather. Over several ranks only the cells
+  // this rank owns (`owned`, by cell; empty on one rank, where it owns all).
   struct Gathered {
     std::vector<Vec3> x, v;
     std::vector<uint32_t> index;
+    std::vector<uint8_t> owned;
   };
   const Gathered& gatherAll(uint64_t evaluation, const system::Box& box, const system::Particles& p,
                             int threads) const;

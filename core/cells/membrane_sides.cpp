@@ -1,21 +1,23 @@
 // The sides of the membranes (section 2.2 of the chapter): the split of a filled box into the
 // fluid inside the cells and the fluid outside, the count of fluid on the wrong side, and the
-// vertices of a cell inside another (declared in membrane_bounce.hpp).
+// vertices of a cell inside another (declared in membrane_bounce.hpp). Over several MPI ranks
+// the cells' shapes come from every rank (MembranePopulation::gatherWhole), each rank tests its
+// own particles and the counts are summed: every rank calls these together.
 #include <vector>
 
 #include "core/base/error.hpp"
 #include "core/cells/membrane_bounce.hpp"
 #include "core/cells/membrane_population.hpp"
 #include "core/mesh/inside.hpp"
+#include "core/parallel/communicator.hpp"
 #include "core/system/simulation.hpp"
 
 namespace hemo::cells {
 
 bool insideCell(const system::Simulation& sim, const MembranePopulation& population, int cell,
                 const double* x) {
-  std::vector<Vec3> v;
-  std::vector<uint32_t> index;
-  population.gather(cell, sim.box(), sim.particles(), v, nullptr, index);
+  const std::vector<Vec3> v =
+      population.gatherWhole(sim.box(), sim.particles(), sim.domain() != nullptr, {cell})[0];
   const mesh::InsideTest test(v, population.mesh().triangles());
   const Vec3 centre = 0.5 * (test.lower() + test.upper());
   Vec3 q;
@@ -33,17 +35,18 @@ size_t splitInside(system::Simulation& sim, const MembranePopulation& population
   if (from == population.species() || to == population.species())
     fail("split_inside: the membrane's own species cannot be split");
   auto& p = sim.particles();
-  std::vector<Vec3> v;
-  std::vector<uint32_t> index;
-  size_t moved = 0;
+  const std::vector<std::vector<Vec3>> shapes =
+      population.gatherWhole(sim.box(), p, sim.domain() != nullptr);
+  long long moved = 0;
   for (int c = 0; c < population.cellCount(); ++c) {
-    population.gather(c, sim.box(), p, v, nullptr, index);
+    const std::vector<Vec3>& v = shapes[c];
     const mesh::InsideTest test(v, population.mesh().triangles());
     const Vec3 origin = 0.5 * (test.lower() + test.upper());
     std::vector<char> inside(p.size(), 0);
 #pragma omp parallel for schedule(dynamic, 256) num_threads(sim.threads())
     for (size_t i = 0; i < p.size(); ++i) {
-      if (p.species[i] != from) continue;
+      // (a ghost is its owner's to split: the next list build sends it again)
+      if (p.species[i] != from || (!p.ghost.empty() && p.ghost[i])) continue;
       Vec3 q;
       for (int a = 0; a < 3; ++a)
         q[a] = origin[a] + sim.box().minimumImage(a, p.pos[3 * i + a] - origin[a]);
@@ -56,7 +59,8 @@ size_t splitInside(system::Simulation& sim, const MembranePopulation& population
       }
   }
   sim.invalidate();
-  return moved;
+  if (sim.domain()) parallel::sum(&moved, 1);
+  return static_cast<size_t>(moved);
 }
 
 size_t wrongSide(const system::Simulation& sim, const MembranePopulation& population, int outer,
@@ -66,10 +70,10 @@ size_t wrongSide(const system::Simulation& sim, const MembranePopulation& popula
   if (outer == inner) fail("wrong_side: 'outer' and 'inner' are the same species");
   const auto& p = sim.particles();
   std::vector<char> inside(p.size(), 0);
-  std::vector<Vec3> v;
-  std::vector<uint32_t> index;
+  const std::vector<std::vector<Vec3>> shapes =
+      population.gatherWhole(sim.box(), p, sim.domain() != nullptr);
   for (int c = 0; c < population.cellCount(); ++c) {
-    population.gather(c, sim.box(), p, v, nullptr, index);
+    const std::vector<Vec3>& v = shapes[c];
     const mesh::InsideTest test(v, population.mesh().triangles());
     const Vec3 origin = 0.5 * (test.lower() + test.upper());
 #pragma omp parallel for schedule(dynamic, 256) num_threads(sim.threads())
@@ -81,19 +85,19 @@ size_t wrongSide(const system::Simulation& sim, const MembranePopulation& popula
       if (test.inside(q)) inside[i] = 1;
     }
   }
-  size_t wrong = 0;
+  long long wrong = 0;
   for (size_t i = 0; i < p.size(); ++i)
-    if ((p.species[i] == outer && inside[i]) || (p.species[i] == inner && !inside[i])) ++wrong;
-  return wrong;
+    if ((p.species[i] == outer && inside[i]) || (p.species[i] == inner && !inside[i]))
+      wrong += (p.ghost.empty() || !p.ghost[i]) ? 1 : 0;
+  if (sim.domain()) parallel::sum(&wrong, 1);
+  return static_cast<size_t>(wrong);
 }
 
 size_t verticesInsideOtherCells(const system::Simulation& sim,
                                 const MembranePopulation& population) {
   const auto& box = sim.box();
-  std::vector<std::vector<Vec3>> shapes(population.cellCount());
-  std::vector<uint32_t> index;
-  for (int c = 0; c < population.cellCount(); ++c)
-    population.gather(c, box, sim.particles(), shapes[c], nullptr, index);
+  const std::vector<std::vector<Vec3>> shapes =
+      population.gatherWhole(box, sim.particles(), sim.domain() != nullptr);
   auto image = [&box](const Vec3& d) {
     return Vec3(box.minimumImage(0, d[0]), box.minimumImage(1, d[1]), box.minimumImage(2, d[2]));
   };

@@ -170,7 +170,8 @@ int Domain::ownerOf(const Box& box, const double* position) const {
   return rankAt(c);
 }
 
-void Domain::redistribute(const Box& box, Particles& p, double reach, bool half, int threads) {
+void Domain::redistribute(const Box& box, Particles& p, double reach, bool half, int threads,
+                          size_t bodies) {
   for (int a = 0; a < 3; ++a)
     if (grid_[a] > 1 && width_[a] < reach)
       fail("domain: ", grid_[a], " ranks along ", "xyz"[a], " cut the box's length ", length_[a],
@@ -188,12 +189,17 @@ void Domain::redistribute(const Box& box, Particles& p, double reach, bool half,
   for (size_t i = 0; i < p.size(); ++i)
     for (int a = 0; a < 3; ++a) box.wrap(a, p.pos[3 * i + a], p.image[3 * i + a]);
 
-  // 2. migration: each particle to the rank that owns its position
+  // 2. migration: each particle to the rank that owns its position, each cell's vertices to the
+  //    rank that owns the cell's centre (the mean of its unwrapped vertices, summed over the
+  //    ranks: a cell just added, or restored, may lie on several)
+  std::vector<int> cellOwner = ownersOfCells(box, p, bodies);
   std::vector<std::vector<uint8_t>> send(ranks_);
   std::vector<bool> keep(p.size(), true);
   bool leaving = false;
   for (size_t i = 0; i < p.size(); ++i) {
-    const int owner = ownerOf(box, &p.pos[3 * i]);
+    const int32_t b = p.body[i];
+    const int owner =
+        (b >= 0 && size_t(b) < bodies) ? cellOwner[size_t(b)] : ownerOf(box, &p.pos[3 * i]);
     if (owner == rank_) continue;
     const Record r = recordOf(p, i, half);
     append(send[owner], &r, sizeof r);
@@ -206,27 +212,33 @@ void Domain::redistribute(const Box& box, Particles& p, double reach, bool half,
   parallel::exchangeBytes(send, received, from);
   appendRecords(p, received, half, 0);
 
-  // 3. ghosts: the particles within reach of a face, to the ranks across it, and across the
-  //    edges and corners they are near (once to each rank, as with two ranks on a periodic
-  //    axis, where the rank across both faces is the same)
+  // 3. ghosts: each particle to every other rank whose box it lies within reach of: for a free
+  //    particle the ranks across the faces, edges and corners of its box that it is near (once
+  //    to each rank, as with two ranks on a periodic axis, where the rank across both faces is
+  //    the same); for a vertex of a cell, also the rank whose box holds it and that one's
+  //    neighbours
   for (auto& s : send) s.clear();
   for (auto& ids : sentIds_) ids.clear();
   for (size_t i = 0; i < p.size(); ++i) {
     int near[3][3], counts[3];  // per axis: the offsets to the boxes within reach (0 first)
+    std::array<int, 3> home;    // the box that holds the position
     for (int a = 0; a < 3; ++a) {
       const double x = p.pos[3 * i + a];
+      home[a] = cellAlong(a, x);
       counts[a] = 0;
       near[a][counts[a]++] = 0;
       if (grid_[a] == 1) continue;
-      if (x - lower_[a] < reach) near[a][counts[a]++] = -1;
-      if (upper_[a] - x < reach) near[a][counts[a]++] = 1;
+      const double lower = home[a] * width_[a],
+                   upper = home[a] == grid_[a] - 1 ? length_[a] : (home[a] + 1) * width_[a];
+      if (x - lower < reach) near[a][counts[a]++] = -1;
+      if (upper - x < reach) near[a][counts[a]++] = 1;
     }
     int to[27], targets = 0;
     for (int ia = 0; ia < counts[0]; ++ia)
       for (int ib = 0; ib < counts[1]; ++ib)
         for (int ic = 0; ic < counts[2]; ++ic) {
           const int d[3] = {near[0][ia], near[1][ib], near[2][ic]};
-          std::array<int, 3> c = coords_;
+          std::array<int, 3> c = home;
           bool inside = true;
           for (int a = 0; a < 3; ++a) {
             c[a] += d[a];
@@ -254,7 +266,31 @@ void Domain::redistribute(const Box& box, Particles& p, double reach, bool half,
     std::memcpy(&ghostIds_[q], received.data() + q * sizeof(Record) + offsetof(Record, id),
                 sizeof(uint32_t));
   appendRecords(p, received, half, 1);
+  p.outside.resize(p.size());
+  for (size_t i = 0; i < p.size(); ++i) p.outside[i] = ownerOf(box, &p.pos[3 * i]) != rank_;
   p.reindex(threads);
+}
+
+std::vector<int> Domain::ownersOfCells(const Box& box, const Particles& p, size_t bodies) const {
+  if (bodies == 0) return {};
+  std::vector<double> sums(4 * bodies, 0.0);  // unwrapped x, y, z and the vertex count
+  for (size_t i = 0; i < p.size(); ++i) {
+    const int32_t b = p.body[i];
+    if (b < 0 || size_t(b) >= bodies) continue;
+    double* s = &sums[4 * size_t(b)];
+    for (int a = 0; a < 3; ++a) s[a] += p.pos[3 * i + a] + p.image[3 * i + a] * box.length(a);
+    s[3] += 1;
+  }
+  // every rank adds the same sums and so takes the same decisions
+  parallel::sum(sums.data(), static_cast<int>(sums.size()));
+  std::vector<int> owner(bodies, rank_);
+  for (size_t b = 0; b < bodies; ++b) {
+    const double* s = &sums[4 * b];
+    if (!(s[3] > 0)) continue;  // (a cell without vertices: nothing to place)
+    const double centre[3] = {s[0] / s[3], s[1] / s[3], s[2] / s[3]};
+    owner[b] = ownerOf(box, centre);
+  }
+  return owner;
 }
 
 void Domain::forward(Particles& p) {

@@ -8,11 +8,15 @@
 // back to their owners (reverse). At each build, particles that left their slab move to the
 // rank that owns their position (migration) and the ghosts are chosen again.
 //
-// Each pair between a particle and a ghost is computed on one rank only: the one that owns the
-// particle of the smaller id (NeighborList drops the other rank's copy of the pair), so every
+// Each pair between a particle and a ghost is computed on one rank only: the one whose box holds
+// the particle of the smaller id (NeighborList drops the other rank's copy of the pair), so every
 // pair force acts once, equal and opposite, and the energy and virial sum over ranks without
-// double counting. Random numbers depend on (seed, step, ids) alone, so the physics does not
-// depend on the decomposition.
+// double counting. For free particles that is the rank that owns it. A cell is kept whole on
+// the rank that owns its centre, so its vertices may lie in other boxes: they are sent as ghosts
+// to every rank whose box they lie within the reach of, like any particle, and a vertex's pairs
+// are listed on the rank whose box holds it (with the fluid there), whatever rank owns it.
+// Random numbers depend on (seed, step, ids) alone, so the physics does not depend on the
+// decomposition.
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -41,11 +45,14 @@ class Domain {
   // The rank that owns a position (wrapped into the box on periodic axes here).
   int ownerOf(const Box& box, const double* position) const;
 
-  // Removes the ghosts, moves every particle to the rank that owns its position and copies the
-  // particles within `reach` of the slab's faces to the neighbouring ranks as ghosts. Wraps the
-  // positions into the box. `halfVelocities`: the modified velocity-Verlet's velHalf travels too.
-  // Collective: every rank calls it at the same time.
-  void redistribute(const Box& box, Particles& p, double reach, bool halfVelocities, int threads);
+  // Removes the ghosts, moves every particle to the rank that owns its position (the vertices of
+  // a cell, Particles::body of `bodies` cells, to the rank that owns the cell's centre) and
+  // copies each particle to every other rank whose box it lies within `reach` of, as a ghost.
+  // Marks the particles whose position lies outside this rank's box (Particles::outside). Wraps
+  // the positions into the box. `halfVelocities`: the modified velocity-Verlet's velHalf
+  // travels too. Collective: every rank calls it at the same time.
+  void redistribute(const Box& box, Particles& p, double reach, bool halfVelocities, int threads,
+                    size_t bodies = 0);
   // The owners' positions and velocities (and velHalf) into their ghosts here. Collective.
   void forward(Particles& p);
   // Adds the ghosts' forces into their owners' on the other ranks and zeroes them here.
@@ -63,6 +70,9 @@ class Domain {
     return (c[0] * grid_[1] + c[1]) * grid_[2] + c[2];
   }
   int cellAlong(int a, double x) const;
+  // The rank that owns each cell (by Particles::body), from the centres of their vertices on
+  // all ranks. Collective.
+  std::vector<int> ownersOfCells(const Box& box, const Particles& p, size_t bodies) const;
   std::vector<std::vector<uint32_t>> sentIds_;  // by rank: the ids of the ghosts sent there
   std::vector<uint32_t> ghostIds_;              // the ghosts received, in rank order
   std::vector<size_t> ghostFrom_;               // where each rank's part of ghostIds_ starts

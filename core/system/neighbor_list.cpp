@@ -177,8 +177,9 @@ void NeighborList::sortByCell(const Box& box, Particles& p, int threads,
     skipped_.clear();
   const uint8_t* skip = skipped_.empty() ? nullptr : skipped_.data();
   const uint8_t* species = p.species.data();
-  // over several MPI ranks, ghosts are flagged too: no pair of two ghosts is listed
-  const uint8_t* ghost = p.ghost.empty() ? nullptr : p.ghost.data();
+  // over several MPI ranks, the particles outside this rank's box (ghosts, and vertices of cells
+  // owned here that lie in another box) are flagged too: no pair of two of them is listed here
+  const uint8_t* ghost = p.outside.empty() ? nullptr : p.outside.data();
   stride_ = (skip || ghost) ? 2 : 1;
   const size_t stride = stride_;
   std::vector<uint32_t> binOf(n);
@@ -259,7 +260,8 @@ uint32_t NeighborList::buildSlab(int s, const Box& box, const Particles& p) {
   const bool smallBox = (box.periodic(axisA) && nA < 3) || (box.periodic(axisB) && nB < 3) ||
                         (box.periodic(axisC) && nC < 3);
   const bool flagged = stride_ == 2;  // frozen particles or ghosts after the others in a cell
-  const uint8_t* ghost = p.ghost.empty() ? nullptr : p.ghost.data();
+  // (over several ranks: outside this rank's box, domain.hpp)
+  const uint8_t* ghost = p.outside.empty() ? nullptr : p.outside.data();
   const uint32_t* id = p.id.data();
   const uint8_t* skip = skipped_.empty() ? nullptr : skipped_.data();  // frozen species
   const uint8_t* species = p.species.data();
@@ -358,10 +360,11 @@ uint32_t NeighborList::buildSlab(int s, const Box& box, const Particles& p) {
             }
           }
           if (ghost) {
-            // a pair of a particle and a ghost is listed on the rank that owns the particle of
-            // the smaller id only (domain.hpp): the other rank drops it here. A frozen ghost (a
-            // wall particle) is the exception: its owner flags both it and the other ghost and
-            // never lists the pair, so the rank of the moving particle keeps it
+            // a pair of a particle in this rank's box and one outside it is listed on the rank
+            // whose box holds the particle of the smaller id only (domain.hpp): the other rank
+            // drops it here. A frozen one outside (a wall particle) is the exception: the rank
+            // whose box holds it flags both it and the other and never lists the pair, so the
+            // rank of the moving particle keeps it
             uint32_t* out = slab.neighbors.data();
             size_t kept = rowBegin;
             for (size_t e = rowBegin; e < used; ++e) {

@@ -56,6 +56,10 @@ class Particles {
   std::vector<int32_t> body;        // N: the cell (or body) a particle belongs to, -1 for none
   std::vector<uint8_t> ghost;       // N, only over several MPI ranks: 1 for a copy of a particle
                                     // another rank owns (domain.hpp), 0 for one of this rank's
+  std::vector<uint8_t> outside;     // N, only over several MPI ranks: 1 where the position lies
+                                    // outside this rank's box (a ghost, or a vertex of a cell
+                                    // this rank owns by its centre): its pairs with particles
+                                    // outside too are listed on another rank (domain.hpp)
   std::vector<uint32_t> indexOfId;  // by id: current index (not a per-particle field)
 
   // Calls f(const FieldInfo&, std::vector<T>&) for every per-particle array.
@@ -71,6 +75,7 @@ class Particles {
     f(FieldInfo{"id", 1, true, false, true}, id);
     f(FieldInfo{"body", 1, false, false, true}, body);
     f(FieldInfo{"ghost", 1, false, true, false}, ghost);
+    f(FieldInfo{"outside", 1, false, true, false}, outside);
   }
   template <typename F>
   void forEachField(F&& f) const {

@@ -158,6 +158,7 @@ uint32_t Simulation::addParticles(int s, const std::vector<double>& x, const std
   if (domain_) {
     // every rank is given all the particles (the script runs on each): it keeps its own
     if (!particles_.ghost.empty()) particles_.ghost.resize(particles_.size(), 0);
+    if (!particles_.outside.empty()) particles_.outside.resize(particles_.size(), 0);
     std::vector<bool> keep(particles_.size(), true);
     for (size_t k = first; k < first + n; ++k)
       keep[k] = domain_->ownerOf(box_, &particles_.pos[3 * k]) == parallel::rank();
@@ -229,7 +230,6 @@ void Simulation::compact(const std::vector<bool>& keep) {
 }
 
 void Simulation::addPopulation(std::shared_ptr<cells::MembranePopulation> population) {
-  requireOneRank("cells");
   populations_.push_back(std::move(population));
   assignBodies();
 }
@@ -298,6 +298,7 @@ void Simulation::restoreState(const State& state, Particles particles,
       fail("restore: particle ", particles.id[i], " has an unknown species index");
   particles.velHalf.clear();
   particles.ghost.clear();
+  particles.outside.clear();
   if (domain_) {
     // every rank reads the whole file (written from any number of ranks): it keeps its own
     std::vector<bool> keep(particles.size());

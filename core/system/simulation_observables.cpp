@@ -25,7 +25,7 @@ size_t Simulation::count(int s) const {
 void Simulation::requireOneRank(const char* what) const {
   if (domain_)
     fail(what, ": not yet available over several MPI ranks (this run has ", parallel::size(),
-         "); the decomposition runs plain fluids with pair forces and body forces so far");
+         "); the decomposition runs fluids, walls and cells without bounce-back so far");
 }
 
 Particles Simulation::ownedParticles() const {
@@ -35,6 +35,7 @@ Particles Simulation::ownedParticles() const {
   for (size_t i = 0; i < out.size(); ++i) keep[i] = !isGhost(i);
   out.compact(keep);
   out.ghost.clear();
+  out.outside.clear();
   out.reindex();
   return out;
 }

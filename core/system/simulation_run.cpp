@@ -252,7 +252,8 @@ void Simulation::rebuildNeighbors() {
   if (domain_) {
     // over several ranks: migration and new ghosts before the list (domain.hpp)
     StopWatch watch;
-    domain_->redistribute(box_, particles_, rc + skin_, !particles_.velHalf.empty(), threads_);
+    domain_->redistribute(box_, particles_, rc + skin_, !particles_.velHalf.empty(), threads_,
+                          static_cast<size_t>(bodiesAssigned_));
     neighborTime_.add(watch.lap());
   }
   if (rc > 0) {

@@ -74,6 +74,7 @@ void evaluateCells(const cells::MembranePopulation& population, ForceContext& ct
 #pragma omp atomic read
       stop = failed;
       if (stop) continue;
+      if (!g.owned.empty() && !g.owned[c]) continue;  // over several ranks: another rank's cell
       try {
         const Vec3* x = g.x.data() + size_t(c) * nv;
         const uint32_t* index = g.index.data() + size_t(c) * nv;

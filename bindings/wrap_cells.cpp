@@ -16,6 +16,7 @@
 #include "core/cells/membrane_population.hpp"
 #include "core/forces/external/constant_force.hpp"
 #include "core/forces/membrane/membrane_registry.hpp"
+#include "core/parallel/communicator.hpp"
 #include "core/system/simulation.hpp"
 
 namespace hemo::lua {
@@ -361,7 +362,10 @@ int cellsBounceBack(lua_State* L) {
 }
 
 int bounceCount(lua_State* L) {
-  lua_pushinteger(L, static_cast<lua_Integer>(check<BounceRef>(L, 1)->bounce->bounces()));
+  auto& b = check<BounceRef>(L, 1);
+  long long n = b->bounce->bounces();  // over several ranks: each rank's own, summed
+  if (b->sim->domain()) parallel::sum(&n, 1);
+  lua_pushinteger(L, static_cast<lua_Integer>(n));
   return 1;
 }
 

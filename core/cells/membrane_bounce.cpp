@@ -102,6 +102,18 @@ MembraneBounce::MembraneBounce(std::shared_ptr<const MembranePopulation> populat
 std::string MembraneBounce::name() const { return "bounce_back " + population_->name(); }
 
 void MembraneBounce::afterRebuild(system::Simulation& sim) {
+  if (sim.domain()) {
+    // over several ranks a cell is sent whole to every rank that one of its vertices lies
+    // within the pair reach (cutoff + skin) of (domain.hpp). A particle of that rank that meets
+    // a triangle is within edge / sqrt(3) of one of its vertices (the circumradius of an acute
+    // triangle, with the longest edge), and each has moved at most half the skin since the
+    // build: so an edge, stretched by half, must stay within sqrt(3) cutoffs
+    const double edge = population_->mesh().edgeLengths().max, cutoff = sim.neighborList().cutoff();
+    if (1.5 * edge > std::sqrt(3.0) * cutoff)
+      fail("bounce_back: over several MPI ranks the membranes' edges (up to ", edge,
+           " in the mesh) must be shorter than 1.15 times the pair cutoff ", cutoff,
+           ": use a finer mesh or run on one rank");
+  }
   listCandidates(sim, (1 + 2 * kStepAllowance) * sim.skin());
 }
 
@@ -124,7 +136,14 @@ void MembraneBounce::listCandidates(system::Simulation& sim, double margin) {
   std::vector<uint32_t> index;
   std::vector<bool> bounced(sim.speciesCount(), false);
   for (int s : species_) bounced.at(s) = true;
+  // over several ranks: this rank bounces its own particles, off the cells it holds (its own,
+  // and the others' sent whole as ghosts)
+  const bool cut = !p.ghost.empty();
   for (int c = 0; c < cells; ++c) {
+    if (cut) {
+      const uint32_t first = population_->firstId(c);
+      if (first >= p.indexOfId.size() || p.indexOfId[first] == UINT32_MAX) continue;
+    }
     population_->gather(c, box, p, x, nullptr, index);
     // the gathered image of each vertex, where the list saw it
     for (size_t k = 0; k < x.size(); ++k)
@@ -137,7 +156,7 @@ void MembraneBounce::listCandidates(system::Simulation& sim, double margin) {
     const Vec3 centre = 0.5 * (lo + hi), half = 0.5 * (hi - lo) + Vec3::Constant(margin);
     auto& list = candidates_[c];
     for (size_t i = 0; i < p.size(); ++i) {
-      if (!bounced[p.species[i]]) continue;
+      if (!bounced[p.species[i]] || (cut && p.ghost[i])) continue;
       bool near = true;
       for (int a = 0; a < 3 && near && !all; ++a)
         near = std::abs(box.minimumImage(a, seen(i, a) - centre[a])) <= half[a];
@@ -439,7 +458,6 @@ void MembraneBounce::bounce(system::Simulation& sim, Drift& drift, uint32_t part
 std::shared_ptr<MembraneBounce> addBounceBack(system::Simulation& sim,
                                               std::shared_ptr<const MembranePopulation> population,
                                               std::vector<int> species) {
-  sim.requireOneRank("membrane bounce-back");
   if (species.empty())
     fail("bounce_back: give the fluid species to keep off the membranes, species = {...}");
   for (int s : species)

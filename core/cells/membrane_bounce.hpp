@@ -43,6 +43,8 @@ class MembraneBounce : public system::Boundary {
   void afterDrift(system::Simulation& sim, Drift& drift) override;
   void afterRebuild(system::Simulation& sim) override;
   bool excludes(int, const double*) const override { return false; }
+  // over several ranks: bounces off the ghosts of cells owned elsewhere
+  bool usesGhostsAfterDrift() const override { return true; }
 
   long long bounces() const { return bounces_; }
   void beginStep() override { bouncesBeforeStep_ = bounces_; }

@@ -23,6 +23,10 @@ class Boundary : public Component {
     std::vector<uint32_t>& moved;  // receives the index of every particle moved
   };
   virtual void afterDrift(Simulation& sim, Drift& drift) = 0;
+  // Over several MPI ranks: true when afterDrift reads the ghosts where this step's drift put
+  // them and may change their velocities (membrane bounce-back), so that the owners send their
+  // state first and the ghosts' velocity changes go back to the owners after.
+  virtual bool usesGhostsAfterDrift() const { return false; }
   void afterRebuild(Simulation& sim) override = 0;
   // True when a particle of `species` may not lie at x.
   virtual bool excludes(int species, const double* x) const = 0;

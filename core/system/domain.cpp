@@ -219,6 +219,9 @@ void Domain::redistribute(const Box& box, Particles& p, double reach, bool half,
   //    neighbours
   for (auto& s : send) s.clear();
   for (auto& ids : sentIds_) ids.clear();
+  // a cell's vertices go to every rank that any of them goes to (one list per cell owned here)
+  std::vector<std::vector<int>> cellTargets(bodies);
+  std::vector<std::vector<int>> targetsOf(p.size());
   for (size_t i = 0; i < p.size(); ++i) {
     int near[3][3], counts[3];  // per axis: the offsets to the boxes within reach (0 first)
     std::array<int, 3> home;    // the box that holds the position
@@ -253,10 +256,23 @@ void Domain::redistribute(const Box& box, Particles& p, double reach, bool half,
           to[targets++] = r;
         }
     std::sort(to, to + targets);
-    for (int t = 0; t < targets; ++t) {
-      const Record r = recordOf(p, i, half);
-      append(send[to[t]], &r, sizeof r);
-      sentIds_[to[t]].push_back(p.id[i]);
+    targetsOf[i].assign(to, to + targets);
+    const int32_t b = p.body[i];
+    if (b >= 0 && size_t(b) < bodies) {
+      auto& all = cellTargets[size_t(b)];
+      for (int t = 0; t < targets; ++t)
+        if (std::find(all.begin(), all.end(), to[t]) == all.end()) all.push_back(to[t]);
+    }
+  }
+  for (auto& all : cellTargets) std::sort(all.begin(), all.end());
+  for (size_t i = 0; i < p.size(); ++i) {
+    const int32_t b = p.body[i];
+    const std::vector<int>& to =
+        (b >= 0 && size_t(b) < bodies) ? cellTargets[size_t(b)] : targetsOf[i];
+    for (int r : to) {
+      const Record rec = recordOf(p, i, half);
+      append(send[r], &rec, sizeof rec);
+      sentIds_[r].push_back(p.id[i]);
     }
   }
   parallel::exchangeBytes(send, received, from);
@@ -353,6 +369,42 @@ void Domain::reverse(Particles& p) {
     for (size_t q = 0; q < sentIds_[r].size(); ++q) {
       const size_t k = p.indexOfId[sentIds_[r][q]];
       for (int a = 0; a < 3; ++a) p.force[3 * k + a] += in[3 * q + a];
+    }
+  }
+}
+
+std::vector<double> Domain::ghostValues(const Particles& p,
+                                        const std::vector<double>& field) const {
+  std::vector<double> out(3 * ghostIds_.size());
+  for (size_t q = 0; q < ghostIds_.size(); ++q) {
+    const size_t k = p.indexOfId[ghostIds_[q]];
+    for (int a = 0; a < 3; ++a) out[3 * q + a] = field[3 * k + a];
+  }
+  return out;
+}
+
+void Domain::reverseChanges(Particles& p, std::vector<double>& field,
+                            const std::vector<double>& before) {
+  std::vector<std::vector<uint8_t>> send(ranks_);
+  for (int r = 0; r < ranks_; ++r) {
+    send[r].resize((ghostFrom_[r + 1] - ghostFrom_[r]) * 3 * sizeof(double));
+    double* out = reinterpret_cast<double*>(send[r].data());
+    for (size_t q = ghostFrom_[r]; q < ghostFrom_[r + 1]; ++q) {
+      const size_t k = p.indexOfId[ghostIds_[q]];
+      for (int a = 0; a < 3; ++a) *out++ = field[3 * k + a] - before[3 * q + a];
+    }
+  }
+  std::vector<size_t> expected(ranks_);
+  for (int r = 0; r < ranks_; ++r) expected[r] = sentIds_[r].size() * 3 * sizeof(double);
+  std::vector<uint8_t> received;
+  std::vector<size_t> from;
+  parallel::exchangeBytes(send, received, from, &expected);
+  for (int r = 0; r < ranks_; ++r) {
+    const double* in = reinterpret_cast<const double*>(received.data() + from[r]);
+    for (size_t q = 0; q < sentIds_[r].size(); ++q) {
+      const size_t k = p.indexOfId[sentIds_[r][q]];
+      for (int a = 0; a < 3; ++a)
+        if (in[3 * q + a] != 0) field[3 * k + a] += in[3 * q + a];
     }
   }
 }

@@ -47,7 +47,9 @@ class Domain {
 
   // Removes the ghosts, moves every particle to the rank that owns its position (the vertices of
   // a cell, Particles::body of `bodies` cells, to the rank that owns the cell's centre) and
-  // copies each particle to every other rank whose box it lies within `reach` of, as a ghost.
+  // copies each particle to every other rank whose box it lies within `reach` of, as a ghost:
+  // a cell goes whole, to every rank that any of its vertices lies within reach of (bounce-back
+  // there needs its triangles).
   // Marks the particles whose position lies outside this rank's box (Particles::outside). Wraps
   // the positions into the box. `halfVelocities`: the modified velocity-Verlet's velHalf
   // travels too. Collective: every rank calls it at the same time.
@@ -60,6 +62,11 @@ class Domain {
   void reverse(Particles& p);
   // Sets the ghosts' forces to zero (before a force evaluation).
   void zeroGhostForces(Particles& p) const;
+  // The ghosts' values of a 3-per-particle field (positions, velocities), in the order the
+  // ghosts arrived; and the changes made to them since, added into the owners' values on the
+  // other ranks (the ghosts keep theirs until the next forward). Collective.
+  std::vector<double> ghostValues(const Particles& p, const std::vector<double>& field) const;
+  void reverseChanges(Particles& p, std::vector<double>& field, const std::vector<double>& before);
 
  private:
   int ranks_ = 1, rank_ = 0;

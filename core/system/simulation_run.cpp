@@ -168,11 +168,27 @@ bool Simulation::bounceBack(const IntegratorArrays& a, const std::vector<double>
   // the boundaries move particles that ended inside them, each from where it started the step
   StopWatch watch;
   moved.clear();
+  // over several ranks, a boundary that bounces particles off ghosts (membranes of cells owned
+  // elsewhere) sees them where their owners' drift put them, and the velocity it gives them
+  // goes back to the owners
+  bool ghostsUsed = false;
+  for (const auto& b : boundaries_) ghostsUsed = ghostsUsed || b->usesGhostsAfterDrift();
+  ghostsUsed = ghostsUsed && domain_ && neighbors_.built();
+  std::vector<double> velocityBefore, halfBefore;
+  if (ghostsUsed) {
+    domain_->forward(particles_);
+    velocityBefore = domain_->ghostValues(particles_, particles_.vel);
+    if (modified) halfBefore = domain_->ghostValues(particles_, particles_.velHalf);
+  }
   Boundary::Drift drift{dt_, before.data(), a.vHalf, modified ? a.v : nullptr, moved};
   boundaryTimes_.resize(boundaries_.size());
   for (size_t k = 0; k < boundaries_.size(); ++k) {
     boundaries_[k]->afterDrift(*this, drift);
     boundaryTimes_[k].add(watch.lap());
+  }
+  if (ghostsUsed) {
+    domain_->reverseChanges(particles_, particles_.vel, velocityBefore);
+    if (modified) domain_->reverseChanges(particles_, particles_.velHalf, halfBefore);
   }
   if (!check) return false;
   // a moved particle may now be further than half the skin from where the list saw it

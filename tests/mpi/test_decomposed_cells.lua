@@ -1,26 +1,33 @@
--- Red cells in a flowing fluid cut over the ranks of mpirun, against the same system run whole on
--- every rank (decompose = "none"), in one script. Fails by raising an error (which ends every
--- rank). Each cell is kept whole on the rank that owns its centre; its vertices in other boxes
--- are sent there as ghosts and pair with the fluid there (domain.hpp).
+-- Red cells in a flowing fluid, with bounce-back on their membranes, cut over the ranks of
+-- mpirun, against the same system run whole on every rank (decompose = "none"), in one script.
+-- Fails by raising an error (which ends every rank). Each cell is kept whole on the rank that
+-- owns its centre; its vertices in other boxes are sent there as ghosts and pair with the fluid
+-- there, and the whole cell goes to every rank near it, whose fluid bounces off its triangles
+-- (domain.hpp).
 --
 --   hemodpd tests/mpi/test_decomposed_cells.lua [AXIS [CHECKPOINT]]   (slabs along x by default)
 --
 -- - three cells placed across the cuts (a slab is thinner than a cell), one of them with its
---   centre just short of a cut: the inner fluid split
---   off on every rank's own particles (the same count as whole);
+--   centre just short of a cut: the inner fluid split off on every rank's own particles (the
+--   same count as whole);
 -- - 300 steps with the membrane forces of eq. (2)-(6), the membrane viscosity with its noise of
---   eq. (3)-(4) and the contact force between membranes: positions within 1e-7 of the whole run, every cell's centre, area, volume and
---   gyration eigenvalues too, no membrane crossing another;
+--   eq. (3)-(4), the contact force between membranes and bounce-back: positions within 1e-7 of
+--   the whole run, every cell's centre, area, volume and gyration eigenvalues too, the same
+--   bounce count, no membrane crossing another;
 -- - 1500 steps more (that cell's centre crosses the cut; its vertices go to the new rank, and
 --   a cell kept on two ranks, or split, would count its membrane forces twice or miss them):
---   every id once, the cells' centres, areas, volumes and shapes still those of the whole run
---   within round-off growth;
+--   every id once, no fluid particle on the wrong side of a membrane, the cells' centres,
+--   areas, volumes and shapes within 1e-5 of the whole run's. (Bounce-back departs from the
+--   one-rank run by more than round-off now and then: a bounce decided by a hair goes the other
+--   way after round-off differences, and two particles on different ranks that bounce off
+--   triangles sharing a vertex in one step each use the vertex's velocity without the other's
+--   impulse, which one rank applies in particle order. 1.8e-9 and 7e-7 measured on 2 and 3
+--   ranks.)
 -- - a checkpoint of these ranks restores whole (the same state to the last bit) and on the same
 --   ranks (the continuation bitwise the same).
 --   It is kept as decomposed_cells_<ranks>.h5; with CHECKPOINT (a file of another rank count),
 --   only that file is restored, on these ranks (one included) and whole, and the two continue
 --   within round-off of each other.
--- Bounce-back on the membranes is not decomposed yet: it is refused, with its message.
 local hd = require "hemodpd"
 local fluids = require "hemodpd.fluids"
 local ranks = hd.mpi.size()
@@ -53,7 +60,8 @@ local function make(decompose)
   -- cell's mesh edges), between cells and within a cell beyond its edges
   sim:add_interaction("contact", membrane, membrane, { epsilon = kBT, sigma = 0.3, same_cell_beyond_edges = true })
   sim:set_body_force(plasma, { 0.02, 0, 0 })
-  return sim, cells, moved
+  local bounce = cells:bounce_back{ species = { plasma, cytosol } }
+  return sim, cells, moved, bounce
 end
 
 local function largestDifference(x, y)
@@ -98,8 +106,8 @@ if restoreFrom then
   return
 end
 
-local whole, cw, movedWhole = make("none")
-local cut, cc, movedCut = make(axis)
+local whole, cw, movedWhole, bw = make("none")
+local cut, cc, movedCut, bc = make(axis)
 assert(movedCut == movedWhole and movedCut > 300,
        string.format("split_inside moved %d over the ranks, %d whole", movedCut, movedWhole))
 assert(cut:count() == whole:count() and cut:count("cytosol") == whole:count("cytosol"), "counts")
@@ -110,6 +118,8 @@ cut:run(300)
 local worst = largestDifference(whole:positions(), cut:positions())
 assert(worst < 1e-7, "positions after 300 steps differ from the whole run's by " .. worst)
 sameCells(cc, cw, 1e-7, "300 steps")
+assert(bc:bounces() == bw:bounces() and bw:bounces() > 100,
+       string.format("%d bounces off the membranes over the ranks, %d whole", bc:bounces(), bw:bounces()))
 assert(cc:crossings() == cw:crossings() and cw:crossings() == 0,
        string.format("%d vertices inside other cells over the ranks, %d whole", cc:crossings(), cw:crossings()))
 -- the cell whose centre starts just short of a cut (cell 1 at x = 8.97 for 2 ranks, cell 2 at
@@ -126,6 +136,11 @@ local ids = cut:ids()
 assert(#ids == whole:count(), "ids over the ranks")
 for i = 1, #ids do assert(ids[i] == i - 1, "id " .. (i - 1) .. " missing or duplicated") end
 sameCells(cc, cw, 1e-5, "1800 steps")
+local wrongCut = cc:wrong_side{ outer = "plasma", inner = "cytosol" }
+local wrongWhole = cw:wrong_side{ outer = "plasma", inner = "cytosol" }
+assert(wrongCut == 0 and wrongWhole == 0,
+       string.format("%d fluid particles on the wrong side of a membrane over the ranks, %d whole", wrongCut, wrongWhole))
+print(string.format("1800 steps: %d bounces over the ranks, %d whole; none on the wrong side", bc:bounces(), bw:bounces()))
 local now = { cc:center(crossing) }
 assert(now[1] - moving[1] > 0.05, "the flow carries the cells along x: " .. (now[1] - moving[1]))
 if axis == "x" and ranks <= 3 then
@@ -158,6 +173,3 @@ assert(close < 1e-7, "the restored run on one rank differs by " .. close)
 print(string.format("%d ranks: checkpoint with cells restored here (bitwise) and whole (within %.2g)",
                     ranks, close))
 
-local ok, err = pcall(function() cc:bounce_back{ species = { "plasma", "cytosol" } } end)
-assert(not ok and tostring(err):find("membrane bounce-back: not yet available over several MPI ranks", 1, true),
-       tostring(err))

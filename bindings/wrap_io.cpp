@@ -98,7 +98,6 @@ std::shared_ptr<const cells::MembranePopulation> cellsField(lua_State* L, int ta
 int newVtuWriter(lua_State* L) {
   if (!lua_istable(L, 1)) fail("expected a table of keyword arguments");
   auto sim = objectField<system::Simulation>(L, 1, "sim");
-  sim->requireOneRank("VTU output");
   auto membranes = cellsField(L, 1, sim);
   std::vector<int> species = speciesListField(L, 1, "species", *sim);
   if (membranes && !species.empty()) fail("give either 'species' or 'cells', not both");
@@ -146,7 +145,6 @@ int vtuToString(lua_State* L) {
 int newTrajectory(lua_State* L) {
   if (!lua_istable(L, 1)) fail("expected a table of keyword arguments");
   auto sim = objectField<system::Simulation>(L, 1, "sim");
-  sim->requireOneRank("trajectories");
   auto membranes = cellsField(L, 1, sim);
   std::vector<int> species = speciesListField(L, 1, "species", *sim);
   if (membranes && !species.empty()) fail("give either 'species' or 'cells', not both");

@@ -34,7 +34,6 @@ std::vector<double> numberList(lua_State* L, int t, const char* key, const std::
 int newScene(lua_State* L) {
   if (!lua_istable(L, 1)) fail("expected a table of keyword arguments");
   auto sim = objectField<system::Simulation>(L, 1, "sim");
-  sim->requireOneRank("pictures of a simulation");
   std::vector<std::shared_ptr<const cells::MembranePopulation>> membranes;
   lua_getfield(L, 1, "cells");
   const int ct = lua_gettop(L);

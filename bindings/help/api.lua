@@ -614,7 +614,7 @@ return {
 { "Simulation:domain",
   call = [[sim:domain()]],
   summary = [[this rank's box of a decomposed run (nil on one rank)]],
-  text = [[nil unless the simulation is cut over several ranks; then this rank's box: `grid` (ranks per axis), `lower` and `upper` (its corners), `axis` (`"x"`, `"y"` or `"z"`, when only one axis is cut), `rank`, `ranks`, `owned` (this rank's particles) and `ghosts` (copies of the neighbouring ranks' particles within the pair reach, refreshed every step)]] },
+  text = [[nil unless the simulation is cut over several ranks; then this rank's box: `grid` (ranks per axis), `lower` and `upper` (its corners), `axis` (`"x"`, `"y"` or `"z"`, when only one axis is cut), `rank`, `ranks`, `owned` (this rank's particles) and `ghosts` (copies of other ranks' particles within the pair reach of this box, and of whole cells near it, refreshed every step)]] },
 { "hd.mpi.barrier",
   call = [[hd.mpi.barrier()]],
   summary = [[waits until every rank gets here]],

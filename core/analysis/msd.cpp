@@ -17,7 +17,15 @@ void MsdTracker::reset(const system::Simulation& sim) {
 }
 
 double MsdTracker::value(const system::Simulation& sim) const {
-  sim.requireOneRank("mean squared displacements");
+  if (sim.domain()) {
+    // over several ranks: the whole system's unwrapped positions, in the order of the ids the
+    // reference was taken in (the same calls; collective)
+    if (sim.ids(species_) != ids_) fail("msd: the particles tracked have changed");
+    const std::vector<double> x = sim.positions(species_, true);
+    double sum = 0;
+    for (size_t k = 0; k < x.size(); ++k) sum += (x[k] - reference_[k]) * (x[k] - reference_[k]);
+    return ids_.empty() ? 0 : sum / ids_.size();
+  }
   const auto& p = sim.particles();
   const auto& box = sim.box();
   if (ids_.empty()) return 0;

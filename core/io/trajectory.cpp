@@ -11,6 +11,7 @@
 #include "core/base/error.hpp"
 #include "core/cells/membrane_population.hpp"
 #include "core/io/hdf5_file.hpp"
+#include "core/parallel/communicator.hpp"
 #include "core/system/simulation.hpp"
 
 namespace hemo::io {
@@ -124,27 +125,34 @@ TrajectoryWriter::TrajectoryWriter(std::string path, const system::Simulation& s
   std::vector<std::string> names;
   if (membranes_) names.push_back(sim.species(membranes_->species()).name);
   for (int s : species_) names.push_back(sim.species(s).name);
-  writeThroughTemporary(path_, [&](const std::string& tmp) {
-    const Where w{kKind, path_};
-    Handle file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
-    if (file.id < 0) fail("trajectory: cannot create '", tmp, "'");
-    Handle root(H5Gopen2(file.id, "/", H5P_DEFAULT), H5Gclose);
-    writeText(w, root.id, "hemodpd", kKind);
-    writeScalar<int32_t>(w, root.id, "format_version", kTrajectoryVersion);
-    writeText(w, root.id, "content", membranes_ ? "cells" : "particles");
-    writeText(w, root.id, "fields", join(fields_));
-    writeText(w, root.id, "species", join(names));
-    const auto& L = sim.box().lengths();
-    writeArray(w, root.id, "box", std::vector<double>(L.begin(), L.end()), 1);
-    Handle frames(H5Gcreate2(file.id, "frames", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
-    if (frames.id < 0 || H5Fflush(file.id, H5F_SCOPE_GLOBAL) < 0) fail("trajectory: writing '", path_, "' failed");
-  });
-  writeXdmf();
+  auto create = [&] {
+    writeThroughTemporary(path_, [&](const std::string& tmp) {
+      const Where w{kKind, path_};
+      Handle file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+      if (file.id < 0) fail("trajectory: cannot create '", tmp, "'");
+      Handle root(H5Gopen2(file.id, "/", H5P_DEFAULT), H5Gclose);
+      writeText(w, root.id, "hemodpd", kKind);
+      writeScalar<int32_t>(w, root.id, "format_version", kTrajectoryVersion);
+      writeText(w, root.id, "content", membranes_ ? "cells" : "particles");
+      writeText(w, root.id, "fields", join(fields_));
+      writeText(w, root.id, "species", join(names));
+      const auto& L = sim.box().lengths();
+      writeArray(w, root.id, "box", std::vector<double>(L.begin(), L.end()), 1);
+      Handle frames(H5Gcreate2(file.id, "frames", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+      if (frames.id < 0 || H5Fflush(file.id, H5F_SCOPE_GLOBAL) < 0)
+        fail("trajectory: writing '", path_, "' failed");
+    });
+    writeXdmf();
+  };
+  if (sim.domain()) {
+    parallel::onRoot(create);
+  } else {
+    create();
+  }
 }
 
-TrajectoryWriter::Rows TrajectoryWriter::frameRows(const system::Simulation& sim) const {
-  const auto& p = sim.particles();
-  const auto& box = sim.box();
+TrajectoryWriter::Rows TrajectoryWriter::frameRows(const system::Box& box,
+                                                   const system::Particles& p) const {
   Rows out;
   std::vector<uint32_t>& rows = out.index;
   std::vector<double>& position = out.position;
@@ -178,9 +186,28 @@ TrajectoryWriter::Rows TrajectoryWriter::frameRows(const system::Simulation& sim
 }
 
 void TrajectoryWriter::write(const system::Simulation& sim) {
-  const auto& p = sim.particles();
+  std::pair<long long, long long> written{0, 0};
+  if (sim.domain()) {
+    // over several ranks: every rank's particles on rank 0, which appends the frame
+    const system::Particles all = sim.gatheredOnRoot();
+    parallel::onRoot([&] { written = appendFrame(sim, all); });
+  } else {
+    written = appendFrame(sim, sim.particles());
+  }
+  times_.push_back(sim.time());
+  counts_.push_back(written.first);
+  cellCounts_.push_back(written.second);
+  if (sim.domain()) {
+    parallel::onRoot([&] { writeXdmf(); });
+  } else {
+    writeXdmf();
+  }
+}
+
+std::pair<long long, long long> TrajectoryWriter::appendFrame(const system::Simulation& sim,
+                                                              const system::Particles& p) {
   const auto& box = sim.box();
-  const Rows collected = frameRows(sim);
+  const Rows collected = frameRows(box, p);
   const std::vector<uint32_t>& rows = collected.index;
   const std::vector<double>& position = collected.position;
   const std::vector<int32_t>& cellId = collected.cellId;
@@ -247,10 +274,7 @@ void TrajectoryWriter::write(const system::Simulation& sim) {
     unfinished.done = true;
     if (H5Fflush(file.id, H5F_SCOPE_GLOBAL) < 0) fail("trajectory: writing '", path_, "' failed");
   }
-  times_.push_back(sim.time());
-  counts_.push_back(static_cast<long long>(n));
-  cellCounts_.push_back(cells);
-  writeXdmf();
+  return {static_cast<long long>(n), cells};
 }
 
 // The XDMF sidecar: a temporal collection with one uniform grid per frame whose data items point

@@ -23,9 +23,12 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace hemo::system {
+class Box;
+class Particles;
 class Simulation;
 }
 namespace hemo::cells {
@@ -43,6 +46,8 @@ class TrajectoryWriter {
  public:
   // Either particles of `species` (all non-frozen species if empty; membranes == nullptr) or the
   // cells of a population. `fields` from trajectoryFields() (position is added if missing).
+  // Over several MPI ranks the frames are gathered and rank 0 writes the file one rank would
+  // (the constructor and write are collective).
   TrajectoryWriter(std::string path, const system::Simulation& sim, std::vector<std::string> fields,
                    std::vector<int> species, std::shared_ptr<const cells::MembranePopulation> membranes);
   void write(const system::Simulation& sim);
@@ -60,7 +65,10 @@ class TrajectoryWriter {
     std::vector<int32_t> cellId;
     long long cells = 0;
   };
-  Rows frameRows(const system::Simulation& sim) const;
+  Rows frameRows(const system::Box& box, const system::Particles& p) const;
+  // Appends a frame of these particles to the file; returns its rows and cells.
+  std::pair<long long, long long> appendFrame(const system::Simulation& sim,
+                                              const system::Particles& p);
   void writeXdmf() const;
   std::string path_;
   std::vector<std::string> fields_;

@@ -9,15 +9,16 @@
 #include <vtkUnstructuredGrid.h>
 #include <vtkXMLUnstructuredGridWriter.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iomanip>
 #include <sstream>
-#include <algorithm>
 
 #include "core/base/atomic_file.hpp"
 #include "core/base/error.hpp"
 #include "core/cells/membrane_population.hpp"
+#include "core/parallel/communicator.hpp"
 #include "core/system/simulation.hpp"
 
 namespace hemo::io {
@@ -54,7 +55,20 @@ void writeGrid(vtkUnstructuredGrid* grid, const std::string& path) {
 
 void writeParticlesVtu(const std::string& path, const system::Simulation& sim,
                        const std::vector<int>& species) {
-  const auto& p = sim.particles();
+  if (!sim.domain()) return writeParticlesVtu(path, sim.box(), sim.particles(), species);
+  const system::Particles all = sim.gatheredOnRoot();
+  parallel::onRoot([&] { writeParticlesVtu(path, sim.box(), all, species); });
+}
+
+void writeMembranesVtu(const std::string& path, const system::Simulation& sim,
+                       const cells::MembranePopulation& pop) {
+  if (!sim.domain()) return writeMembranesVtu(path, sim.box(), sim.particles(), pop);
+  const system::Particles all = sim.gatheredOnRoot();
+  parallel::onRoot([&] { writeMembranesVtu(path, sim.box(), all, pop); });
+}
+
+void writeParticlesVtu(const std::string& path, const system::Box& box, const system::Particles& p,
+                       const std::vector<int>& species) {
   std::vector<size_t> chosen;
   for (size_t i = 0; i < p.size(); ++i)
     if (species.empty() || std::find(species.begin(), species.end(), p.species[i]) != species.end())
@@ -74,7 +88,7 @@ void writeParticlesVtu(const std::string& path, const system::Simulation& sim,
     for (int a = 0; a < 3; ++a) {
       x[a] = p.pos[3 * i + a];
       int image = 0;
-      sim.box().wrap(a, x[a], image);
+      box.wrap(a, x[a], image);
     }
     points->SetPoint(static_cast<vtkIdType>(k), x);
     velocity->SetTuple(static_cast<vtkIdType>(k), &p.vel[3 * i]);
@@ -94,9 +108,8 @@ void writeParticlesVtu(const std::string& path, const system::Simulation& sim,
   writeGrid(grid, path);
 }
 
-void writeMembranesVtu(const std::string& path, const system::Simulation& sim,
+void writeMembranesVtu(const std::string& path, const system::Box& box, const system::Particles& p,
                        const cells::MembranePopulation& pop) {
-  const auto& p = sim.particles();
   const int nv = pop.verticesPerCell(), nc = pop.cellCount();
   const size_t n = size_t(nv) * nc;
   vtkNew<vtkPoints> points;
@@ -109,7 +122,7 @@ void writeMembranesVtu(const std::string& path, const system::Simulation& sim,
   std::vector<mesh::Vec3> x;
   std::vector<uint32_t> index;
   for (int c = 0; c < nc; ++c) {
-    pop.gather(c, sim.box(), p, x, nullptr, index);
+    pop.gather(c, box, p, x, nullptr, index);
     for (int k = 0; k < nv; ++k) {
       const vtkIdType at = static_cast<vtkIdType>(size_t(c) * nv + k);
       points->SetPoint(at, x[k].data());
@@ -154,14 +167,23 @@ std::string VtuSeries::write(const system::Simulation& sim) {
   else writeParticlesVtu(path, sim, species_);
   times_.push_back(sim.time());
   files_.push_back(file.str());
-  AtomicFile pvd(pvdPath());
-  auto& out = pvd.stream();
-  out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n"
-      << std::setprecision(12);
-  for (size_t k = 0; k < times_.size(); ++k)
-    out << "    <DataSet timestep=\"" << times_[k] << "\" part=\"0\" file=\"" << files_[k] << "\"/>\n";
-  out << "  </Collection>\n</VTKFile>\n";
-  pvd.commit();
+  auto collection = [&] {
+    AtomicFile pvd(pvdPath());
+    auto& out = pvd.stream();
+    out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  "
+           "<Collection>\n"
+        << std::setprecision(12);
+    for (size_t k = 0; k < times_.size(); ++k)
+      out << "    <DataSet timestep=\"" << times_[k] << "\" part=\"0\" file=\"" << files_[k]
+          << "\"/>\n";
+    out << "  </Collection>\n</VTKFile>\n";
+    pvd.commit();
+  };
+  if (sim.domain()) {
+    parallel::onRoot(collection);  // (rank 0 writes the collection too)
+  } else {
+    collection();
+  }
   return path;
 }
 

@@ -8,6 +8,8 @@
 #include <vector>
 
 namespace hemo::system {
+class Box;
+class Particles;
 class Simulation;
 }
 namespace hemo::cells {
@@ -17,12 +19,19 @@ class MembranePopulation;
 namespace hemo::io {
 
 // One file: points of the given species (all if empty) with velocity, force, species and
-// particle id.
+// particle id. Over several MPI ranks the particles are gathered and rank 0 writes the file
+// one rank would (collective).
 void writeParticlesVtu(const std::string& path, const system::Simulation& sim,
                        const std::vector<int>& species);
 // One file: every cell of the population as triangles, with velocity, force, cell id and
-// particle id per vertex (cells unwrapped across periodic boundaries).
+// particle id per vertex (cells unwrapped across periodic boundaries). Gathered on rank 0 as
+// above.
 void writeMembranesVtu(const std::string& path, const system::Simulation& sim,
+                       const cells::MembranePopulation& population);
+// The same from a set of particles (all the simulation's, or gathered).
+void writeParticlesVtu(const std::string& path, const system::Box& box, const system::Particles& p,
+                       const std::vector<int>& species);
+void writeMembranesVtu(const std::string& path, const system::Box& box, const system::Particles& p,
                        const cells::MembranePopulation& population);
 
 // A time series in a folder: <name>_<frame>.vtu files and <name>.pvd listing them.

@@ -194,4 +194,22 @@ void broadcast(std::string& text) {
 #endif
 }
 
+void onRoot(const std::function<void()>& work) {
+  if (size() == 1) {
+    work();
+    return;
+  }
+  std::string error;
+  if (rank() == 0) {
+    try {
+      work();
+    } catch (const std::exception& e) {
+      error = e.what();
+      if (error.empty()) error = "an error on rank 0";
+    }
+  }
+  broadcast(error);
+  if (!error.empty()) fail(error);
+}
+
 }  // namespace hemo::parallel

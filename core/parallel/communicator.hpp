@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -78,5 +79,8 @@ std::vector<T> gatherToRoot(const std::vector<T>& mine) {
 }
 // Rank 0's text on every rank.
 void broadcast(std::string& text);
+// Runs `work` on rank 0 only (a file written once); an error there is raised on every rank.
+// Collective.
+void onRoot(const std::function<void()>& work);
 
 }  // namespace hemo::parallel

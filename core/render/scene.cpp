@@ -33,6 +33,7 @@
 #include "core/base/error.hpp"
 #include "core/base/rng.hpp"
 #include "core/cells/membrane_population.hpp"
+#include "core/parallel/communicator.hpp"
 #include "core/render/display.hpp"
 #include "core/render/picture_files.hpp"
 #include "core/system/simulation.hpp"
@@ -119,6 +120,21 @@ Scene::Scene(std::shared_ptr<const system::Simulation> sim,
 }
 
 FrameInfo Scene::frame(const std::string& path) const {
+  if (!sim_->domain()) return draw(path, sim_->particles());
+  const system::Particles all = sim_->gatheredOnRoot();
+  FrameInfo info;
+  parallel::onRoot([&] { info = draw(path, all); });
+  double shared[2] = {info.scaleBarUm, info.scaleBarPixels};  // (zero but on rank 0)
+  parallel::sum(shared, 2);
+  return {shared[0], shared[1]};
+}
+
+FrameInfo Scene::draw(const std::string& path, const system::Particles& particles) const {
+  struct Drawing {  // the particles of this frame, until it is done (or fails)
+    const system::Particles*& at;
+    ~Drawing() { at = nullptr; }
+  } drawing{drawn_};
+  drawn_ = &particles;
   ensureDisplay();
   vtkNew<vtkRenderer> renderer;
   renderer->SetBackground(1, 1, 1);
@@ -197,7 +213,7 @@ FrameInfo Scene::addScaleBar(vtkRenderer* renderer) const {
 
 // The cells as shaded surfaces, coloured by cell, by a field or in one colour.
 void Scene::addCellActors(vtkRenderer* renderer) const {
-  const auto& p = sim_->particles();
+  const auto& p = particles();
   int colour = 0;
   for (const auto& pop : membranes_) {
     vtkNew<vtkPoints> points;
@@ -320,7 +336,7 @@ void Scene::addWallActors(vtkRenderer* renderer) const {
 
 // A fixed random subset of the chosen species' particles as points.
 void Scene::addParticleActors(vtkRenderer* renderer) const {
-  const auto& p = sim_->particles();
+  const auto& p = particles();
   if (!species_.empty() && options_.particleFraction > 0) {
     vtkNew<vtkPoints> points;
     vtkNew<vtkCellArray> vertices;
@@ -355,7 +371,7 @@ void Scene::addParticleActors(vtkRenderer* renderer) const {
 
 // The camera along the chosen view, or following a cell.
 void Scene::placeCamera(vtkRenderer* renderer) const {
-  const auto& p = sim_->particles();
+  const auto& p = particles();
   renderer->ResetCamera();
   vtkCamera* camera = renderer->GetActiveCamera();
   const double* focal = camera->GetFocalPoint();

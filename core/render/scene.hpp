@@ -12,6 +12,7 @@
 class vtkRenderer;
 
 namespace hemo::system {
+class Particles;
 class Simulation;
 }
 namespace hemo::cells {
@@ -58,11 +59,16 @@ class Scene {
         std::vector<std::shared_ptr<const cells::MembranePopulation>> membranes,
         std::vector<int> species, SceneOptions options,
         std::vector<std::shared_ptr<const walls::Shape>> walls = {});
-  // Renders the present state to a PNG (temporary name, then renamed).
+  // Renders the present state to a PNG (temporary name, then renamed). Over several MPI ranks
+  // the particles are gathered and rank 0 draws (collective).
   FrameInfo frame(const std::string& path) const;
   SceneOptions& options() { return options_; }
 
  private:
+  FrameInfo draw(const std::string& path, const system::Particles& particles) const;
+  // the particles drawn: the simulation's, or every rank's gathered on rank 0
+  const system::Particles& particles() const { return *drawn_; }
+  mutable const system::Particles* drawn_ = nullptr;
   void addCellActors(vtkRenderer* renderer) const;
   void addWallActors(vtkRenderer* renderer) const;
   FrameInfo addScaleBar(vtkRenderer* renderer) const;

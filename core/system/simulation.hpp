@@ -99,6 +99,9 @@ class Simulation {
   void settleForCheckpoint();
   // This rank's particles without the ghosts (all of them on one rank), in their order.
   Particles ownedParticles() const;
+  // Over several ranks, every rank's own particles on rank 0 (in rank order; none on the
+  // others), for a file written once; on one rank, the particles. Collective.
+  Particles gatheredOnRoot() const;
   // Replaces particles and state with a checkpoint's (same species and counts as the set-up);
   // the stored forces are taken as current.
   // The checkpoint's state and particles replace the simulation's; `firstIds`, when given, are

@@ -28,6 +28,18 @@ void Simulation::requireOneRank(const char* what) const {
          "); the decomposition runs fluids, walls and cells without bounce-back so far");
 }
 
+Particles Simulation::gatheredOnRoot() const {
+  if (!domain_) return particles_;
+  Particles all = ownedParticles();
+  all.velHalf.clear();
+  all.forEachField([&](const FieldInfo& f, auto& array) {
+    if (!f.optional) array = parallel::gatherToRoot(array);
+  });
+  if (parallel::rank() != 0) all.resize(0);
+  all.reindex();
+  return all;
+}
+
 Particles Simulation::ownedParticles() const {
   if (!domain_) return particles_;
   Particles out = particles_;

@@ -24,7 +24,9 @@
 --   impulse, which one rank applies in particle order. 1.8e-9 and 7e-7 measured on 2 and 3
 --   ranks.)
 -- - a checkpoint of these ranks restores whole (the same state to the last bit) and on the same
---   ranks (the continuation bitwise the same).
+--   ranks (the continuation bitwise the same);
+-- - the writers (hd.Trajectory, hd.VtuWriter, hd.Scene) gather on rank 0, which writes what one
+--   rank would: the trajectories of the cells and of the cytosol read back equal the whole run's.
 --   It is kept as decomposed_cells_<ranks>.h5; with CHECKPOINT (a file of another rank count),
 --   only that file is restored, on these ranks (one included) and whole, and the two continue
 --   within round-off of each other.
@@ -172,4 +174,45 @@ local close = largestDifference(restoredWhole:positions(), cut:positions())
 assert(close < 1e-7, "the restored run on one rank differs by " .. close)
 print(string.format("%d ranks: checkpoint with cells restored here (bitwise) and whole (within %.2g)",
                     ranks, close))
+
+-- the writers gather on rank 0, which writes the files one rank would: a trajectory of the
+-- cells and one of the cytosol read back against the whole run's (written by each rank to a
+-- file of its own), VTU series of the cells and of the plasma, a picture
+local rank = hd.mpi.rank()
+local function trajectories(sim, cells, tag)
+  return hd.Trajectory{ sim = sim, cells = cells, path = "cells_traj_" .. tag .. ".h5", fields = { "velocity" } },
+         hd.Trajectory{ sim = sim, species = { "cytosol" }, path = "cytosol_traj_" .. tag .. ".h5", fields = { "id" } }
+end
+local tc1, tc2 = trajectories(cut, cc, ranks .. "_ranks")
+local tw1, tw2 = trajectories(restoredWhole, cr, "whole_" .. ranks .. "_" .. rank)
+for _, t in ipairs{ tc1, tc2, tw1, tw2 } do t:write() end
+local vtuCells = hd.VtuWriter{ sim = cut, cells = cc, folder = "vtu_cells_" .. ranks, name = "cells" }
+local vtuPlasma = hd.VtuWriter{ sim = cut, species = { "plasma" }, folder = "vtu_cells_" .. ranks, name = "plasma" }
+vtuCells:write()
+vtuPlasma:write()
+local picture = "cells_" .. ranks .. ".png"
+hd.Scene{ sim = cut, cells = cc, view = "z", width = 320, height = 240 }:frame(picture)
+local function framesAgree(a, b, what)
+  local fa, fb = hd.read_trajectory(a:path()):frame(1), hd.read_trajectory(b:path()):frame(1)
+  assert(fa.count == fb.count and fa.count > 0, what .. ": " .. fa.count .. " rows over the ranks, " .. fb.count .. " whole")
+  local d = largestDifference(fa.position, fb.position)
+  assert(d < 1e-7, what .. ": positions differ by " .. d)
+  return fa.count, d
+end
+local rowsCells, dCells = framesAgree(tc1, tw1, "the cells' trajectory")
+local rowsFluid, dFluid = framesAgree(tc2, tw2, "the cytosol's trajectory")
+local function exists(path)
+  local f = io.open(path, "rb")
+  if not f then return false end
+  local size = f:seek("end")
+  f:close()
+  return size > 0
+end
+for _, path in ipairs{ vtuCells:pvd(), vtuPlasma:pvd(), "vtu_cells_" .. ranks .. "/cells_000000.vtu",
+                       "vtu_cells_" .. ranks .. "/plasma_000000.vtu", picture } do
+  assert(exists(path), path .. " was not written")
+end
+assert(vtuCells:frames() == 1 and tc1:frames() == 1, "frames counted on every rank")
+print(string.format("writers on rank 0: trajectories of %d vertices and %d cytosol particles (within %.2g and %.2g of the whole run's), VTU and a picture",
+                    rowsCells, rowsFluid, dCells, dFluid))
 

@@ -13,7 +13,8 @@
 -- - a checkpoint written on these ranks restores whole (decompose = "none": the same state to
 --   the last bit) and on the same ranks (the continuation bitwise the same); it is kept as
 --   decomposed_<ranks>.h5 for test_restore_decomposed.lua (other rank counts);
--- - what is not decomposed yet is refused with a clear error (VTU output), and a slab thinner
+-- - the mean squared displacement over the ranks is the whole run's;
+-- - what is not decomposed yet is refused with a clear error (rigid bodies), and a slab thinner
 --   than the pair reach too.
 --
 -- With an argument such as 2x2x1, the ranks form that grid of boxes (cut along several axes:
@@ -51,8 +52,11 @@ end
 assert(whole:domain() == nil, "decompose = 'none' runs whole")
 
 -- one trajectory to round-off
+local msdWhole, msdCut = whole:track_msd(fw), cut:track_msd(fc)
 whole:run(300)
 cut:run(300)
+assert(math.abs(msdCut:value() - msdWhole:value()) < 1e-9 * msdWhole:value() and msdWhole:value() > 0.1,
+       string.format("mean squared displacement %.12g over the ranks, %.12g whole", msdCut:value(), msdWhole:value()))
 local a, b = whole:positions(fw), cut:positions(fc)
 local worst = 0
 for i = 1, n do
@@ -192,8 +196,8 @@ assert(close < 1e-7, "the restored run on one rank differs by " .. close)
 print(string.format("%d ranks: checkpoint restored on these ranks (bitwise) and whole (within %.2g)",
                     ranks, close))
 
--- refused: VTU output over several ranks (not decomposed yet), slabs thinner than the reach
-local ok, err = pcall(function() hd.VtuWriter{ sim = cut, species = { fc }, folder = "vtu_refused" } end)
+-- refused: rigid bodies over several ranks (not decomposed yet), slabs thinner than the reach
+local ok, err = pcall(function() cut:add_rigid_body{ particles = { 0, 1, 2 } } end)
 assert(not ok and err:find("not yet available over several MPI ranks"), tostring(err))
 ok, err = pcall(function()
   local thin = make("y", { 8, 1.2 * ranks, 8 })

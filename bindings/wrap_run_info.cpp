@@ -101,6 +101,8 @@ int runInfo(lua_State* L) {
   lua_setfield(L, -2, "wall_seconds");
   lua_pushinteger(L, omp_get_max_threads());
   lua_setfield(L, -2, "threads_available");
+  lua_pushinteger(L, parallel::size());  // MPI ranks (1 without mpirun)
+  lua_setfield(L, -2, "ranks");
   if (sim) {
     lua_pushinteger(L, static_cast<lua_Integer>(sim->seed()));
     lua_setfield(L, -2, "seed");

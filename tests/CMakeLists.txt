@@ -131,6 +131,28 @@ if(HEMODPD_MPI)
                        FIXTURES_REQUIRED decomposed_cells_checkpoint
                        ENVIRONMENT "OMP_NUM_THREADS=1;ASAN_OPTIONS=detect_leaks=0")
   set_tests_properties(mpi.test_restore_decomposed_cells_3 PROPERTIES PROCESSORS 3)
+  # the experiments' smoke runs on 2 ranks against their outputs tests' runs on one
+  foreach(experiment parachute blood_tube)
+    if(experiment STREQUAL "parachute")
+      set(csv shape.csv)
+      set(files shape.png transition.csv frames/cell_2.4e-19_130.png
+                vtu/cell_2.4e-19_130_000000.vtu movie_frames/frame_0000.png)
+    else()
+      set(csv viscosity.csv)
+      set(files profiles.csv series.csv viscosity.png)
+    endif()
+    add_test(NAME mpi.test_${experiment}_smoke_2
+             COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe
+                     ${MPIEXEC_NUMPROC_FLAG} 2 $<TARGET_FILE:hemodpd>
+                     ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_experiment_smoke.lua ${experiment} ${csv}
+                     out_test_${experiment} ${files}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(bindings.test_${experiment}_outputs PROPERTIES
+                         FIXTURES_SETUP ${experiment}_one_rank)
+    set_tests_properties(mpi.test_${experiment}_smoke_2 PROPERTIES PROCESSORS 2
+                         FIXTURES_REQUIRED ${experiment}_one_rank
+                         ENVIRONMENT "OMP_NUM_THREADS=1;ASAN_OPTIONS=detect_leaks=0")
+  endforeach()
 endif()
 
 # Benchmarks print figures; they are not tests and ctest does not run them.

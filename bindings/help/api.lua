@@ -584,7 +584,7 @@ return {
 { "hd.run_info",
   call = [[hd.run_info([{sim = sim, parameters = {...}}])]],
   summary = [[how this run was made: command, version, revision, threads, times]],
-  text = [[a table of how this run was made: `command` (the words of the command line) and `command_line`, `hemodpd_version`, `source_revision` (git describe of the source at build time, `-dirty` with local changes; "unknown" outside git), `lua_version`, `host`, `working_directory`, `started_utc`, `now_utc`, `wall_seconds` (since the module was loaded), `threads_available`; with `sim`: its `seed`, `threads`, `dt`, `step`; `parameters` copied in. Every experiment writes it, with its parameters, to `run.json` in its output folder (`require "hemodpd.experiment"`)]] },
+  text = [[a table of how this run was made: `command` (the words of the command line) and `command_line`, `hemodpd_version`, `source_revision` (git describe of the source at build time, `-dirty` with local changes; "unknown" outside git), `lua_version`, `host`, `working_directory`, `started_utc`, `now_utc`, `wall_seconds` (since the module was loaded), `threads_available`, `ranks` (MPI ranks: 1 without `mpirun`); with `sim`: its `seed`, `threads`, `dt`, `step`; `parameters` copied in. Every experiment writes it, with its parameters, to `run.json` in its output folder (`require "hemodpd.experiment"`)]] },
 { "hd.write_json",
   call = [[hd.write_json(path, table)]],
   summary = [[writes a table as JSON (temporary name, then renamed)]],

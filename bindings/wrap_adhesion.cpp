@@ -279,8 +279,9 @@ int bonds(lua_State* L) {
   const auto& list = k.bonds();
   lua_createtable(L, static_cast<int>(list.size()), 0);
   const int per = k.receptorsPerCell();
+  const auto vectors = k.bondVectors(*ref->sim);  // (over several ranks: collective)
   for (size_t n = 0; n < list.size(); ++n) {
-    const auto d = k.bondVector(*ref->sim, list[n]);
+    const auto& d = vectors[n];
     lua_createtable(L, 4, 0);
     lua_pushinteger(L, k.receptorVertices()[list[n].receptor % per] + 1);
     lua_rawseti(L, -2, 1);

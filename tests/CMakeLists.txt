@@ -131,12 +131,36 @@ if(HEMODPD_MPI)
                        FIXTURES_REQUIRED decomposed_cells_checkpoint
                        ENVIRONMENT "OMP_NUM_THREADS=1;ASAN_OPTIONS=detect_leaks=0")
   set_tests_properties(mpi.test_restore_decomposed_cells_3 PROPERTIES PROCESSORS 3)
+  # a rigid bead glued to a cell, across the cut, on 2 ranks
+  add_test(NAME mpi.test_decomposed_body_2
+           COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe
+                   ${MPIEXEC_NUMPROC_FLAG} 2 $<TARGET_FILE:hemodpd>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_decomposed_body.lua
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(mpi.test_decomposed_body_2 PROPERTIES PROCESSORS 2
+                       ENVIRONMENT "OMP_NUM_THREADS=1;ASAN_OPTIONS=detect_leaks=0")
+  # a white cell bonding to a wall across the cut, on 2 and 3 ranks
+  foreach(ranks 2 3)
+    add_test(NAME mpi.test_decomposed_adhesion_${ranks}
+             COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe
+                     ${MPIEXEC_NUMPROC_FLAG} ${ranks} $<TARGET_FILE:hemodpd>
+                     ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_decomposed_adhesion.lua
+             WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(mpi.test_decomposed_adhesion_${ranks} PROPERTIES PROCESSORS ${ranks}
+                         ENVIRONMENT "OMP_NUM_THREADS=1;ASAN_OPTIONS=detect_leaks=0")
+  endforeach()
   # the experiments' smoke runs on 2 ranks against their outputs tests' runs on one
-  foreach(experiment parachute blood_tube)
+  foreach(experiment parachute blood_tube cytometry adhesion)
     if(experiment STREQUAL "parachute")
       set(csv shape.csv)
       set(files shape.png transition.csv frames/cell_2.4e-19_130.png
                 vtu/cell_2.4e-19_130_000000.vtu movie_frames/frame_0000.png)
+    elseif(experiment STREQUAL "cytometry")
+      set(csv moduli.csv)
+      set(files moduli.png response.csv)
+    elseif(experiment STREQUAL "adhesion")
+      set(csv states.csv)
+      set(files state_diagram.png trajectories.csv)
     else()
       set(csv viscosity.csv)
       set(files profiles.csv series.csv viscosity.png)

@@ -7,6 +7,7 @@
 #include "core/base/error.hpp"
 #include "core/base/rng.hpp"
 #include "core/cells/membrane_population.hpp"
+#include "core/parallel/communicator.hpp"
 #include "core/system/simulation.hpp"
 #include "core/walls/wall.hpp"
 
@@ -91,8 +92,8 @@ double BondParameters::offRate(double length) const {
 }
 
 std::shared_ptr<BondKinetics> BondKinetics::add(system::Simulation& sim, AdhesionSetup setup) {
-  sim.requireOneRank("adhesion kinetics");
   std::shared_ptr<BondKinetics> k(new BondKinetics(std::move(setup)));
+  k->decomposed_ = sim.domain() != nullptr;
   for (int a = 0; a < 3; ++a) {
     k->boxLength_[a] = sim.box().length(a);
     k->periodic_[a] = sim.box().periodic(a);
@@ -199,20 +200,62 @@ void BondKinetics::act(system::Stage stage, system::Simulation& sim) {
 }
 
 void BondKinetics::receptorPositions(const system::Simulation& sim) {
+  receptorX_ = gatherReceptors(sim);
+}
+
+std::vector<double> BondKinetics::gatherReceptors(const system::Simulation& sim) const {
   const system::Particles& p = sim.particles();
   const size_t n = receptorCount();
-  receptorX_.resize(3 * n);
-  for (size_t r = 0; r < n; ++r) {
-    const size_t i = receptorIndex(p, static_cast<uint32_t>(r));
-    for (int a = 0; a < 3; ++a) {
-      double x = p.pos[3 * i + a];
-      if (periodic_[a]) {
-        x -= boxLength_[a] * std::floor(x / boxLength_[a]);
-        if (x >= boxLength_[a]) x -= boxLength_[a];
-      }
-      receptorX_[3 * r + a] = x;
+  std::vector<double> out(3 * n);
+  auto wrapped = [&](size_t i, int a) {
+    double x = p.pos[3 * i + a];
+    if (periodic_[a]) {
+      x -= boxLength_[a] * std::floor(x / boxLength_[a]);
+      if (x >= boxLength_[a]) x -= boxLength_[a];
     }
+    return x;
+  };
+  if (!sim.domain()) {
+    for (size_t r = 0; r < n; ++r) {
+      const size_t i = receptorIndex(p, static_cast<uint32_t>(r));
+      for (int a = 0; a < 3; ++a) out[3 * r + a] = wrapped(i, a);
+    }
+    return out;
   }
+  // over several ranks: each rank's own receptors as (receptor, x, y, z), from every rank, so
+  // that every rank runs the same kinetics on the same positions
+  std::vector<double> mine;
+  for (size_t r = 0; r < n; ++r) {
+    const uint32_t id = receptorId(static_cast<uint32_t>(r));
+    if (id >= p.indexOfId.size() || p.indexOfId[id] == UINT32_MAX) continue;
+    const size_t i = p.indexOfId[id];
+    if (!p.ghost.empty() && p.ghost[i]) continue;
+    mine.insert(mine.end(), {double(r), wrapped(i, 0), wrapped(i, 1), wrapped(i, 2)});
+  }
+  const std::vector<double> all = parallel::gatherAll(mine);
+  if (all.size() != 4 * n)
+    fail("adhesion '", setup_.name, "': ", all.size() / 4, " of its ", n,
+         " receptors found over the ranks");
+  for (size_t q = 0; q < all.size(); q += 4)
+    for (int a = 0; a < 3; ++a) out[3 * size_t(all[q]) + a] = all[q + 1 + a];
+  return out;
+}
+
+std::vector<std::array<double, 3>> BondKinetics::bondVectors(const system::Simulation& sim) const {
+  std::vector<std::array<double, 3>> out;
+  if (!sim.domain()) {
+    for (const Bond& b : bonds_) out.push_back(bondVector(sim, b));
+    return out;
+  }
+  const std::vector<double> x = gatherReceptors(sim);
+  for (const Bond& b : bonds_) {
+    std::array<double, 3> d;
+    for (int a = 0; a < 3; ++a)
+      d[a] = sim.box().minimumImage(
+          a, setup_.ligands[3 * size_t(b.ligand) + a] - x[3 * size_t(b.receptor) + a]);
+    out.push_back(d);
+  }
+  return out;
 }
 
 std::array<double, 3> BondKinetics::bondVector(const system::Simulation& sim, const Bond& b) const {
@@ -370,17 +413,23 @@ void BondKinetics::bindLigands(const system::Simulation& sim, uint64_t key) {
 // eq. (13): F = k_s (l - l0) along the bond, on the receptor's vertex; the ligand's share is
 // summed (it goes to the wall, when one is named)
 void BondKinetics::addForces(forces::ForceContext& ctx) {
-  bondSums(ctx.box, ctx.particles, true);
-  ctx.energy += energy_;
+  ctx.energy += bondSums(ctx.box, ctx.particles, true);
 }
 
 // The bonds' forces on their receptors (added to the particles when `add`), their sum on the
 // ligands and their energy.
-void BondKinetics::bondSums(const system::Box& box, system::Particles& p, bool add) {
+double BondKinetics::bondSums(const system::Box& box, system::Particles& p, bool add) {
   const BondParameters& par = setup_.parameters;
   ligandForce_ = {0, 0, 0};
   energy_ = 0;
+  const bool cut = decomposed_;  // over several ranks: this rank's own receptors here
   for (const Bond& b : bonds_) {
+    if (cut) {
+      const uint32_t id = receptorId(b.receptor);
+      if (id >= p.indexOfId.size() || p.indexOfId[id] == UINT32_MAX ||
+          (!p.ghost.empty() && p.ghost[p.indexOfId[id]]))
+        continue;
+    }
     const size_t i = receptorIndex(p, b.receptor);
     double d[3], l2 = 0;
     for (int a = 0; a < 3; ++a) {
@@ -398,6 +447,14 @@ void BondKinetics::bondSums(const system::Box& box, system::Particles& p, bool a
       ligandForce_[a] -= scale * d[a];
     }
   }
+  const double own = energy_;  // this rank's share (the force evaluation sums the ranks)
+  if (cut) {
+    double sums[4] = {ligandForce_[0], ligandForce_[1], ligandForce_[2], energy_};
+    parallel::sum(sums, 4);
+    ligandForce_ = {sums[0], sums[1], sums[2]};
+    energy_ = sums[3];
+  }
+  return own;
 }
 
 void BondKinetics::recount() {

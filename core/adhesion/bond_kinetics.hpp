@@ -119,6 +119,12 @@ class BondKinetics : public system::Component {
   uint32_t receptorId(uint32_t receptor) const;
   // The bond's vector from the receptor to the ligand (minimum image) at the current positions.
   std::array<double, 3> bondVector(const system::Simulation& sim, const Bond& b) const;
+  // (over several ranks every rank keeps the same bonds: the receptors' positions are gathered
+  // from their ranks, the kinetics run on every rank alike, and each rank applies the forces on
+  // its own receptors; the ligands' force and the energy are summed over the ranks)
+  // Every bond's, in the order of bonds() (over several MPI ranks from the receptors' positions
+  // on every rank: collective).
+  std::vector<std::array<double, 3>> bondVectors(const system::Simulation& sim) const;
   // The bond forces' sum on the ligands in the last force pass, and their energy.
   const std::array<double, 3>& ligandForce() const { return ligandForce_; }
   double energy() const { return energy_; }
@@ -132,11 +138,14 @@ class BondKinetics : public system::Component {
   explicit BondKinetics(AdhesionSetup setup) : setup_(std::move(setup)) {}
   void checkSetup(const system::Simulation& sim) const;
   void receptorPositions(const system::Simulation& sim);
+  std::vector<double> gatherReceptors(const system::Simulation& sim) const;
   void bindLigands(const system::Simulation& sim, uint64_t key);
   void binLigands();
   void checkReach(const BondParameters& p) const;
   size_t receptorIndex(const system::Particles& p, uint32_t receptor) const;
-  void bondSums(const system::Box& box, system::Particles& p, bool add);
+  // returns this rank's share of the energy (over several ranks the sums are the whole system's)
+  double bondSums(const system::Box& box, system::Particles& p, bool add);
+  bool decomposed_ = false;  // the simulation runs over several MPI ranks
   size_t binIndex(const double* x) const;
   void recount();
 

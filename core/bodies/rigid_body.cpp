@@ -8,6 +8,7 @@
 #include "core/base/error.hpp"
 #include "core/base/rng.hpp"
 #include "core/cells/membrane_population.hpp"
+#include "core/parallel/communicator.hpp"
 #include "core/system/simulation.hpp"
 
 namespace hemo::bodies {
@@ -36,7 +37,6 @@ std::array<double, 3> BodyLoad::torqueAt(double t) const {
 }
 
 std::shared_ptr<RigidBody> RigidBody::add(system::Simulation& sim, RigidBodySetup setup) {
-  sim.requireOneRank("rigid bodies");
   std::shared_ptr<RigidBody> b(new RigidBody(std::move(setup)));
   const RigidBodySetup& s = b->setup_;
   if (s.name.empty()) fail("rigid body: the name must not be empty");
@@ -75,8 +75,9 @@ std::shared_ptr<RigidBody> RigidBody::add(system::Simulation& sim, RigidBodySetu
                  other->name(), "' already");
   }
   b->findIndices(sim);
+  const Members all = b->members(sim);
   for (size_t k = 0; k < ids.size(); ++k) {
-    const system::Species& spec = sim.species(sim.particles().species[b->index_[k]]);
+    const system::Species& spec = sim.species(all.species[k]);
     if (spec.frozen)
       fail("rigid body '", s.name, "': particle ", ids[k], " is a wall particle (species '",
            spec.name, "')");
@@ -88,16 +89,13 @@ std::shared_ptr<RigidBody> RigidBody::add(system::Simulation& sim, RigidBodySetu
   const size_t n = ids.size();
   std::vector<Vec> d(n);
   std::vector<double> masses(n);
-  const size_t i0 = b->index_[0];
   Vec x0;
-  for (int a = 0; a < 3; ++a) x0[a] = p.pos[3 * i0 + a] + p.image[3 * i0 + a] * box.length(a);
+  for (int a = 0; a < 3; ++a) x0[a] = all.x[a];
   Vec sum = Vec::Zero();
   double mass = 0;
   for (size_t k = 0; k < n; ++k) {
-    const size_t i = b->index_[k];
-    for (int a = 0; a < 3; ++a)
-      d[k][a] = box.minimumImage(a, p.pos[3 * i + a] + p.image[3 * i + a] * box.length(a) - x0[a]);
-    const double m = sim.species(p.species[i]).mass;
+    for (int a = 0; a < 3; ++a) d[k][a] = box.minimumImage(a, all.x[3 * k + a] - x0[a]);
+    const double m = all.mass[k];
     masses[k] = m;
     sum += m * d[k];
     mass += m;
@@ -126,8 +124,7 @@ std::shared_ptr<RigidBody> RigidBody::add(system::Simulation& sim, RigidBodySetu
   // the members' present momenta become the body's
   Vec momentum = Vec::Zero(), angular = Vec::Zero();
   for (size_t k = 0; k < n; ++k) {
-    const size_t i = b->index_[k];
-    const Vec v(p.vel[3 * i], p.vel[3 * i + 1], p.vel[3 * i + 2]);
+    const Vec v(all.v[3 * k], all.v[3 * k + 1], all.v[3 * k + 2]);
     momentum += masses[k] * v;
     angular += masses[k] * d[k].cross(v);
   }
@@ -136,9 +133,11 @@ std::shared_ptr<RigidBody> RigidBody::add(system::Simulation& sim, RigidBodySetu
   b->motion_.angularMomentum = arr(angular);
 
   // a species whose particles are all members is the body's own: the integrator leaves it alone
-  std::vector<size_t> perSpecies(sim.speciesCount(), 0), memberSpecies(sim.speciesCount(), 0);
-  for (size_t i = 0; i < p.size(); ++i) ++perSpecies[p.species[i]];
-  for (size_t k = 0; k < n; ++k) ++memberSpecies[p.species[b->index_[k]]];
+  std::vector<long long> perSpecies(sim.speciesCount(), 0), memberSpecies(sim.speciesCount(), 0);
+  for (size_t i = 0; i < p.size(); ++i)
+    if (p.ghost.empty() || !p.ghost[i]) ++perSpecies[p.species[i]];
+  if (sim.domain()) parallel::sum(perSpecies.data(), static_cast<int>(perSpecies.size()));
+  for (size_t k = 0; k < n; ++k) ++memberSpecies[all.species[k]];
   for (int sp = 0; sp < sim.speciesCount(); ++sp) {
     const system::Species& spec = sim.species(sp);
     if (memberSpecies[sp] > 0 && memberSpecies[sp] == perSpecies[sp] && spec.integrated)
@@ -167,13 +166,61 @@ void RigidBody::findIndices(const system::Simulation& sim) {
   const system::Particles& p = sim.particles();
   const std::vector<uint32_t> ids = memberIds();
   index_.resize(ids.size());
+  long long here = 0;
   for (size_t k = 0; k < ids.size(); ++k) {
     const uint32_t id = ids[k];
     const bool present =
         id < p.indexOfId.size() && p.indexOfId[id] < p.size() && p.id[p.indexOfId[id]] == id;
+    if (sim.domain()) {
+      // over several ranks: this rank's own members
+      const bool own = present && (p.ghost.empty() || !p.ghost[p.indexOfId[id]]);
+      index_[k] = own ? p.indexOfId[id] : kAbsent;
+      here += own ? 1 : 0;
+      continue;
+    }
     if (!present) fail("rigid body '", setup_.name, "': its particle ", id, " is not there");
     index_[k] = p.indexOfId[id];
   }
+  if (sim.domain()) {
+    parallel::sum(&here, 1);
+    if (here != static_cast<long long>(ids.size()))
+      fail("rigid body '", setup_.name, "': ", here, " of its ", ids.size(),
+           " particles are there over the ranks");
+  }
+}
+
+RigidBody::Members RigidBody::members(const system::Simulation& sim) const {
+  const system::Particles& p = sim.particles();
+  const system::Box& box = sim.box();
+  const size_t n = index_.size();
+  Members m;
+  m.x.assign(3 * n, 0);
+  m.v.assign(3 * n, 0);
+  m.mass.assign(n, 0);
+  m.species.assign(n, 0);
+  // this rank's members as (k, x, v, mass, species); over several ranks, every rank's
+  std::vector<double> mine;
+  for (size_t k = 0; k < n; ++k) {
+    const size_t i = index_[k];
+    if (i == kAbsent) continue;
+    mine.push_back(double(k));
+    for (int a = 0; a < 3; ++a)
+      mine.push_back(p.pos[3 * i + a] + p.image[3 * i + a] * box.length(a));
+    for (int a = 0; a < 3; ++a) mine.push_back(p.vel[3 * i + a]);
+    mine.push_back(sim.species(p.species[i]).mass);
+    mine.push_back(double(p.species[i]));
+  }
+  const std::vector<double> rows = sim.domain() ? parallel::gatherAll(mine) : mine;
+  for (size_t q = 0; q + 9 <= rows.size(); q += 9) {
+    const size_t k = size_t(rows[q]);
+    for (int a = 0; a < 3; ++a) {
+      m.x[3 * k + a] = rows[q + 1 + a];
+      m.v[3 * k + a] = rows[q + 4 + a];
+    }
+    m.mass[k] = rows[q + 7];
+    m.species[k] = int(rows[q + 8]);
+  }
+  return m;
 }
 
 void RigidBody::afterRebuild(system::Simulation& sim) {
@@ -219,14 +266,21 @@ void RigidBody::rotate(double dt) {
   motion_.quaternion = {q.w(), q.x(), q.y(), q.z()};
 }
 
-void RigidBody::sumForces(const std::vector<double>& f) {
+void RigidBody::sumForces(const std::vector<double>& f, bool overRanks) {
   // the particles' force and their torque about the centre, in member order (any thread count)
   Vec force = Vec::Zero(), torque = Vec::Zero();
   for (size_t k = 0; k < index_.size(); ++k) {
     const size_t i = index_[k];
+    if (i == kAbsent) continue;  // (over several ranks: another rank's member)
     const Vec fk(f[3 * i], f[3 * i + 1], f[3 * i + 2]);
     force += fk;
     torque += vec(leverArm(k)).cross(fk);
+  }
+  if (overRanks) {
+    double sums[6] = {force[0], force[1], force[2], torque[0], torque[1], torque[2]};
+    parallel::sum(sums, 6);
+    force = Vec(sums[0], sums[1], sums[2]);
+    torque = Vec(sums[3], sums[4], sums[5]);
   }
   motion_.force = arr(force);
   motion_.torque = arr(torque);
@@ -236,8 +290,12 @@ void RigidBody::place(system::Simulation& sim) {
   // x = R + Q b on the particle's own periodic image (it moves a little each step)
   system::Particles& p = sim.particles();
   const system::Box& box = sim.box();
+  std::vector<uint32_t> placed;
+  placed.reserve(index_.size());
   for (size_t k = 0; k < index_.size(); ++k) {
     const size_t i = index_[k];
+    if (i == kAbsent) continue;
+    placed.push_back(static_cast<uint32_t>(i));
     const std::array<double, 3> d = leverArm(k);
     for (int a = 0; a < 3; ++a) {
       const double unwrapped = p.pos[3 * i + a] + p.image[3 * i + a] * box.length(a);
@@ -245,7 +303,7 @@ void RigidBody::place(system::Simulation& sim) {
       p.pos[3 * i + a] += box.minimumImage(a, target - unwrapped);
     }
   }
-  sim.movedAfterDrift(index_);
+  sim.movedAfterDrift(placed);
 }
 
 void RigidBody::setVelocities(system::Simulation& sim, bool half) {
@@ -258,6 +316,7 @@ void RigidBody::setVelocities(system::Simulation& sim, bool half) {
   const std::vector<double>& f = p.force;
   for (size_t k = 0; k < index_.size(); ++k) {
     const size_t i = index_[k];
+    if (i == kAbsent) continue;
     const Vec v = V + w.cross(vec(leverArm(k)));
     const system::Species& spec = sim.species(p.species[i]);
     const double kick = !half && spec.integrated && sim.midStep() ? h / spec.mass : 0;
@@ -279,7 +338,7 @@ void RigidBody::act(system::Stage stage, system::Simulation& sim) {
     // half kick with the step's starting forces and lever arms, drift, rotation; then the
     // particles go where the pose puts them
     if (!setup_.fixed) {
-      sumForces(sim.stepStartForces());
+      sumForces(sim.stepStartForces(), sim.domain() != nullptr);
       const Vec F = vec(motion_.force) + vec(setup_.load.force);
       const Vec T = vec(motion_.torque) + vec(setup_.load.torqueAt(sim.time()));
       const Vec V = vec(motion_.velocity) + (h / mass_) * F;
@@ -292,7 +351,7 @@ void RigidBody::act(system::Stage stage, system::Simulation& sim) {
     setVelocities(sim, true);
   } else if (stage == system::Stage::AfterForces) {
     // the second half kick with the new forces at the new pose (time t + dt)
-    sumForces(sim.particles().force);
+    sumForces(sim.particles().force, sim.domain() != nullptr);
     if (!setup_.fixed) {
       const Vec F = vec(motion_.force) + vec(setup_.load.force);
       const Vec T = vec(motion_.torque) + vec(setup_.load.torqueAt(sim.time() + sim.dt()));

@@ -97,14 +97,27 @@ class RigidBody : public system::Component {
   explicit RigidBody(RigidBodySetup setup) : setup_(std::move(setup)) {}
   void findIndices(const system::Simulation& sim);
   void place(system::Simulation& sim);                     // the members' positions by the pose
-  void sumForces(const std::vector<double>& f);            // motion_.force and motion_.torque
+  // motion_.force and motion_.torque (`overRanks`: summed over the MPI ranks; collective)
+  void sumForces(const std::vector<double>& f, bool overRanks);
   void setVelocities(system::Simulation& sim, bool half);  // rigid velocities on the particles
   void rotate(double dt);                                  // the free-rotor splitting
   std::array<double, 3> leverArm(size_t k) const;          // Q b_k in the space frame
 
+  // The members' unwrapped positions, velocities (3 each), masses and species, in member order,
+  // wherever they are (over several ranks, from every rank; collective).
+  struct Members {
+    std::vector<double> x, v, mass;
+    std::vector<int> species;
+  };
+  Members members(const system::Simulation& sim) const;
+
   RigidBodySetup setup_;
   std::vector<double> body_;  // 3 per member: its position in the principal frame
-  std::vector<uint32_t> index_;  // members' particle indices now
+  // members' particle indices now; over several MPI ranks kAbsent for those another rank owns
+  // (the body's state is the same on every rank: each rank moves its own members, and the
+  // members' forces and torques are summed over the ranks)
+  std::vector<uint32_t> index_;
+  static constexpr uint32_t kAbsent = UINT32_MAX;
   double mass_ = 0;
   std::array<double, 3> moments_{0, 0, 0};  // principal moments of inertia
   // what a step changes (centre unwrapped; force and torque: the particles' in the last pass)

@@ -172,7 +172,6 @@ class Simulation {
   const Domain* domain() const { return domain_.get(); }
   // This rank's own particles (no ghosts); count() over one rank.
   size_t ownedCount() const;
-  void requireOneRank(const char* what) const;
 
   // Positions (wrapped), unwrapped positions and velocities of a species (or all, -1),
   // ordered by particle id, 3 values per particle.

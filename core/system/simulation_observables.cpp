@@ -22,12 +22,6 @@ size_t Simulation::count(int s) const {
   return static_cast<size_t>(n);
 }
 
-void Simulation::requireOneRank(const char* what) const {
-  if (domain_)
-    fail(what, ": not yet available over several MPI ranks (this run has ", parallel::size(),
-         "); the decomposition runs fluids, walls and cells without bounce-back so far");
-}
-
 Particles Simulation::gatheredOnRoot() const {
   if (!domain_) return particles_;
   Particles all = ownedParticles();

@@ -83,6 +83,10 @@ void Simulation::run(long steps, const RunControl& control) {
       midStep_ = true;  // until the final kick, particles and species must not change
 
       runStage(Stage::BeforeForces);  // a component that changes the state invalidates the forces
+      // over several ranks, a component that moved particles (a rigid body) on one rank needs
+      // the list rebuilt on all (the build is collective)
+      if (domain_ && parallel::any(!neighbors_.built()) && neighbors_.built())
+        neighbors_.invalidate();
       const bool reset = forcesValid_;
       if (domain_ && neighbors_.built()) domain_->forward(particles_);  // the ghosts' new state
       if (!neighbors_.built()) rebuildNeighbors();

@@ -14,8 +14,8 @@
 --   the last bit) and on the same ranks (the continuation bitwise the same); it is kept as
 --   decomposed_<ranks>.h5 for test_restore_decomposed.lua (other rank counts);
 -- - the mean squared displacement over the ranks is the whole run's;
--- - what is not decomposed yet is refused with a clear error (rigid bodies), and a slab thinner
---   than the pair reach too.
+-- - a slab thinner than the pair reach is refused with a clear error, and so is a grid whose
+--   product is not the number of ranks.
 --
 -- With an argument such as 2x2x1, the ranks form that grid of boxes (cut along several axes:
 -- ghosts across edges and corners) instead of the default slabs.
@@ -196,10 +196,8 @@ assert(close < 1e-7, "the restored run on one rank differs by " .. close)
 print(string.format("%d ranks: checkpoint restored on these ranks (bitwise) and whole (within %.2g)",
                     ranks, close))
 
--- refused: rigid bodies over several ranks (not decomposed yet), slabs thinner than the reach
-local ok, err = pcall(function() cut:add_rigid_body{ particles = { 0, 1, 2 } } end)
-assert(not ok and err:find("not yet available over several MPI ranks"), tostring(err))
-ok, err = pcall(function()
+-- refused: slabs thinner than the reach, a grid that is not the ranks
+local ok, err = pcall(function()
   local thin = make("y", { 8, 1.2 * ranks, 8 })
   thin:run(1)
 end)

@@ -1,6 +1,7 @@
 // Lua bindings of pictures: hd.Scene (PNG frames), hd.plot (XY plots), hd.movie (MP4).
 #include "bindings/handles.hpp"
 #include "bindings/lua_helpers.hpp"
+#include "core/parallel/communicator.hpp"
 #include "core/render/scene.hpp"
 
 namespace hemo::lua {
@@ -235,7 +236,11 @@ int plot(lua_State* L) {
   if (p.has("yrange")) o.yRange = p.numbers("yrange", 2);
   o.vector = p.boolean("vector", o.vector);
   p.checkAllUsed();
-  const render::PlotLayout layout = render::plotXY(path, series, o);
+  // over several MPI ranks rank 0 draws and writes; every rank returns what it wrote
+  render::PlotLayout layout;
+  parallel::onRoot([&] { layout = render::plotXY(path, series, o); });
+  parallel::broadcast(layout.svgPath);
+  parallel::broadcast(layout.legend);
   if (layout.svgPath.empty())
     lua_pushnil(L);
   else
@@ -250,7 +255,7 @@ int movie(lua_State* L) {
   std::string frames = p.string("frames"), output = p.string("output");
   long long fps = p.integer("fps", 10);
   p.checkAllUsed();
-  render::movie(frames, output, static_cast<int>(fps));
+  parallel::onRoot([&] { render::movie(frames, output, static_cast<int>(fps)); });  // (rank 0)
   return 0;
 }
 

@@ -610,7 +610,7 @@ return {
     ["hd.mpi.size"] = [[the number of MPI ranks of this run (1 without mpirun)]],
     ["hd.mpi.rank"] = [[this rank, from 0 (0 without mpirun)]],
   },
-  text = [[the ranks of the run: 1 and 0 when hemodpd was not started by `mpirun`; every rank runs the whole script, `print` writes on rank 0 only, and the observables are the values over all ranks on every rank]] },
+  text = [[the ranks of the run: 1 and 0 when hemodpd was not started by `mpirun`; every rank runs the whole script, `print` writes on rank 0 only, and the observables are the values over all ranks on every rank; the writers (`hd.write_csv`, `hd.write_json`, `hd.plot`, `hd.movie`, VTU, trajectories, pictures, checkpoints) write once, on rank 0]] },
 { "Simulation:domain",
   call = [[sim:domain()]],
   summary = [[this rank's box of a decomposed run (nil on one rank)]],

@@ -146,6 +146,7 @@ class BondKinetics : public system::Component {
   // returns this rank's share of the energy (over several ranks the sums are the whole system's)
   double bondSums(const system::Box& box, system::Particles& p, bool add);
   bool decomposed_ = false;  // the simulation runs over several MPI ranks
+  static constexpr int kStateVersion = 1;  // of the checkpoint state
   size_t binIndex(const double* x) const;
   void recount();
 

@@ -46,31 +46,8 @@ const char* typeName<cells::PackingResult>();
 template <>
 const char* typeName<mesh::TriangleMesh>();
 
-static double numberField(lua_State* L, int t, const char* key) {
-  lua_getfield(L, t, key);
-  if (lua_type(L, -1) != LUA_TNUMBER) fail("parameters.", key, " must be a number (use hd.rbc_parameters)");
-  double v = lua_tonumber(L, -1);
-  lua_pop(L, 1);
-  return v;
-}
-
-// The cell model's parameters from a table of hd.rbc_parameters (also read by wrap_packing.cpp).
-cells::RbcParameters parametersTable(lua_State* L, int pt) {
-  cells::RbcParameters q{};
-  q.kBT = numberField(L, pt, "kBT");
-  q.mu0 = numberField(L, pt, "mu0");
-  q.x0 = numberField(L, pt, "x0");
-  q.n = numberField(L, pt, "n");
-  q.kb = numberField(L, pt, "kb");
-  q.ka = numberField(L, pt, "ka");
-  q.kd = numberField(L, pt, "kd");
-  q.kv = numberField(L, pt, "kv");
-  q.gammaT = numberField(L, pt, "gamma_T");
-  q.gammaC = numberField(L, pt, "gamma_C");
-  q.area0 = numberField(L, pt, "area0");
-  q.volume0 = numberField(L, pt, "volume0");
-  return q;
-}
+// defined in wrap_cell_models.cpp, beside hd.rbc_parameters
+cells::RbcParameters parametersTable(lua_State* L, int pt);
 
 namespace {
 

@@ -16,7 +16,7 @@ template <>
 const char* typeName<mesh::TriangleMesh>();
 // defined in wrap_walls.cpp
 walls::ShapePtr shapeField(lua_State* L, int table, const char* key);
-// defined in wrap_cells.cpp
+// defined in wrap_cell_models.cpp
 cells::RbcParameters parametersTable(lua_State* L, int pt);
 
 namespace {

@@ -50,104 +50,54 @@ add_test(NAME bindings.command_line
 # One simulation over several MPI ranks, against the same simulation whole on every rank: on 2
 # and on 3 ranks of mpirun (oversubscribed on a 2-core machine; Open MPI's flags).
 if(HEMODPD_MPI)
-  foreach(ranks 2 3)
-    add_test(NAME mpi.test_decomposed_fluid_${ranks}
-             COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe
-                     ${MPIEXEC_NUMPROC_FLAG} ${ranks} $<TARGET_FILE:hemodpd>
-                     ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_decomposed_fluid.lua
+  # hemodpd_mpi_test(NAME RANKS SCRIPT [ARGS...]): SCRIPT (in tests/mpi) under mpirun on RANKS
+  # ranks (1: hemodpd alone), in the build folder, one thread per rank
+  function(hemodpd_mpi_test name ranks script)
+    set(launch ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe ${MPIEXEC_NUMPROC_FLAG} ${ranks})
+    if(ranks EQUAL 1)
+      set(launch "")
+    endif()
+    add_test(NAME ${name}
+             COMMAND ${launch} $<TARGET_FILE:hemodpd> ${CMAKE_CURRENT_SOURCE_DIR}/mpi/${script} ${ARGN}
              WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-    set_tests_properties(mpi.test_decomposed_fluid_${ranks} PROPERTIES PROCESSORS ${ranks}
+    set_tests_properties(${name} PROPERTIES PROCESSORS ${ranks}
                          ENVIRONMENT "OMP_NUM_THREADS=1;ASAN_OPTIONS=detect_leaks=0")
+  endfunction()
+  foreach(ranks 2 3)
+    hemodpd_mpi_test(mpi.test_decomposed_fluid_${ranks} ${ranks} test_decomposed_fluid.lua)
   endforeach()
   # 4 ranks in a grid of 2 x 2 x 1 boxes: ghosts across edges and corners
-  add_test(NAME mpi.test_decomposed_fluid_2x2x1
-           COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe
-                   ${MPIEXEC_NUMPROC_FLAG} 4 $<TARGET_FILE:hemodpd>
-                   ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_decomposed_fluid.lua 2x2x1
-           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  set_tests_properties(mpi.test_decomposed_fluid_2x2x1 PROPERTIES PROCESSORS 4
-                       ENVIRONMENT "OMP_NUM_THREADS=1;ASAN_OPTIONS=detect_leaks=0")
+  hemodpd_mpi_test(mpi.test_decomposed_fluid_2x2x1 4 test_decomposed_fluid.lua 2x2x1)
   # the checkpoint written on 2 ranks, restored on 3 and on 1
   set_tests_properties(mpi.test_decomposed_fluid_2 PROPERTIES FIXTURES_SETUP decomposed_checkpoint)
-  add_test(NAME mpi.test_restore_decomposed_3
-           COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe
-                   ${MPIEXEC_NUMPROC_FLAG} 3 $<TARGET_FILE:hemodpd>
-                   ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_restore_decomposed.lua decomposed_2.h5
-           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  add_test(NAME mpi.test_restore_decomposed_1
-           COMMAND hemodpd ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_restore_decomposed.lua decomposed_2.h5
-           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  hemodpd_mpi_test(mpi.test_restore_decomposed_3 3 test_restore_decomposed.lua decomposed_2.h5)
+  hemodpd_mpi_test(mpi.test_restore_decomposed_1 1 test_restore_decomposed.lua decomposed_2.h5)
   set_tests_properties(mpi.test_restore_decomposed_3 mpi.test_restore_decomposed_1 PROPERTIES
-                       FIXTURES_REQUIRED decomposed_checkpoint
-                       ENVIRONMENT "OMP_NUM_THREADS=1;ASAN_OPTIONS=detect_leaks=0")
-  set_tests_properties(mpi.test_restore_decomposed_3 PROPERTIES PROCESSORS 3)
+                       FIXTURES_REQUIRED decomposed_checkpoint)
   # walls: plane Poiseuille flow, slabs along the flow on 2 ranks and across it on 3; the 2-rank
   # checkpoint restored on 3 ranks and on 1
-  foreach(cut x_2 z_3)
-    string(REGEX MATCH "^[xyz]" axis ${cut})
-    string(REGEX MATCH "[0-9]+$" ranks ${cut})
-    add_test(NAME mpi.test_decomposed_wall_${cut}
-             COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe
-                     ${MPIEXEC_NUMPROC_FLAG} ${ranks} $<TARGET_FILE:hemodpd>
-                     ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_decomposed_wall.lua ${axis}
-             WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-    set_tests_properties(mpi.test_decomposed_wall_${cut} PROPERTIES PROCESSORS ${ranks}
-                         ENVIRONMENT "OMP_NUM_THREADS=1;ASAN_OPTIONS=detect_leaks=0")
-  endforeach()
+  hemodpd_mpi_test(mpi.test_decomposed_wall_x_2 2 test_decomposed_wall.lua x)
+  hemodpd_mpi_test(mpi.test_decomposed_wall_z_3 3 test_decomposed_wall.lua z)
   set_tests_properties(mpi.test_decomposed_wall_x_2 PROPERTIES FIXTURES_SETUP decomposed_wall_checkpoint)
-  add_test(NAME mpi.test_restore_decomposed_wall_3
-           COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe
-                   ${MPIEXEC_NUMPROC_FLAG} 3 $<TARGET_FILE:hemodpd>
-                   ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_decomposed_wall.lua z decomposed_wall_2.h5
-           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  add_test(NAME mpi.test_restore_decomposed_wall_1
-           COMMAND hemodpd ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_decomposed_wall.lua x decomposed_wall_2.h5
-           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  hemodpd_mpi_test(mpi.test_restore_decomposed_wall_3 3 test_decomposed_wall.lua z decomposed_wall_2.h5)
+  hemodpd_mpi_test(mpi.test_restore_decomposed_wall_1 1 test_decomposed_wall.lua x decomposed_wall_2.h5)
   set_tests_properties(mpi.test_restore_decomposed_wall_3 mpi.test_restore_decomposed_wall_1 PROPERTIES
-                       FIXTURES_REQUIRED decomposed_wall_checkpoint
-                       ENVIRONMENT "OMP_NUM_THREADS=1;ASAN_OPTIONS=detect_leaks=0")
-  set_tests_properties(mpi.test_restore_decomposed_wall_3 PROPERTIES PROCESSORS 3)
+                       FIXTURES_REQUIRED decomposed_wall_checkpoint)
   # cells kept whole on the rank of their centre: slabs along x on 2 and 3 ranks; the 2-rank
   # checkpoint restored on 3 ranks and on 1
   foreach(ranks 2 3)
-    add_test(NAME mpi.test_decomposed_cells_${ranks}
-             COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe
-                     ${MPIEXEC_NUMPROC_FLAG} ${ranks} $<TARGET_FILE:hemodpd>
-                     ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_decomposed_cells.lua x
-             WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-    set_tests_properties(mpi.test_decomposed_cells_${ranks} PROPERTIES PROCESSORS ${ranks}
-                         ENVIRONMENT "OMP_NUM_THREADS=1;ASAN_OPTIONS=detect_leaks=0")
+    hemodpd_mpi_test(mpi.test_decomposed_cells_${ranks} ${ranks} test_decomposed_cells.lua x)
   endforeach()
   set_tests_properties(mpi.test_decomposed_cells_2 PROPERTIES FIXTURES_SETUP decomposed_cells_checkpoint)
-  add_test(NAME mpi.test_restore_decomposed_cells_3
-           COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe
-                   ${MPIEXEC_NUMPROC_FLAG} 3 $<TARGET_FILE:hemodpd>
-                   ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_decomposed_cells.lua y decomposed_cells_2.h5
-           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  add_test(NAME mpi.test_restore_decomposed_cells_1
-           COMMAND hemodpd ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_decomposed_cells.lua x decomposed_cells_2.h5
-           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  hemodpd_mpi_test(mpi.test_restore_decomposed_cells_3 3 test_decomposed_cells.lua y decomposed_cells_2.h5)
+  hemodpd_mpi_test(mpi.test_restore_decomposed_cells_1 1 test_decomposed_cells.lua x decomposed_cells_2.h5)
   set_tests_properties(mpi.test_restore_decomposed_cells_3 mpi.test_restore_decomposed_cells_1 PROPERTIES
-                       FIXTURES_REQUIRED decomposed_cells_checkpoint
-                       ENVIRONMENT "OMP_NUM_THREADS=1;ASAN_OPTIONS=detect_leaks=0")
-  set_tests_properties(mpi.test_restore_decomposed_cells_3 PROPERTIES PROCESSORS 3)
+                       FIXTURES_REQUIRED decomposed_cells_checkpoint)
   # a rigid bead glued to a cell, across the cut, on 2 ranks
-  add_test(NAME mpi.test_decomposed_body_2
-           COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe
-                   ${MPIEXEC_NUMPROC_FLAG} 2 $<TARGET_FILE:hemodpd>
-                   ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_decomposed_body.lua
-           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  set_tests_properties(mpi.test_decomposed_body_2 PROPERTIES PROCESSORS 2
-                       ENVIRONMENT "OMP_NUM_THREADS=1;ASAN_OPTIONS=detect_leaks=0")
+  hemodpd_mpi_test(mpi.test_decomposed_body_2 2 test_decomposed_body.lua)
   # a white cell bonding to a wall across the cut, on 2 and 3 ranks
   foreach(ranks 2 3)
-    add_test(NAME mpi.test_decomposed_adhesion_${ranks}
-             COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe
-                     ${MPIEXEC_NUMPROC_FLAG} ${ranks} $<TARGET_FILE:hemodpd>
-                     ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_decomposed_adhesion.lua
-             WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-    set_tests_properties(mpi.test_decomposed_adhesion_${ranks} PROPERTIES PROCESSORS ${ranks}
-                         ENVIRONMENT "OMP_NUM_THREADS=1;ASAN_OPTIONS=detect_leaks=0")
+    hemodpd_mpi_test(mpi.test_decomposed_adhesion_${ranks} ${ranks} test_decomposed_adhesion.lua)
   endforeach()
   # the experiments' smoke runs on 2 ranks against their outputs tests' runs on one
   foreach(experiment parachute blood_tube cytometry adhesion)
@@ -165,17 +115,12 @@ if(HEMODPD_MPI)
       set(csv viscosity.csv)
       set(files profiles.csv series.csv viscosity.png)
     endif()
-    add_test(NAME mpi.test_${experiment}_smoke_2
-             COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe
-                     ${MPIEXEC_NUMPROC_FLAG} 2 $<TARGET_FILE:hemodpd>
-                     ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_experiment_smoke.lua ${experiment} ${csv}
-                     out_test_${experiment} ${files}
-             WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    hemodpd_mpi_test(mpi.test_${experiment}_smoke_2 2 test_experiment_smoke.lua ${experiment} ${csv}
+                     out_test_${experiment} ${files})
     set_tests_properties(bindings.test_${experiment}_outputs PROPERTIES
                          FIXTURES_SETUP ${experiment}_one_rank)
-    set_tests_properties(mpi.test_${experiment}_smoke_2 PROPERTIES PROCESSORS 2
-                         FIXTURES_REQUIRED ${experiment}_one_rank
-                         ENVIRONMENT "OMP_NUM_THREADS=1;ASAN_OPTIONS=detect_leaks=0")
+    set_tests_properties(mpi.test_${experiment}_smoke_2 PROPERTIES
+                         FIXTURES_REQUIRED ${experiment}_one_rank)
   endforeach()
 endif()
 

@@ -345,20 +345,20 @@ void Domain::forward(Particles& p) {
   }
 }
 
-void Domain::reverse(Particles& p) {
+// Sends, for each ghost here, 3 values (value(k, q, a): particle index k, its place q among the
+// ghosts, axis a) back to the rank that sent it, which adds them into `field` of its particle.
+// Each rank sends back in the order the ghosts arrived, so no counts are exchanged.
+template <typename Value>
+void Domain::addToOwners(Particles& p, std::vector<double>& field, Value value) {
   std::vector<std::vector<uint8_t>> send(ranks_);
   for (int r = 0; r < ranks_; ++r) {
     send[r].resize((ghostFrom_[r + 1] - ghostFrom_[r]) * 3 * sizeof(double));
     double* out = reinterpret_cast<double*>(send[r].data());
     for (size_t q = ghostFrom_[r]; q < ghostFrom_[r + 1]; ++q) {
       const size_t k = p.indexOfId[ghostIds_[q]];
-      for (int a = 0; a < 3; ++a) {
-        *out++ = p.force[3 * k + a];
-        p.force[3 * k + a] = 0;
-      }
+      for (int a = 0; a < 3; ++a) *out++ = value(k, q, a);
     }
   }
-  // each rank sends back the forces on the ghosts this rank sent it, in the order sent
   std::vector<size_t> expected(ranks_);
   for (int r = 0; r < ranks_; ++r) expected[r] = sentIds_[r].size() * 3 * sizeof(double);
   std::vector<uint8_t> received;
@@ -368,9 +368,18 @@ void Domain::reverse(Particles& p) {
     const double* in = reinterpret_cast<const double*>(received.data() + from[r]);
     for (size_t q = 0; q < sentIds_[r].size(); ++q) {
       const size_t k = p.indexOfId[sentIds_[r][q]];
-      for (int a = 0; a < 3; ++a) p.force[3 * k + a] += in[3 * q + a];
+      for (int a = 0; a < 3; ++a) field[3 * k + a] += in[3 * q + a];
     }
   }
+}
+
+void Domain::reverse(Particles& p) {
+  // the forces on the ghosts back to their owners; the ghosts' own go to zero
+  addToOwners(p, p.force, [&p](size_t k, size_t, int a) {
+    const double f = p.force[3 * k + a];
+    p.force[3 * k + a] = 0;
+    return f;
+  });
 }
 
 std::vector<double> Domain::ghostValues(const Particles& p,
@@ -385,28 +394,8 @@ std::vector<double> Domain::ghostValues(const Particles& p,
 
 void Domain::reverseChanges(Particles& p, std::vector<double>& field,
                             const std::vector<double>& before) {
-  std::vector<std::vector<uint8_t>> send(ranks_);
-  for (int r = 0; r < ranks_; ++r) {
-    send[r].resize((ghostFrom_[r + 1] - ghostFrom_[r]) * 3 * sizeof(double));
-    double* out = reinterpret_cast<double*>(send[r].data());
-    for (size_t q = ghostFrom_[r]; q < ghostFrom_[r + 1]; ++q) {
-      const size_t k = p.indexOfId[ghostIds_[q]];
-      for (int a = 0; a < 3; ++a) *out++ = field[3 * k + a] - before[3 * q + a];
-    }
-  }
-  std::vector<size_t> expected(ranks_);
-  for (int r = 0; r < ranks_; ++r) expected[r] = sentIds_[r].size() * 3 * sizeof(double);
-  std::vector<uint8_t> received;
-  std::vector<size_t> from;
-  parallel::exchangeBytes(send, received, from, &expected);
-  for (int r = 0; r < ranks_; ++r) {
-    const double* in = reinterpret_cast<const double*>(received.data() + from[r]);
-    for (size_t q = 0; q < sentIds_[r].size(); ++q) {
-      const size_t k = p.indexOfId[sentIds_[r][q]];
-      for (int a = 0; a < 3; ++a)
-        if (in[3 * q + a] != 0) field[3 * k + a] += in[3 * q + a];
-    }
-  }
+  addToOwners(p, field,
+              [&](size_t k, size_t q, int a) { return field[3 * k + a] - before[3 * q + a]; });
 }
 
 void Domain::zeroGhostForces(Particles& p) const {

@@ -80,6 +80,8 @@ class Domain {
   // The rank that owns each cell (by Particles::body), from the centres of their vertices on
   // all ranks. Collective.
   std::vector<int> ownersOfCells(const Box& box, const Particles& p, size_t bodies) const;
+  template <typename Value>
+  void addToOwners(Particles& p, std::vector<double>& field, Value value);
   std::vector<std::vector<uint32_t>> sentIds_;  // by rank: the ids of the ghosts sent there
   std::vector<uint32_t> ghostIds_;              // the ghosts received, in rank order
   std::vector<size_t> ghostFrom_;               // where each rank's part of ghostIds_ starts

@@ -288,17 +288,18 @@ void Wall::restoreCheckpointState(system::Simulation& sim, const SavedState& s) 
 
 void Wall::accumulate(const system::Simulation& sim) {
   const double* f = sim.particles().force.data();
+  // (over several ranks the owned particles only: the ghosts' forces went to their owners)
+  const std::vector<uint8_t>& ghost = sim.particles().ghost;
   double fx = 0, fy = 0, fz = 0;
+  for (uint32_t i : frozen_) {
+    if (!ghost.empty() && ghost[i]) continue;
+    fx += f[3 * size_t(i)];
+    fy += f[3 * size_t(i) + 1];
+    fz += f[3 * size_t(i) + 2];
+  }
   if (sim.domain()) {
-    // over several ranks: the owned particles' forces (the ghosts' went to their owners) and
-    // this step's bounces, summed over the ranks, so that every rank holds the whole wall's sums
-    const std::vector<uint8_t>& ghost = sim.particles().ghost;
-    for (uint32_t i : frozen_) {
-      if (!ghost.empty() && ghost[i]) continue;
-      fx += f[3 * size_t(i)];
-      fy += f[3 * size_t(i) + 1];
-      fz += f[3 * size_t(i) + 2];
-    }
+    // this step's forces and bounces summed over the ranks, so that every rank holds the whole
+    // wall's sums
     double step[7] = {fx,
                       fy,
                       fz,
@@ -307,20 +308,11 @@ void Wall::accumulate(const system::Simulation& sim) {
                       pendingImpulse_[2],
                       double(pendingBounces_)};
     parallel::sum(step, 7);
-    for (int a = 0; a < 3; ++a) {
-      forceSum_[a] += step[a];
-      impulse_[a] += step[3 + a];
-    }
+    fx = step[0], fy = step[1], fz = step[2];
+    for (int a = 0; a < 3; ++a) impulse_[a] += step[3 + a];
     bounces_ += static_cast<long long>(step[6]);
     pendingImpulse_ = {0, 0, 0};
     pendingBounces_ = 0;
-    ++samples_;
-    return;
-  }
-  for (uint32_t i : frozen_) {
-    fx += f[3 * size_t(i)];
-    fy += f[3 * size_t(i) + 1];
-    fz += f[3 * size_t(i) + 2];
   }
   forceSum_[0] += fx;
   forceSum_[1] += fy;

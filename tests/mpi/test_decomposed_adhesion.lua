@@ -15,6 +15,8 @@
 -- - a checkpoint of these ranks restores whole and on the same ranks with its bonds (bitwise on
 --   the same ranks).
 local hd = require "hemodpd"
+local here = debug.getinfo(1, "S").source:match("^@(.*)/[^/]+$") or "."
+local largestDifference = dofile(here .. "/compare.lua").largestDifference
 local ranks = hd.mpi.size()
 assert(ranks > 1, "run under mpirun -np 2 or more")
 
@@ -41,14 +43,6 @@ local function make(decompose)
   return sim, adhesion, wall
 end
 
-local function largestDifference(x, y)
-  assert(#x == #y, "counts differ: " .. #x .. " and " .. #y)
-  local m = 0
-  for i = 1, #x do
-    for k = 1, #x[i] do m = math.max(m, math.abs(x[i][k] - y[i][k])) end
-  end
-  return m
-end
 
 local function sameBonds(a, b, tolerance, what)
   assert(a:bond_count() == b:bond_count() and a:formed() == b:formed() and a:ruptured() == b:ruptured(),

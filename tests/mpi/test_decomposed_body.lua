@@ -12,6 +12,8 @@
 -- - a checkpoint of these ranks restores whole and on the same ranks (the body's state to the
 --   last bit, the continuation on the same ranks bitwise).
 local hd = require "hemodpd"
+local here = debug.getinfo(1, "S").source:match("^@(.*)/[^/]+$") or "."
+local largestDifference = dofile(here .. "/compare.lua").largestDifference
 local ranks = hd.mpi.size()
 assert(ranks > 1, "run under mpirun -np 2 or more")
 
@@ -43,14 +45,6 @@ local function make(decompose)
   return sim, bead
 end
 
-local function largestDifference(x, y)
-  assert(#x == #y, "counts differ: " .. #x .. " and " .. #y)
-  local m = 0
-  for i = 1, #x do
-    for k = 1, #x[i] do m = math.max(m, math.abs(x[i][k] - y[i][k])) end
-  end
-  return m
-end
 
 local function sameBody(a, b, tolerance, what)
   for _, q in ipairs{ "center", "velocity", "angular_velocity", "orientation" } do

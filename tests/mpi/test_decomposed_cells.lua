@@ -31,6 +31,8 @@
 --   only that file is restored, on these ranks (one included) and whole, and the two continue
 --   within round-off of each other.
 local hd = require "hemodpd"
+local here = debug.getinfo(1, "S").source:match("^@(.*)/[^/]+$") or "."
+local largestDifference = dofile(here .. "/compare.lua").largestDifference
 local fluids = require "hemodpd.fluids"
 local ranks = hd.mpi.size()
 local axis = arg and arg[1] or "x"
@@ -66,14 +68,6 @@ local function make(decompose)
   return sim, cells, moved, bounce
 end
 
-local function largestDifference(x, y)
-  assert(#x == #y, "counts differ: " .. #x .. " and " .. #y)
-  local m = 0
-  for i = 1, #x do
-    for k = 1, 3 do m = math.max(m, math.abs(x[i][k] - y[i][k])) end
-  end
-  return m
-end
 
 -- every cell's centre, area, volume and gyration eigenvalues against the whole run's
 local function sameCells(a, b, tolerance, what)

@@ -21,6 +21,8 @@
 -- With CHECKPOINT (a file of another rank count), only that file is restored, on these ranks (one
 -- included) and whole, and the two continue within round-off of each other.
 local hd = require "hemodpd"
+local here = debug.getinfo(1, "S").source:match("^@(.*)/[^/]+$") or "."
+local largestDifference = dofile(here .. "/compare.lua").largestDifference
 local ranks = hd.mpi.size()
 local axis = arg and arg[1] or "x"
 local restoreFrom = arg and arg[2]
@@ -39,14 +41,6 @@ local function make(decompose)
   return sim, fl, wall
 end
 
-local function largestDifference(x, y)
-  assert(#x == #y, "counts differ: " .. #x .. " and " .. #y)
-  local m = 0
-  for i = 1, #x do
-    for k = 1, 3 do m = math.max(m, math.abs(x[i][k] - y[i][k])) end
-  end
-  return m
-end
 
 local function sameWall(a, b, tolerance, what)
   local fa, fb = { a:force() }, { b:force() }

@@ -6,6 +6,7 @@
 #include "bindings/lua_helpers.hpp"
 #include "core/forces/pair/dpd.hpp"
 #include "core/forces/pair/pair_registry.hpp"
+#include "core/forces/pair/shardlow_sweep.hpp"
 #include "core/parallel/communicator.hpp"
 #include "core/system/simulation.hpp"
 
@@ -150,6 +151,7 @@ int addInteraction(lua_State* L) {
   forces::pairForceEntry(kind).make(sim.speciesCount())->setPair(a, b, check);
   Params p = toParams(L, 5, kind);
   sim.pairForce(kind).setPair(a, b, p);
+  forces::ShardlowSweep::attachIfNeeded(sim);  // a DPD pair with dissipation = "shardlow"
   return 0;
 }
 

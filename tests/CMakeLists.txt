@@ -93,6 +93,8 @@ if(HEMODPD_MPI)
   hemodpd_mpi_test(mpi.test_restore_decomposed_cells_1 1 test_decomposed_cells.lua x decomposed_cells_2.h5)
   set_tests_properties(mpi.test_restore_decomposed_cells_3 mpi.test_restore_decomposed_cells_1 PROPERTIES
                        FIXTURES_REQUIRED decomposed_cells_checkpoint)
+  # the Shardlow sweep's pairs across the cut, on 2 ranks
+  hemodpd_mpi_test(mpi.test_decomposed_shardlow_2 2 test_decomposed_shardlow.lua)
   # a rigid bead glued to a cell, across the cut, on 2 ranks
   hemodpd_mpi_test(mpi.test_decomposed_body_2 2 test_decomposed_body.lua)
   # a white cell bonding to a wall across the cut, on 2 and 3 ranks

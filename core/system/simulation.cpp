@@ -361,4 +361,11 @@ void Simulation::resetTimings() {
   components_.resetTimings();
 }
 
+std::vector<double>& Simulation::halfStepVelocities() {
+  if (!midStep_)
+    fail(
+        "the half-step velocities exist only within a step (between the drift and the final kick)");
+  return lambda_ != 0.5 ? particles_.velHalf : particles_.vel;
+}
+
 }  // namespace hemo::system

@@ -145,6 +145,9 @@ class Simulation {
   // order up to before_forces; outside a step, the current forces.
   // Between the drift and the final kick (before_forces and after_forces components run then).
   bool midStep() const { return midStep_; }
+  // Within a step, between the drift and the final kick: the velocities the final kick starts
+  // from (the half-step velocities: velHalf, or vel itself when lambda = 1/2).
+  std::vector<double>& halfStepVelocities();
   const std::vector<double>& stepStartForces() const {
     return inStep_ ? backup_.force : particles_.force;
   }
@@ -170,6 +173,7 @@ class Simulation {
   // Over several MPI ranks, the decomposition (else nullptr); a set-up it cannot take yet
   // (walls, cells, checkpoints) is refused with a message naming `what`.
   const Domain* domain() const { return domain_.get(); }
+  Domain* domain() { return domain_.get(); }
   // This rank's own particles (no ghosts); count() over one rank.
   size_t ownedCount() const;
 

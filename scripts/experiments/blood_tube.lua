@@ -73,7 +73,8 @@ local run = experiment.start{
                  { "diameter_um", parameter = true }, { "hematocrit", parameter = true } },
   words = { no_wall_contact = "no contact force between membranes and wall particles (bounce-back alone keeps the cells inside)",
             no_contact_within_cells = "no contact force between vertices of one cell that share no edge (same_cell_beyond_edges = false): a crowded cell's faces may then be pressed through each other, leaving fluid on the wrong side",
-            fluid_across_membranes = fluids.across_word },
+            fluid_across_membranes = fluids.across_word,
+            shardlow_coupling = fluids.shardlow_word },
   parameters = {
     { "diameter_um", 0.0, "um", "tube diameter of the one case to run (0: the mode's cases)", min = 0 },
     { "hematocrit", 0.0, "", "tube hematocrit of the one case (with diameter_um)", min = 0, max = 0.6 },
@@ -243,7 +244,8 @@ local function runCase(index, D, Ht)
   fluids.cells_in_fluid{ sim = sim, cells = cells, outer = plasma, inner = cytosol, membrane = membrane,
                          kBT = kBT, density = rho, viscosity = etaModel,
                          across = run.words.fluid_across_membranes and "fluid" or "membrane", walls = { wall },
-                         coupling_rc = par.coupling_rc_um > 0 and par.coupling_rc_um / lengthUnit or nil }
+                         coupling_rc = par.coupling_rc_um > 0 and par.coupling_rc_um / lengthUnit or nil,
+                         coupling_dissipation = run.words.shardlow_coupling and "shardlow" or "verlet" }
   -- the contact force between the membranes of different cells, between the faces of one cell
   -- (vertices that share no edge) and between membranes and wall
   local contact = { epsilon = par.contact_epsilon_kBT * kBT, sigma = par.contact_sigma_um / lengthUnit }

@@ -116,4 +116,35 @@ expect("cells_in_fluid: walls[1] is not a wall (sim:add_wall)", function()
   fluids.cells_in_fluid{ sim = sim, cells = cells, outer = plasma, inner = cytosol, membrane = membrane,
                          walls = { plasma } } end)
 assert(sim:count(plasma) == plasmaBefore, "a refused call filled the box")
+expect("cells_in_fluid: coupling_dissipation must be \"verlet\" or \"shardlow\", got implicit", function()
+  fluids.cells_in_fluid{ sim = sim, cells = cells, outer = plasma, inner = cytosol, membrane = membrane,
+                         coupling_dissipation = "implicit" } end)
+assert(sim:count(plasma) == plasmaBefore, "a refused call filled the box")
+expect("dpd: dissipation must be \"verlet\"", function()
+  sim:add_interaction("dpd", plasma, plasma, { a = 25, gamma = 4.5, kBT = 1, dissipation = "exact" }) end)
+
+-- coupling_dissipation: at a reach of 0.5 (gamma 1900) the velocity-Verlet force breaks the
+-- membrane within 300 steps of dt 0.002; the Shardlow sweep runs them, with the membrane and
+-- the fluid at kBT (the membrane's 300 vertices over 20 samples: a spread of about 3%)
+local function shortReach(dissipation)
+  local s = hd.Simulation{ box = { 12, 12, 12 }, dt = 0.002, threads = 1, seed = 3, blowup_checkpoint = "" }
+  local outer, inner, mem = s:add_species{ name = "plasma" }, s:add_species{ name = "cytosol" },
+                            s:add_species{ name = "membrane" }
+  local c = s:add_cells{ name = "rbc", mesh = cell, species = mem, parameters = params, centers = { { 6, 6, 6 } } }
+  fluids.interact(s, { outer, inner }, fluids.blood_solvent)
+  fluids.cells_in_fluid{ sim = s, cells = c, outer = outer, inner = inner, membrane = mem, kBT = 0.0945,
+                         coupling_rc = 0.5, coupling_dissipation = dissipation }
+  local ok = pcall(function() s:run(300) end)
+  if not ok then return false end
+  local membraneT, fluidT = 0, 0
+  for _ = 1, 20 do
+    s:run(10)
+    membraneT, fluidT = membraneT + s:temperature(mem) / 20, fluidT + s:temperature(outer) / 20
+  end
+  return true, membraneT / 0.0945, fluidT / 0.0945
+end
+assert(not shortReach("verlet"), "the velocity-Verlet coupling at a reach of 0.5 ran through")
+local ok, membraneT, fluidT = shortReach("shardlow")
+assert(ok, "the Shardlow coupling at a reach of 0.5 broke")
+assert(math.abs(membraneT - 1) < 0.12 and math.abs(fluidT - 1) < 0.03, "kBT " .. membraneT .. ", " .. fluidT)
 print("cells in fluid ok")

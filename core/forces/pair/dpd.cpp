@@ -12,7 +12,8 @@
 
 namespace hemo::forces {
 
-DpdCoefficients DpdCoefficients::make(double a, double gamma, double kBT, double rc, double k) {
+DpdCoefficients DpdCoefficients::make(double a, double gamma, double kBT, double rc, double k,
+                                      Dissipation dissipation) {
   if (!std::isfinite(a)) fail("dpd: a must be a finite number, got ", a);
   if (!(gamma >= 0) || !std::isfinite(gamma)) fail("dpd: gamma must be >= 0, got ", gamma);
   if (!(kBT >= 0) || !std::isfinite(kBT)) fail("dpd: kBT must be >= 0, got ", kBT);
@@ -30,12 +31,18 @@ DpdCoefficients DpdCoefficients::make(double a, double gamma, double kBT, double
   c.rc2 = rc * rc;
   c.weight = k == 1 ? Weight::Linear : k == 0.5 ? Weight::Sqrt : k == 0.25 ? Weight::QuarterRoot
                                                                             : Weight::Power;
+  c.dissipation = dissipation;
+  if (dissipation == Dissipation::Shardlow) {  // the sweep, not the force, dissipates
+    c.sweepGamma = gamma;
+    c.gamma = 0;
+    c.sigma = 0;
+  }
   return c;
 }
 
 double DpdCoefficients::dissipativeViscosity(double density) const {
   const double beta = 24 * std::tgamma(2 * k + 1) / std::tgamma(2 * k + 6);  // B(5, 2k + 1)
-  return 2 * M_PI * gamma * density * density * std::pow(rc, 5) / 15 * beta;
+  return 2 * M_PI * givenGamma() * density * density * std::pow(rc, 5) / 15 * beta;
 }
 
 DpdCoefficients DpdCoefficients::fromParams(Params& p) {
@@ -44,14 +51,29 @@ DpdCoefficients DpdCoefficients::fromParams(Params& p) {
   double kBT = p.number("kBT");
   double rc = p.number("rc", 1.0);
   double k = p.number("k", 1.0);
+  const std::string dissipation = p.string("dissipation", "verlet");
+  if (dissipation != "verlet" && dissipation != "shardlow")
+    fail(
+        "dpd: dissipation must be \"verlet\" (the dissipative and random forces in the step) or "
+        "\"shardlow\" (each pair relaxed exactly after the forces), got \"",
+        dissipation, "\"");
   p.checkAllUsed();
-  return make(a, gamma, kBT, rc, k);
+  return make(a, gamma, kBT, rc, k,
+              dissipation == "shardlow" ? Dissipation::Shardlow : Dissipation::Verlet);
 }
 
 void DpdForce::copyPair(int fromA, int fromB, int toA, int toB, double dissipationFactor) {
   const DpdCoefficients& c = get(fromA, fromB);
   if (!c.active) return;
-  set(toA, toB, DpdCoefficients::make(c.a, c.gamma * dissipationFactor, c.kBT, c.rc, c.k));
+  set(toA, toB,
+      DpdCoefficients::make(c.a, c.givenGamma() * dissipationFactor, c.kBT, c.rc, c.k,
+                            c.dissipation));
+}
+
+bool DpdForce::anyShardlow() const {
+  for (const auto& c : table_.all())
+    if (c.active && c.dissipation == DpdCoefficients::Dissipation::Shardlow) return true;
+  return false;
 }
 
 const DpdCoefficients* DpdForce::uniformCoefficients(const std::vector<uint8_t>& skipped) const {

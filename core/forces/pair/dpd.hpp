@@ -16,14 +16,27 @@ namespace hemo::forces {
 
 struct DpdCoefficients {
   enum class Weight { Linear, Sqrt, QuarterRoot, Power };
+  // How the pair's dissipative and random forces are integrated:
+  //   Verlet (the chapter's form): as forces of the velocity-Verlet step, with the others;
+  //   Shardlow: after the step's forces, pair by pair, each pair's relative velocity along e_ij
+  //     relaxed exactly (Shardlow 2003, the S1 splitting; shardlow_sweep.hpp). The same model,
+  //     stable at any gamma dt / m; the pair's force then keeps its conservative part alone
+  //     (gamma and sigma are 0 here and the sweep reads sweepGamma).
+  enum class Dissipation { Verlet, Shardlow };
   bool active = false;
   double a = 0, gamma = 0, kBT = 0, rc = 1, k = 1;
   double sigma = 0, inverseRc = 1, rc2 = 0;  // rc2 = 0: inactive pair, never within range
   Weight weight = Weight::Linear;
+  Dissipation dissipation = Dissipation::Verlet;
+  double sweepGamma = 0;  // gamma of a Shardlow pair (its force's gamma is 0)
 
-  // Reads a, gamma, kBT, rc, k from a keyword table and checks them.
+  // Reads a, gamma, kBT, rc, k and dissipation ("verlet" or "shardlow") from a keyword table
+  // and checks them.
   static DpdCoefficients fromParams(Params& params);
-  static DpdCoefficients make(double a, double gamma, double kBT, double rc, double k);
+  static DpdCoefficients make(double a, double gamma, double kBT, double rc, double k,
+                              Dissipation dissipation = Dissipation::Verlet);
+  // gamma as given, whichever way it is integrated
+  double givenGamma() const { return dissipation == Dissipation::Shardlow ? sweepGamma : gamma; }
   // The dissipative part of the shear viscosity of a fluid of these pairs at number density
   // rho, for an uncorrelated structure (g(r) = 1; Marsh, Backx and Ernst 1997):
   // eta_D = (2 pi gamma rho^2 / 15) int_0^rc w^D(r) r^4 dr with w^D = (w^R)^2 = (1 - r/rc)^(2k),
@@ -76,6 +89,9 @@ class DpdForce : public PairForce {
     table_.set(speciesA, speciesB, c, "dpd");
   }
   const DpdCoefficients& get(int speciesA, int speciesB) const { return table_.get(speciesA, speciesB); }
+  const PairTable<DpdCoefficients>& table() const { return table_; }
+  // Whether any pair's dissipation is integrated by the Shardlow sweep.
+  bool anyShardlow() const;
 
  private:
   // The coefficients every pair the neighbour list can hold shares, or nullptr.

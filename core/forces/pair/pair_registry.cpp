@@ -16,7 +16,7 @@ std::unique_ptr<PairForce> makePair(int speciesCount) {
 const std::vector<PairForceEntry>& pairForceRegistry() {
   static const std::vector<PairForceEntry> entries = {
       {"dpd", "the DPD pair force of eq. (16)-(19): conservative, dissipative and random parts",
-       "a, gamma, kBT, rc = 1, k = 1", makePair<DpdForce>},
+       "a, gamma, kBT, rc = 1, k = 1, dissipation = \"verlet\"", makePair<DpdForce>},
       {"contact",
        "short-range repulsion between membranes of different cells and walls (WCA, cut at 2^(1/6) "
        "sigma)",

@@ -112,13 +112,18 @@ end
 -- apart by bounce-back.
 --   fluids.cells_in_fluid{ sim = sim, cells = cells, outer = plasma, inner = cytosol,
 --                          membrane = membrane, fluid = fluids.blood_solvent, kBT = 0.0945,
---                          across = "membrane", coupling_rc = 0.75 }
+--                          across = "membrane", coupling_rc = 0.75, coupling_dissipation = "verlet" }
 -- `coupling_rc` is the cutoff of the fluid-membrane coupling (default the fluid's own rc); the
 -- no-slip gamma follows it (gamma ~ rc^-4). The coupling spreads the membrane's drag over a layer
 -- of that reach, so a cell's hydrodynamic surface lies about 0.39 coupling_rc outside its
 -- membrane (the drag's centroid, for k = 0.25); a shorter reach puts it nearer the membrane, at a
 -- larger gamma, and the explicit step limits it (with the blood solvent at dt 0.002: 1.0 is
 -- stable, 0.75 broke a spring in 2 of 3 tube runs, 0.5 within a few hundred steps).
+-- `coupling_dissipation` says how the coupling's dissipative and random forces are integrated:
+--   "verlet" (the default, the chapter's form): as forces of the velocity-Verlet step;
+--   "shardlow": pair by pair after the forces, each pair relaxed exactly (the Shardlow sweep of
+--     core/forces/pair/shardlow_sweep.hpp: the same model, stable at any gamma), so that a short
+--     reach, 0.5 or less, runs at the usual dt.
 -- `across` says how the outer and inner fluids meet through a membrane:
 --   "membrane" (the default, the chapter's form): they exchange momentum only through the
 --     membrane. Their pair keeps the fluid's conservative force (so the density stays even at the
@@ -136,11 +141,13 @@ end
 -- What the experiments with cells in fluid share (experiment.start's words and parameters): the
 -- word that gives back the full fluid DPD across the membranes, and the coupling's reach in um.
 fluids.across_word = "plasma and cytosol interact by the full DPD across the membranes (fluids.cells_in_fluid across = \"fluid\"; the default lets them meet only through the membrane)"
-fluids.coupling_rc_parameter = { "coupling_rc_um", 1.0, "um", "reach of the fluid-membrane coupling (the no-slip gamma follows it): a cell's hydrodynamic surface lies about 0.39 of it outside its membrane (0: the solvent's cutoff, 1.5; 0.75 is unstable at dt 0.002)", min = 0 }
+fluids.coupling_rc_parameter = { "coupling_rc_um", 1.0, "um", "reach of the fluid-membrane coupling (the no-slip gamma follows it): a cell's hydrodynamic surface lies about 0.39 of it outside its membrane (0: the solvent's cutoff, 1.5; 0.75 is unstable at dt 0.002 unless the word shardlow_coupling is given)", min = 0 }
+fluids.shardlow_word = "the fluid-membrane coupling's dissipation integrated pair by pair, exactly (fluids.cells_in_fluid coupling_dissipation = \"shardlow\"): stable at a short coupling_rc_um"
 
 function fluids.cells_in_fluid(t)
   local known = { sim = 1, cells = 1, outer = 1, inner = 1, membrane = 1, fluid = 1, kBT = 1,
-                  density = 1, gamma = 1, fill = 1, viscosity = 1, across = 1, coupling_rc = 1, walls = 1 }
+                  density = 1, gamma = 1, fill = 1, viscosity = 1, across = 1, coupling_rc = 1, walls = 1,
+                  coupling_dissipation = 1 }
   for k in pairs(t) do
     if not known[k] then error("cells_in_fluid: unknown key '" .. tostring(k) .. "'", 2) end
   end
@@ -157,6 +164,10 @@ function fluids.cells_in_fluid(t)
   local across = t.across or "membrane"
   if across ~= "membrane" and across ~= "fluid" then
     error("cells_in_fluid: across must be \"membrane\" or \"fluid\", got " .. tostring(across), 2)
+  end
+  local dissipation = t.coupling_dissipation or "verlet"
+  if dissipation ~= "verlet" and dissipation ~= "shardlow" then
+    error("cells_in_fluid: coupling_dissipation must be \"verlet\" or \"shardlow\", got " .. tostring(dissipation), 2)
   end
   local wallSpecies = {}
   for i, wall in ipairs(t.walls or {}) do
@@ -177,7 +188,8 @@ function fluids.cells_in_fluid(t)
                               rc = rc, k = dpd.k }
   end
   for _, f in ipairs{ t.outer, t.inner } do
-    sim:add_interaction("dpd", f, t.membrane, { a = 0, gamma = gamma, kBT = kBT, rc = rc, k = dpd.k })
+    sim:add_interaction("dpd", f, t.membrane, { a = 0, gamma = gamma, kBT = kBT, rc = rc, k = dpd.k,
+                                                dissipation = dissipation })
   end
   if across == "membrane" then
     local conservative = { a = dpd.a, gamma = 0, kBT = kBT, rc = dpd.rc, k = dpd.k }

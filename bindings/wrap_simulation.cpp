@@ -148,7 +148,11 @@ int addInteraction(lua_State* L) {
   // the kinds are those of the registry (core/forces/pair/pair_registry.cpp)
   // the coefficients are checked on a scratch force first: a bad call leaves no force behind
   Params check = toParams(L, 5, kind);
-  forces::pairForceEntry(kind).make(sim.speciesCount())->setPair(a, b, check);
+  const auto scratch = forces::pairForceEntry(kind).make(sim.speciesCount());
+  scratch->setPair(a, b, check);
+  if (const auto* dpd = dynamic_cast<const forces::DpdForce*>(scratch.get());
+      dpd && dpd->anyShardlow())
+    forces::ShardlowSweep::refuseOverRanks(sim);
   Params p = toParams(L, 5, kind);
   sim.pairForce(kind).setPair(a, b, p);
   forces::ShardlowSweep::attachIfNeeded(sim);  // a DPD pair with dissipation = "shardlow"

@@ -39,7 +39,7 @@ return {
 { "Simulation:add_interaction",
   call = [[sim:add_interaction("dpd", a, b, {a, gamma, kBT, rc = 1, k = 1, dissipation = "verlet"})]],
   summary = [[a pair force ("dpd" or "contact") between two species]],
-  text = [[the DPD pair force of eq. (16)-(19) between two species; `k` is the weight exponent (1 standard, 0.25 in the blood model). `dissipation = "shardlow"` integrates the pair's dissipative and random forces after the step's forces instead, pair by pair, each pair's relative velocity along the line of centres relaxed exactly (Shardlow's S1 splitting: the same model, stable at any γ dt/m; both species must be integrated, not a wall or a rigid body); "verlet" (the default) keeps them in the velocity-Verlet step, the chapter's form]] },
+  text = [[the DPD pair force of eq. (16)-(19) between two species; `k` is the weight exponent (1 standard, 0.25 in the blood model). `dissipation = "shardlow"` integrates the pair's dissipative and random forces after the step's forces instead, pair by pair, each pair's relative velocity along the line of centres relaxed exactly (Shardlow's S1 splitting: the same model, stable at any γ dt/m; both species must be integrated, not a wall or a rigid body; one rank only, refused under mpirun; its stress is not in the virial pressure); "verlet" (the default) keeps them in the velocity-Verlet step, the chapter's form]] },
 { "Simulation:add_interaction",
   call = [[sim:add_interaction("contact", a, b, {epsilon, sigma, same_cell = false, same_cell_beyond_edges = false})]],
   summary = [[a pair force ("dpd" or "contact") between two species]],

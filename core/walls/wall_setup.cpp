@@ -6,6 +6,7 @@
 
 #include "core/base/error.hpp"
 #include "core/base/rng.hpp"
+#include "core/forces/pair/shardlow_sweep.hpp"
 #include "core/system/simulation.hpp"
 
 namespace hemo::walls::detail {
@@ -85,7 +86,7 @@ CheckedSetup checkSetup(system::Simulation& sim, WallSetup& setup) {
       fail("wall: give gamma_factor or viscosity, not both (viscosity sets the gamma factor)");
     if (!(setup.viscosity > 0) || !std::isfinite(setup.viscosity))
       fail("wall: viscosity must be > 0 (the fluid's shear viscosity), got ", setup.viscosity);
-    if (!(self.gamma > 0))
+    if (!(self.givenGamma() > 0))
       fail("wall: viscosity needs a dissipative fluid, but '", fluid.name, "' has gamma = 0");
     // the images carry only dissipative stress: raise the wall-fluid gamma so that it matches
     // the fluid's whole viscosity (kinetic and conservative parts included)
@@ -195,6 +196,7 @@ std::vector<double> sampleLayer(const system::Simulation& sim, const WallSetup& 
   system::Simulation sample(sp);
   sample.addSpecies("fluid", mass);
   sample.dpd().set(0, 0, self);
+  forces::ShardlowSweep::attachIfNeeded(sample);  // a fluid thermostatted by the sweep
   Params fill("wall sample fill");
   fill.set("density", setup.density);
   fill.set("kBT", self.kBT);

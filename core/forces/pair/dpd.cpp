@@ -65,9 +65,9 @@ DpdCoefficients DpdCoefficients::fromParams(Params& p) {
 void DpdForce::copyPair(int fromA, int fromB, int toA, int toB, double dissipationFactor) {
   const DpdCoefficients& c = get(fromA, fromB);
   if (!c.active) return;
-  set(toA, toB,
-      DpdCoefficients::make(c.a, c.givenGamma() * dissipationFactor, c.kBT, c.rc, c.k,
-                            c.dissipation));
+  // a wall's copy: the velocity-Verlet force whatever the fluid's pair (a frozen species takes no
+  // impulses from the Shardlow sweep)
+  set(toA, toB, DpdCoefficients::make(c.a, c.givenGamma() * dissipationFactor, c.kBT, c.rc, c.k));
 }
 
 bool DpdForce::anyShardlow() const {

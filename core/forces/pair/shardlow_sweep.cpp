@@ -5,8 +5,8 @@
 
 #include "core/base/error.hpp"
 #include "core/base/rng.hpp"
+#include "core/bodies/rigid_body.hpp"
 #include "core/forces/pair/dpd.hpp"
-#include "core/system/domain.hpp"
 #include "core/system/simulation.hpp"
 
 namespace hemo::forces {
@@ -69,9 +69,18 @@ std::vector<ShardlowSweep::Slot> ShardlowSweep::slots() const {
   return {{system::Stage::AfterForces, kSweepOrder}};
 }
 
+void ShardlowSweep::refuseOverRanks(const system::Simulation& sim) {
+  if (!sim.domain()) return;
+  fail(
+      "dpd: dissipation = \"shardlow\" runs on one rank only: over several, the pairs of two "
+      "ranks that share a particle would be relaxed side by side rather than one after the "
+      "other, which is unstable at the large gamma dt / m the sweep is for");
+}
+
 void ShardlowSweep::attachIfNeeded(system::Simulation& sim) {
   const DpdForce* dpd = dynamic_cast<const DpdForce*>(sim.findPairForce("dpd"));
   if (!dpd || !dpd->anyShardlow()) return;
+  refuseOverRanks(sim);
   for (const auto& c : sim.components())
     if (dynamic_cast<const ShardlowSweep*>(c.get())) return;
   sim.addComponent(std::make_shared<ShardlowSweep>(*dpd));
@@ -81,7 +90,6 @@ void ShardlowSweep::act(system::Stage, system::Simulation& sim) {
   lastPairs_ = 0;
   const auto& table = dpd_.table();
   const int ns = table.species();
-  if (ns != sim.speciesCount()) return;  // species added since: the table grows with the next pair
   std::vector<uint8_t> hasPartner(ns, 0);
   std::vector<double> inverseMass(ns, 0);
   bool any = false;
@@ -99,13 +107,26 @@ void ShardlowSweep::act(system::Stage, system::Simulation& sim) {
              "sweep's impulses): give it dissipation = \"verlet\"");
     }
   }
-  if (!any) return;  // the table is the same on every rank: all return, or none
-  const system::NeighborList& neighbors = sim.neighborList();
+  if (!any) return;
+  refuseOverRanks(sim);
   system::Particles& p = sim.particles();
+  // a rigid body's members keep their species' flags when the body holds only some of its
+  // particles (vertices glued to a bead), but the body sets their velocities from its own motion
+  // and feels forces only: an impulse on them would be lost
+  for (const auto& c : sim.components())
+    if (const auto* body = dynamic_cast<const bodies::RigidBody*>(c.get()))
+      for (uint32_t memberId : body->memberIds())
+        if (memberId < p.indexOfId.size() && p.indexOfId[memberId] < p.size() &&
+            hasPartner[p.species[p.indexOfId[memberId]]])
+          fail("dpd: species '", sim.species(p.species[p.indexOfId[memberId]]).name,
+               "' has a pair with dissipation = \"shardlow\", but some of its particles belong to "
+               "a rigid body, which moves by forces and would not see the sweep's impulses: give "
+               "the pair dissipation = \"verlet\"");
+  const system::NeighborList& neighbors = sim.neighborList();
   std::vector<double>& velocity = sim.halfStepVelocities();
-  system::Domain* domain = sim.domain();
-  std::vector<double> ghostsBefore;
-  if (domain) ghostsBefore = domain->ghostValues(p, velocity);
+  // with lambda != 1/2 the predicted velocities (vel) get the same changes, so that what reads
+  // them later in the step sees the sweep
+  double* predicted = &velocity == &p.vel ? nullptr : p.vel.data();
   {
     ForceContext ctx{sim.box(), p, neighbors, 0, sim.dt(), sim.threads()};
     const SweepKernel kernel{p.species.data(), table.data(), hasPartner.data(), ns};
@@ -164,6 +185,14 @@ void ShardlowSweep::act(system::Stage, system::Simulation& sim) {
             v[3 * j] -= imJ * dp * ex;
             v[3 * j + 1] -= imJ * dp * ey;
             v[3 * j + 2] -= imJ * dp * ez;
+            if (predicted) {
+              predicted[3 * i] += imI * dp * ex;
+              predicted[3 * i + 1] += imI * dp * ey;
+              predicted[3 * i + 2] += imI * dp * ez;
+              predicted[3 * j] -= imJ * dp * ex;
+              predicted[3 * j + 1] -= imJ * dp * ey;
+              predicted[3 * j + 2] -= imJ * dp * ez;
+            }
             ++pairs;
           }
         }
@@ -171,7 +200,6 @@ void ShardlowSweep::act(system::Stage, system::Simulation& sim) {
     }
     lastPairs_ = pairs;
   }
-  if (domain) domain->reverseChanges(p, velocity, ghostsBefore);
 }
 
 }  // namespace hemo::forces

@@ -19,12 +19,13 @@
 // half kick, the drift, the sweep, the half kick). Order: the list's even slabs, then its odd
 // slabs (pairs of two slabs of the same parity share no particle), each slab's rows in order, so
 // the result does not depend on the thread count. The noise is a pure function of (seed, step,
-// the pair's ids). Over several ranks each rank sweeps its own pairs (the pair rule of the
-// neighbour list) and the ghosts' changes go back to their owners: the pairs of two ranks that
-// share a particle are then swept side by side rather than one after the other.
+// the pair's ids).
 //
-// Both species of a Shardlow pair must be integrated: the sweep moves particles by impulses,
-// which walls and rigid bodies (they move by forces) would not see.
+// Refused: over several MPI ranks (the pairs of two ranks that share a particle would be relaxed
+// side by side, from the same velocities, and their changes added: unstable at large gamma dt /
+// m); a species that is not integrated, or particles of a rigid body (walls and bodies move by
+// forces and would not see the sweep's impulses). Not counted: the swept pairs' dissipative and
+// random stress is not in the virial (the pressure has the conservative and Verlet pairs only).
 #include <string>
 #include <vector>
 
@@ -44,6 +45,8 @@ class ShardlowSweep : public system::Component {
 
   // Adds the sweep to `sim` if its DPD table has Shardlow pairs and it has none yet.
   static void attachIfNeeded(system::Simulation& sim);
+  // Throws, saying why, when `sim` runs over several MPI ranks.
+  static void refuseOverRanks(const system::Simulation& sim);
   // Pairs swept in the last step (for the tests).
   size_t lastPairs() const { return lastPairs_; }
 

@@ -29,9 +29,11 @@
 --      u the bulk velocity of eq. (9) (the mean axial velocity of the fluid, plasma and cytosol,
 --      whose density is uniform) and eta_o the solvent's viscosity measured in that tube at the
 --      same wall shear stress (the solvent is shear-thinning; wall slip cancels in the ratio).
--- The discharge hematocrit is the flux of cell volume over the total volume flux: the cytosol's
--- axial momentum over that of all the fluid (the volume integral of the velocity inside a closed
--- cell is its volume times its centroid's velocity). The cell-free layer is R minus the largest
+-- The bulk velocity of eq. (9) is the volume flux over the tube's volume: the cells' share of the
+-- volume at their cytosol's mean velocity, the rest at the plasma's. The discharge hematocrit is
+-- the flux of cell volume over the total volume flux (the volume integral of the velocity inside a
+-- closed cell is its volume times its centroid's velocity, which the cytosol's mean velocity
+-- samples). Both weight by volumes, not by particle counts. The cell-free layer is R minus the largest
 -- radial distance of a membrane vertex in each of 12 angular sectors of each 1 um axial slice
 -- (slices and sectors with no vertex left out), averaged over the slices, sectors and samples; its
 -- spread is their standard deviation.
@@ -42,8 +44,9 @@
 --                  (a contract), plus the cell-free layer's spread, H_T/H_D with the Fahraeus
 --                  relation's, the cells, the tube length, the mean velocities of the solvent and the
 --                  blood (um/s), the pseudo-shear rate u / D (1/s), the packing's smallest gaps,
---                  and crossed_vertices: the vertices inside another cell at the end (0 while no
---                  two membranes cross)
+--                  crossed_vertices: the vertices inside another cell at the end (0 while no
+--                  two membranes cross), and discharge_hematocrit_membranes: H_D from the
+--                  membranes' mean velocity instead of the cytosol's (a check)
 --   series.csv     diameter_um,tube_hematocrit,time_ms,relative_viscosity,discharge_hematocrit,
 --                  cell_free_layer_um: the relative viscosity over time (each sample's mean over
 --                  its interval), the transient first
@@ -270,17 +273,28 @@ local function runCase(index, D, Ht)
       frame = frame + 1
     end)
   end
-  -- bulk velocities over each sample interval (from the momentum: unit masses), the transient
-  -- included; profiles and the cell-free layer after it
+  -- bulk velocities over each sample interval, the transient included; profiles and the
+  -- cell-free layer after it. Eq. (9) is the volume flux over the tube's volume: the cells (their
+  -- share of the volume, cellShare, from their meshes) move at the mean velocity of their cytosol,
+  -- which samples their volume evenly, and the plasma fills the rest at its own mean velocity.
+  -- Weighting by volumes, not by particle counts, keeps the fill's noise out: the cytosol's share
+  -- of the particles is the cells' share of the volume only within its Poisson error (0.441
+  -- against 0.450 in the 10 um tube at Ht 0.45).
   local fluidCount = sim:count(plasma) + sim:count(cytosol)
-  local samples, hdSamples, cflSamples, cflValues = {}, {}, {}, {}
+  local plasmaCount, cytosolCount = sim:count(plasma), sim:count(cytosol)
+  local cellShare = packing.hematocrit
+  local samples, hdSamples, hdMembraneSamples, cflSamples, cflValues = {}, {}, {}, {}, {}
   local sampling = false
   local vProfile, cProfile = radialProfile(sim, plasma, tube), radialProfile(sim, cytosol, tube)
   local solventRef = solventRun(tube, f)
+  local membraneMass = sim:count(membrane) * membrane.mass
   sim:every(sampleEvery, function()
-    local pc = sim:momentum(cytosol)
-    local u = (sim:momentum(plasma) + pc) / fluidCount
-    local hdNow = pc / (sim:momentum(plasma) + pc)
+    local uCells = sim:momentum(cytosol) / (cytosolCount * cytosol.mass)
+    local uPlasma = sim:momentum(plasma) / (plasmaCount * plasma.mass)
+    local u = cellShare * uCells + (1 - cellShare) * uPlasma
+    local hdNow = cellShare * uCells / u  -- the flux of cell volume over the whole flux
+    -- the same from the membranes' mean velocity (a check: the cells' centroids move with it)
+    local hdMembrane = cellShare * (sim:momentum(membrane) / membraneMass) / u
     local layer = {}
     cellFreeLayer(sim, membrane, tube, layer)
     local mean = flow.mean_and_error(layer)
@@ -291,6 +305,7 @@ local function runCase(index, D, Ht)
     end
     if sampling then
       samples[#samples + 1], hdSamples[#hdSamples + 1], cflSamples[#cflSamples + 1] = u, hdNow, mean
+      hdMembraneSamples[#hdMembraneSamples + 1] = hdMembrane
       for _, v in ipairs(layer) do cflValues[#cflValues + 1] = v end
       vProfile:sample()
       cProfile:sample()
@@ -306,6 +321,7 @@ local function runCase(index, D, Ht)
   local lambda = solventRef.u / u
   local lambdaError = lambda * math.sqrt((uError / u) ^ 2 + (solventRef.error / solventRef.u) ^ 2)
   local HD = flow.block_mean_and_error(hdSamples, blocks)
+  local HDMembrane = flow.block_mean_and_error(hdMembraneSamples, blocks)
   local HT = sim:count(cytosol) / fluidCount  -- the tube hematocrit from the particles (cells' share of the fluid)
   local cfl = flow.mean_and_error(cflValues)
   local spread = 0
@@ -315,14 +331,15 @@ local function runCase(index, D, Ht)
   local row = { D, packing.hematocrit, HD, lambda, lambdaError, pries(D, HD), cfl, wrong, spread,
                 packing.hematocrit / HD, fahraeus(D, HD), HT, count, tube.length * lengthUnit,
                 units:to_physical(solventRef.u, "um/s"), units:to_physical(u, "um/s"), pseudoShear,
-                packing.min_gap * lengthUnit, packing.min_wall_distance * lengthUnit, crossed }
+                packing.min_gap * lengthUnit, packing.min_wall_distance * lengthUnit, crossed, HDMembrane }
   rows[#rows + 1] = row
   hd.write_csv(out .. "/viscosity.csv", { "diameter_um", "tube_hematocrit", "discharge_hematocrit", "relative_viscosity",
                                            "relative_viscosity_error", "pries_relative_viscosity", "cell_free_layer_um",
                                            "wrong_side", "cell_free_layer_spread_um", "ht_over_hd", "fahraeus_ht_over_hd",
                                            "particle_tube_hematocrit", "cells", "length_um", "solvent_velocity_um_s",
                                            "blood_velocity_um_s", "pseudo_shear_rate_per_s", "packing_min_gap_um",
-                                           "packing_min_wall_distance_um", "crossed_vertices" }, rows)
+                                           "packing_min_wall_distance_um", "crossed_vertices",
+                                           "discharge_hematocrit_membranes" }, rows)
   hd.write_csv(out .. "/series.csv", { "diameter_um", "tube_hematocrit", "time_ms", "relative_viscosity",
                                         "discharge_hematocrit", "cell_free_layer_um" }, seriesRows)
   -- radial profiles: the fluid's velocity (both species, weighted by their densities), the local

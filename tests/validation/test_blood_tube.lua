@@ -8,7 +8,10 @@
 --     solvent's parabola (the centre velocity over the mean velocity is 1.5 against 2.0);
 --   - the suspension is more viscous than its solvent (relative viscosity 1.45-1.65 in those
 --     runs, against the in-vitro fit's 1.24 at their discharge hematocrit);
---   - no plasma or cytosol particle on the wrong side of a membrane.
+--   - no plasma or cytosol particle on the wrong side of a membrane;
+--   - the discharge hematocrit from the cytosol's velocity (the flux of cell volume) agrees with
+--     the one from the membranes' velocity within 0.04 (0.026 measured in this run, 0.003 in the
+--     12 + 12 ms run: the cells' shapes still change in the first milliseconds).
 local here = debug.getinfo(1, "S").source:match("^@(.*)/tests/validation/[^/]+$") or "."
 local out = "out_test_blood_tube_physics"
 arg = { out, "check" }
@@ -35,6 +38,9 @@ local row = readCsv(out .. "/viscosity.csv")[1]
 check(row.wrong_side == 0, "%d particles on the wrong side of a membrane", row.wrong_side)
 check(row.discharge_hematocrit > row.tube_hematocrit + 0.03, "Fahraeus effect: H_D %.3f against H_T %.3f",
       row.discharge_hematocrit, row.tube_hematocrit)
+check(math.abs(row.discharge_hematocrit - row.discharge_hematocrit_membranes) < 0.04,
+      "H_D from the cytosol %.3f against %.3f from the membranes", row.discharge_hematocrit,
+      row.discharge_hematocrit_membranes)
 check(row.relative_viscosity > 1.15 and row.relative_viscosity < 2.2, "relative viscosity %.3f +- %.3f (Pries at H_D: %.3f)",
       row.relative_viscosity, row.relative_viscosity_error, row.pries_relative_viscosity)
 check(row.cell_free_layer_um > 0.3 and row.cell_free_layer_um < 3, "cell-free layer %.2f um", row.cell_free_layer_um)

@@ -280,8 +280,8 @@ local function runCase(index, D, Ht)
   -- Weighting by volumes, not by particle counts, keeps the fill's noise out: the cytosol's share
   -- of the particles is the cells' share of the volume only within its Poisson error (0.441
   -- against 0.450 in the 10 um tube at Ht 0.45).
-  local fluidCount = sim:count(plasma) + sim:count(cytosol)
   local plasmaCount, cytosolCount = sim:count(plasma), sim:count(cytosol)
+  local fluidCount = plasmaCount + cytosolCount
   local cellShare = packing.hematocrit
   local samples, hdSamples, hdMembraneSamples, cflSamples, cflValues = {}, {}, {}, {}, {}
   local sampling = false

@@ -13,4 +13,12 @@ function compare.largestDifference(x, y)
   return m
 end
 
+-- Runs two simulations `steps` steps each (every rank the same calls) and returns the largest
+-- difference of their positions.
+function compare.runBoth(a, b, steps)
+  a:run(steps)
+  b:run(steps)
+  return compare.largestDifference(a:positions(), b:positions())
+end
+
 return compare

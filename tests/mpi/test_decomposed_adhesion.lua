@@ -16,7 +16,8 @@
 --   the same ranks).
 local hd = require "hemodpd"
 local here = debug.getinfo(1, "S").source:match("^@(.*)/[^/]+$") or "."
-local largestDifference = dofile(here .. "/compare.lua").largestDifference
+local compare = dofile(here .. "/compare.lua")
+local largestDifference, runBoth = compare.largestDifference, compare.runBoth
 local ranks = hd.mpi.size()
 assert(ranks > 1, "run under mpirun -np 2 or more")
 
@@ -62,9 +63,7 @@ end
 
 local whole, aw, ww = make("none")
 local cut, ac, wc = make()
-whole:run(300)
-cut:run(300)
-local worst = largestDifference(whole:positions(), cut:positions())
+local worst = runBoth(whole, cut, 300)
 assert(worst < 1e-7, "positions after 300 steps differ by " .. worst)
 sameBonds(ac, aw, 1e-9, "300 steps")
 assert(aw:bond_count() > 0, "no bond formed")

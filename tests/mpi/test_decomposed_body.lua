@@ -13,7 +13,8 @@
 --   last bit, the continuation on the same ranks bitwise).
 local hd = require "hemodpd"
 local here = debug.getinfo(1, "S").source:match("^@(.*)/[^/]+$") or "."
-local largestDifference = dofile(here .. "/compare.lua").largestDifference
+local compare = dofile(here .. "/compare.lua")
+local largestDifference, runBoth = compare.largestDifference, compare.runBoth
 local ranks = hd.mpi.size()
 assert(ranks > 1, "run under mpirun -np 2 or more")
 
@@ -60,9 +61,7 @@ local whole, bw = make("none")
 local cut, bc = make(nil)
 assert(math.abs(bc:mass() - bw:mass()) < 1e-12 and #bc:particles() == #bw:particles(), "the body's members")
 sameBody(bc, bw, 1e-12, "as made")
-whole:run(400)
-cut:run(400)
-local worst = largestDifference(whole:positions(), cut:positions())
+local worst = runBoth(whole, cut, 400)
 assert(worst < 1e-7, "positions after 400 steps differ by " .. worst)
 sameBody(bc, bw, 1e-8, "400 steps")
 local fw, fc = { bw:force() }, { bc:force() }

@@ -32,7 +32,8 @@
 --   within round-off of each other.
 local hd = require "hemodpd"
 local here = debug.getinfo(1, "S").source:match("^@(.*)/[^/]+$") or "."
-local largestDifference = dofile(here .. "/compare.lua").largestDifference
+local compare = dofile(here .. "/compare.lua")
+local largestDifference, runBoth = compare.largestDifference, compare.runBoth
 local fluids = require "hemodpd.fluids"
 local ranks = hd.mpi.size()
 local axis = arg and arg[1] or "x"
@@ -92,9 +93,7 @@ if restoreFrom then
   whole:restore(restoreFrom)
   assert(largestDifference(here:positions(), whole:positions()) == 0, "restored elsewhere")
   sameCells(ch, cw, 0, "restored")
-  here:run(300)
-  whole:run(300)
-  local d = largestDifference(here:positions(), whole:positions())
+  local d = runBoth(here, whole, 300)
   assert(d < 1e-7, "the continuations differ by " .. d)
   sameCells(ch, cw, 1e-7, "continued")
   print(string.format("%s restored on %d ranks (slabs along %s): %d particles, continued within %.2g",
@@ -109,9 +108,7 @@ assert(movedCut == movedWhole and movedCut > 300,
 assert(cut:count() == whole:count() and cut:count("cytosol") == whole:count("cytosol"), "counts")
 sameCells(cc, cw, 1e-12, "as placed")
 
-whole:run(300)
-cut:run(300)
-local worst = largestDifference(whole:positions(), cut:positions())
+local worst = runBoth(whole, cut, 300)
 assert(worst < 1e-7, "positions after 300 steps differ from the whole run's by " .. worst)
 sameCells(cc, cw, 1e-7, "300 steps")
 assert(bc:bounces() == bw:bounces() and bw:bounces() > 100,

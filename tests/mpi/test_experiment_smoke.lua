@@ -18,18 +18,7 @@ assert(ranks > 1, "run under mpirun -np 2 or more")
 local out = "out_mpi_" .. experiment .. "_" .. ranks
 local files = { table.unpack(arg, 4) }
 
-local function rows(path)
-  local f = assert(io.open(path), "missing " .. path)
-  local header = f:read("l")
-  local out = {}
-  for line in f:lines() do
-    local values = {}
-    for v in line:gmatch("[^,]+") do values[#values + 1] = v end
-    out[#out + 1] = values
-  end
-  f:close()
-  return header, out
-end
+local readCsv = dofile(here .. "/tests/bindings/read_csv.lua")
 
 local saved = arg
 arg = { out, "smoke" }
@@ -37,8 +26,9 @@ dofile(here .. "/scripts/experiments/" .. experiment .. ".lua")
 arg = saved
 hd.mpi.barrier()
 
-local headerCut, cut = rows(out .. "/" .. csv)
-local headerOne, one = rows(reference .. "/" .. csv)
+local headerCut, _, cut, commentsCut = readCsv(out .. "/" .. csv)
+local headerOne, _, one, commentsOne = readCsv(reference .. "/" .. csv)
+assert(table.concat(commentsCut, "\n") == table.concat(commentsOne, "\n"), "the comment lines differ")
 assert(headerCut == headerOne, "headers differ:\n" .. headerCut .. "\n" .. headerOne)
 assert(#cut == #one and #cut > 0, #cut .. " rows over the ranks, " .. #one .. " on one rank")
 local names = {}

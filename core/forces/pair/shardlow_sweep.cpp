@@ -179,20 +179,16 @@ void ShardlowSweep::act(system::Stage, system::Simulation& sim) {
             const double uNew = u * decay + std::sqrt(c.kBT * imSum * (1 - decay * decay)) *
                                                 gaussianPairNoise(key, id[i], id[j]);
             const double dp = (uNew - u) / imSum;  // the momentum i gains along e_ij
-            v[3 * i] += imI * dp * ex;
-            v[3 * i + 1] += imI * dp * ey;
-            v[3 * i + 2] += imI * dp * ez;
-            v[3 * j] -= imJ * dp * ex;
-            v[3 * j + 1] -= imJ * dp * ey;
-            v[3 * j + 2] -= imJ * dp * ez;
-            if (predicted) {
-              predicted[3 * i] += imI * dp * ex;
-              predicted[3 * i + 1] += imI * dp * ey;
-              predicted[3 * i + 2] += imI * dp * ez;
-              predicted[3 * j] -= imJ * dp * ex;
-              predicted[3 * j + 1] -= imJ * dp * ey;
-              predicted[3 * j + 2] -= imJ * dp * ez;
-            }
+            auto exchange = [&](double* w) {
+              w[3 * i] += imI * dp * ex;
+              w[3 * i + 1] += imI * dp * ey;
+              w[3 * i + 2] += imI * dp * ez;
+              w[3 * j] -= imJ * dp * ex;
+              w[3 * j + 1] -= imJ * dp * ey;
+              w[3 * j + 2] -= imJ * dp * ez;
+            };
+            exchange(v);
+            if (predicted) exchange(predicted);
             ++pairs;
           }
         }

@@ -15,77 +15,10 @@ namespace hemo::cells {
 
 namespace {
 
-// f(t) = c0 + c1 t + c2 t^2 + c3 t^3
-double cubic(const double c[4], double t) { return c[0] + t * (c[1] + t * (c[2] + t * c[3])); }
-
-// Barycentric weights of p in triangle (a, b, c) (p projected on its plane).
-void barycentric(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& p, double& wa, double& wb, double& wc) {
-  const Vec3 e0 = b - a, e1 = c - a, e2 = p - a;
-  const double d00 = e0.dot(e0), d01 = e0.dot(e1), d11 = e1.dot(e1), d20 = e2.dot(e0), d21 = e2.dot(e1);
-  const double denominator = d00 * d11 - d01 * d01;
-  wb = (d11 * d20 - d01 * d21) / denominator;
-  wc = (d00 * d21 - d01 * d20) / denominator;
-  wa = 1 - wb - wc;
-}
-
 // How far off the surface a bounced particle is put, on the side it came from.
 constexpr double kOffset = 1e-7;
 
 }  // namespace
-
-bool sweptTriangleHit(const double* p0_, const double* dp_, const double* a0_, const double* da_, const double* b0_,
-                      const double* db_, const double* c0_, const double* dc_, SweptHit& hit) {
-  const Vec3 p0(p0_), dp(dp_), a0(a0_), da(da_), b0(b0_), db(db_), c0(c0_), dc(dc_);
-  // edges and the particle relative to vertex a, each linear in t
-  const Vec3 e1 = b0 - a0, de1 = db - da, e2 = c0 - a0, de2 = dc - da, r = p0 - a0, dr = dp - da;
-  // (e1 x e2)(t) = n0 + n1 t + n2 t^2, and f(t) = (e1 x e2) . r: six times the signed volume
-  const Vec3 n0 = e1.cross(e2), n1 = e1.cross(de2) + de1.cross(e2), n2 = de1.cross(de2);
-  const double c[4] = {n0.dot(r), n1.dot(r) + n0.dot(dr), n2.dot(r) + n1.dot(dr), n2.dot(dr)};
-  if (c[0] == 0) return false;  // on the plane at the start: the side is unknown, leave it
-  // the end points of the monotone pieces: 0, the extrema of f inside (0, 1), 1
-  double knots[4] = {0, 0, 0, 1};
-  int count = 1;
-  // f'(t) = qc + qb t + qa t^2; its roots in the form that does not cancel when qa is small
-  const double qa = 3 * c[3], qb = 2 * c[2], qc = c[1];
-  if (std::abs(qa) > 1e-12 * std::abs(qb) && std::abs(qa) > 1e-300) {
-    const double disc = qb * qb - 4 * qa * qc;
-    if (disc > 0) {
-      const double q = -0.5 * (qb + std::copysign(std::sqrt(disc), qb));
-      double t1 = q / qa, t2 = q != 0 ? qc / q : t1;
-      if (t1 > t2) std::swap(t1, t2);
-      if (t1 > 0 && t1 < 1) knots[count++] = t1;
-      if (t2 > 0 && t2 < 1 && t2 != t1) knots[count++] = t2;
-    }
-  } else if (std::abs(qb) > 1e-300) {
-    const double t1 = -qc / qb;
-    if (t1 > 0 && t1 < 1) knots[count++] = t1;
-  }
-  knots[count++] = 1;
-  double left = knots[0], fl = c[0];
-  for (int k = 1; k < count; ++k) {
-    const double right = knots[k], fr = cubic(c, right);
-    if ((fl > 0) != (fr > 0)) {
-      // a crossing of the plane in (left, right]: bisection between the two sides of the plane
-      double lo = left, hi = right;
-      for (int it = 0; it < 52 && hi - lo > 1e-15; ++it) {
-        const double mid = 0.5 * (lo + hi);
-        ((cubic(c, mid) > 0) == (fl > 0) ? lo : hi) = mid;
-      }
-      const double t = hi;
-      const Vec3 a = a0 + t * da, b = b0 + t * db, cc = c0 + t * dc, p = p0 + t * dp;
-      double wa, wb, wc;
-      barycentric(a, b, cc, p, wa, wb, wc);
-      const double tolerance = -1e-9;  // shared edges are hit by one of their triangles at least
-      if (wa >= tolerance && wb >= tolerance && wc >= tolerance) {
-        hit = {t, wa, wb, wc, fl > 0 ? 1.0 : -1.0};
-        return true;
-      }
-    }
-    left = right;
-    fl = fr;
-  }
-  return false;
-}
 
 MembraneBounce::MembraneBounce(std::shared_ptr<const MembranePopulation> population, std::vector<int> species)
     : population_(std::move(population)), species_(std::move(species)) {
@@ -94,9 +27,8 @@ MembraneBounce::MembraneBounce(std::shared_ptr<const MembranePopulation> populat
   for (int s : species_)
     if (s == population_->species())
       fail("membrane bounce-back: the membrane's own species cannot be bounced on it");
-  // bins of about an edge length: a few triangles each, and most of a cell's box empty
-  const auto stats = population_->mesh().edgeLengths();
-  binSize_ = std::max(stats.mean, 1e-6);
+  // the bins are sized by the edges: a few triangles each, and most of a cell's box empty
+  meanEdge_ = std::max(population_->mesh().edgeLengths().mean, 1e-6);
 }
 
 std::string MembraneBounce::name() const { return "bounce_back " + population_->name(); }
@@ -122,6 +54,7 @@ void MembraneBounce::listCandidates(system::Simulation& sim, double margin) {
   const auto& box = sim.box();
   const int cells = population_->cellCount();
   candidates_.assign(cells, {});
+  candidateDistance_.assign(cells, {});
   const auto& neighbours = sim.neighborList();
   const float* ref = neighbours.reference().data();
   listedFromReference_ = neighbours.built() && neighbours.reference().size() == p.pos.size();
@@ -155,12 +88,34 @@ void MembraneBounce::listCandidates(system::Simulation& sim, double margin) {
     }
     const Vec3 centre = 0.5 * (lo + hi), half = 0.5 * (hi - lo) + Vec3::Constant(margin);
     auto& list = candidates_[c];
+    auto& distance = candidateDistance_[c];
+    if (all) {
+      for (size_t i = 0; i < p.size(); ++i)
+        if (bounced[p.species[i]] && !(cut && p.ghost[i])) list.push_back(static_cast<uint32_t>(i));
+      distance.assign(list.size(), 0.0);
+      continue;
+    }
+    // within the margin of the cell's box, then of its triangles' boxes; nearest first
+    const TriangleBoxGrid grid(population_->mesh().triangles(), x, meanEdge_);
+    std::vector<std::pair<double, uint32_t>> near;
     for (size_t i = 0; i < p.size(); ++i) {
       if (!bounced[p.species[i]] || (cut && p.ghost[i])) continue;
-      bool near = true;
-      for (int a = 0; a < 3 && near && !all; ++a)
-        near = std::abs(box.minimumImage(a, seen(i, a) - centre[a])) <= half[a];
-      if (near) list.push_back(static_cast<uint32_t>(i));
+      Vec3 q;
+      bool inBox = true;
+      for (int a = 0; a < 3 && inBox; ++a) {
+        const double d = box.minimumImage(a, seen(i, a) - centre[a]);
+        inBox = std::abs(d) <= half[a];
+        q[a] = centre[a] + d;
+      }
+      if (!inBox) continue;
+      const double d = grid.lowerBound(q, margin);
+      if (d <= margin) near.emplace_back(d, static_cast<uint32_t>(i));
+    }
+    list.reserve(near.size());
+    distance.reserve(near.size());
+    for (const auto& [d, i] : near) {
+      distance.push_back(d);
+      list.push_back(i);
     }
   }
 }
@@ -192,83 +147,15 @@ struct Meeting {
   SweptHit hit;
 };
 
-// One cell during the step: its vertices where they are (as gathered) and where they were, their
-// particle indices, and its frame (the centre of the box it sweeps).
-struct CellPath {
-  std::vector<Vec3> now, before;
-  std::vector<uint32_t> index;
-  Vec3 origin;
-};
+}  // namespace
 
-// A cell's triangles binned on a grid over the box they sweep during the step.
-struct SweptBins {
-  Vec3 lo, hi;
-  int dims[3];
-  std::vector<int> start, members;
-  // each triangle's box over the step (lower corner, upper corner), a hair larger than the
-  // triangle: a path that misses it cannot meet the triangle, so the cubic is not solved
-  std::vector<std::array<double, 6>> boxes;
-
-  double scale[3];                        // bins per unit length along each axis
-  std::vector<std::array<int, 6>> range;  // scratch: each triangle's bins, lowest and highest
-  std::vector<int> fill;                  // scratch
-
-  int bin(int a, double v) const { return std::clamp(int((v - lo[a]) * scale[a]), 0, dims[a] - 1); }
-  size_t flat(int i, int j, int k) const { return (size_t(i) * dims[1] + j) * dims[2] + k; }
-
-  void build(const std::vector<std::array<int, 3>>& triangles, const CellPath& cell, double binSize) {
-    const auto& xn = cell.now;
-    const auto& xo = cell.before;
-    lo = xn[0].cwiseMin(xo[0]);
-    hi = xn[0].cwiseMax(xo[0]);
-    for (size_t k = 0; k < xn.size(); ++k) {
-      lo = lo.cwiseMin(xn[k]).cwiseMin(xo[k]);
-      hi = hi.cwiseMax(xn[k]).cwiseMax(xo[k]);
-    }
-    for (int a = 0; a < 3; ++a) {
-      dims[a] = std::clamp(int((hi[a] - lo[a]) / binSize) + 1, 1, 128);
-      scale[a] = dims[a] / (hi[a] - lo[a] + 1e-300);
-    }
-    const size_t bins = size_t(dims[0]) * dims[1] * dims[2];
-    start.assign(bins + 1, 0);
-    range.resize(triangles.size());
-    boxes.resize(triangles.size());
-    for (size_t t = 0; t < triangles.size(); ++t) {
-      Vec3 tl = xo[triangles[t][0]], th = tl;
-      for (int v = 0; v < 3; ++v) {
-        tl = tl.cwiseMin(xo[triangles[t][v]]).cwiseMin(xn[triangles[t][v]]);
-        th = th.cwiseMax(xo[triangles[t][v]]).cwiseMax(xn[triangles[t][v]]);
-      }
-      // the hair: a meeting is accepted up to weights of -1e-9 (sweptTriangleHit), just outside
-      // the triangle
-      const double hair = 1e-6 * (th - tl).maxCoeff() + 1e-9;
-      for (int a = 0; a < 3; ++a) {
-        boxes[t][a] = tl[a] - hair;
-        boxes[t][3 + a] = th[a] + hair;
-      }
-      for (int a = 0; a < 3; ++a) {
-        range[t][a] = bin(a, tl[a]);
-        range[t][3 + a] = bin(a, th[a]);
-      }
-      for (int i = range[t][0]; i <= range[t][3]; ++i)
-        for (int j = range[t][1]; j <= range[t][4]; ++j)
-          for (int k = range[t][2]; k <= range[t][5]; ++k) ++start[flat(i, j, k) + 1];
-    }
-    for (size_t b = 0; b < bins; ++b) start[b + 1] += start[b];
-    members.resize(start[bins]);
-    fill.assign(start.begin(), start.end() - 1);
-    for (size_t t = 0; t < triangles.size(); ++t)
-      for (int i = range[t][0]; i <= range[t][3]; ++i)
-        for (int j = range[t][1]; j <= range[t][4]; ++j)
-          for (int k = range[t][2]; k <= range[t][5]; ++k)
-            members[fill[flat(i, j, k)]++] = static_cast<int>(t);
-  }
-};
+namespace {
 
 // The earliest meeting of particle i with a triangle of cell c during the step (triangle -1 if
-// none).
+// none; of two meetings at the same time, the lower-numbered triangle's).
 Meeting earliestMeeting(uint32_t i, int c, const system::Box& box, const system::Particles& p,
-                        const double* positionBefore, const CellPath& cell, const SweptBins& bins,
+                        const double* positionBefore, const CellPath& cell,
+                        const TriangleBins& bins, const TriangleSweeps& sweeps,
                         const std::vector<std::array<int, 3>>& triangles) {
   const auto& xn = cell.now;
   const auto& xo = cell.before;
@@ -294,16 +181,20 @@ Meeting earliestMeeting(uint32_t i, int c, const system::Box& box, const system:
         const size_t b = bins.flat(bi, bj, bk);
         for (int m = bins.start[b]; m < bins.start[b + 1]; ++m) {
           const int t = bins.members[m];
-          const auto& tb = bins.boxes[t];
+          const auto& tb = sweeps.boxes[t];
           if (ph[0] < tb[0] || ph[1] < tb[1] || ph[2] < tb[2] || pl[0] > tb[3] || pl[1] > tb[4] ||
               pl[2] > tb[5])
             continue;
+          const auto& slab = sweeps.slabs[t];
+          const double so = slab.n[0] * po[0] + slab.n[1] * po[1] + slab.n[2] * po[2],
+                       sn = slab.n[0] * pn[0] + slab.n[1] * pn[1] + slab.n[2] * pn[2];
+          if (std::max(so, sn) < slab.low || std::min(so, sn) > slab.high) continue;
           const auto& tri = triangles[t];
           const Vec3 da = xn[tri[0]] - xo[tri[0]], db = xn[tri[1]] - xo[tri[1]], dc = xn[tri[2]] - xo[tri[2]];
           SweptHit hit;
-          if (sweptTriangleHit(po.data(), dp.data(), xo[tri[0]].data(), da.data(), xo[tri[1]].data(), db.data(),
-                               xo[tri[2]].data(), dc.data(), hit) &&
-              hit.t < best.hit.t)
+          if (sweptTriangleHit(po.data(), dp.data(), xo[tri[0]].data(), da.data(),
+                               xo[tri[1]].data(), db.data(), xo[tri[2]].data(), dc.data(), hit) &&
+              (hit.t < best.hit.t || (hit.t == best.hit.t && t < best.triangle)))
             best = {i, c, t, hit};
         }
       }
@@ -318,6 +209,8 @@ void MembraneBounce::afterDrift(system::Simulation& sim, Drift& drift) {
   // within twice that reach of the cell's box are all there can be. A step that reaches further
   // (a particle moved faster than the allowance) lists them again, with the room it needs.
   const auto& neighbours = sim.neighborList();
+  // a candidate further than this from the triangles, where the list saw both, meets none
+  double within = HUGE_VAL;
   if (!neighbours.built() || neighbours.reference().size() != sim.particles().pos.size()) {
     listCandidates(sim, 0);  // no view of the particles: every one is a candidate
   } else {
@@ -327,6 +220,9 @@ void MembraneBounce::afterDrift(system::Simulation& sim, Drift& drift) {
     if (!listedFromReference_ || 2 * reach > listedMargin_)
       listCandidates(sim, std::max((1 + 2 * kStepAllowance) * sim.skin(),
                                    2 * reach * (1 + 1e-6) + sim.skin()));
+    // the meeting point on the triangle is within `reach` of where the list saw the triangle
+    // (each vertex is), and the particle within `reach` of where it saw the particle
+    within = 2 * reach * (1 + 1e-6);
   }
   auto& p = sim.particles();
   const auto& box = sim.box();
@@ -337,7 +233,8 @@ void MembraneBounce::afterDrift(system::Simulation& sim, Drift& drift) {
   // One cell: its path during the step, its triangles binned, and the earliest meeting of each
   // of its candidates, in the candidates' order; a cell's candidates are shared among the
   // threads when there are fewer cells than threads
-  auto oneCell = [&](int c, SweptBins& bins, int threads) {
+  bins_.resize(cells);
+  auto oneCell = [&](int c, TriangleSweeps& sweeps, int threads) {
     CellPath& cell = paths[c];
     population_->gather(c, box, p, cell.now, nullptr, cell.index);
     cell.before.resize(cell.now.size());
@@ -347,13 +244,19 @@ void MembraneBounce::afterDrift(system::Simulation& sim, Drift& drift) {
         const size_t at = 3 * size_t(cell.index[k]) + a;
         cell.before[k][a] = cell.now[k][a] - (p.pos[at] - drift.positionBefore[at]);
       }
-    bins.build(triangles, cell, binSize_);
-    cell.origin = 0.5 * (bins.lo + bins.hi);
+    sweeps.compute(triangles, cell);
+    cell.origin = 0.5 * (sweeps.lo + sweeps.hi);
+    TriangleBins& bins = bins_[c];
+    if (!bins.holds(cell, sweeps.hair))
+      bins.build(triangles, cell, sweeps, kBinEdges * meanEdge_, kSlackEdges * meanEdge_);
     const auto& list = candidates_[c];
+    const auto& distance = candidateDistance_[c];
     std::vector<std::vector<Meeting>> parts(threads);
-#pragma omp parallel for schedule(static) num_threads(threads)
+#pragma omp parallel for schedule(static) num_threads(list.size() > 2048 ? threads : 1)
     for (size_t q = 0; q < list.size(); ++q) {
-      const Meeting best = earliestMeeting(list[q], c, box, p, drift.positionBefore, cell, bins, triangles);
+      if (distance[q] > within) continue;
+      const Meeting best =
+          earliestMeeting(list[q], c, box, p, drift.positionBefore, cell, bins, sweeps, triangles);
       if (best.triangle >= 0) {
 #ifdef _OPENMP
         parts[omp_get_thread_num()].push_back(best);
@@ -370,12 +273,12 @@ void MembraneBounce::afterDrift(system::Simulation& sim, Drift& drift) {
     std::string error;
 #pragma omp parallel num_threads(threads)
     {
-      SweptBins bins;
+      TriangleSweeps sweeps;
 #pragma omp for schedule(dynamic)
       for (int c = 0; c < cells; ++c) {
         if (candidates_[c].empty()) continue;
         try {
-          oneCell(c, bins, 1);
+          oneCell(c, sweeps, 1);
         } catch (const std::exception& e) {
 #pragma omp critical(membrane_bounce_error)
           if (error.empty()) error = e.what();
@@ -384,16 +287,17 @@ void MembraneBounce::afterDrift(system::Simulation& sim, Drift& drift) {
     }
     if (!error.empty()) fail(error);
   } else {
-    SweptBins bins;
+    TriangleSweeps sweeps;
     for (int c = 0; c < cells; ++c)
-      if (!candidates_[c].empty()) oneCell(c, bins, candidates_[c].size() > 2048 ? threads : 1);
+      if (!candidates_[c].empty()) oneCell(c, sweeps, threads);
   }
   std::vector<Meeting> meetings;
   for (auto& f : found) meetings.insert(meetings.end(), f.begin(), f.end());
   if (meetings.empty()) return;
   // the earliest meeting of each particle, applied in a fixed order (any thread count)
   std::sort(meetings.begin(), meetings.end(), [](const Meeting& a, const Meeting& b) {
-    return a.particle != b.particle ? a.particle < b.particle : a.hit.t < b.hit.t;
+    if (a.particle != b.particle) return a.particle < b.particle;
+    return a.hit.t != b.hit.t ? a.hit.t < b.hit.t : a.cell < b.cell;
   });
   uint32_t last = UINT32_MAX;
   for (const Meeting& m : meetings) {

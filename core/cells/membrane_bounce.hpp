@@ -14,27 +14,29 @@
 // the particles, that rule would pump energy into the membrane). The particle is put on the
 // triangle where it is at the end of the step, a hair off the surface on the side it came from.
 //
-// Candidates: the particles of the bounced species within the cell's bounding box plus
-// 1.5 skin are listed at every neighbour-list rebuild, from where the list saw them. A step's
-// path of a particle or a vertex stays within half the skin of there plus the step's
-// displacement, so the list holds every particle that can meet the cell while no path reaches
-// further than 0.75 skin (checked every step; a step that reaches further lists the candidates
-// again with the room it needs). Each step the triangles are binned on a grid
-// over the space they sweep, and a candidate tests only the triangles of the bins its path
-// touches whose box over the step its path's box meets (the cubic is solved for those alone).
+// Candidates: the particles of the bounced species within 1.5 skin of a cell's triangles (of
+// their bounding boxes) are listed at every neighbour-list rebuild, from where the list saw them,
+// each with that distance. A step's path of a particle or a vertex stays within its reach of
+// there (the largest of the step, checked every step: half the skin plus the step's
+// displacement), so a particle further than twice the reach from the triangles meets none, and
+// the list holds every particle that can meet the cell while no path reaches further than 0.75
+// skin (a step that reaches further lists the candidates again with the room it needs). The
+// triangles are binned on a grid (kept over the steps while the vertices stay near where they
+// were binned), and a candidate tests only the triangles of the bins its path touches whose box
+// over the step its path's box meets and whose slab along the normal its path enters (the cubic
+// is solved for those alone).
 #include <array>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "core/cells/swept_triangles.hpp"
 #include "core/mesh/triangle_mesh.hpp"
 #include "core/system/boundary.hpp"
 
 namespace hemo::cells {
 
 class MembranePopulation;
-struct SweptHit;
-using mesh::Vec3;
 
 class MembraneBounce : public system::Boundary {
  public:
@@ -61,8 +63,8 @@ class MembraneBounce : public system::Boundary {
   std::shared_ptr<const MembranePopulation> population_;
   std::vector<int> species_;
   // Lists, per cell, the particles of the bounced species that the neighbour list saw within
-  // `margin` of the box of the cell's vertices as it saw them (every such particle when the
-  // list has no view of them).
+  // `margin` of the cell's triangles as it saw them, nearest first, each with a lower bound of
+  // that distance (every such particle, at distance 0, when the list has no view of them).
   void listCandidates(system::Simulation& sim, double margin);
   // The furthest any particle's path of this step (its start or its end) is from where the
   // neighbour list saw it.
@@ -71,9 +73,16 @@ class MembraneBounce : public system::Boundary {
   // plus allowance times the skin in one step
   static constexpr double kStepAllowance = 0.25;
   std::vector<std::vector<uint32_t>> candidates_;  // per cell, particle indices
+  // per cell, ascending: a lower bound of each candidate's distance from the cell's triangles
+  // where the list saw them
+  std::vector<std::vector<double>> candidateDistance_;
   double listedMargin_ = 0;
   bool listedFromReference_ = false;
-  double binSize_;
+  // the triangles' bins of a step are half an edge wide (a path's bin holds a few triangles), and
+  // kept while no vertex moves further than 0.06 edge from where it was binned (tens of steps)
+  static constexpr double kBinEdges = 0.5, kSlackEdges = 0.06;
+  double meanEdge_;                 // of the mesh
+  std::vector<TriangleBins> bins_;  // per cell
   long long bounces_ = 0;
   long long bouncesBeforeStep_ = 0;
 };
@@ -97,16 +106,5 @@ size_t verticesInsideOtherCells(const system::Simulation& sim,
 // Whether point x (any periodic image) lies inside cell `cell`.
 bool insideCell(const system::Simulation& sim, const MembranePopulation& population, int cell,
                 const double* x);
-
-// The earliest meeting of a moving point with a moving triangle during one step (exposed for
-// tests): point p0 + t dp, vertices a0 + t da, b0 + t db, c0 + t dc, t in [0, 1]. Returns false
-// when they do not meet; otherwise t, the barycentric weights (wa, wb, wc) of the meeting point
-// in the triangle, and the side of the triangle's plane the point was on just before (+1: the
-// side its normal (b - a) x (c - a) points to).
-struct SweptHit {
-  double t, wa, wb, wc, side;
-};
-bool sweptTriangleHit(const double* p0, const double* dp, const double* a0, const double* da, const double* b0,
-                      const double* db, const double* c0, const double* dc, SweptHit& hit);
 
 }  // namespace hemo::cells

@@ -97,7 +97,8 @@ void ContactForce::compute(ForceContext& ctx) {
   ContactKernel k{ctx.particles.species.data(), ctx.particles.body.data(), table_.data(), ns,
                   hasPartner_.data(),           ctx.particles.id.data(),   ctx.bodies};
   shortList_.update(ctx, k, table_.version());
-  forEachPairInSlabs(ctx, k, shortList_.slabs(), shortList_.maxRow(), slabEnergy_, slabVirial_);
+  forEachPairInSlabs(ctx, k, shortList_.slabs(), shortList_.maxRow(), slabEnergy_, slabVirial_,
+                     slabSeconds_);
 }
 
 }  // namespace hemo::forces

@@ -183,9 +183,11 @@ DpdKernel<Mode> dpdKernel(const ForceContext& ctx, const PairTable<DpdCoefficien
 }
 
 template <int Mode>
-void runDpd(ForceContext& ctx, const PairTable<DpdCoefficients>& table, const DpdCoefficients& uniform,
-            std::vector<double>& slabEnergy, std::vector<double>& slabVirial) {
-  forEachPairInRange(ctx, dpdKernel<Mode>(ctx, table, uniform), slabEnergy, slabVirial);
+void runDpd(ForceContext& ctx, const PairTable<DpdCoefficients>& table,
+            const DpdCoefficients& uniform, std::vector<double>& slabEnergy,
+            std::vector<double>& slabVirial, std::vector<double>& slabSeconds) {
+  forEachPairInRange(ctx, dpdKernel<Mode>(ctx, table, uniform), slabEnergy, slabVirial,
+                     slabSeconds);
 }
 
 }  // namespace
@@ -198,10 +200,14 @@ void DpdForce::compute(ForceContext& ctx) {
   if (common) {
     const DpdCoefficients uniform = *common;
     switch (uniform.weight) {
-      case DpdCoefficients::Weight::Linear: return runDpd<0>(ctx, table_, uniform, slabEnergy_, slabVirial_);
-      case DpdCoefficients::Weight::Sqrt: return runDpd<1>(ctx, table_, uniform, slabEnergy_, slabVirial_);
-      case DpdCoefficients::Weight::QuarterRoot: return runDpd<2>(ctx, table_, uniform, slabEnergy_, slabVirial_);
-      default: return runDpd<3>(ctx, table_, uniform, slabEnergy_, slabVirial_);
+      case DpdCoefficients::Weight::Linear:
+        return runDpd<0>(ctx, table_, uniform, slabEnergy_, slabVirial_, slabSeconds_);
+      case DpdCoefficients::Weight::Sqrt:
+        return runDpd<1>(ctx, table_, uniform, slabEnergy_, slabVirial_, slabSeconds_);
+      case DpdCoefficients::Weight::QuarterRoot:
+        return runDpd<2>(ctx, table_, uniform, slabEnergy_, slabVirial_, slabSeconds_);
+      default:
+        return runDpd<3>(ctx, table_, uniform, slabEnergy_, slabVirial_, slabSeconds_);
     }
   }
   // species pairs of different reaches (cells in fluid: the solvent's 1.5, the membrane
@@ -209,7 +215,8 @@ void DpdForce::compute(ForceContext& ctx) {
   // skin, in the list's order (the same sums, to the last bit)
   const DpdKernel<4> k = dpdKernel<4>(ctx, table_, table_.get(0, 0));
   shortList_.update(ctx, k, table_.version());
-  forEachPairInSlabs(ctx, k, shortList_.slabs(), shortList_.maxRow(), slabEnergy_, slabVirial_);
+  forEachPairInSlabs(ctx, k, shortList_.slabs(), shortList_.maxRow(), slabEnergy_, slabVirial_,
+                     slabSeconds_);
 }
 
 }  // namespace hemo::forces

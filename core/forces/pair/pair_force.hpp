@@ -30,7 +30,9 @@ class PairForce : public Force {
   virtual void copyPair(int fromA, int fromB, int toA, int toB, double dissipationFactor) = 0;
 
  protected:
-  std::vector<double> slabEnergy_, slabVirial_;
+  // per slab of the last loop over the pairs: energy, virial, and the seconds it took (the
+  // next loop's split among the threads)
+  std::vector<double> slabEnergy_, slabVirial_, slabSeconds_;
 };
 
 // The per-species-pair table of a pair force's coefficients (symmetric).

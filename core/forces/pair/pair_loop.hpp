@@ -19,11 +19,15 @@
 // whose particle has no partner at all, which the loop then passes over (its pairs are stored
 // once, so a skipped row's pairs are all inactive ones).
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <type_traits>
 #include <utility>
 #include <vector>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "core/forces/force.hpp"
 #include "core/system/box.hpp"
@@ -59,15 +63,61 @@ struct SkipsRows<
     K, std::void_t<decltype(std::declval<const K&>().skip(std::declval<const typename K::Row&>()))>>
     : std::true_type {};
 
+// Seconds on a steady clock.
+inline double wallSeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// The slabs of one phase (every other slab from `phase`) in contiguous runs of about equal work,
+// one run per thread: thread t takes slabs first[t], first[t] + 2, ... below last[t]. The work of
+// a slab is the time it took in the last loop over the same slabs (`seconds`), else its listed
+// pairs and a few for each row. Contiguous runs keep a thread on the same part of the box in both
+// phases and near the particles that the integrator's static split by index gives it, so the
+// forces stay in the cache of the core that uses them next. Which thread computes a slab does not
+// change the result: the slabs of a phase write to different particles.
+inline void phaseRuns(const std::vector<system::NeighborList::Slab>& slabs, int phase, int threads,
+                      const std::vector<double>& seconds, std::vector<int>& first,
+                      std::vector<int>& last) {
+  const int count = static_cast<int>(slabs.size());
+  const bool timed = seconds.size() == slabs.size();
+  auto work = [&](int s) {
+    return timed ? seconds[s]
+                 : double(slabs[s].neighbors.size()) + 4.0 * (slabs[s].end - slabs[s].begin);
+  };
+  double total = 0;
+  for (int s = phase; s < count; s += 2) total += work(s);
+  first.assign(threads, count);
+  last.assign(threads, count);
+  // a slab goes to the thread whose share of the total holds the middle of the slab's work
+  double before = 0;
+  int previous = -1;
+  for (int s = phase; s < count; s += 2) {
+    const double middle = before + 0.5 * work(s);
+    const int owner =
+        total > 0 ? std::min(threads - 1, static_cast<int>(middle / total * threads)) : 0;
+    if (owner != previous) {
+      if (previous >= 0) last[previous] = s;
+      first[owner] = s;
+      previous = owner;
+    }
+    before += work(s);
+  }
+}
+
 // The loop over the pairs of `slabs` (the neighbour list's, or a ShortPairList's): rows of at
-// most maxRow entries.
+// most maxRow entries. slabSeconds holds the time each slab took, for the next loop's split.
 template <typename Kernel>
 void forEachPairInSlabs(ForceContext& ctx, const Kernel& kernel,
                         const std::vector<system::NeighborList::Slab>& slabs, uint32_t maxRow,
-                        std::vector<double>& slabEnergy, std::vector<double>& slabVirial) {
+                        std::vector<double>& slabEnergy, std::vector<double>& slabVirial,
+                        std::vector<double>& slabSeconds) {
   const int slabCount = static_cast<int>(slabs.size());
   slabEnergy.assign(slabCount, 0);
   slabVirial.assign(slabCount, 0);
+  std::vector<int> runFirst[2], runLast[2];
+  for (int phase = 0; phase < 2; ++phase)
+    phaseRuns(slabs, phase, std::max(1, ctx.threads), slabSeconds, runFirst[phase], runLast[phase]);
+  slabSeconds.assign(slabCount, 0);
   const system::Box& box = ctx.box;
   const double* pos = ctx.particles.pos.data();
   double* force = ctx.particles.force.data();
@@ -87,87 +137,98 @@ void forEachPairInSlabs(ForceContext& ctx, const Kernel& kernel,
     double* nearY = nearX + width;
     double* nearZ = nearY + width;
     double* nearR2 = nearZ + width;
+    int thread = 0;
+#ifdef _OPENMP
+    // a team smaller than asked for leaves the missing threads' runs to thread 0
+    thread = omp_get_thread_num();
+    const int team = omp_get_num_threads();
+#else
+    const int team = 1;
+#endif
     for (int phase = 0; phase < 2; ++phase) {
-#pragma omp for schedule(dynamic, 1)
-      for (int s = phase; s < slabCount; s += 2) {
-        const system::NeighborList::Slab& slab = slabs[s];
-        double energy = 0, virial = 0;
-        for (uint32_t i = slab.begin; i < slab.end; ++i) {
-          const uint32_t kBegin = slab.rowStart[i - slab.begin];
-          const uint32_t kEnd = slab.rowStart[i - slab.begin + 1];
-          const double xi = pos[3 * i], yi = pos[3 * i + 1], zi = pos[3 * i + 2];
-          const typename Kernel::Row row = kernel.row(i);
-          if constexpr (SkipsRows<Kernel>::value) {
-            if (kernel.skip(row)) continue;
-          }
-          // pass 1: distances, keeping the pairs inside the cutoff (branch-free compaction)
-          uint32_t m = 0;
-          for (uint32_t k = kBegin; k < kEnd; ++k) {
-            const uint32_t entry = slab.neighbors[k], j = entry & kMask;
-            double dx = xi - pos[3 * j], dy = yi - pos[3 * j + 1], dz = zi - pos[3 * j + 2];
-            if (entry & kFlag) {
-              dx -= Lx * std::rint(dx * ix);
-              dy -= Ly * std::rint(dy * iy);
-              dz -= Lz * std::rint(dz * iz);
+      for (int owner = thread; owner < std::max(1, ctx.threads); owner += team)
+        for (int s = runFirst[phase][owner]; s < runLast[phase][owner]; s += 2) {
+          const double started = wallSeconds();
+          const system::NeighborList::Slab& slab = slabs[s];
+          double energy = 0, virial = 0;
+          for (uint32_t i = slab.begin; i < slab.end; ++i) {
+            const uint32_t kBegin = slab.rowStart[i - slab.begin];
+            const uint32_t kEnd = slab.rowStart[i - slab.begin + 1];
+            const double xi = pos[3 * i], yi = pos[3 * i + 1], zi = pos[3 * i + 2];
+            const typename Kernel::Row row = kernel.row(i);
+            if constexpr (SkipsRows<Kernel>::value) {
+              if (kernel.skip(row)) continue;
             }
-            const double r2 = dx * dx + dy * dy + dz * dz;
-            near[m] = j;
-            nearX[m] = dx;
-            nearY[m] = dy;
-            nearZ[m] = dz;
-            nearR2[m] = r2;
-            m += (r2 < kernel.cutoff2(row, j));
-          }
-          // pass 2: the kernel's force on the pairs in range; each pair adds f e_ij to i,
-          // -f e_ij to j and f r to the virial (fr = f / r as f * (1 / r))
-          double fxi = 0, fyi = 0, fzi = 0;
-          auto add = [&](uint32_t q, double f, double r, double fr) {
-            const uint32_t j = near[q];
-            virial += f * r;
-            const double fx = fr * nearX[q], fy = fr * nearY[q], fz = fr * nearZ[q];
-            fxi += fx;
-            fyi += fy;
-            fzi += fz;
-            force[3 * j] -= fx;
-            force[3 * j + 1] -= fy;
-            force[3 * j + 2] -= fz;
-          };
-          if constexpr (BatchesRows<Kernel>::value) {
-            if (m >= kBatchFrom) {
-              double* const f = nearR2 + width;
-              double* const r = f + width;
-              double* const fr = r + width;
-              double* const e = fr + width;
-              // padded to whole vectors of 8 with copies of the first pair, never summed
-              const uint32_t padded = (m + 7) & ~7u;
-              for (uint32_t q = m; q < padded; ++q) {
-                near[q] = near[0];
-                nearX[q] = nearX[0];
-                nearY[q] = nearY[0];
-                nearZ[q] = nearZ[0];
-                nearR2[q] = nearR2[0];
+            // pass 1: distances, keeping the pairs inside the cutoff (branch-free compaction)
+            uint32_t m = 0;
+            for (uint32_t k = kBegin; k < kEnd; ++k) {
+              const uint32_t entry = slab.neighbors[k], j = entry & kMask;
+              double dx = xi - pos[3 * j], dy = yi - pos[3 * j + 1], dz = zi - pos[3 * j + 2];
+              if (entry & kFlag) {
+                dx -= Lx * std::rint(dx * ix);
+                dy -= Ly * std::rint(dy * iy);
+                dz -= Lz * std::rint(dz * iz);
               }
-              kernel.batch(row, near.data(), nearX, nearY, nearZ, nearR2, padded, f, r, fr, e);
-              for (uint32_t q = 0; q < m; ++q) {
-                energy += e[q];
-                add(q, f[q], r[q], fr[q]);
-              }
-              m = 0;  // done: the loop below has nothing left
+              const double r2 = dx * dx + dy * dy + dz * dz;
+              near[m] = j;
+              nearX[m] = dx;
+              nearY[m] = dy;
+              nearZ[m] = dz;
+              nearR2[m] = r2;
+              m += (r2 < kernel.cutoff2(row, j));
             }
+            // pass 2: the kernel's force on the pairs in range; each pair adds f e_ij to i,
+            // -f e_ij to j and f r to the virial (fr = f / r as f * (1 / r))
+            double fxi = 0, fyi = 0, fzi = 0;
+            auto add = [&](uint32_t q, double f, double r, double fr) {
+              const uint32_t j = near[q];
+              virial += f * r;
+              const double fx = fr * nearX[q], fy = fr * nearY[q], fz = fr * nearZ[q];
+              fxi += fx;
+              fyi += fy;
+              fzi += fz;
+              force[3 * j] -= fx;
+              force[3 * j + 1] -= fy;
+              force[3 * j + 2] -= fz;
+            };
+            if constexpr (BatchesRows<Kernel>::value) {
+              if (m >= kBatchFrom) {
+                double* const f = nearR2 + width;
+                double* const r = f + width;
+                double* const fr = r + width;
+                double* const e = fr + width;
+                // padded to whole vectors of 8 with copies of the first pair, never summed
+                const uint32_t padded = (m + 7) & ~7u;
+                for (uint32_t q = m; q < padded; ++q) {
+                  near[q] = near[0];
+                  nearX[q] = nearX[0];
+                  nearY[q] = nearY[0];
+                  nearZ[q] = nearZ[0];
+                  nearR2[q] = nearR2[0];
+                }
+                kernel.batch(row, near.data(), nearX, nearY, nearZ, nearR2, padded, f, r, fr, e);
+                for (uint32_t q = 0; q < m; ++q) {
+                  energy += e[q];
+                  add(q, f[q], r[q], fr[q]);
+                }
+                m = 0;  // done: the loop below has nothing left
+              }
+            }
+            for (uint32_t q = 0; q < m; ++q) {
+              const double r = std::sqrt(nearR2[q]), inverseR = 1 / r;
+              const double f =
+                  kernel.force(row, near[q], r, inverseR, nearX[q], nearY[q], nearZ[q], energy);
+              add(q, f, r, f * inverseR);
+            }
+            force[3 * i] += fxi;
+            force[3 * i + 1] += fyi;
+            force[3 * i + 2] += fzi;
           }
-          for (uint32_t q = 0; q < m; ++q) {
-            const double r = std::sqrt(nearR2[q]), inverseR = 1 / r;
-            const double f =
-                kernel.force(row, near[q], r, inverseR, nearX[q], nearY[q], nearZ[q], energy);
-            add(q, f, r, f * inverseR);
-          }
-          force[3 * i] += fxi;
-          force[3 * i + 1] += fyi;
-          force[3 * i + 2] += fzi;
+          slabEnergy[s] = energy;
+          slabVirial[s] = virial;
+          slabSeconds[s] = wallSeconds() - started;
         }
-        slabEnergy[s] = energy;
-        slabVirial[s] = virial;
-      }
+#pragma omp barrier
     }
   }
   for (int s = 0; s < slabCount; ++s) {
@@ -178,9 +239,9 @@ void forEachPairInSlabs(ForceContext& ctx, const Kernel& kernel,
 
 template <typename Kernel>
 void forEachPairInRange(ForceContext& ctx, const Kernel& kernel, std::vector<double>& slabEnergy,
-                        std::vector<double>& slabVirial) {
+                        std::vector<double>& slabVirial, std::vector<double>& slabSeconds) {
   forEachPairInSlabs(ctx, kernel, ctx.neighbors.slabs(), ctx.neighbors.maxRow(), slabEnergy,
-                     slabVirial);
+                     slabVirial, slabSeconds);
 }
 
 // A pair force's own shorter list, for a force whose reach is much shorter than the list's

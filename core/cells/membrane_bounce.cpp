@@ -95,7 +95,7 @@ void MembraneBounce::listCandidates(system::Simulation& sim, double margin) {
       distance.assign(list.size(), 0.0);
       continue;
     }
-    // within the margin of the cell's box, then of its triangles' boxes; nearest first
+    // within the margin of the cell's box, then of its triangles' boxes
     const TriangleBoxGrid grid(population_->mesh().triangles(), x, meanEdge_);
     std::vector<std::pair<double, uint32_t>> near;
     for (size_t i = 0; i < p.size(); ++i) {
@@ -206,8 +206,9 @@ Meeting earliestMeeting(uint32_t i, int c, const system::Box& box, const system:
 void MembraneBounce::afterDrift(system::Simulation& sim, Drift& drift) {
   // A particle meets a triangle during the step only if its path comes within the path's reach
   // of where the list saw it and so do the triangle's vertices: the candidates listed then
-  // within twice that reach of the cell's box are all there can be. A step that reaches further
-  // (a particle moved faster than the allowance) lists them again, with the room it needs.
+  // within twice that reach of the triangles are all there can be. A step that reaches further
+  // than the listing's margin (a particle moved faster than the allowance) lists them again,
+  // with the room it needs.
   const auto& neighbours = sim.neighborList();
   // a candidate further than this from the triangles, where the list saw both, meets none
   double within = HUGE_VAL;
@@ -217,12 +218,11 @@ void MembraneBounce::afterDrift(system::Simulation& sim, Drift& drift) {
     // floats of the list's view: a hair for their rounding
     const double hair = 1e-6 * (sim.box().length(0) + sim.box().length(1) + sim.box().length(2));
     const double reach = pathReach(sim, drift) + 2 * hair;
-    if (!listedFromReference_ || 2 * reach > listedMargin_)
-      listCandidates(sim, std::max((1 + 2 * kStepAllowance) * sim.skin(),
-                                   2 * reach * (1 + 1e-6) + sim.skin()));
     // the meeting point on the triangle is within `reach` of where the list saw the triangle
     // (each vertex is), and the particle within `reach` of where it saw the particle
     within = 2 * reach * (1 + 1e-6);
+    if (!listedFromReference_ || within > listedMargin_)
+      listCandidates(sim, std::max((1 + 2 * kStepAllowance) * sim.skin(), within + sim.skin()));
   }
   auto& p = sim.particles();
   const auto& box = sim.box();

@@ -63,7 +63,7 @@ class MembraneBounce : public system::Boundary {
   std::shared_ptr<const MembranePopulation> population_;
   std::vector<int> species_;
   // Lists, per cell, the particles of the bounced species that the neighbour list saw within
-  // `margin` of the cell's triangles as it saw them, nearest first, each with a lower bound of
+  // `margin` of the cell's triangles as it saw them, each with a lower bound of
   // that distance (every such particle, at distance 0, when the list has no view of them).
   void listCandidates(system::Simulation& sim, double margin);
   // The furthest any particle's path of this step (its start or its end) is from where the
@@ -73,7 +73,7 @@ class MembraneBounce : public system::Boundary {
   // plus allowance times the skin in one step
   static constexpr double kStepAllowance = 0.25;
   std::vector<std::vector<uint32_t>> candidates_;  // per cell, particle indices
-  // per cell, ascending: a lower bound of each candidate's distance from the cell's triangles
+  // per cell: a lower bound of each candidate's distance from the cell's triangles
   // where the list saw them
   std::vector<std::vector<double>> candidateDistance_;
   double listedMargin_ = 0;

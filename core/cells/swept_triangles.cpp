@@ -228,7 +228,9 @@ void TriangleBins::build(const std::vector<std::array<int, 3>>& triangles, const
   }
   const size_t bins = size_t(dims[0]) * dims[1] * dims[2];
   start.assign(bins + 1, 0);
-  range.resize(triangles.size());
+  // each triangle's bins, lowest and highest (not kept: the members, kept per cell, already
+  // cost about 20 ints a triangle)
+  std::vector<std::array<int, 6>> range(triangles.size());
   for (size_t t = 0; t < triangles.size(); ++t) {
     const auto& tb = sweeps.boxes[t];
     for (int a = 0; a < 3; ++a) {
@@ -241,7 +243,7 @@ void TriangleBins::build(const std::vector<std::array<int, 3>>& triangles, const
   }
   for (size_t b = 0; b < bins; ++b) start[b + 1] += start[b];
   members.resize(start[bins]);
-  fill.assign(start.begin(), start.end() - 1);
+  std::vector<int> fill(start.begin(), start.end() - 1);
   for (size_t t = 0; t < triangles.size(); ++t)
     for (int i = range[t][0]; i <= range[t][3]; ++i)
       for (int j = range[t][1]; j <= range[t][4]; ++j)

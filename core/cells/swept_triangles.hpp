@@ -77,7 +77,8 @@ struct TriangleSweeps {
 // while every vertex (at the start and the end of a step) is within `slack` less the largest hair
 // of where it was binned, axis by axis: every triangle's box with its hair then lies inside the
 // region it is listed for. Which triangles a path tests depends on the binning; which meetings it
-// finds does not.
+// finds does not. Kept per cell: about 20 ints a triangle (bins half an edge wide) and the
+// vertices' positions.
 struct TriangleBins {
   Vec3 lo, hi;  // the grid's box
   int dims[3] = {0, 0, 0};
@@ -85,8 +86,6 @@ struct TriangleBins {
   std::vector<int> start, members;
   std::vector<Vec3> binnedAt;  // the vertices at the end of the step of the binning
   double slack = 0;
-  std::vector<std::array<int, 6>> range;  // scratch: each triangle's bins, lowest and highest
-  std::vector<int> fill;                  // scratch
 
   int bin(int a, double v) const { return std::clamp(int((v - lo[a]) * scale[a]), 0, dims[a] - 1); }
   size_t flat(int i, int j, int k) const { return (size_t(i) * dims[1] + j) * dims[2] + k; }

@@ -66,98 +66,139 @@ std::set<uint32_t> bruteForceMeetings(const system::Simulation& sim,
   return met;
 }
 
+// Particles in a box around cells that move, spin and deform, with no forces, run 60 steps; each
+// step's bounced particles are compared with brute force. Returns every particle's position and
+// velocity at the end, by id, and counts the meetings and the particles that disagree.
+struct SearchRun {
+  long meetings = 0, wrong = 0, countsWrong = 0;
+  std::vector<double> state;
+};
+
+SearchRun runSearch(int threads, int cellCount, double radius, const std::vector<double>& boxSize) {
+  const double dt = 0.05;
+  Params params;
+  params.set("box", boxSize);
+  params.set("dt", dt);
+  params.set("threads", double(threads));
+  // room for the few particles that bounces between the moving triangles speed up
+  params.set("max_displacement", 2.0);
+  system::Simulation sim(params);
+  // heavy vertices: the bounces' kicks hardly change their velocities
+  const int fluid = sim.addSpecies("fluid", 1), membrane = sim.addSpecies("membrane", 1000);
+  // a pair force of no strength: the neighbour list is built (the candidates come from its
+  // view of the particles), and every path is straight
+  sim.dpd().set(fluid, fluid, forces::DpdCoefficients::make(0, 0, 0, 1, 1));
+  auto sphere = mesh::icosphere(3, radius);  // 642 vertices, 1280 triangles
+  cells::CellSetup cell;
+  cell.name = "cell";
+  cell.mesh = sphere;
+  cell.species = membrane;
+  cell.terms = {};
+  // in a row along x, alternately low and high in y, the first across the periodic boundary
+  for (int k = 0; k < cellCount; ++k)
+    cell.centers.push_back(sphere.centroid() + Vec3(0.85 * radius + 1.55 * radius * k,
+                                                    0.25 * boxSize[1] + 0.5 * boxSize[1] * (k % 2),
+                                                    0.5 * boxSize[2] + 0.5 * k));
+  auto pop = cells::addCells(sim, cell);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> uniform(0, 1);
+  std::normal_distribution<double> normal(0, 1);
+  std::vector<double> x, v;
+  for (int i = 0; i < int(3 * boxSize[0] * boxSize[1] * boxSize[2]); ++i)
+    for (int a = 0; a < 3; ++a) {
+      x.push_back(uniform(rng) * boxSize[a]);
+      v.push_back(normal(rng));
+    }
+  sim.addParticles(fluid, x, v);
+  // each cell moves and spins as a whole, and its vertices wander a little on top: the cells
+  // move and deform but stay whole. For 20 steps the velocities are set anew before each step
+  // (which rebuilds the neighbour list every step), then kept for 40 without the wander (whose
+  // folds would trap and speed up particles; the list is rebuilt when the particles have moved
+  // far enough, and the paths reach further from where it saw them)
+  std::vector<Vec3> drift(cellCount), spin(cellCount);
+  for (int c = 0; c < cellCount; ++c) {
+    drift[c] = 0.2 * Vec3(normal(rng), normal(rng), normal(rng));
+    spin[c] = (0.2 / radius) * Vec3(normal(rng), normal(rng), normal(rng));  // 0.2 at the surface
+  }
+  auto setVertexVelocities = [&](double wander) {
+    std::vector<double> vm;
+    for (int c = 0; c < cellCount; ++c) {
+      std::vector<Vec3> xc;
+      std::vector<uint32_t> index;
+      pop->gather(c, sim.box(), sim.particles(), xc, nullptr, index);
+      Vec3 centre = Vec3::Zero();
+      for (const auto& q : xc) centre += q / double(xc.size());
+      for (const auto& q : xc) {
+        const Vec3 u = drift[c] + spin[c].cross(q - centre) +
+                       wander * Vec3(normal(rng), normal(rng), normal(rng));
+        vm.insert(vm.end(), {u[0], u[1], u[2]});
+      }
+    }
+    sim.setVelocities(membrane, vm);
+  };
+  setVertexVelocities(0.05);
+  auto bounce = std::make_shared<cells::MembraneBounce>(pop, std::vector<int>{fluid});
+  sim.addBoundary(bounce);
+  sim.prepare();
+  SearchRun run;
+  const auto& p = sim.particles();
+  for (int step = 0; step < 60; ++step) {
+    if (step > 0 && step < 20) setVertexVelocities(step < 19 ? 0.05 : 0.0);
+    const auto expected = bruteForceMeetings(sim, *pop, fluid, dt);
+    // where each fluid particle ends without a bounce
+    std::vector<double> straight(3 * p.indexOfId.size(), 0);
+    for (size_t i = 0; i < p.size(); ++i)
+      for (int a = 0; a < 3; ++a)
+        straight[3 * p.id[i] + a] = p.pos[3 * i + a] + dt * p.vel[3 * i + a];
+    const long before = bounce->bounces();
+    sim.run(1);
+    if (bounce->bounces() - before != long(expected.size())) ++run.countsWrong;
+    for (size_t i = 0; i < p.size(); ++i) {
+      if (p.species[i] != fluid) continue;
+      double moved = 0;
+      for (int a = 0; a < 3; ++a)
+        moved = std::max(moved, std::abs(sim.box().minimumImage(
+                                    a, p.pos[3 * i + a] - straight[3 * p.id[i] + a])));
+      const bool bounced = moved > 1e-12;
+      if (bounced != (expected.count(p.id[i]) == 1)) ++run.wrong;
+    }
+    run.meetings += long(expected.size());
+  }
+  run.state.assign(6 * p.indexOfId.size(), 0);
+  for (size_t i = 0; i < p.size(); ++i)
+    for (int a = 0; a < 3; ++a) {
+      run.state[6 * p.id[i] + a] = p.pos[3 * i + a];
+      run.state[6 * p.id[i] + 3 + a] = p.vel[3 * i + a];
+    }
+  return run;
+}
+
 }  // namespace
 
 TEST_CASE("bounce-back finds exactly the meetings that brute force finds, step after step") {
-  for (int threads : {1, 2}) {
-    CAPTURE(threads);
-    const double dt = 0.05;
-    Params params;
-    params.set("box", std::vector<double>{16, 12, 12});
-    params.set("dt", dt);
-    params.set("threads", double(threads));
-    system::Simulation sim(params);
-    // heavy vertices: the bounces' kicks hardly change their velocities
-    const int fluid = sim.addSpecies("fluid", 1), membrane = sim.addSpecies("membrane", 1000);
-    // a pair force of no strength: the neighbour list is built (the candidates come from its
-    // view of the particles), and every path is straight
-    sim.dpd().set(fluid, fluid, forces::DpdCoefficients::make(0, 0, 0, 1, 1));
-    auto sphere = mesh::icosphere(3, 2.0);  // 642 vertices, 1280 triangles
-    cells::CellSetup cell;
-    cell.name = "cell";
-    cell.mesh = sphere;
-    cell.species = membrane;
-    cell.terms = {};
-    // five cells, more than twice the threads: the cells are shared among the threads
-    for (int k = 0; k < 5; ++k)
-      cell.centers.push_back(sphere.centroid() + Vec3(1.7 + 3.1 * k, 3 + 6 * (k % 2), 6 + 0.5 * k));
-    auto pop = cells::addCells(sim, cell);
-    std::mt19937_64 rng(7);
-    std::uniform_real_distribution<double> uniform(0, 1);
-    std::normal_distribution<double> normal(0, 1);
-    std::vector<double> x, v;
-    for (int i = 0; i < 3 * 16 * 12 * 12; ++i)
-      for (int a = 0; a < 3; ++a) {
-        x.push_back(uniform(rng) * (a == 0 ? 16 : 12));
-        v.push_back(normal(rng));
-      }
-    sim.addParticles(fluid, x, v);
-    // each cell moves and spins as a whole, and its vertices wander a little on top: the cells
-    // move and deform but stay whole. For 20 steps the velocities are set anew before each step
-    // (which rebuilds the neighbour list every step), then kept for 40 (the list is rebuilt when
-    // the particles have moved far enough, and the paths reach further from where it saw them)
-    std::vector<Vec3> drift(5), spin(5);
-    for (int c = 0; c < 5; ++c) {
-      drift[c] = 0.2 * Vec3(normal(rng), normal(rng), normal(rng));
-      spin[c] = 0.1 * Vec3(normal(rng), normal(rng), normal(rng));
+  // five small cells (shared among the threads), and one large cell whose many candidates are
+  // shared among them
+  struct Layout {
+    int cells;
+    double radius;
+    std::vector<double> box;
+  };
+  for (const Layout& layout : {Layout{5, 2.0, {16, 12, 12}}, Layout{1, 5.0, {22, 22, 22}}}) {
+    CAPTURE(layout.cells);
+    std::vector<double> first;
+    for (int threads : {1, 2}) {
+      CAPTURE(threads);
+      const SearchRun run = runSearch(threads, layout.cells, layout.radius, layout.box);
+      MESSAGE(layout.cells, " cells, ", threads, " threads: ", run.meetings,
+              " meetings in 60 steps");
+      CHECK(run.wrong == 0);
+      CHECK(run.countsWrong == 0);
+      CHECK(run.meetings > 1000);  // 30-60 a step: the search is exercised
+      if (threads == 1)
+        first = run.state;
+      else
+        CHECK(run.state == first);  // bitwise the same on 2 threads
     }
-    auto setVertexVelocities = [&] {
-      std::vector<double> vm;
-      for (int c = 0; c < 5; ++c) {
-        std::vector<Vec3> xc;
-        std::vector<uint32_t> index;
-        pop->gather(c, sim.box(), sim.particles(), xc, nullptr, index);
-        Vec3 centre = Vec3::Zero();
-        for (const auto& q : xc) centre += q / double(xc.size());
-        for (const auto& q : xc) {
-          const Vec3 u = drift[c] + spin[c].cross(q - centre) +
-                         0.05 * Vec3(normal(rng), normal(rng), normal(rng));
-          vm.insert(vm.end(), {u[0], u[1], u[2]});
-        }
-      }
-      sim.setVelocities(membrane, vm);
-    };
-    setVertexVelocities();
-    auto bounce = std::make_shared<cells::MembraneBounce>(pop, std::vector<int>{fluid});
-    sim.addBoundary(bounce);
-    sim.prepare();
-    long meetings = 0, wrong = 0;
-    for (int step = 0; step < 60; ++step) {
-      if (step > 0 && step < 20) setVertexVelocities();
-      const auto expected = bruteForceMeetings(sim, *pop, fluid, dt);
-      // where each fluid particle ends without a bounce
-      const auto& p = sim.particles();
-      std::vector<double> straight(3 * p.indexOfId.size(), 0);
-      for (size_t i = 0; i < p.size(); ++i)
-        for (int a = 0; a < 3; ++a)
-          straight[3 * p.id[i] + a] = p.pos[3 * i + a] + dt * p.vel[3 * i + a];
-      const long before = bounce->bounces();
-      sim.run(1);
-      CHECK(bounce->bounces() - before == long(expected.size()));
-      for (size_t i = 0; i < p.size(); ++i) {
-        if (p.species[i] != fluid) continue;
-        double moved = 0;
-        for (int a = 0; a < 3; ++a)
-          moved = std::max(moved, std::abs(sim.box().minimumImage(
-                                      a, p.pos[3 * i + a] - straight[3 * p.id[i] + a])));
-        const bool bounced = moved > 1e-12;
-        if (bounced != (expected.count(p.id[i]) == 1)) ++wrong;
-      }
-      meetings += long(expected.size());
-    }
-    MESSAGE(threads, " threads: ", meetings, " meetings in 60 steps");
-    CHECK(wrong == 0);
-    CHECK(meetings > 1000);  // about 35 a step: the search is exercised
   }
 }
 
@@ -181,13 +222,20 @@ TEST_CASE(
   long missing = 0, held = 0, refused = 0;
   for (int trial = 0; trial < 200; ++trial) {
     // every vertex moved up to `reach` along each axis from where it was binned (the start of
-    // the step too): just inside the slack in the first half of the trials, beyond it after
-    const double reach = (trial < 100 ? 0.999 : 1.5) * bins.slack;
+    // the step too), to the corners of that cube at the end: just inside the slack (less the
+    // hair) in the first half of the trials; in the second, one vertex, at one end of the step,
+    // a little beyond it along one axis
+    const double reach = 0.999 * bins.slack - 2e-6;
     cells::CellPath moved;
     for (const auto& x : bins.binnedAt) {
       moved.now.push_back(x +
                           reach * Vec3(symmetric(rng), symmetric(rng), symmetric(rng)).cwiseSign());
       moved.before.push_back(x + reach * Vec3(symmetric(rng), symmetric(rng), symmetric(rng)));
+    }
+    if (trial >= 100) {
+      const size_t k = rng() % moved.now.size();
+      auto& x = (trial % 2 ? moved.now : moved.before)[k];
+      x[trial % 3] = bins.binnedAt[k][trial % 3] + 1.01 * bins.slack;
     }
     cells::TriangleSweeps now;
     now.compute(triangles, moved);

@@ -139,7 +139,7 @@ void forEachPairInSlabs(ForceContext& ctx, const Kernel& kernel,
     double* nearR2 = nearZ + width;
     int thread = 0;
 #ifdef _OPENMP
-    // a team smaller than asked for leaves the missing threads' runs to thread 0
+    // in a team smaller than asked for, thread t takes the runs of t, t + team, ...
     thread = omp_get_thread_num();
     const int team = omp_get_num_threads();
 #else

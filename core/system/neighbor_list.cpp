@@ -7,8 +7,33 @@
 #endif
 
 #include "core/base/error.hpp"
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 namespace hemo::system {
+
+void contiguousRuns(const std::vector<double>& work, int threads, std::vector<int>& first,
+                    std::vector<int>& last) {
+  const int count = static_cast<int>(work.size());
+  double total = 0;
+  for (double w : work) total += w;
+  first.assign(threads, count);
+  last.assign(threads, count);
+  double before = 0;
+  int previous = -1;
+  for (int k = 0; k < count; ++k) {
+    const double middle = before + 0.5 * work[k];
+    const int owner =
+        total > 0 ? std::min(threads - 1, static_cast<int>(middle / total * threads)) : 0;
+    if (owner != previous) {
+      if (previous >= 0) last[previous] = k;
+      first[owner] = k;
+      previous = owner;
+    }
+    before += work[k];
+  }
+}
 
 namespace {
 // The distinct neighbour offsets along one axis of n cells (no cell visited twice).
@@ -128,8 +153,26 @@ void NeighborList::build(const Box& box, Particles& p, double cutoff, double ski
   for (size_t k = 0; k < 3 * n; ++k) reference_[k] = static_cast<float>(p.pos[k]);
   maxRow_ = 0;
   uint32_t maxRow = 0;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads) reduction(max : maxRow)
-  for (int s = 0; s < slabCount; ++s) maxRow = std::max(maxRow, buildSlab(s, box, p));
+  // each thread builds a contiguous run of slabs, balanced by the pairs each held at the last
+  // build and its rows: the pair loops give each thread contiguous runs too, so a thread mostly
+  // builds the rows it reads next (which thread builds a slab does not change the list)
+  std::vector<double> work(slabCount);
+  for (int s = 0; s < slabCount; ++s)
+    work[s] = double(slabs_[s].neighbors.size()) + 4.0 * (slabs_[s].end - slabs_[s].begin);
+  std::vector<int> first, last;
+  contiguousRuns(work, std::max(1, threads), first, last);
+#pragma omp parallel num_threads(threads) reduction(max : maxRow)
+  {
+#ifdef _OPENMP
+    const int thread = omp_get_thread_num(), team = omp_get_num_threads();
+#else
+    const int thread = 0, team = 1;
+#endif
+    // in a team smaller than asked for, thread t takes the runs of t, t + team, ...
+    for (int owner = thread; owner < std::max(1, threads); owner += team)
+      for (int s = first[owner]; s < last[owner]; ++s)
+        maxRow = std::max(maxRow, buildSlab(s, box, p));
+  }
   maxRow_ = maxRow;
   built_ = true;
   ++builds_;

@@ -80,27 +80,16 @@ inline void phaseRuns(const std::vector<system::NeighborList::Slab>& slabs, int 
                       std::vector<int>& last) {
   const int count = static_cast<int>(slabs.size());
   const bool timed = seconds.size() == slabs.size();
-  auto work = [&](int s) {
-    return timed ? seconds[s]
-                 : double(slabs[s].neighbors.size()) + 4.0 * (slabs[s].end - slabs[s].begin);
-  };
-  double total = 0;
-  for (int s = phase; s < count; s += 2) total += work(s);
-  first.assign(threads, count);
-  last.assign(threads, count);
-  // a slab goes to the thread whose share of the total holds the middle of the slab's work
-  double before = 0;
-  int previous = -1;
-  for (int s = phase; s < count; s += 2) {
-    const double middle = before + 0.5 * work(s);
-    const int owner =
-        total > 0 ? std::min(threads - 1, static_cast<int>(middle / total * threads)) : 0;
-    if (owner != previous) {
-      if (previous >= 0) last[previous] = s;
-      first[owner] = s;
-      previous = owner;
-    }
-    before += work(s);
+  std::vector<double> work;
+  for (int s = phase; s < count; s += 2)
+    work.push_back(timed
+                       ? seconds[s]
+                       : double(slabs[s].neighbors.size()) + 4.0 * (slabs[s].end - slabs[s].begin));
+  system::contiguousRuns(work, threads, first, last);
+  // from the phase's q-th slab to slab numbers
+  for (int t = 0; t < threads; ++t) {
+    first[t] = phase + 2 * first[t];
+    last[t] = phase + 2 * last[t];
   }
 }
 

@@ -7,33 +7,12 @@
 #endif
 
 #include "core/base/error.hpp"
+#include "core/system/contiguous_runs.hpp"
 #ifdef _OPENMP
 #include <omp.h>
 #endif
 
 namespace hemo::system {
-
-void contiguousRuns(const std::vector<double>& work, int threads, std::vector<int>& first,
-                    std::vector<int>& last) {
-  const int count = static_cast<int>(work.size());
-  double total = 0;
-  for (double w : work) total += w;
-  first.assign(threads, count);
-  last.assign(threads, count);
-  double before = 0;
-  int previous = -1;
-  for (int k = 0; k < count; ++k) {
-    const double middle = before + 0.5 * work[k];
-    const int owner =
-        total > 0 ? std::min(threads - 1, static_cast<int>(middle / total * threads)) : 0;
-    if (owner != previous) {
-      if (previous >= 0) last[previous] = k;
-      first[owner] = k;
-      previous = owner;
-    }
-    before += work[k];
-  }
-}
 
 namespace {
 // The distinct neighbour offsets along one axis of n cells (no cell visited twice).

@@ -21,12 +21,6 @@
 
 namespace hemo::system {
 
-// Items 0..n-1 of the given work in contiguous runs of about equal work, one run per thread:
-// thread t takes items first[t] to last[t] - 1 (an empty run has first = last). An item goes to
-// the thread whose share of the total holds the middle of the item's work.
-void contiguousRuns(const std::vector<double>& work, int threads, std::vector<int>& first,
-                    std::vector<int>& last);
-
 class NeighborList {
  public:
   // Entries are particle indices; this bit marks a pair found through a periodic wrap (or in a

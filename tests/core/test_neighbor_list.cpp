@@ -7,6 +7,7 @@
 #include <set>
 
 #include "core/base/error.hpp"
+#include "core/system/contiguous_runs.hpp"
 #include "core/system/neighbor_list.hpp"
 
 using hemo::system::Box;
@@ -196,4 +197,26 @@ TEST_CASE("re-sorting keeps ids and the id -> index table consistent") {
       CHECK(p.pos[3 * k + a] < 6);
     }
   }
+}
+
+TEST_CASE("slabs split into contiguous runs of about equal work, one per thread") {
+  std::vector<int> first, last;
+  hemo::system::contiguousRuns({1, 1, 1, 1}, 2, first, last);
+  CHECK(first == std::vector<int>{0, 2});
+  CHECK(last == std::vector<int>{2, 4});
+  // a heavy first item: it alone for the first thread (its middle, 1.5, lies in the first half)
+  hemo::system::contiguousRuns({3, 1, 1, 1}, 2, first, last);
+  CHECK(first == std::vector<int>{0, 1});
+  CHECK(last == std::vector<int>{1, 4});
+  // more threads than items: each item to the thread whose share holds its middle (1 and 3),
+  // the others an empty run
+  hemo::system::contiguousRuns({1, 1}, 4, first, last);
+  for (int t = 0; t < 4; ++t) CHECK(last[t] - first[t] == (t == 1 || t == 3 ? 1 : 0));
+  // no work measured: everything to the first thread; nothing at all: empty runs
+  hemo::system::contiguousRuns({0, 0, 0}, 2, first, last);
+  CHECK(first == std::vector<int>{0, 3});
+  CHECK(last == std::vector<int>{3, 3});
+  hemo::system::contiguousRuns({}, 2, first, last);
+  CHECK(first == std::vector<int>{0, 0});
+  CHECK(last == std::vector<int>{0, 0});
 }

@@ -31,6 +31,7 @@
 
 #include "core/forces/force.hpp"
 #include "core/system/box.hpp"
+#include "core/system/contiguous_runs.hpp"
 #include "core/system/neighbor_list.hpp"
 #include "core/system/particles.hpp"
 

@@ -86,7 +86,7 @@ void MembraneBounce::listCandidates(system::Simulation& sim, double margin) {
       lo = lo.cwiseMin(v);
       hi = hi.cwiseMax(v);
     }
-    const Vec3 centre = 0.5 * (lo + hi), half = 0.5 * (hi - lo) + Vec3::Constant(margin);
+    const Vec3 centre = 0.5 * (lo + hi);
     auto& list = candidates_[c];
     auto& distance = candidateDistance_[c];
     if (all) {
@@ -95,27 +95,18 @@ void MembraneBounce::listCandidates(system::Simulation& sim, double margin) {
       distance.assign(list.size(), 0.0);
       continue;
     }
-    // within the margin of the cell's box, then of its triangles' boxes
+    // within the margin of its triangles' boxes (the grid turns away a point beyond the margin
+    // of the cell's box at once)
     const TriangleBoxGrid grid(population_->mesh().triangles(), x, meanEdge_);
-    std::vector<std::pair<double, uint32_t>> near;
     for (size_t i = 0; i < p.size(); ++i) {
       if (!bounced[p.species[i]] || (cut && p.ghost[i])) continue;
       Vec3 q;
-      bool inBox = true;
-      for (int a = 0; a < 3 && inBox; ++a) {
-        const double d = box.minimumImage(a, seen(i, a) - centre[a]);
-        inBox = std::abs(d) <= half[a];
-        q[a] = centre[a] + d;
-      }
-      if (!inBox) continue;
+      for (int a = 0; a < 3; ++a) q[a] = centre[a] + box.minimumImage(a, seen(i, a) - centre[a]);
       const double d = grid.lowerBound(q, margin);
-      if (d <= margin) near.emplace_back(d, static_cast<uint32_t>(i));
-    }
-    list.reserve(near.size());
-    distance.reserve(near.size());
-    for (const auto& [d, i] : near) {
-      distance.push_back(d);
-      list.push_back(i);
+      if (d <= margin) {
+        list.push_back(static_cast<uint32_t>(i));
+        distance.push_back(d);
+      }
     }
   }
 }
@@ -248,7 +239,7 @@ void MembraneBounce::afterDrift(system::Simulation& sim, Drift& drift) {
     cell.origin = 0.5 * (sweeps.lo + sweeps.hi);
     TriangleBins& bins = bins_[c];
     if (!bins.holds(cell, sweeps.hair))
-      bins.build(triangles, cell, sweeps, kBinEdges * meanEdge_, kSlackEdges * meanEdge_);
+      bins.build(cell, sweeps, kBinEdges * meanEdge_, kSlackEdges * meanEdge_);
     const auto& list = candidates_[c];
     const auto& distance = candidateDistance_[c];
     std::vector<std::vector<Meeting>> parts(threads);

@@ -81,67 +81,64 @@ bool sweptTriangleHit(const double* p0_, const double* dp_, const double* a0_, c
   return false;
 }
 
-int TriangleBoxGrid::bin(int a, double v) const {
-  return std::clamp(int((v - lo_[a]) * scale_[a]), 0, dims_[a] - 1);
-}
-
-template <class F>
-void TriangleBoxGrid::forBins(const std::array<int, 6>& r, F&& f) const {
-  for (int i = r[0]; i <= r[3]; ++i)
-    for (int j = r[1]; j <= r[4]; ++j)
-      for (int k = r[2]; k <= r[5]; ++k) f((size_t(i) * dims_[1] + j) * dims_[2] + k);
+void BoxBins::build(const std::vector<std::array<double, 6>>& boxes, const Vec3& regionLo,
+                    const Vec3& regionHi, double binSize, double widen) {
+  lo = regionLo;
+  hi = regionHi;
+  for (int a = 0; a < 3; ++a) {
+    dims[a] = std::clamp(int((hi[a] - lo[a]) / binSize) + 1, 1, 128);
+    scale[a] = dims[a] / (hi[a] - lo[a] + 1e-300);
+  }
+  const size_t bins = size_t(dims[0]) * dims[1] * dims[2];
+  start.assign(bins + 1, 0);
+  // each box's bins, lowest and highest
+  std::vector<std::array<int, 6>> range(boxes.size());
+  for (size_t t = 0; t < boxes.size(); ++t) {
+    for (int a = 0; a < 3; ++a) {
+      range[t][a] = bin(a, boxes[t][a] - widen);
+      range[t][3 + a] = bin(a, boxes[t][3 + a] + widen);
+    }
+    forBins(range[t], [&](size_t b) { ++start[b + 1]; });
+  }
+  for (size_t b = 0; b < bins; ++b) start[b + 1] += start[b];
+  members.resize(start[bins]);
+  std::vector<int> fill(start.begin(), start.end() - 1);
+  for (size_t t = 0; t < boxes.size(); ++t)
+    forBins(range[t], [&](size_t b) { members[fill[b]++] = static_cast<int>(t); });
 }
 
 TriangleBoxGrid::TriangleBoxGrid(const std::vector<std::array<int, 3>>& triangles,
                                  const std::vector<Vec3>& x, double binSize) {
-  lo_ = hi_ = x[0];
+  Vec3 lo = x[0], hi = x[0];
   for (const auto& v : x) {
-    lo_ = lo_.cwiseMin(v);
-    hi_ = hi_.cwiseMax(v);
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
   }
-  for (int a = 0; a < 3; ++a) {
-    dims_[a] = std::clamp(int((hi_[a] - lo_[a]) / binSize) + 1, 1, 128);
-    scale_[a] = dims_[a] / (hi_[a] - lo_[a] + 1e-300);
-  }
-  const size_t bins = size_t(dims_[0]) * dims_[1] * dims_[2];
   boxes_.resize(triangles.size());
-  std::vector<std::array<int, 6>> range(triangles.size());
-  start_.assign(bins + 1, 0);
-  for (size_t t = 0; t < triangles.size(); ++t) {
-    Vec3 tl = x[triangles[t][0]], th = tl;
-    for (int v = 1; v < 3; ++v) {
-      tl = tl.cwiseMin(x[triangles[t][v]]);
-      th = th.cwiseMax(x[triangles[t][v]]);
-    }
-    boxes_[t] = {tl, th};
-    for (int a = 0; a < 3; ++a) {
-      range[t][a] = bin(a, tl[a]);
-      range[t][3 + a] = bin(a, th[a]);
-    }
-    forBins(range[t], [&](size_t b) { ++start_[b + 1]; });
-  }
-  for (size_t b = 0; b < bins; ++b) start_[b + 1] += start_[b];
-  members_.resize(start_[bins]);
-  std::vector<int> fill(start_.begin(), start_.end() - 1);
   for (size_t t = 0; t < triangles.size(); ++t)
-    forBins(range[t], [&](size_t b) { members_[fill[b]++] = static_cast<int>(t); });
+    for (int a = 0; a < 3; ++a) {
+      const double u = x[triangles[t][0]][a], v = x[triangles[t][1]][a], w = x[triangles[t][2]][a];
+      boxes_[t][a] = std::min({u, v, w});
+      boxes_[t][3 + a] = std::max({u, v, w});
+    }
+  bins_.build(boxes_, lo, hi, binSize, 0);
 }
 
 double TriangleBoxGrid::lowerBound(const Vec3& p, double limit) const {
   std::array<int, 6> range;
   for (int a = 0; a < 3; ++a) {
-    if (p[a] + limit < lo_[a] || p[a] - limit > hi_[a]) return HUGE_VAL;
-    range[a] = bin(a, p[a] - limit);
-    range[3 + a] = bin(a, p[a] + limit);
+    if (p[a] + limit < bins_.lo[a] || p[a] - limit > bins_.hi[a]) return HUGE_VAL;
+    range[a] = bins_.bin(a, p[a] - limit);
+    range[3 + a] = bins_.bin(a, p[a] + limit);
   }
   double best2 = limit * limit;
   bool found = false;
-  forBins(range, [&](size_t b) {
-    for (int m = start_[b]; m < start_[b + 1]; ++m) {
-      const auto& box = boxes_[members_[m]];
+  bins_.forBins(range, [&](size_t b) {
+    for (int m = bins_.start[b]; m < bins_.start[b + 1]; ++m) {
+      const auto& box = boxes_[bins_.members[m]];
       double d2 = 0;
       for (int a = 0; a < 3; ++a) {
-        const double d = std::max({0.0, box[0][a] - p[a], p[a] - box[1][a]});
+        const double d = std::max({0.0, box[a] - p[a], p[a] - box[3 + a]});
         d2 += d * d;
       }
       if (d2 <= best2) {
@@ -215,40 +212,13 @@ bool TriangleBins::holds(const CellPath& cell, double hair) const {
   return true;
 }
 
-void TriangleBins::build(const std::vector<std::array<int, 3>>& triangles, const CellPath& cell,
-                         const TriangleSweeps& sweeps, double binSize, double room) {
+void TriangleBins::build(const CellPath& cell, const TriangleSweeps& sweeps, double binSize,
+                         double room) {
   // room for the vertices to move a few steps; never less than twice the hair
   slack = std::max(room, 2 * sweeps.hair);
   binnedAt = cell.now;
-  lo = sweeps.lo - Vec3::Constant(slack);
-  hi = sweeps.hi + Vec3::Constant(slack);
-  for (int a = 0; a < 3; ++a) {
-    dims[a] = std::clamp(int((hi[a] - lo[a]) / binSize) + 1, 1, 128);
-    scale[a] = dims[a] / (hi[a] - lo[a] + 1e-300);
-  }
-  const size_t bins = size_t(dims[0]) * dims[1] * dims[2];
-  start.assign(bins + 1, 0);
-  // each triangle's bins, lowest and highest (not kept: the members, kept per cell, already
-  // cost about 20 ints a triangle)
-  std::vector<std::array<int, 6>> range(triangles.size());
-  for (size_t t = 0; t < triangles.size(); ++t) {
-    const auto& tb = sweeps.boxes[t];
-    for (int a = 0; a < 3; ++a) {
-      range[t][a] = bin(a, tb[a] - slack);
-      range[t][3 + a] = bin(a, tb[3 + a] + slack);
-    }
-    for (int i = range[t][0]; i <= range[t][3]; ++i)
-      for (int j = range[t][1]; j <= range[t][4]; ++j)
-        for (int k = range[t][2]; k <= range[t][5]; ++k) ++start[flat(i, j, k) + 1];
-  }
-  for (size_t b = 0; b < bins; ++b) start[b + 1] += start[b];
-  members.resize(start[bins]);
-  std::vector<int> fill(start.begin(), start.end() - 1);
-  for (size_t t = 0; t < triangles.size(); ++t)
-    for (int i = range[t][0]; i <= range[t][3]; ++i)
-      for (int j = range[t][1]; j <= range[t][4]; ++j)
-        for (int k = range[t][2]; k <= range[t][5]; ++k)
-          members[fill[flat(i, j, k)]++] = static_cast<int>(t);
+  BoxBins::build(sweeps.boxes, sweeps.lo - Vec3::Constant(slack), sweeps.hi + Vec3::Constant(slack),
+                 binSize, slack);
 }
 
 }  // namespace hemo::cells

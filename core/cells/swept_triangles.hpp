@@ -24,6 +24,28 @@ bool sweptTriangleHit(const double* p0, const double* dp, const double* a0, cons
                       const double* b0, const double* db, const double* c0, const double* dc,
                       SweptHit& hit);
 
+// Boxes (lower corner, upper corner) listed in the bins of a grid over a region, each in every
+// bin that it meets when widened by `widen`: a query of the bins that a box meets finds every
+// listed box that meets it.
+struct BoxBins {
+  Vec3 lo, hi;  // the grid's region
+  int dims[3] = {0, 0, 0};
+  double scale[3] = {0, 0, 0};  // bins per unit length along each axis
+  std::vector<int> start, members;
+
+  void build(const std::vector<std::array<double, 6>>& boxes, const Vec3& regionLo,
+             const Vec3& regionHi, double binSize, double widen);
+  int bin(int a, double v) const { return std::clamp(int((v - lo[a]) * scale[a]), 0, dims[a] - 1); }
+  size_t flat(int i, int j, int k) const { return (size_t(i) * dims[1] + j) * dims[2] + k; }
+  // the bins from range[0..2] to range[3..5], inclusive
+  template <class F>
+  void forBins(const std::array<int, 6>& range, F&& f) const {
+    for (int i = range[0]; i <= range[3]; ++i)
+      for (int j = range[1]; j <= range[4]; ++j)
+        for (int k = range[2]; k <= range[5]; ++k) f(flat(i, j, k));
+  }
+};
+
 // The bounding boxes of a cell's triangles (vertices at x) binned on a grid, for a lower bound
 // of a point's distance from the nearest triangle: its distance from the nearest box, since a box
 // holds its triangle.
@@ -35,14 +57,8 @@ class TriangleBoxGrid {
   double lowerBound(const Vec3& p, double limit) const;
 
  private:
-  int bin(int a, double v) const;
-  template <class F>
-  void forBins(const std::array<int, 6>& r, F&& f) const;
-  Vec3 lo_, hi_;
-  int dims_[3];
-  double scale_[3];
-  std::vector<std::array<Vec3, 2>> boxes_;
-  std::vector<int> start_, members_;
+  std::vector<std::array<double, 6>> boxes_;
+  BoxBins bins_;
 };
 
 // One cell during the step: its vertices where they are (as gathered) and where they were, their
@@ -79,23 +95,15 @@ struct TriangleSweeps {
 // region it is listed for. Which triangles a path tests depends on the binning; which meetings it
 // finds does not. Kept per cell: about 20 ints a triangle (bins half an edge wide) and the
 // vertices' positions.
-struct TriangleBins {
-  Vec3 lo, hi;  // the grid's box
-  int dims[3] = {0, 0, 0};
-  double scale[3] = {0, 0, 0};  // bins per unit length along each axis
-  std::vector<int> start, members;
+struct TriangleBins : BoxBins {
   std::vector<Vec3> binnedAt;  // the vertices at the end of the step of the binning
   double slack = 0;
-
-  int bin(int a, double v) const { return std::clamp(int((v - lo[a]) * scale[a]), 0, dims[a] - 1); }
-  size_t flat(int i, int j, int k) const { return (size_t(i) * dims[1] + j) * dims[2] + k; }
 
   // whether the binning still holds for the cell's step, whose triangles' largest hair is `hair`
   bool holds(const CellPath& cell, double hair) const;
   // bins of size binSize over the cell's step, with `room` (or twice the largest hair) for its
   // vertices to move
-  void build(const std::vector<std::array<int, 3>>& triangles, const CellPath& cell,
-             const TriangleSweeps& sweeps, double binSize, double room);
+  void build(const CellPath& cell, const TriangleSweeps& sweeps, double binSize, double room);
 };
 
 }  // namespace hemo::cells

@@ -217,7 +217,7 @@ TEST_CASE(
   cells::TriangleSweeps sweeps;
   sweeps.compute(triangles, cell);
   cells::TriangleBins bins;
-  bins.build(triangles, cell, sweeps, 0.5 * edge, 0.06 * edge);
+  bins.build(cell, sweeps, 0.5 * edge, 0.06 * edge);
   CHECK(bins.holds(cell, sweeps.hair));
   long missing = 0, held = 0, refused = 0;
   for (int trial = 0; trial < 200; ++trial) {

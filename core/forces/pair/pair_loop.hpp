@@ -129,95 +129,98 @@ void forEachPairInSlabs(ForceContext& ctx, const Kernel& kernel,
     double* nearR2 = nearZ + width;
     int thread = 0;
 #ifdef _OPENMP
-    // in a team smaller than asked for, thread t takes the runs of t, t + team, ...
     thread = omp_get_thread_num();
     const int team = omp_get_num_threads();
 #else
     const int team = 1;
 #endif
     for (int phase = 0; phase < 2; ++phase) {
+      // this thread's slabs of the phase (in a team smaller than asked for, thread t takes the
+      // runs of t, t + team, ...)
+      std::vector<int> mine;
       for (int owner = thread; owner < std::max(1, ctx.threads); owner += team)
-        for (int s = runFirst[phase][owner]; s < runLast[phase][owner]; s += 2) {
-          const double started = wallSeconds();
-          const system::NeighborList::Slab& slab = slabs[s];
-          double energy = 0, virial = 0;
-          for (uint32_t i = slab.begin; i < slab.end; ++i) {
-            const uint32_t kBegin = slab.rowStart[i - slab.begin];
-            const uint32_t kEnd = slab.rowStart[i - slab.begin + 1];
-            const double xi = pos[3 * i], yi = pos[3 * i + 1], zi = pos[3 * i + 2];
-            const typename Kernel::Row row = kernel.row(i);
-            if constexpr (SkipsRows<Kernel>::value) {
-              if (kernel.skip(row)) continue;
-            }
-            // pass 1: distances, keeping the pairs inside the cutoff (branch-free compaction)
-            uint32_t m = 0;
-            for (uint32_t k = kBegin; k < kEnd; ++k) {
-              const uint32_t entry = slab.neighbors[k], j = entry & kMask;
-              double dx = xi - pos[3 * j], dy = yi - pos[3 * j + 1], dz = zi - pos[3 * j + 2];
-              if (entry & kFlag) {
-                dx -= Lx * std::rint(dx * ix);
-                dy -= Ly * std::rint(dy * iy);
-                dz -= Lz * std::rint(dz * iz);
-              }
-              const double r2 = dx * dx + dy * dy + dz * dz;
-              near[m] = j;
-              nearX[m] = dx;
-              nearY[m] = dy;
-              nearZ[m] = dz;
-              nearR2[m] = r2;
-              m += (r2 < kernel.cutoff2(row, j));
-            }
-            // pass 2: the kernel's force on the pairs in range; each pair adds f e_ij to i,
-            // -f e_ij to j and f r to the virial (fr = f / r as f * (1 / r))
-            double fxi = 0, fyi = 0, fzi = 0;
-            auto add = [&](uint32_t q, double f, double r, double fr) {
-              const uint32_t j = near[q];
-              virial += f * r;
-              const double fx = fr * nearX[q], fy = fr * nearY[q], fz = fr * nearZ[q];
-              fxi += fx;
-              fyi += fy;
-              fzi += fz;
-              force[3 * j] -= fx;
-              force[3 * j + 1] -= fy;
-              force[3 * j + 2] -= fz;
-            };
-            if constexpr (BatchesRows<Kernel>::value) {
-              if (m >= kBatchFrom) {
-                double* const f = nearR2 + width;
-                double* const r = f + width;
-                double* const fr = r + width;
-                double* const e = fr + width;
-                // padded to whole vectors of 8 with copies of the first pair, never summed
-                const uint32_t padded = (m + 7) & ~7u;
-                for (uint32_t q = m; q < padded; ++q) {
-                  near[q] = near[0];
-                  nearX[q] = nearX[0];
-                  nearY[q] = nearY[0];
-                  nearZ[q] = nearZ[0];
-                  nearR2[q] = nearR2[0];
-                }
-                kernel.batch(row, near.data(), nearX, nearY, nearZ, nearR2, padded, f, r, fr, e);
-                for (uint32_t q = 0; q < m; ++q) {
-                  energy += e[q];
-                  add(q, f[q], r[q], fr[q]);
-                }
-                m = 0;  // done: the loop below has nothing left
-              }
-            }
-            for (uint32_t q = 0; q < m; ++q) {
-              const double r = std::sqrt(nearR2[q]), inverseR = 1 / r;
-              const double f =
-                  kernel.force(row, near[q], r, inverseR, nearX[q], nearY[q], nearZ[q], energy);
-              add(q, f, r, f * inverseR);
-            }
-            force[3 * i] += fxi;
-            force[3 * i + 1] += fyi;
-            force[3 * i + 2] += fzi;
+        for (int s = runFirst[phase][owner]; s < runLast[phase][owner]; s += 2) mine.push_back(s);
+      for (int s : mine) {
+        const double started = wallSeconds();
+        const system::NeighborList::Slab& slab = slabs[s];
+        double energy = 0, virial = 0;
+        for (uint32_t i = slab.begin; i < slab.end; ++i) {
+          const uint32_t kBegin = slab.rowStart[i - slab.begin];
+          const uint32_t kEnd = slab.rowStart[i - slab.begin + 1];
+          const double xi = pos[3 * i], yi = pos[3 * i + 1], zi = pos[3 * i + 2];
+          const typename Kernel::Row row = kernel.row(i);
+          if constexpr (SkipsRows<Kernel>::value) {
+            if (kernel.skip(row)) continue;
           }
-          slabEnergy[s] = energy;
-          slabVirial[s] = virial;
-          slabSeconds[s] = wallSeconds() - started;
+          // pass 1: distances, keeping the pairs inside the cutoff (branch-free compaction)
+          uint32_t m = 0;
+          for (uint32_t k = kBegin; k < kEnd; ++k) {
+            const uint32_t entry = slab.neighbors[k], j = entry & kMask;
+            double dx = xi - pos[3 * j], dy = yi - pos[3 * j + 1], dz = zi - pos[3 * j + 2];
+            if (entry & kFlag) {
+              dx -= Lx * std::rint(dx * ix);
+              dy -= Ly * std::rint(dy * iy);
+              dz -= Lz * std::rint(dz * iz);
+            }
+            const double r2 = dx * dx + dy * dy + dz * dz;
+            near[m] = j;
+            nearX[m] = dx;
+            nearY[m] = dy;
+            nearZ[m] = dz;
+            nearR2[m] = r2;
+            m += (r2 < kernel.cutoff2(row, j));
+          }
+          // pass 2: the kernel's force on the pairs in range; each pair adds f e_ij to i,
+          // -f e_ij to j and f r to the virial (fr = f / r as f * (1 / r))
+          double fxi = 0, fyi = 0, fzi = 0;
+          auto add = [&](uint32_t q, double f, double r, double fr) {
+            const uint32_t j = near[q];
+            virial += f * r;
+            const double fx = fr * nearX[q], fy = fr * nearY[q], fz = fr * nearZ[q];
+            fxi += fx;
+            fyi += fy;
+            fzi += fz;
+            force[3 * j] -= fx;
+            force[3 * j + 1] -= fy;
+            force[3 * j + 2] -= fz;
+          };
+          if constexpr (BatchesRows<Kernel>::value) {
+            if (m >= kBatchFrom) {
+              double* const f = nearR2 + width;
+              double* const r = f + width;
+              double* const fr = r + width;
+              double* const e = fr + width;
+              // padded to whole vectors of 8 with copies of the first pair, never summed
+              const uint32_t padded = (m + 7) & ~7u;
+              for (uint32_t q = m; q < padded; ++q) {
+                near[q] = near[0];
+                nearX[q] = nearX[0];
+                nearY[q] = nearY[0];
+                nearZ[q] = nearZ[0];
+                nearR2[q] = nearR2[0];
+              }
+              kernel.batch(row, near.data(), nearX, nearY, nearZ, nearR2, padded, f, r, fr, e);
+              for (uint32_t q = 0; q < m; ++q) {
+                energy += e[q];
+                add(q, f[q], r[q], fr[q]);
+              }
+              m = 0;  // done: the loop below has nothing left
+            }
+          }
+          for (uint32_t q = 0; q < m; ++q) {
+            const double r = std::sqrt(nearR2[q]), inverseR = 1 / r;
+            const double f =
+                kernel.force(row, near[q], r, inverseR, nearX[q], nearY[q], nearZ[q], energy);
+            add(q, f, r, f * inverseR);
+          }
+          force[3 * i] += fxi;
+          force[3 * i + 1] += fyi;
+          force[3 * i + 2] += fzi;
         }
+        slabEnergy[s] = energy;
+        slabVirial[s] = virial;
+        slabSeconds[s] = wallSeconds() - started;
+      }
 #pragma omp barrier
     }
   }

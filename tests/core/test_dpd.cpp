@@ -281,3 +281,85 @@ TEST_CASE(
     CHECK(batchedRows < long(q.size()));
   }
 }
+
+TEST_CASE(
+    "species-pair table (rows of one weight kind batched with their pairs' coefficients, rows "
+    "of mixed kinds pair by pair): forces, energy and virial with noise against a brute-force "
+    "sum") {
+  // the rows of a and b hold quarter-root pairs only (batched: each pair's coefficients gathered
+  // from the table's columns); c's rows mix a quarter-root and a linear pair (pair by pair);
+  // b-c is inactive. Reaches 1.5, 1.0, 1.2 and 1.0, the noise on.
+  hemo::Params p;
+  p.set("box", std::vector<double>{7, 7, 7});
+  p.set("dt", 0.005);
+  p.set("threads", 2.0);
+  Simulation sim(p);
+  const int a = sim.addSpecies("a", 1), b = sim.addSpecies("b", 1), c = sim.addSpecies("c", 1);
+  sim.dpd().set(a, a, DpdCoefficients::make(4, 30, 0.0945, 1.5, 0.25));
+  sim.dpd().set(a, b, DpdCoefficients::make(0, 20, 0.0945, 1.0, 0.25));
+  sim.dpd().set(b, b, DpdCoefficients::make(3, 10, 0.0945, 1.2, 0.25));
+  sim.dpd().set(a, c, DpdCoefficients::make(6, 5, 0.0945, 1.5, 0.25));
+  sim.dpd().set(c, c, DpdCoefficients::make(25, 4.5, 0.0945, 1.0, 1));
+  hemo::forces::DpdForce& dpd = sim.dpd();  // (sim.dpd() marks the list stale: taken once)
+  uint64_t state = 99;
+  auto uniform = [&state]() {  // a small LCG: the test's own numbers
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return double(state >> 11) * 0x1.0p-53;
+  };
+  for (int s : {a, b, c}) {
+    std::vector<double> x, v;
+    for (int n = 0; n < 343; ++n)  // density 3 in all
+      for (int k = 0; k < 3; ++k) {
+        x.push_back(7 * uniform());
+        v.push_back(2 * uniform() - 1);
+      }
+    sim.addParticles(s, x, v);
+  }
+  sim.prepare();
+  auto& q = sim.particles();
+  std::fill(q.force.begin(), q.force.end(), 0.0);
+  const uint64_t key = hemo::stepKey(5, 8);
+  hemo::forces::ForceContext ctx{sim.box(), q, sim.neighborList(), key, sim.dt(), 2};
+  dpd.compute(ctx);
+
+  std::vector<double> expected(3 * q.size(), 0.0);
+  double energy = 0, virial = 0;
+  std::vector<int> rowLength(q.size(), 0);
+  long pairs = 0;
+  for (size_t i = 0; i < q.size(); ++i)
+    for (size_t j = i + 1; j < q.size(); ++j) {
+      const DpdCoefficients& cij = dpd.get(q.species[i], q.species[j]);
+      if (!cij.active) continue;
+      double d[3];
+      const double r = hemo::testing::separation(q, i, j, 7, d);
+      if (r >= cij.rc) continue;
+      ++pairs;
+      ++rowLength[i];
+      double vDotE = 0;
+      for (int k = 0; k < 3; ++k) vDotE += (q.vel[3 * i + k] - q.vel[3 * j + k]) * d[k] / r;
+      const double xi = hemo::pairNoise(key, q.id[i], q.id[j]);
+      const double f = cij.force(r, vDotE, xi, 1 / std::sqrt(sim.dt()), energy);
+      virial += f * r;
+      for (int k = 0; k < 3; ++k) {
+        expected[3 * i + k] += f * d[k] / r;
+        expected[3 * j + k] -= f * d[k] / r;
+      }
+    }
+  double largest = 0;
+  for (double fk : expected) largest = std::max(largest, std::abs(fk));
+  int wrong = 0;
+  for (size_t k = 0; k < expected.size(); ++k)
+    wrong += std::abs(q.force[k] - expected[k]) > 1e-11 * largest;
+  CHECK(pairs > 5000);
+  CHECK(wrong == 0);
+  CHECK(ctx.energy == within(energy, 1e-12));
+  CHECK(ctx.virial == within(virial, 1e-12));
+  // long rows (12 pairs and more) of both kinds: a's batched, c's pair by pair
+  long longA = 0, longC = 0;
+  for (size_t i = 0; i < q.size(); ++i) {
+    longA += q.species[i] == a && rowLength[i] >= 12;
+    longC += q.species[i] == c && rowLength[i] >= 12;
+  }
+  CHECK(longA > 50);
+  CHECK(longC > 20);
+}

@@ -97,6 +97,34 @@ const DpdCoefficients* DpdForce::uniformCoefficients(const std::vector<uint8_t>&
   return first;
 }
 
+const DpdForce::Columns& DpdForce::columns() {
+  if (columns_.version == table_.version()) return columns_;
+  const int n = table_.species();
+  Columns& c = columns_;
+  for (auto* column : {&c.a, &c.gamma, &c.sigma, &c.inverseRc, &c.rc, &c.k, &c.rc2})
+    column->assign(size_t(n) * n, 0.0);
+  c.rowWeight.assign(n, -1);
+  for (int a = 0; a < n; ++a) {
+    int weight = -2;  // none yet
+    for (int b = 0; b < n; ++b) {
+      const DpdCoefficients& p = table_.get(a, b);
+      const size_t at = size_t(a) * n + b;
+      c.a[at] = p.a;
+      c.gamma[at] = p.gamma;
+      c.sigma[at] = p.sigma;
+      c.inverseRc[at] = p.inverseRc;
+      c.rc[at] = p.rc;
+      c.k[at] = p.k;
+      c.rc2[at] = p.rc2;
+      if (!p.active) continue;
+      weight = weight == -2 || weight == int(p.weight) ? int(p.weight) : -1;
+    }
+    c.rowWeight[a] = weight < 0 ? -1 : weight;
+  }
+  c.version = table_.version();
+  return c;
+}
+
 namespace {
 
 // eq. (16)-(19) for forEachPairInRange. Mode 0-3: every listed pair has the same coefficients,
@@ -110,6 +138,10 @@ struct DpdKernel {
   const uint8_t* species;
   const uint32_t* id;
   const DpdCoefficients* table;
+  // the table's fields in columns (DpdForce::Columns; table mode only)
+  const double *columnA, *columnGamma, *columnSigma, *columnInverseRc, *columnRc, *columnK,
+      *columnRc2;
+  const int* rowWeight;
   DpdCoefficients uniform;
   double uniformRc2;
   int ns;
@@ -120,12 +152,20 @@ struct DpdKernel {
     const DpdCoefficients* coefficients;
     double vx, vy, vz;
     uint32_t id;
+    uint32_t column;  // table mode: where the row's species starts in the columns
+    int weight;       // table mode: the weight kind of all the row's pairs, or -1
   };
   Row row(uint32_t i) const {
-    return {kUniform ? table : table + species[i] * ns, vel[3 * i], vel[3 * i + 1], vel[3 * i + 2], id[i]};
+    return {kUniform ? table : table + species[i] * ns,
+            vel[3 * i],
+            vel[3 * i + 1],
+            vel[3 * i + 2],
+            id[i],
+            kUniform ? 0u : uint32_t(species[i] * ns),
+            kUniform ? 0 : rowWeight[species[i]]};
   }
   double cutoff2(const Row& row, uint32_t j) const {
-    return kUniform ? uniformRc2 : row.coefficients[species[j]].rc2;
+    return kUniform ? uniformRc2 : columnRc2[row.column + species[j]];
   }
   double force(const Row& row, uint32_t j, double r, double inverseR, double dx, double dy, double dz,
                double& energy) const {
@@ -136,13 +176,90 @@ struct DpdKernel {
     return kUniform ? c.forceFixed<kWeight>(r, vDotE, xiNoise, noiseScale, energy)
                     : c.force(r, vDotE, xiNoise, noiseScale, energy);
   }
-  // The same for a long row at once (uniform coefficients): a loop the compiler vectorises,
-  // gathering the partners' velocities and ids (forEachPairInSlabs)
-  static constexpr bool kBatch = kUniform;
-  void batch(const Row& row, const uint32_t* __restrict near, const double* __restrict dx,
-             const double* __restrict dy, const double* __restrict dz, const double* __restrict r2,
-             uint32_t m, double* __restrict f, double* __restrict r, double* __restrict fr,
-             double* __restrict energy) const {
+  // The same for a long row at once: a loop the compiler vectorises, gathering the partners'
+  // velocities and ids (forEachPairInSlabs). With uniform coefficients, those in registers; with
+  // the table, for a row whose pairs share one weight kind, each pair's gathered from the
+  // columns (any other row pair by pair).
+  static constexpr bool kBatch = true;
+  void batch(const Row& row, const uint32_t* near, const double* dx, const double* dy,
+             const double* dz, const double* r2, uint32_t m, double* f, double* r, double* fr,
+             double* energy) const {
+    if constexpr (kUniform) {
+      batchUniform(row, near, dx, dy, dz, r2, m, f, r, fr, energy);
+    } else {
+      switch (row.weight) {
+        case int(DpdCoefficients::Weight::Linear):
+          return batchTable<DpdCoefficients::Weight::Linear>(row, near, dx, dy, dz, r2, m, f, r, fr,
+                                                             energy);
+        case int(DpdCoefficients::Weight::Sqrt):
+          return batchTable<DpdCoefficients::Weight::Sqrt>(row, near, dx, dy, dz, r2, m, f, r, fr,
+                                                           energy);
+        case int(DpdCoefficients::Weight::QuarterRoot):
+          return batchTable<DpdCoefficients::Weight::QuarterRoot>(row, near, dx, dy, dz, r2, m, f,
+                                                                  r, fr, energy);
+        case int(DpdCoefficients::Weight::Power):
+          return batchTable<DpdCoefficients::Weight::Power>(row, near, dx, dy, dz, r2, m, f, r, fr,
+                                                            energy);
+        default:
+          for (uint32_t q = 0; q < m; ++q) {
+            const double rq = std::sqrt(r2[q]), inverseR = 1 / rq;
+            double e = 0;
+            f[q] = force(row, near[q], rq, inverseR, dx[q], dy[q], dz[q], e);
+            r[q] = rq;
+            fr[q] = f[q] * inverseR;
+            energy[q] = e;
+          }
+      }
+    }
+  }
+  template <DpdCoefficients::Weight W>
+  void batchTable(const Row& row, const uint32_t* __restrict near, const double* __restrict dx,
+                  const double* __restrict dy, const double* __restrict dz,
+                  const double* __restrict r2, uint32_t m, double* __restrict f,
+                  double* __restrict r, double* __restrict fr, double* __restrict energy) const {
+    const double* __restrict v = vel;
+    const uint32_t* __restrict ids = id;
+    const uint8_t* __restrict sp = species;
+    const double* __restrict ca = columnA + row.column;
+    const double* __restrict cg = columnGamma + row.column;
+    const double* __restrict cs = columnSigma + row.column;
+    const double* __restrict ci = columnInverseRc + row.column;
+    const double* __restrict cr = columnRc + row.column;
+    const double* __restrict ck = columnK + row.column;
+    const uint64_t k = key;
+    const double scale = noiseScale;
+    const double vx = row.vx, vy = row.vy, vz = row.vz;
+    const uint32_t idI = row.id;
+    // the partners' species first, in r (as doubles, exact; the loop below reads each before it
+    // writes r there): the compiler has no vector gather of bytes
+    for (uint32_t q = 0; q < m; ++q) r[q] = sp[near[q]];
+    for (uint32_t q = 0; q < m; ++q) {
+      const uint32_t j = near[q];
+      const uint32_t b = static_cast<uint32_t>(r[q]);
+      const double rq = std::sqrt(r2[q]), inverseR = 1 / rq;
+      const double vDotE =
+          ((vx - v[3 * j]) * dx[q] + (vy - v[3 * j + 1]) * dy[q] + (vz - v[3 * j + 2]) * dz[q]) *
+          inverseR;
+      const double xiNoise = pairNoise(k, idI, ids[j]);
+      DpdCoefficients c;
+      c.a = ca[b];
+      c.gamma = cg[b];
+      c.sigma = cs[b];
+      c.inverseRc = ci[b];
+      c.rc = cr[b];
+      c.k = ck[b];
+      double e = 0;
+      const double fq = c.forceFixed<W>(rq, vDotE, xiNoise, scale, e);
+      f[q] = fq;
+      r[q] = rq;
+      fr[q] = fq * inverseR;
+      energy[q] = e;
+    }
+  }
+  void batchUniform(const Row& row, const uint32_t* __restrict near, const double* __restrict dx,
+                    const double* __restrict dy, const double* __restrict dz,
+                    const double* __restrict r2, uint32_t m, double* __restrict f,
+                    double* __restrict r, double* __restrict fr, double* __restrict energy) const {
     // the members in locals: the stores below cannot change them
     const double* __restrict v = vel;
     const uint32_t* __restrict ids = id;
@@ -170,11 +287,20 @@ struct DpdKernel {
 
 template <int Mode>
 DpdKernel<Mode> dpdKernel(const ForceContext& ctx, const PairTable<DpdCoefficients>& table,
-                          const DpdCoefficients& uniform) {
+                          const DpdCoefficients& uniform,
+                          const DpdForce::Columns* columns = nullptr) {
   return {ctx.particles.vel.data(),
           ctx.particles.species.data(),
           ctx.particles.id.data(),
           table.data(),
+          columns ? columns->a.data() : nullptr,
+          columns ? columns->gamma.data() : nullptr,
+          columns ? columns->sigma.data() : nullptr,
+          columns ? columns->inverseRc.data() : nullptr,
+          columns ? columns->rc.data() : nullptr,
+          columns ? columns->k.data() : nullptr,
+          columns ? columns->rc2.data() : nullptr,
+          columns ? columns->rowWeight.data() : nullptr,
           uniform,
           uniform.rc2,
           table.species(),
@@ -213,7 +339,7 @@ void DpdForce::compute(ForceContext& ctx) {
   // species pairs of different reaches (cells in fluid: the solvent's 1.5, the membrane
   // coupling's 1): the force's own list drops the listed pairs beyond each pair's reach plus the
   // skin, in the list's order (the same sums, to the last bit)
-  const DpdKernel<4> k = dpdKernel<4>(ctx, table_, table_.get(0, 0));
+  const DpdKernel<4> k = dpdKernel<4>(ctx, table_, table_.get(0, 0), &columns());
   shortList_.update(ctx, k, table_.version());
   forEachPairInSlabs(ctx, k, shortList_.slabs(), shortList_.maxRow(), slabEnergy_, slabVirial_,
                      slabSeconds_);

@@ -54,12 +54,17 @@ struct DpdCoefficients {
 
   // Magnitude along e_ij of the pair force on i (eq. 16-18), for r < rc; adds U^C to energy.
   // vDotE = (v_i - v_j) . e_ij, xi the pair's noise, noiseScale = 1/sqrt(dt).
+  // The multiply-adds are written out (std::fma) where the compiler would fuse them, so that the
+  // pair-by-pair and the vectorised loops give the same result to the last bit whatever each
+  // would fuse on its own.
   template <Weight W>
   double forceFixed(double r, double vDotE, double xi, double noiseScale, double& energy) const {
-    const double s = 1 - r * inverseRc;
+    const double s = std::fma(-r, inverseRc, 1.0);
     const double wR = weightFixed<W>(s);
     energy += 0.5 * a * rc * s * s;
-    return a * s - gamma * wR * wR * vDotE + sigma * wR * xi * noiseScale;
+    const double dissipative = gamma * wR * wR * vDotE;
+    const double random = sigma * wR * xi;
+    return std::fma(random, noiseScale, std::fma(a, s, -dissipative));
   }
   // The same for the weight kind of these coefficients, chosen at run time.
   double force(double r, double vDotE, double xi, double noiseScale, double& energy) const {
@@ -93,12 +98,23 @@ class DpdForce : public PairForce {
   // Whether any pair's dissipation is integrated by the Shardlow sweep.
   bool anyShardlow() const;
 
+  // The table's fields in columns, for the vectorised rows of the table loop (dpd.cpp): for the
+  // pair (a, b) at a * species + b, and per species a, the weight kind all of a's active pairs
+  // share (-1 where they differ). Built again when the table changes.
+  struct Columns {
+    uint64_t version = 0;
+    std::vector<double> a, gamma, sigma, inverseRc, rc, k, rc2;
+    std::vector<int> rowWeight;
+  };
+
  private:
   // The coefficients every pair the neighbour list can hold shares, or nullptr.
   const DpdCoefficients* uniformCoefficients(const std::vector<uint8_t>& skipped) const;
 
   PairTable<DpdCoefficients> table_;
   ShortPairList shortList_;  // for a table of several reaches
+  Columns columns_;
+  const Columns& columns();
 };
 
 }  // namespace hemo::forces

@@ -47,10 +47,10 @@ namespace hemo::forces {
 //              const double* dz, const double* r2, uint32_t m, double* f, double* r,
 //              double* fr, double* energy) const;
 //
-// and the loop then adds them up pair by pair, in the same order as with force(). The compiler
-// contracts the same expressions into the same fused multiply-adds in both, so the forces are
-// the same to the last bit (fingerprint_fluid.lua checks it); the energy's sum may differ in
-// the last bits.
+// and the loop then adds them up pair by pair, in the same order as with force(). With the same
+// operations in both (the DPD kernel writes its fused multiply-adds out, so the compiler cannot
+// fuse differently in the two loops) the forces are the same to the last bit
+// (fingerprint_fluid.lua checks it); the energy's sum may differ in the last bits.
 template <typename K, typename = void>
 struct BatchesRows : std::false_type {};
 template <typename K>

@@ -126,7 +126,7 @@ local sigma = par.sigma_kBT * kBT / (um(par.d_on_um) - um(par.l0_um)) ^ 2
 
 local function runCase(kon, koff, record)
   local sim = hd.Simulation{ box = { Lx, Ly, H + 2 * wallThickness }, periodic = { true, true, true }, dt = dt,
-                             seed = par.seed, threads = run:threads() }
+                             seed = par.seed, threads = run:threads(), skin = fluids.blood_solvent.skin }
   run:record(sim)
   local plasma = sim:add_species{ name = "plasma" }
   local cytosol = sim:add_species{ name = "cytosol" }

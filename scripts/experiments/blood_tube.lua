@@ -173,7 +173,7 @@ end
 
 local function newSimulation(tube)
   local sim = hd.Simulation{ box = { tube.length, tube.side, tube.side }, periodic = { true, true, true }, dt = dt,
-                             seed = par.seed, threads = run:threads() }
+                             seed = par.seed, threads = run:threads(), skin = fluids.blood_solvent.skin }
   run:record(sim)
   local plasma = sim:add_species{ name = "plasma", mass = par.fluid_mass }
   local cytosol = sim:add_species{ name = "cytosol", mass = par.fluid_mass }

@@ -167,7 +167,7 @@ local function runOne(kc, velocityUm, movie)
                                     membrane_viscosity = par.membrane_viscosity_Pa_s }
   modelParameters[string.format("kc_%.3g", kc)] = experiment.numbers(params)
   local sim = hd.Simulation{ box = { length, side, side }, periodic = { true, true, true }, dt = dt, seed = options.seed,
-                             threads = run:threads() }
+                             threads = run:threads(), skin = fluids.blood_solvent.skin }
   run:record(sim)
   local plasma = sim:add_species{ name = "plasma" }
   local cytosol = sim:add_species{ name = "cytosol" }

@@ -30,7 +30,8 @@ end
 
 local function plainFluid(count)
   local L = (count / rho) ^ (1 / 3)
-  local sim = hd.Simulation{ box = { L, L, L }, dt = 0.002, seed = 5, threads = threads }
+  local sim = hd.Simulation{ box = { L, L, L }, dt = 0.002, seed = 5, threads = threads,
+                             skin = fluids.blood_solvent.skin }  -- the blood's (the fluid's best here too)
   local fluid = sim:add_species{ name = "fluid" }
   sim:add_interaction("dpd", fluid, fluid, solvent)
   sim:fill{ species = fluid, count = count, kBT = kBT }

@@ -24,7 +24,8 @@ local params = hd.rbc_parameters{ units = units, mesh = cell }
 local function cellsInTube()
   local side, length = 10 + 2 * 1.5 + 1, 32
   local c = side / 2
-  local sim = hd.Simulation{ box = { length, side, side }, dt = 0.002, seed = 5, threads = threads }
+  local sim = hd.Simulation{ box = { length, side, side }, dt = 0.002, seed = 5, threads = threads,
+                             skin = fluids.blood_solvent.skin }  -- as the cell experiments
   local plasma = sim:add_species{ name = "plasma" }
   local cytosol = sim:add_species{ name = "cytosol" }
   local membrane = sim:add_species{ name = "membrane" }
@@ -41,7 +42,8 @@ end
 
 local function plainFluid(count)
   local L = (count / rho) ^ (1 / 3)
-  local sim = hd.Simulation{ box = { L, L, L }, dt = 0.002, seed = 5, threads = threads }
+  local sim = hd.Simulation{ box = { L, L, L }, dt = 0.002, seed = 5, threads = threads,
+                             skin = fluids.blood_solvent.skin }
   local fluid = sim:add_species{ name = "fluid" }
   sim:add_interaction("dpd", fluid, fluid, solvent)
   sim:fill{ species = fluid, count = count, kBT = kBT }

@@ -24,7 +24,8 @@ return function(D, Ht, threads)
   local packing = hd.pack_cells{ mesh = cell, parameters = params, shape = shape, box = { length, side, side },
                                  count = count, seed = 3, threads = threads }
   assert(packing.complete, tostring(packing))
-  local sim = hd.Simulation{ box = { length, side, side }, dt = 0.002, seed = 5, threads = threads }
+  local sim = hd.Simulation{ box = { length, side, side }, dt = 0.002, seed = 5, threads = threads,
+                             skin = fluids.blood_solvent.skin }  -- as the experiment
   local plasma = sim:add_species{ name = "plasma" }
   local cytosol = sim:add_species{ name = "cytosol" }
   local membrane = sim:add_species{ name = "membrane" }

@@ -36,11 +36,17 @@ fluids.groot_warren = {
 -- 66.6 at 0.023, 64.2 at 0.07, 63.9 at 0.11, and LAMMPS (pair_style dpd/ext, same geometry and
 -- force) gives the same to 0.1%. An experiment should use the value at its own shear rate
 -- (fluids.viscosity(fluid, {shear_rate = ...})).
+-- `skin` is the neighbour-list skin the cell experiments run it with (hd.Simulation{skin = ...};
+-- their step, dt = 0.002): its particles move slowly, so the list built with the default skin
+-- (0.35) lasts about 200 steps and holds 1.9 pairs for each within reach; with 0.2 it lasts about
+-- 65 steps and holds 1.6. Blood in a 20 um tube then runs 7-9% faster, the plain solvent 5-9%
+-- (docs/speed.md). The forces are the same pairs' either way.
 fluids.blood_solvent = {
   name = "blood_solvent",
   dpd = { a = 4, gamma = 30, kBT = 0.0945, rc = 1.5, k = 0.25 },
   density = 3,
   dt = 0.005,
+  skin = 0.2,
   viscosity = 64.9,
   viscosity_error = 0.3,
   viscosity_source = "scripts/experiments/viscosity.lua (reverse Poiseuille, box 10 x 10 x 20)",

@@ -211,6 +211,57 @@ TEST_CASE(
   CHECK(wrongComponents() == 0);
 }
 
+namespace {
+
+// The DPD force of every pair within its pair's reach by brute force (pairs i < j of a periodic
+// cube of side L), with the pair noise of `key`: expected forces, energy, virial, the pairs, and
+// each particle's row length in a half list by index.
+struct BruteForceDpd {
+  std::vector<double> force;
+  double energy = 0, virial = 0;
+  long pairs = 0;
+  std::vector<int> rowLength;
+};
+BruteForceDpd bruteForceDpd(const hemo::system::Particles& q, const hemo::forces::DpdForce& dpd,
+                            double L, uint64_t key, double dt) {
+  BruteForceDpd b;
+  b.force.assign(3 * q.size(), 0.0);
+  b.rowLength.assign(q.size(), 0);
+  for (size_t i = 0; i < q.size(); ++i)
+    for (size_t j = i + 1; j < q.size(); ++j) {
+      const DpdCoefficients& c = dpd.get(q.species[i], q.species[j]);
+      if (!c.active) continue;
+      double d[3];
+      const double r = hemo::testing::separation(q, i, j, L, d);
+      if (r >= c.rc) continue;
+      ++b.pairs;
+      ++b.rowLength[i];  // i < j: the row of the pair in a half list by index
+      double vDotE = 0;
+      for (int k = 0; k < 3; ++k) vDotE += (q.vel[3 * i + k] - q.vel[3 * j + k]) * d[k] / r;
+      const double xi = hemo::pairNoise(key, q.id[i], q.id[j]);
+      const double f = c.force(r, vDotE, xi, 1 / std::sqrt(dt), b.energy);
+      b.virial += f * r;
+      for (int k = 0; k < 3; ++k) {
+        b.force[3 * i + k] += f * d[k] / r;
+        b.force[3 * j + k] -= f * d[k] / r;
+      }
+    }
+  return b;
+}
+
+// force components further than `tolerance` of the largest expected component from expected
+int wrongComponents(const std::vector<double>& force, const std::vector<double>& expected,
+                    double tolerance) {
+  double largest = 0;
+  for (double fk : expected) largest = std::max(largest, std::abs(fk));
+  int wrong = 0;
+  for (size_t k = 0; k < expected.size(); ++k)
+    wrong += std::abs(force[k] - expected[k]) > tolerance * largest;
+  return wrong;
+}
+
+}  // namespace
+
 TEST_CASE(
     "one coefficient set (the batched rows of 12 pairs and more, and the short ones): forces, "
     "energy and virial with noise against a brute-force sum") {
@@ -245,37 +296,13 @@ TEST_CASE(
     hemo::forces::ForceContext ctx{sim.box(), q, sim.neighborList(), key, sim.dt(), 2};
     dpd.compute(ctx);
 
-    std::vector<double> expected(3 * q.size(), 0.0);
-    double energy = 0, virial = 0;
-    long pairs = 0, batchedRows = 0;
-    std::vector<int> rowLength(q.size(), 0);
-    for (size_t i = 0; i < q.size(); ++i)
-      for (size_t j = i + 1; j < q.size(); ++j) {
-        double d[3];
-        const double r = hemo::testing::separation(q, i, j, 7, d);
-        if (r >= c.rc) continue;
-        ++pairs;
-        ++rowLength[i];  // i < j: the row of the pair in a half list by index
-        double vDotE = 0;
-        for (int k = 0; k < 3; ++k) vDotE += (q.vel[3 * i + k] - q.vel[3 * j + k]) * d[k] / r;
-        const double xi = hemo::pairNoise(key, q.id[i], q.id[j]);
-        const double f = c.force(r, vDotE, xi, 1 / std::sqrt(sim.dt()), energy);
-        virial += f * r;
-        for (int k = 0; k < 3; ++k) {
-          expected[3 * i + k] += f * d[k] / r;
-          expected[3 * j + k] -= f * d[k] / r;
-        }
-      }
-    for (int length : rowLength) batchedRows += length >= 12;
-    double largest = 0;
-    for (double fk : expected) largest = std::max(largest, std::abs(fk));
-    int wrong = 0;
-    for (size_t k = 0; k < expected.size(); ++k)
-      wrong += std::abs(q.force[k] - expected[k]) > 1e-11 * largest;
-    CHECK(pairs > 2000);
-    CHECK(wrong == 0);
-    CHECK(ctx.energy == within(energy, 1e-12));
-    CHECK(ctx.virial == within(virial, 1e-12));
+    const BruteForceDpd expected = bruteForceDpd(q, dpd, 7, key, sim.dt());
+    long batchedRows = 0;
+    for (int length : expected.rowLength) batchedRows += length >= 12;
+    CHECK(expected.pairs > 2000);
+    CHECK(wrongComponents(q.force, expected.force, 1e-11) == 0);
+    CHECK(ctx.energy == within(expected.energy, 1e-12));
+    CHECK(ctx.virial == within(expected.virial, 1e-12));
     // the brute force's rows are not the list's, but both kinds are present
     CHECK(batchedRows > 0);
     CHECK(batchedRows < long(q.size()));
@@ -322,43 +349,16 @@ TEST_CASE(
   hemo::forces::ForceContext ctx{sim.box(), q, sim.neighborList(), key, sim.dt(), 2};
   dpd.compute(ctx);
 
-  std::vector<double> expected(3 * q.size(), 0.0);
-  double energy = 0, virial = 0;
-  std::vector<int> rowLength(q.size(), 0);
-  long pairs = 0;
-  for (size_t i = 0; i < q.size(); ++i)
-    for (size_t j = i + 1; j < q.size(); ++j) {
-      const DpdCoefficients& cij = dpd.get(q.species[i], q.species[j]);
-      if (!cij.active) continue;
-      double d[3];
-      const double r = hemo::testing::separation(q, i, j, 7, d);
-      if (r >= cij.rc) continue;
-      ++pairs;
-      ++rowLength[i];
-      double vDotE = 0;
-      for (int k = 0; k < 3; ++k) vDotE += (q.vel[3 * i + k] - q.vel[3 * j + k]) * d[k] / r;
-      const double xi = hemo::pairNoise(key, q.id[i], q.id[j]);
-      const double f = cij.force(r, vDotE, xi, 1 / std::sqrt(sim.dt()), energy);
-      virial += f * r;
-      for (int k = 0; k < 3; ++k) {
-        expected[3 * i + k] += f * d[k] / r;
-        expected[3 * j + k] -= f * d[k] / r;
-      }
-    }
-  double largest = 0;
-  for (double fk : expected) largest = std::max(largest, std::abs(fk));
-  int wrong = 0;
-  for (size_t k = 0; k < expected.size(); ++k)
-    wrong += std::abs(q.force[k] - expected[k]) > 1e-11 * largest;
-  CHECK(pairs > 5000);
-  CHECK(wrong == 0);
-  CHECK(ctx.energy == within(energy, 1e-12));
-  CHECK(ctx.virial == within(virial, 1e-12));
+  const BruteForceDpd expected = bruteForceDpd(q, dpd, 7, key, sim.dt());
+  CHECK(expected.pairs > 5000);
+  CHECK(wrongComponents(q.force, expected.force, 1e-11) == 0);
+  CHECK(ctx.energy == within(expected.energy, 1e-12));
+  CHECK(ctx.virial == within(expected.virial, 1e-12));
   // long rows (12 pairs and more) of both kinds: a's batched, c's pair by pair
   long longA = 0, longC = 0;
   for (size_t i = 0; i < q.size(); ++i) {
-    longA += q.species[i] == a && rowLength[i] >= 12;
-    longC += q.species[i] == c && rowLength[i] >= 12;
+    longA += q.species[i] == a && expected.rowLength[i] >= 12;
+    longC += q.species[i] == c && expected.rowLength[i] >= 12;
   }
   CHECK(longA > 50);
   CHECK(longC > 20);

@@ -185,21 +185,21 @@ struct DpdKernel {
              const double* dz, const double* r2, uint32_t m, double* f, double* r, double* fr,
              double* energy) const {
     if constexpr (kUniform) {
-      batchUniform(row, near, dx, dy, dz, r2, m, f, r, fr, energy);
+      batchRow<kWeight, false>(row, near, dx, dy, dz, r2, m, f, r, fr, energy);
     } else {
       switch (row.weight) {
         case int(DpdCoefficients::Weight::Linear):
-          return batchTable<DpdCoefficients::Weight::Linear>(row, near, dx, dy, dz, r2, m, f, r, fr,
-                                                             energy);
+          return batchRow<DpdCoefficients::Weight::Linear, true>(row, near, dx, dy, dz, r2, m, f, r,
+                                                                 fr, energy);
         case int(DpdCoefficients::Weight::Sqrt):
-          return batchTable<DpdCoefficients::Weight::Sqrt>(row, near, dx, dy, dz, r2, m, f, r, fr,
-                                                           energy);
+          return batchRow<DpdCoefficients::Weight::Sqrt, true>(row, near, dx, dy, dz, r2, m, f, r,
+                                                               fr, energy);
         case int(DpdCoefficients::Weight::QuarterRoot):
-          return batchTable<DpdCoefficients::Weight::QuarterRoot>(row, near, dx, dy, dz, r2, m, f,
-                                                                  r, fr, energy);
+          return batchRow<DpdCoefficients::Weight::QuarterRoot, true>(row, near, dx, dy, dz, r2, m,
+                                                                      f, r, fr, energy);
         case int(DpdCoefficients::Weight::Power):
-          return batchTable<DpdCoefficients::Weight::Power>(row, near, dx, dy, dz, r2, m, f, r, fr,
-                                                            energy);
+          return batchRow<DpdCoefficients::Weight::Power, true>(row, near, dx, dy, dz, r2, m, f, r,
+                                                                fr, energy);
         default:
           for (uint32_t q = 0; q < m; ++q) {
             const double rq = std::sqrt(r2[q]), inverseR = 1 / rq;
@@ -212,71 +212,50 @@ struct DpdKernel {
       }
     }
   }
-  template <DpdCoefficients::Weight W>
-  void batchTable(const Row& row, const uint32_t* __restrict near, const double* __restrict dx,
-                  const double* __restrict dy, const double* __restrict dz,
-                  const double* __restrict r2, uint32_t m, double* __restrict f,
-                  double* __restrict r, double* __restrict fr, double* __restrict energy) const {
+  // One long row of weight kind W: with the uniform coefficients (kGathered false, in registers)
+  // or each pair's gathered from the table's columns by the partner's species
+  template <DpdCoefficients::Weight W, bool kGathered>
+  void batchRow(const Row& row, const uint32_t* __restrict near, const double* __restrict dx,
+                const double* __restrict dy, const double* __restrict dz,
+                const double* __restrict r2, uint32_t m, double* __restrict f, double* __restrict r,
+                double* __restrict fr, double* __restrict energy) const {
+    // the members in locals: the stores below cannot change them
     const double* __restrict v = vel;
     const uint32_t* __restrict ids = id;
-    const uint8_t* __restrict sp = species;
-    const double* __restrict ca = columnA + row.column;
-    const double* __restrict cg = columnGamma + row.column;
-    const double* __restrict cs = columnSigma + row.column;
-    const double* __restrict ci = columnInverseRc + row.column;
-    const double* __restrict cr = columnRc + row.column;
-    const double* __restrict ck = columnK + row.column;
+    const DpdCoefficients common = uniform;
+    const double* __restrict ca = kGathered ? columnA + row.column : nullptr;
+    const double* __restrict cg = kGathered ? columnGamma + row.column : nullptr;
+    const double* __restrict cs = kGathered ? columnSigma + row.column : nullptr;
+    const double* __restrict ci = kGathered ? columnInverseRc + row.column : nullptr;
+    const double* __restrict cr = kGathered ? columnRc + row.column : nullptr;
+    const double* __restrict ck = kGathered ? columnK + row.column : nullptr;
     const uint64_t k = key;
     const double scale = noiseScale;
     const double vx = row.vx, vy = row.vy, vz = row.vz;
     const uint32_t idI = row.id;
     // the partners' species first, in r (as doubles, exact; the loop below reads each before it
     // writes r there): the compiler has no vector gather of bytes
-    for (uint32_t q = 0; q < m; ++q) r[q] = sp[near[q]];
+    if constexpr (kGathered)
+      for (uint32_t q = 0; q < m; ++q) r[q] = species[near[q]];
     for (uint32_t q = 0; q < m; ++q) {
       const uint32_t j = near[q];
-      const uint32_t b = static_cast<uint32_t>(r[q]);
+      DpdCoefficients c = common;
+      if constexpr (kGathered) {
+        const uint32_t b = static_cast<uint32_t>(r[q]);
+        c.a = ca[b];
+        c.gamma = cg[b];
+        c.sigma = cs[b];
+        c.inverseRc = ci[b];
+        c.rc = cr[b];
+        c.k = ck[b];
+      }
       const double rq = std::sqrt(r2[q]), inverseR = 1 / rq;
       const double vDotE =
           ((vx - v[3 * j]) * dx[q] + (vy - v[3 * j + 1]) * dy[q] + (vz - v[3 * j + 2]) * dz[q]) *
           inverseR;
       const double xiNoise = pairNoise(k, idI, ids[j]);
-      DpdCoefficients c;
-      c.a = ca[b];
-      c.gamma = cg[b];
-      c.sigma = cs[b];
-      c.inverseRc = ci[b];
-      c.rc = cr[b];
-      c.k = ck[b];
       double e = 0;
       const double fq = c.forceFixed<W>(rq, vDotE, xiNoise, scale, e);
-      f[q] = fq;
-      r[q] = rq;
-      fr[q] = fq * inverseR;
-      energy[q] = e;
-    }
-  }
-  void batchUniform(const Row& row, const uint32_t* __restrict near, const double* __restrict dx,
-                    const double* __restrict dy, const double* __restrict dz,
-                    const double* __restrict r2, uint32_t m, double* __restrict f,
-                    double* __restrict r, double* __restrict fr, double* __restrict energy) const {
-    // the members in locals: the stores below cannot change them
-    const double* __restrict v = vel;
-    const uint32_t* __restrict ids = id;
-    const DpdCoefficients c = uniform;
-    const uint64_t k = key;
-    const double scale = noiseScale;
-    const double vx = row.vx, vy = row.vy, vz = row.vz;
-    const uint32_t idI = row.id;
-    for (uint32_t q = 0; q < m; ++q) {
-      const uint32_t j = near[q];
-      const double rq = std::sqrt(r2[q]), inverseR = 1 / rq;
-      const double vDotE =
-          ((vx - v[3 * j]) * dx[q] + (vy - v[3 * j + 1]) * dy[q] + (vz - v[3 * j + 2]) * dz[q]) *
-          inverseR;
-      const double xiNoise = pairNoise(k, idI, ids[j]);
-      double e = 0;
-      const double fq = c.forceFixed<kWeight>(rq, vDotE, xiNoise, scale, e);
       f[q] = fq;
       r[q] = rq;
       fr[q] = fq * inverseR;

@@ -313,29 +313,32 @@ TEST_CASE(
     "species-pair table (rows of one weight kind batched with their pairs' coefficients, rows "
     "of mixed kinds pair by pair): forces, energy and virial with noise against a brute-force "
     "sum") {
-  // the rows of a and b hold quarter-root pairs only (batched: each pair's coefficients gathered
-  // from the table's columns); c's rows mix a quarter-root and a linear pair (pair by pair);
-  // b-c is inactive. Reaches 1.5, 1.0, 1.2 and 1.0, the noise on.
+  // a's rows hold quarter-root pairs only and d's power-law pairs only, of two exponents (both
+  // batched: each pair's coefficients, k too, gathered from the table's columns); b's and c's
+  // rows mix two weight kinds (pair by pair); b-c, a-d and c-d are inactive. The noise on.
   hemo::Params p;
   p.set("box", std::vector<double>{7, 7, 7});
   p.set("dt", 0.005);
   p.set("threads", 2.0);
   Simulation sim(p);
-  const int a = sim.addSpecies("a", 1), b = sim.addSpecies("b", 1), c = sim.addSpecies("c", 1);
+  const int a = sim.addSpecies("a", 1), b = sim.addSpecies("b", 1), c = sim.addSpecies("c", 1),
+            d = sim.addSpecies("d", 1);
   sim.dpd().set(a, a, DpdCoefficients::make(4, 30, 0.0945, 1.5, 0.25));
   sim.dpd().set(a, b, DpdCoefficients::make(0, 20, 0.0945, 1.0, 0.25));
   sim.dpd().set(b, b, DpdCoefficients::make(3, 10, 0.0945, 1.2, 0.25));
   sim.dpd().set(a, c, DpdCoefficients::make(6, 5, 0.0945, 1.5, 0.25));
   sim.dpd().set(c, c, DpdCoefficients::make(25, 4.5, 0.0945, 1.0, 1));
+  sim.dpd().set(d, d, DpdCoefficients::make(3, 10, 0.0945, 1.5, 0.7));
+  sim.dpd().set(b, d, DpdCoefficients::make(2, 8, 0.0945, 1.5, 0.3));
   hemo::forces::DpdForce& dpd = sim.dpd();  // (sim.dpd() marks the list stale: taken once)
   uint64_t state = 99;
   auto uniform = [&state]() {  // a small LCG: the test's own numbers
     state = state * 6364136223846793005ull + 1442695040888963407ull;
     return double(state >> 11) * 0x1.0p-53;
   };
-  for (int s : {a, b, c}) {
+  for (int s : {a, b, c, d}) {
     std::vector<double> x, v;
-    for (int n = 0; n < 343; ++n)  // density 3 in all
+    for (int n = 0; n < 343; ++n)  // density 4 in all
       for (int k = 0; k < 3; ++k) {
         x.push_back(7 * uniform());
         v.push_back(2 * uniform() - 1);
@@ -354,12 +357,19 @@ TEST_CASE(
   CHECK(wrongComponents(q.force, expected.force, 1e-11) == 0);
   CHECK(ctx.energy == within(expected.energy, 1e-12));
   CHECK(ctx.virial == within(expected.virial, 1e-12));
-  // long rows (12 pairs and more) of both kinds: a's batched, c's pair by pair
-  long longA = 0, longC = 0;
-  for (size_t i = 0; i < q.size(); ++i) {
-    longA += q.species[i] == a && expected.rowLength[i] >= 12;
-    longC += q.species[i] == c && expected.rowLength[i] >= 12;
-  }
-  CHECK(longA > 50);
-  CHECK(longC > 20);
+  // the list's long rows (12 pairs and more in reach) of each species: a's and d's batched, b's
+  // and c's pair by pair
+  std::vector<long> longRows(4, 0);
+  for (const auto& slab : sim.neighborList().slabs())
+    for (uint32_t i = slab.begin; i < slab.end; ++i) {
+      int inReach = 0;
+      for (uint32_t k = slab.rowStart[i - slab.begin]; k < slab.rowStart[i - slab.begin + 1]; ++k) {
+        const uint32_t j = slab.neighbors[k] & hemo::system::NeighborList::kIndexMask;
+        const DpdCoefficients& cij = dpd.get(q.species[i], q.species[j]);
+        double sep[3];
+        inReach += cij.active && hemo::testing::separation(q, i, j, 7, sep) < cij.rc;
+      }
+      longRows[q.species[i]] += inReach >= 12;
+    }
+  for (int s : {a, b, c, d}) CHECK(longRows[s] > 20);
 }

@@ -54,17 +54,26 @@ struct DpdCoefficients {
 
   // Magnitude along e_ij of the pair force on i (eq. 16-18), for r < rc; adds U^C to energy.
   // vDotE = (v_i - v_j) . e_ij, xi the pair's noise, noiseScale = 1/sqrt(dt).
-  // The multiply-adds are written out (std::fma) where the compiler would fuse them, so that the
-  // pair-by-pair and the vectorised loops give the same result to the last bit whatever each
-  // would fuse on its own.
+  // a * b + c: on a processor with fused multiply-adds, fused and written out, so that the
+  // pair-by-pair and the vectorised loops fuse the same ones whatever each would fuse on its own
+  // (without them, nothing is fused: std::fma would be a slow library call)
+  static double mulAdd(double x, double y, double z) {
+#ifdef __FMA__
+    return std::fma(x, y, z);
+#else
+    return x * y + z;
+#endif
+  }
+  // The force's multiply-adds are fused as the compiler fused them in the uniform loops before
+  // they were written out (the same trajectories).
   template <Weight W>
   double forceFixed(double r, double vDotE, double xi, double noiseScale, double& energy) const {
-    const double s = std::fma(-r, inverseRc, 1.0);
+    const double s = mulAdd(-r, inverseRc, 1.0);
     const double wR = weightFixed<W>(s);
     energy += 0.5 * a * rc * s * s;
     const double dissipative = gamma * wR * wR * vDotE;
     const double random = sigma * wR * xi;
-    return std::fma(random, noiseScale, std::fma(a, s, -dissipative));
+    return mulAdd(random, noiseScale, mulAdd(a, s, -dissipative));
   }
   // The same for the weight kind of these coefficients, chosen at run time.
   double force(double r, double vDotE, double xi, double noiseScale, double& energy) const {

@@ -48,9 +48,11 @@ namespace hemo::forces {
 //              double* fr, double* energy) const;
 //
 // and the loop then adds them up pair by pair, in the same order as with force(). With the same
-// operations in both (the DPD kernel writes its fused multiply-adds out, so the compiler cannot
-// fuse differently in the two loops) the forces are the same to the last bit
-// (fingerprint_fluid.lua checks it); the energy's sum may differ in the last bits.
+// operations in both the forces are the same to the last bit (the DPD kernel writes out the
+// force's fused multiply-adds, where the two loops' compilations fused differently; the
+// relative velocity's dot product is left to the compiler, which fuses it alike in both; the
+// uniform fluids' fingerprint, fingerprint_fluid.lua, is the same as before the batches); the
+// energy's sum may differ in the last bits.
 template <typename K, typename = void>
 struct BatchesRows : std::false_type {};
 template <typename K>

@@ -179,8 +179,9 @@ struct DpdKernel {
   // The same for a long row at once: a loop the compiler vectorises, gathering the partners'
   // velocities and ids (forEachPairInSlabs). With uniform coefficients, those in registers; with
   // the table, for a row whose pairs share one weight kind, each pair's gathered from the
-  // columns (any other row pair by pair).
+  // columns (any other row goes pair by pair).
   static constexpr bool kBatch = true;
+  bool batches(const Row& row) const { return kUniform || row.weight >= 0; }
   void batch(const Row& row, const uint32_t* near, const double* dx, const double* dy,
              const double* dz, const double* r2, uint32_t m, double* f, double* r, double* fr,
              double* energy) const {
@@ -197,18 +198,9 @@ struct DpdKernel {
         case int(DpdCoefficients::Weight::QuarterRoot):
           return batchRow<DpdCoefficients::Weight::QuarterRoot, true>(row, near, dx, dy, dz, r2, m,
                                                                       f, r, fr, energy);
-        case int(DpdCoefficients::Weight::Power):
+        default:  // Power (a row of mixed kinds is not batched: batches())
           return batchRow<DpdCoefficients::Weight::Power, true>(row, near, dx, dy, dz, r2, m, f, r,
                                                                 fr, energy);
-        default:
-          for (uint32_t q = 0; q < m; ++q) {
-            const double rq = std::sqrt(r2[q]), inverseR = 1 / rq;
-            double e = 0;
-            f[q] = force(row, near[q], rq, inverseR, dx[q], dy[q], dz[q], e);
-            r[q] = rq;
-            fr[q] = f[q] * inverseR;
-            energy[q] = e;
-          }
       }
     }
   }

@@ -47,7 +47,9 @@ namespace hemo::forces {
 //              const double* dz, const double* r2, uint32_t m, double* f, double* r,
 //              double* fr, double* energy) const;
 //
-// and the loop then adds them up pair by pair, in the same order as with force(). With the same
+// and the loop then adds them up pair by pair, in the same order as with force(). A kernel that
+// can batch only some rows also supplies `bool batches(const Row&) const`; the other rows go pair
+// by pair through force(). With the same
 // operations in both the forces are the same to the last bit (the DPD kernel writes out the
 // force's fused multiply-adds, where the two loops' compilations fused differently; the
 // relative velocity's dot product is left to the compiler, which fuses it alike in both; the
@@ -58,6 +60,19 @@ struct BatchesRows : std::false_type {};
 template <typename K>
 struct BatchesRows<K, std::void_t<decltype(K::kBatch)>> : std::bool_constant<K::kBatch> {};
 constexpr uint32_t kBatchFrom = 12;
+
+template <typename K, typename = void>
+struct ChoosesBatchedRows : std::false_type {};
+template <typename K>
+struct ChoosesBatchedRows<K, std::void_t<decltype(std::declval<const K&>().batches(
+                                 std::declval<const typename K::Row&>()))>> : std::true_type {};
+template <typename K>
+bool batchesRow(const K& kernel, const typename K::Row& row) {
+  if constexpr (ChoosesBatchedRows<K>::value)
+    return kernel.batches(row);
+  else
+    return true;
+}
 
 template <typename K, typename = void>
 struct SkipsRows : std::false_type {};
@@ -187,7 +202,7 @@ void forEachPairInSlabs(ForceContext& ctx, const Kernel& kernel,
             force[3 * j + 2] -= fz;
           };
           if constexpr (BatchesRows<Kernel>::value) {
-            if (m >= kBatchFrom) {
+            if (m >= kBatchFrom && batchesRow(kernel, row)) {
               double* const f = nearR2 + width;
               double* const r = f + width;
               double* const fr = r + width;

@@ -35,7 +35,10 @@ rate() { grep -oE 'particle-steps/s: [0-9.e+]+' | head -1 | awk '{print $2}'; }
 rate_lua() { grep -oE '[0-9.e+]+ particle-steps/s' | head -1 | awk '{print $1}'; }
 
 # The blood model's solvent in LAMMPS: pair_style dpd/ext with the parallel dissipation only
-# (gamma 30, weight exponent 0.25, rc 1.5), the same fcc start at number density 3.
+# (gamma 30, weight exponent 0.25, rc 1.5), the same fcc start at number density 3. Both codes
+# run it at the skin of 0.2 that hemodpd.fluids.blood_solvent carries; it is LAMMPS's best too
+# (21.5 steps/s against 21.0 at its usual 0.3 and 20.8 at 0.4, 16,384 particles, 2026-12-23).
+blood_skin=0.2
 lammps_blood() {
   local n=$1 dir; dir=$(mktemp -d -p "$tmp")
   cat > "$dir/in.blood" <<EOF
@@ -50,7 +53,7 @@ mass 1 1.0
 velocity all create 0.0945 87287 loop geom
 pair_style dpd/ext 0.0945 1.5 34387
 pair_coeff 1 1 4.0 30.0 0.0 0.25 0.25 1.5
-neighbor 0.3 bin
+neighbor $blood_skin bin
 neigh_modify every 1 delay 0 check yes
 timestep 0.005
 fix 1 all nve
@@ -85,7 +88,7 @@ for fluid in gw blood; do
         "$bench" 32000 "$t" 1000 1 | rate >> "$tmp/h"
         [ $have_lammps = 1 ] && "$lammps" bench 20 "$t" | rate >> "$tmp/l"
       else
-        "$bench" 16384 "$t" 1000 1 0.35 blood | rate >> "$tmp/h"
+        "$bench" 16384 "$t" 1000 1 $blood_skin blood | rate >> "$tmp/h"
         # LAMMPS has no OpenMP variant of dpd/ext: its 1-thread figure only
         [ $have_lammps = 1 ] && [ "$t" = 1 ] && lammps_blood 16 | rate >> "$tmp/l"
       fi

@@ -341,13 +341,21 @@ uint32_t NeighborList::buildSlab(int s, const Box& box, const Particles& p) {
 #endif
   };
   for (int pa = firstPlane; pa < endPlane; ++pa)
-    for (int pb = 0; pb < nB; ++pb)
+    for (int pb = 0; pb < nB; ++pb) {
+      // the last cell of this row that had particles, and its neighbour cells: a cell away
+      // from both ends of the last axis has those of such a cell, moved along it
+      NeighbourCell nb[27];
+      int nbCount = 0, lastPc = -1;
+      auto inside = [nC](int q) { return nC >= 3 && q >= 1 && q <= nC - 2; };
       for (int pc = 0; pc < nC; ++pc) {
         const size_t c = (size_t(pa) * nB + pb) * nC + pc;
         if (cellBegin(c) == cellEnd(c)) continue;  // (over several ranks, most of the box)
         // the distinct neighbour cells of c that this slab owns pairs with
-        NeighbourCell nb[27];
-        const int nbCount = neighbourCells(box, s, pa, pb, pc, nb);
+        if (inside(pc) && inside(lastPc))
+          for (int q = 0; q < nbCount; ++q) nb[q].cell += size_t(pc - lastPc);
+        else
+          nbCount = neighbourCells(box, s, pa, pb, pc, nb);
+        lastPc = pc;
         // runs of them that lie next to each other in memory (consecutive cells along the
         // last axis, with the same shift): their particles are one index range
         int runFirst[27], runLast[27], runCount = 0;
@@ -403,6 +411,7 @@ uint32_t NeighborList::buildSlab(int s, const Box& box, const Particles& p) {
           maxRow = std::max(maxRow, static_cast<uint32_t>(used - rowBegin));
         }
       }
+    }
   slab.neighbors.resize(used);
   return maxRow;
 }

@@ -107,6 +107,14 @@ TEST_CASE("bounded and mixed axes") {
   compare(Box({8, 9, 10}, {false, true, false}), 2000, 1.0, 0.3, 1, 7);
 }
 
+TEST_CASE("sparse: most cells empty") {
+  // a cell's neighbour cells are those of the last cell with particles in its row, moved along
+  // the last axis (buildSlab): here that cell is often several cells back
+  compare(Box({12, 11, 13}, {true, true, true}), 300, 1.0, 0.3, 2, 14);
+  compare(Box({12, 11, 13}, {false, true, false}), 300, 1.0, 0.3, 1, 15);
+  compare(Box({12, 11, 13}, {true, false, true}), 200, 1.0, 0.3, 2, 16, 3);
+}
+
 TEST_CASE("small boxes: one and two cells wide, odd plane counts") {
   compare(Box({2.2, 2.1, 2.5}, {true, true, true}), 60, 1.0, 0.3, 2, 8);   // one cell per axis
   compare(Box({2.7, 3.0, 2.9}, {true, true, true}), 80, 1.0, 0.3, 2, 9);   // two cells

@@ -2,12 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#if defined(__AVX512F__)
-#include <immintrin.h>
-#endif
 
 #include "core/base/error.hpp"
 #include "core/system/contiguous_runs.hpp"
+#include "core/system/float_search.hpp"
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -28,76 +26,6 @@ Offsets axisOffsets(int n, bool periodic) {
   return {{-1, 0, 1}, 3};
 }
 
-#if defined(__AVX512F__)
-// Lane l of component k (x, y, z) is element 3l + k of the 48 floats of 16 particles: the first
-// permutation takes those below 32 from the first two registers, the second the rest from the
-// third.
-struct Deinterleave {
-  alignas(64) int first[3][16];
-  alignas(64) int second[3][16];
-  constexpr Deinterleave() : first{}, second{} {
-    for (int k = 0; k < 3; ++k)
-      for (int l = 0; l < 16; ++l) {
-        const int e = 3 * l + k;
-        first[k][l] = e < 32 ? e : 0;
-        second[k][l] = e < 32 ? l : 16 + (e - 32);
-      }
-  }
-};
-constexpr Deinterleave kDeinterleave;
-
-// The search's distance test, 16 particles at a time on the float positions of the last build:
-// appends to out[used...] the entries j | flag of the particles j in [jBegin, jEnd) whose
-// position (ref, xyz interleaved), shifted by (sx, sy, sz) = image shift - position of i, lies
-// within sqrt(loose2). Returns the new count. out needs 16 entries of room beyond the appended
-// ones.
-size_t appendNearInFloats(const float* ref, uint32_t jBegin, uint32_t jEnd, float sx, float sy,
-                          float sz, float loose2, uint32_t flag, uint32_t* out, size_t used) {
-  const __m512i f0 = _mm512_load_si512(kDeinterleave.first[0]),
-                f1 = _mm512_load_si512(kDeinterleave.first[1]),
-                f2 = _mm512_load_si512(kDeinterleave.first[2]);
-  const __m512i s0 = _mm512_load_si512(kDeinterleave.second[0]),
-                s1 = _mm512_load_si512(kDeinterleave.second[1]),
-                s2 = _mm512_load_si512(kDeinterleave.second[2]);
-  const __m512 vsx = _mm512_set1_ps(sx), vsy = _mm512_set1_ps(sy), vsz = _mm512_set1_ps(sz);
-  const __m512 vloose2 = _mm512_set1_ps(loose2);
-  const __m512i lanes = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-  const __m512i vflag = _mm512_set1_epi32(static_cast<int>(flag));
-  for (uint32_t j = jBegin; j < jEnd; j += 16) {
-    const uint32_t count = std::min<uint32_t>(16, jEnd - j);
-    const float* base = ref + 3 * size_t(j);
-    __m512 a, b, c;
-    if (count == 16) {
-      a = _mm512_loadu_ps(base);
-      b = _mm512_loadu_ps(base + 16);
-      c = _mm512_loadu_ps(base + 32);
-    } else {
-      // masked loads never touch the floats past the last particle
-      const uint32_t floats = 3 * count;
-      auto part = [&](uint32_t from) -> __mmask16 {
-        if (floats <= from) return 0;
-        const uint32_t k = std::min<uint32_t>(16, floats - from);
-        return static_cast<__mmask16>(k == 16 ? 0xffffu : (1u << k) - 1);
-      };
-      a = _mm512_maskz_loadu_ps(part(0), base);
-      b = _mm512_maskz_loadu_ps(part(16), base + 16);
-      c = _mm512_maskz_loadu_ps(part(32), base + 32);
-    }
-    const __m512 x = _mm512_permutex2var_ps(_mm512_permutex2var_ps(a, f0, b), s0, c);
-    const __m512 y = _mm512_permutex2var_ps(_mm512_permutex2var_ps(a, f1, b), s1, c);
-    const __m512 z = _mm512_permutex2var_ps(_mm512_permutex2var_ps(a, f2, b), s2, c);
-    const __m512 dx = _mm512_add_ps(x, vsx), dy = _mm512_add_ps(y, vsy), dz = _mm512_add_ps(z, vsz);
-    const __m512 r2 = _mm512_fmadd_ps(dz, dz, _mm512_fmadd_ps(dy, dy, _mm512_mul_ps(dx, dx)));
-    const __mmask16 valid = static_cast<__mmask16>(count == 16 ? 0xffffu : (1u << count) - 1);
-    const __mmask16 near = _mm512_mask_cmp_ps_mask(valid, r2, vloose2, _CMP_LT_OQ);
-    const __m512i entries =
-        _mm512_or_si512(_mm512_add_epi32(_mm512_set1_epi32(static_cast<int>(j)), lanes), vflag);
-    _mm512_storeu_si512(out + used, _mm512_maskz_compress_epi32(near, entries));
-    used += static_cast<size_t>(__builtin_popcount(near));
-  }
-  return used;
-}
-#endif
 }  // namespace
 
 void NeighborList::build(const Box& box, Particles& p, double cutoff, double skin, int threads,
@@ -302,17 +230,21 @@ uint32_t NeighborList::buildSlab(int s, const Box& box, const Particles& p) {
   size_t used = 0;
   int firstPlane = s, endPlane = (s == slabCount - 1) ? nA : s + 1;
   slab.neighbors.reserve(static_cast<size_t>(expectedPairs * (endPlane - firstPlane) / nA * 1.1) + 64);
-  // Appends the pairs of i with the particles [jBegin, jEnd) of one neighbour cell, or of a run
-  // of consecutive cells with the same image shift, in index order
-  auto appendPairs = [&](uint32_t i, uint32_t jBegin, uint32_t jEnd, const NeighbourCell& cell) {
-    if (jBegin >= jEnd) return;
-    if (slab.neighbors.size() < used + (jEnd - jBegin) + 16) {
+  // room for `extra` more entries and 16 beyond (the vector stores write whole registers)
+  auto room = [&](size_t extra) {
+    if (slab.neighbors.size() < used + extra + 16) {
       // use the reserved capacity first, then grow by a quarter (memory per particle)
-      size_t need = used + (jEnd - jBegin) + 64;
+      size_t need = used + extra + 64;
       if (need > slab.neighbors.capacity())
         slab.neighbors.reserve(std::max(need, slab.neighbors.capacity() * 5 / 4));
       slab.neighbors.resize(slab.neighbors.capacity());
     }
+  };
+  // Appends the pairs of i with the particles [jBegin, jEnd) of one neighbour cell, or of a run
+  // of consecutive cells with the same image shift, in index order
+  auto appendPairs = [&](uint32_t i, uint32_t jBegin, uint32_t jEnd, const NeighbourCell& cell) {
+    if (jBegin >= jEnd) return;
+    room(jEnd - jBegin);
     uint32_t* out = slab.neighbors.data();
     const double xi = p.pos[3 * i], yi = p.pos[3 * i + 1], zi = p.pos[3 * i + 2];
     const uint32_t flag = cell.flag;
@@ -340,12 +272,61 @@ uint32_t NeighborList::buildSlab(int s, const Box& box, const Particles& p) {
     }
 #endif
   };
+  // the neighbour cells of the cell at hand, and their runs
+  NeighbourCell nb[27];
+  int nbCount = 0, runFirst[27], runLast[27], runCount = 0;
+  // With AVX-512, a cell's particles (the unflagged ones) are searched in blocks of up to 16,
+  // each chunk of candidates loaded once for the block: rows of the block's particles, copied
+  // to the list one by one in order (the same entries as one particle at a time)
+  [[maybe_unused]] uint32_t blockFirst = 0, blockCount = 0;
+#if defined(__AVX512F__)
+  std::vector<uint32_t> blockRows;
+  uint32_t blockFill[16];
+  size_t blockWidth = 0;
+  auto searchBlock = [&](uint32_t i0, uint32_t count) {
+    size_t candidates = 0;
+    for (int r = 0; r < runCount; ++r)
+      candidates += cellEnd(nb[runLast[r]].cell) - cellBegin(nb[runFirst[r]].cell);
+    blockWidth = candidates + 16;
+    if (blockRows.size() < count * blockWidth) blockRows.resize(count * blockWidth);
+    std::fill(blockFill, blockFill + count, 0u);
+    float sx[16], sy[16], sz[16];
+    for (int r = 0; r < runCount; ++r) {
+      const NeighbourCell& first = nb[runFirst[r]];
+      const uint32_t jBegin = cellBegin(first.cell), jEnd = cellEnd(nb[runLast[r]].cell);
+      if (jBegin >= jEnd) continue;
+      for (uint32_t k = 0; k < count; ++k) {
+        const size_t i = i0 + k;
+        sx[k] = static_cast<float>(first.shift[0] - p.pos[3 * i]);
+        sy[k] = static_cast<float>(first.shift[1] - p.pos[3 * i + 1]);
+        sz[k] = static_cast<float>(first.shift[2] - p.pos[3 * i + 2]);
+      }
+      // (in the same slab, the pairs with j > i only: each pair once)
+      appendNearInFloatsBlock(ref, jBegin, jEnd, sx, sy, sz, count, i0, first.same, loose2,
+                              first.flag, blockRows.data(), blockWidth, blockFill);
+    }
+    blockFirst = i0;
+    blockCount = count;
+  };
+  // row i from its block (searched first when i is not in the last one), when the block search
+  // applies; `end`: the end of the cell's unflagged particles
+  auto fromBlock = [&](uint32_t i, uint32_t end) {
+    if (smallBox) return false;
+    if (i >= blockFirst + blockCount) searchBlock(i, std::min<uint32_t>(16, end - i));
+    const uint32_t k = i - blockFirst;
+    room(blockFill[k]);
+    std::copy_n(blockRows.data() + k * blockWidth, blockFill[k], slab.neighbors.data() + used);
+    used += blockFill[k];
+    return true;
+  };
+#else
+  auto fromBlock = [](uint32_t, uint32_t) { return false; };
+#endif
   for (int pa = firstPlane; pa < endPlane; ++pa)
     for (int pb = 0; pb < nB; ++pb) {
-      // the last cell of this row that had particles, and its neighbour cells: a cell away
-      // from both ends of the last axis has those of such a cell, moved along it
-      NeighbourCell nb[27];
-      int nbCount = 0, lastPc = -1;
+      // the last cell of this row that had particles: a cell away from both ends of the last
+      // axis has its neighbour cells, moved along it
+      int lastPc = -1;
       auto inside = [nC](int q) { return nC >= 3 && q >= 1 && q <= nC - 2; };
       for (int pc = 0; pc < nC; ++pc) {
         const size_t c = (size_t(pa) * nB + pb) * nC + pc;
@@ -358,7 +339,7 @@ uint32_t NeighborList::buildSlab(int s, const Box& box, const Particles& p) {
         lastPc = pc;
         // runs of them that lie next to each other in memory (consecutive cells along the
         // last axis, with the same shift): their particles are one index range
-        int runFirst[27], runLast[27], runCount = 0;
+        runCount = 0;
         for (int q = 0; q < nbCount; ++q) {
           const NeighbourCell& prev = nb[q > 0 ? q - 1 : 0];
           const bool joins = q > 0 && nb[q].cell == prev.cell + 1 && nb[q].same == prev.same &&
@@ -372,6 +353,8 @@ uint32_t NeighborList::buildSlab(int s, const Box& box, const Particles& p) {
           }
         }
         const uint32_t frozenBegin = unflaggedEnd(c);
+        blockFirst = cellBegin(c);
+        blockCount = 0;
         for (uint32_t i = cellBegin(c); i < cellEnd(c); ++i) {
           const size_t rowBegin = used;
           if (flagged && i >= frozenBegin) {
@@ -381,6 +364,8 @@ uint32_t NeighborList::buildSlab(int s, const Box& box, const Particles& p) {
                   nb[q].same ? std::max(cellBegin(nb[q].cell), i + 1) : cellBegin(nb[q].cell);
               appendPairs(i, jBegin, unflaggedEnd(nb[q].cell), nb[q]);
             }
+          } else if (fromBlock(i, flagged ? frozenBegin : cellEnd(c))) {
+            // (searched with the particles after it in its cell)
           } else {
             for (int r = 0; r < runCount; ++r) {
               const NeighbourCell& first = nb[runFirst[r]];

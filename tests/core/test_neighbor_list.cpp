@@ -228,3 +228,45 @@ TEST_CASE("slabs split into contiguous runs of about equal work, one per thread"
   CHECK(first == std::vector<int>{0, 0});
   CHECK(last == std::vector<int>{0, 0});
 }
+
+#if defined(__AVX512F__)
+#include "core/system/float_search.hpp"
+
+TEST_CASE("the block search in floats gives each particle the single search's entries") {
+  // floats in a 4 x 4 x 4 box, candidates [5, 90) against particles 20..(20 + count): each
+  // block row must be the single search's row, to the entry and in order, with and without j > i
+  std::mt19937 gen(21);
+  std::uniform_real_distribution<float> u(0, 4);
+  std::vector<float> ref(3 * 100);
+  for (float& x : ref) x = u(gen);
+  const float loose2 = 1.3f * 1.3f;
+  for (uint32_t count : {1u, 7u, 16u})
+    for (bool later : {false, true}) {
+      const uint32_t first = 20, jBegin = 5, jEnd = 90, flag = later ? 0u : 1u << 31;
+      float sx[16], sy[16], sz[16];
+      for (uint32_t k = 0; k < count; ++k) {
+        sx[k] = 0.5f - ref[3 * (first + k)];
+        sy[k] = -ref[3 * (first + k) + 1];
+        sz[k] = -0.25f - ref[3 * (first + k) + 2];
+      }
+      const size_t width = (jEnd - jBegin) + 16;
+      std::vector<uint32_t> rows(count * width);
+      uint32_t fill[16] = {};
+      fill[0] = 3;  // rows continue from where they are
+      hemo::system::appendNearInFloatsBlock(ref.data(), jBegin, jEnd, sx, sy, sz, count, first,
+                                            later, loose2, flag, rows.data(), width, fill);
+      size_t total = 0;
+      for (uint32_t k = 0; k < count; ++k) {
+        std::vector<uint32_t> single(width + 16);
+        const uint32_t from = later ? std::max(jBegin, first + k + 1) : jBegin;
+        const size_t start = k == 0 ? 3 : 0;
+        const size_t n = hemo::system::appendNearInFloats(
+            ref.data(), from, jEnd, sx[k], sy[k], sz[k], loose2, flag, single.data(), start);
+        REQUIRE(fill[k] == n);
+        for (size_t e = start; e < n; ++e) CHECK(rows[k * width + e] == single[e]);
+        total += n - start;
+      }
+      CHECK(total > 4 * count);  // the test has pairs to compare
+    }
+}
+#endif

@@ -77,27 +77,10 @@ inline __m512i lanes() {
 
 }  // namespace
 
-size_t appendNearInFloats(const float* ref, uint32_t jBegin, uint32_t jEnd, float sx, float sy,
-                          float sz, float loose2, uint32_t flag, uint32_t* out, size_t used) {
-  const __m512 vloose2 = _mm512_set1_ps(loose2);
-  const __m512i vflag = _mm512_set1_epi32(static_cast<int>(flag)), kLanes = lanes();
-  for (uint32_t j = jBegin; j < jEnd; j += 16) {
-    const uint32_t count = std::min<uint32_t>(16, jEnd - j);
-    const Chunk q = loadChunk(ref, j, count);
-    const __mmask16 valid = static_cast<__mmask16>(count == 16 ? 0xffffu : (1u << count) - 1);
-    const __mmask16 near = nearLanes(q, sx, sy, sz, vloose2, valid);
-    const __m512i entries =
-        _mm512_or_si512(_mm512_add_epi32(_mm512_set1_epi32(static_cast<int>(j)), kLanes), vflag);
-    _mm512_storeu_si512(out + used, _mm512_maskz_compress_epi32(near, entries));
-    used += static_cast<size_t>(__builtin_popcount(near));
-  }
-  return used;
-}
-
 void appendNearInFloatsBlock(const float* ref, uint32_t jBegin, uint32_t jEnd, const float* sx,
                              const float* sy, const float* sz, uint32_t count, uint32_t firstI,
                              bool later, float loose2, uint32_t flag, uint32_t* rows, size_t width,
-                             uint32_t* fill) {
+                             size_t* fill) {
   const __m512 vloose2 = _mm512_set1_ps(loose2);
   const __m512i vflag = _mm512_set1_epi32(static_cast<int>(flag)), kLanes = lanes();
   for (uint32_t j = jBegin; j < jEnd; j += 16) {
@@ -107,16 +90,23 @@ void appendNearInFloatsBlock(const float* ref, uint32_t jBegin, uint32_t jEnd, c
     const __m512i index = _mm512_add_epi32(_mm512_set1_epi32(static_cast<int>(j)), kLanes);
     const __m512i entries = _mm512_or_si512(index, vflag);
     for (uint32_t k = 0; k < count; ++k) {
-      // in the particle's own cell, the candidates after it (j > i: each pair once)
+      // in the particle's own slab, the candidates after it (j > i: each pair once)
       const __mmask16 mine =
           later ? _mm512_mask_cmpgt_epu32_mask(valid, index,
                                                _mm512_set1_epi32(static_cast<int>(firstI + k)))
                 : valid;
       const __mmask16 near = nearLanes(q, sx[k], sy[k], sz[k], vloose2, mine);
       _mm512_storeu_si512(rows + k * width + fill[k], _mm512_maskz_compress_epi32(near, entries));
-      fill[k] += static_cast<uint32_t>(__builtin_popcount(near));
+      fill[k] += static_cast<size_t>(__builtin_popcount(near));
     }
   }
+}
+
+size_t appendNearInFloats(const float* ref, uint32_t jBegin, uint32_t jEnd, float sx, float sy,
+                          float sz, float loose2, uint32_t flag, uint32_t* out, size_t used) {
+  appendNearInFloatsBlock(ref, jBegin, jEnd, &sx, &sy, &sz, 1, 0, false, loose2, flag, out, 0,
+                          &used);
+  return used;
 }
 #endif
 

@@ -19,12 +19,12 @@ size_t appendNearInFloats(const float* ref, uint32_t jBegin, uint32_t jEnd, floa
 // The same for `count` (at most 16) particles i = firstI + k at once, each chunk of candidates
 // loaded once for all of them: particle k's shift is (sx[k], sy[k], sz[k]), its entries go to
 // rows + k * width from fill[k] on (fill[k] grows by their number). With `later`, only the
-// candidates j > i are tested (the particle's own cell). Each row needs 16 entries of room
+// candidates j > i are tested (the particle's own slab). Each row needs 16 entries of room
 // beyond its entries. Each particle's entries are those appendNearInFloats gives it, in order.
 void appendNearInFloatsBlock(const float* ref, uint32_t jBegin, uint32_t jEnd, const float* sx,
                              const float* sy, const float* sz, uint32_t count, uint32_t firstI,
                              bool later, float loose2, uint32_t flag, uint32_t* rows, size_t width,
-                             uint32_t* fill);
+                             size_t* fill);
 #endif
 
 }  // namespace hemo::system

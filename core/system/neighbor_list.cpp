@@ -281,7 +281,7 @@ uint32_t NeighborList::buildSlab(int s, const Box& box, const Particles& p) {
   [[maybe_unused]] uint32_t blockFirst = 0, blockCount = 0;
 #if defined(__AVX512F__)
   std::vector<uint32_t> blockRows;
-  uint32_t blockFill[16];
+  size_t blockFill[16];
   size_t blockWidth = 0;
   auto searchBlock = [&](uint32_t i0, uint32_t count) {
     size_t candidates = 0;
@@ -289,7 +289,7 @@ uint32_t NeighborList::buildSlab(int s, const Box& box, const Particles& p) {
       candidates += cellEnd(nb[runLast[r]].cell) - cellBegin(nb[runFirst[r]].cell);
     blockWidth = candidates + 16;
     if (blockRows.size() < count * blockWidth) blockRows.resize(count * blockWidth);
-    std::fill(blockFill, blockFill + count, 0u);
+    std::fill(blockFill, blockFill + count, size_t(0));
     float sx[16], sy[16], sz[16];
     for (int r = 0; r < runCount; ++r) {
       const NeighbourCell& first = nb[runFirst[r]];

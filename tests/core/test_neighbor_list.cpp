@@ -251,7 +251,7 @@ TEST_CASE("the block search in floats gives each particle the single search's en
       }
       const size_t width = (jEnd - jBegin) + 16;
       std::vector<uint32_t> rows(count * width);
-      uint32_t fill[16] = {};
+      size_t fill[16] = {};
       fill[0] = 3;  // rows continue from where they are
       hemo::system::appendNearInFloatsBlock(ref.data(), jBegin, jEnd, sx, sy, sz, count, first,
                                             later, loose2, flag, rows.data(), width, fill);

@@ -105,9 +105,14 @@ void NeighborList::sortByCell(const Box& box, Particles& p, int threads,
     if (cells_[a] > cells_[axisA]) axisA = a;
   // an even number of planes along the slab axis: one slab each, and the even and odd phases
   // of the force loops hold as many planes (an odd count would give the last slab two planes,
-  // and the phase that holds it more work than the threads can share evenly)
-  if (cells_[axisA] >= 5 && cells_[axisA] % 2 == 1) {
-    --cells_[axisA];
+  // and the phase that holds it more work than the threads can share evenly). From 8 planes
+  // on, a multiple of 4: each phase's slabs then split evenly between two threads (5 slabs a
+  // phase went 3 and 2, and the pair loop ran at 0.83 of an even split). The count does not
+  // depend on the thread count, so neither does the trajectory.
+  const int planes = cells_[axisA];
+  const int used = planes >= 8 ? planes - planes % 4 : planes >= 5 ? planes - planes % 2 : planes;
+  if (used != planes) {
+    cells_[axisA] = used;
     inverseCell[axisA] = cells_[axisA] / box.length(axisA);
   }
   const int axisB = (axisA + 1) % 3, axisC = (axisA + 2) % 3;

@@ -163,7 +163,7 @@ TEST_CASE("pairs just inside the reach are found far from the origin (the search
   }
 }
 
-TEST_CASE("an odd plane count along the slab axis becomes even: one plane per slab") {
+TEST_CASE("the slab axis: an even plane count, from 8 on a multiple of 4; one plane per slab") {
   // 17.6 / 1.85 = 9.5: nine planes of at least the reach fit, eight are used (the pairs are
   // still all found: the random-configuration tests above have odd counts too)
   Box box({17.6, 17.6, 17.6}, {true, true, true});
@@ -180,6 +180,17 @@ TEST_CASE("an odd plane count along the slab axis becomes even: one plane per sl
   CHECK(list.cellsPerAxis()[2] == 3);
   CHECK(list.slabs().size() == 2);
   compare(box, 3000, 1.5, 0.35, 2, 33);
+  // from 8 planes on, a multiple of 4: 17.6 / 1.7 = 10.4 gives 8 planes, 6.8 / 1.7 = 4 gives 4
+  // and 25.6 / 1.7 = 15.1 gives 12 (two threads share each phase's slabs evenly)
+  list.build(box, p, 1.5, 0.2, 2);
+  CHECK(list.cellsPerAxis()[2] == 8);
+  CHECK(list.cellsPerAxis()[0] == 10);
+  Box wide({25.6, 6.8, 6.8}, {true, true, true});
+  Particles w = randomParticles(wide, 1200, 34);
+  list.build(wide, w, 1.5, 0.2, 2);
+  CHECK(list.cellsPerAxis()[0] == 12);
+  CHECK(list.slabs().size() == 12);
+  compare(wide, 1200, 1.5, 0.2, 2, 35);
 }
 
 TEST_CASE("a periodic axis shorter than twice the cutoff is rejected") {

@@ -29,7 +29,7 @@ Offsets axisOffsets(int n, bool periodic) {
 }  // namespace
 
 void NeighborList::build(const Box& box, Particles& p, double cutoff, double skin, int threads,
-                         const std::vector<uint8_t>* skipBoth) {
+                         const std::vector<uint8_t>* skipBoth, bool forcesStale) {
   const char* axisName = "xyz";
   if (!(cutoff > 0)) fail("neighbour list: cutoff must be positive, got ", cutoff);
   if (skin < 0) fail("neighbour list: skin must not be negative, got ", skin);
@@ -42,7 +42,7 @@ void NeighborList::build(const Box& box, Particles& p, double cutoff, double ski
   skin_ = skin;
   threshold2_ = 0.25 * skin * skin * (1 - 1e-4);
   const size_t n = p.size();
-  sortByCell(box, p, threads, skipBoth);
+  sortByCell(box, p, threads, skipBoth, forcesStale);
   // slabs: one plane each, an even count (the last takes two planes when nA is 3)
   const int nA = cells_[axes_[0]], nB = cells_[axes_[1]], nC = cells_[axes_[2]];
   const int slabCount = (nA == 1) ? 1 : (nA % 2 == 0 ? nA : nA - 1);
@@ -86,7 +86,7 @@ void NeighborList::build(const Box& box, Particles& p, double cutoff, double ski
 }
 
 void NeighborList::sortByCell(const Box& box, Particles& p, int threads,
-                              const std::vector<uint8_t>* skipBoth) {
+                              const std::vector<uint8_t>* skipBoth, bool forcesStale) {
   const double reach = cutoff_ + skin_;
   const size_t n = p.size();
   // wrap into the box (the integrator lets positions drift out between builds)
@@ -153,7 +153,7 @@ void NeighborList::sortByCell(const Box& box, Particles& p, int threads,
     for (size_t i = 0; i < n; ++i) order_[fill[binOf[i]]++] = static_cast<uint32_t>(i);
   }
   std::vector<uint32_t>().swap(binOf);
-  p.permute(order_, threads);
+  p.permute(order_, threads, forcesStale);
 }
 
 int NeighborList::neighbourCells(const Box& box, int s, int pa, int pb, int pc,

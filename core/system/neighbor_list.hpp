@@ -37,9 +37,10 @@ class NeighborList {
   // Wraps positions into the box, re-sorts particles by cell and builds the list. Throws if a
   // periodic axis is shorter than twice the cutoff (the nearest image would not be unique).
   // With skipBoth (a flag per species), pairs of two flagged particles are left out (frozen
-  // wall particles never act on each other).
+  // wall particles never act on each other). With forcesStale the re-sort leaves the forces
+  // unspecified (Particles::permute): for a build just before the forces are computed again.
   void build(const Box& box, Particles& particles, double cutoff, double skin, int threads,
-             const std::vector<uint8_t>* skipBoth = nullptr);
+             const std::vector<uint8_t>* skipBoth = nullptr, bool forcesStale = false);
   // The species flags of the last build's skipBoth (empty: none).
   const std::vector<uint8_t>& skippedSpecies() const { return skipped_; }
 
@@ -92,7 +93,8 @@ class NeighborList {
     double shift[3];
   };
   // Wraps the positions, bins them in cells and re-sorts the particles by cell.
-  void sortByCell(const Box& box, Particles& p, int threads, const std::vector<uint8_t>* skipBoth);
+  void sortByCell(const Box& box, Particles& p, int threads, const std::vector<uint8_t>* skipBoth,
+                  bool forcesStale);
   // The distinct neighbour cells of cell (pa, pb, pc) that slab s owns pairs with; returns the count.
   int neighbourCells(const Box& box, int s, int pa, int pb, int pc, NeighbourCell* out) const;
   // Lists the pairs of slab s; returns its longest row.

@@ -1,7 +1,11 @@
 #include "core/system/particles.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <functional>
+#include <type_traits>
+
+#include "core/base/error.hpp"
 
 namespace hemo::system {
 
@@ -38,9 +42,58 @@ void permuteInPlace(std::vector<T>& a, int width, const std::vector<uint32_t>& o
   }
 }
 
+// Gathers a (Width values a particle) by order into the bytes at scratch.
+template <typename T, int Width>
+void gatherInto(const std::vector<T>& a, const std::vector<uint32_t>& order, unsigned char* scratch,
+                int threads) {
+  constexpr size_t bytes = sizeof(T) * Width;  // a compile-time size: the copies are moves
+  const size_t n = order.size();
+  const unsigned char* from = reinterpret_cast<const unsigned char*>(a.data());
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (size_t k = 0; k < n; ++k) std::memcpy(scratch + bytes * k, from + bytes * order[k], bytes);
+}
+
+// Gathers a by order into the bytes at scratch, then copies them back.
+template <typename T>
+void permuteThrough(std::vector<T>& a, int width, const std::vector<uint32_t>& order,
+                    unsigned char* scratch, int threads) {
+  if (width == 1)
+    gatherInto<T, 1>(a, order, scratch, threads);
+  else if (width == 3)
+    gatherInto<T, 3>(a, order, scratch, threads);
+  else
+    fail("Particles::permute: a field of width ", width, " (1 or 3 expected)");
+  std::memcpy(a.data(), scratch, sizeof(T) * width * order.size());
+}
+
 }  // namespace
 
-void Particles::permute(const std::vector<uint32_t>& order, int threads) {
+void Particles::permute(const std::vector<uint32_t>& order, int threads, bool forcesStale) {
+  const size_t n = order.size();
+  if (forcesStale && force.size() == 3 * n) {
+    // the double arrays of three a particle are gathered into the force array, which then takes
+    // their place (swapped); the other arrays, at most as wide, go through it and back
+    forEachField([&](const FieldInfo& info, auto& array) {
+      using T = typename std::decay_t<decltype(array)>::value_type;
+      if (array.empty() || static_cast<const void*>(&array) == &force) return;
+      if constexpr (std::is_same_v<T, double>) {
+        if (info.width == 3) {
+          const double* from = array.data();
+          double* to = force.data();
+#pragma omp parallel for schedule(static) num_threads(threads)
+          for (size_t k = 0; k < n; ++k)
+            for (int c = 0; c < 3; ++c) to[3 * k + c] = from[3 * size_t(order[k]) + c];
+          array.swap(force);
+          return;
+        }
+      }
+      static_assert(sizeof(T) <= sizeof(double), "a field wider than the force array's scratch");
+      permuteThrough(array, info.width, order, reinterpret_cast<unsigned char*>(force.data()),
+                     threads);
+    });
+    reindex(threads);
+    return;
+  }
   // the arrays are independent: permute them side by side, each with its own marks
   std::vector<std::function<void(std::vector<bool>&)>> jobs;
   forEachField([&](const FieldInfo& info, auto& array) {

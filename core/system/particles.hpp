@@ -39,8 +39,12 @@ class Particles {
  public:
   size_t size() const { return id.size(); }
   void resize(size_t n);
-  // Reorders every per-particle array: new index k takes old index order[k].
-  void permute(const std::vector<uint32_t>& order, int threads = 1);
+  // Reorders every per-particle array: new index k takes old index order[k]. With forcesStale
+  // (the forces are about to be computed again: within a step, before its force evaluation),
+  // the force array serves as scratch and is left unspecified: each array is gathered in one
+  // streaming pass instead of following the permutation's cycles in place, which at 10^6
+  // particles walks the arrays at the stride of the particles' net shift, a cache miss a move.
+  void permute(const std::vector<uint32_t>& order, int threads = 1, bool forcesStale = false);
   // Keeps the particles with keep[i] true, in order.
   void compact(const std::vector<bool>& keep);
   // Rebuilds the id -> index table after a reorder or an insertion.

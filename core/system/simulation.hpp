@@ -215,7 +215,8 @@ class Simulation {
                   std::vector<uint32_t>& moved, bool modified, bool check);
   // startFromBodyForce: the force array already holds the body forces (set by the drift)
   void computeForces(uint64_t noiseStep, bool startFromBodyForce = false);
-  void rebuildNeighbors();
+  // forcesStale: the forces are computed afresh next, so the re-sort may leave them unspecified
+  void rebuildNeighbors(bool forcesStale = false);
   double pairCutoff() const;
   void checkSpecies(int s, const char* what) const;
   // Refuses a coordinate the box cannot hold (Box::acceptable), naming the call, the item and

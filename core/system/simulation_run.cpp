@@ -87,10 +87,16 @@ void Simulation::run(long steps, const RunControl& control) {
       // the list rebuilt on all (the build is collective)
       if (domain_ && parallel::any(!neighbors_.built()) && neighbors_.built())
         neighbors_.invalidate();
-      const bool reset = forcesValid_;
+      bool fromDrift = forcesValid_;  // the force array holds the body forces the drift wrote
       if (domain_ && neighbors_.built()) domain_->forward(particles_);  // the ghosts' new state
-      if (!neighbors_.built()) rebuildNeighbors();
-      computeForces(static_cast<uint64_t>(step_ + 1), reset);
+      if (!neighbors_.built()) {
+        // the re-sort gathers the particles through the force array (it holds nothing else
+        // here; the undo takes the step's starting forces from the backup): the evaluation
+        // writes the body forces again
+        rebuildNeighbors(true);
+        fromDrift = false;
+      }
+      computeForces(static_cast<uint64_t>(step_ + 1), fromDrift);
       runStage(Stage::AfterForces);
 
       // final half kick, and a watch for blow-ups
@@ -264,7 +270,7 @@ void Simulation::invalidate() {
   neighbors_.invalidate();
 }
 
-void Simulation::rebuildNeighbors() {
+void Simulation::rebuildNeighbors(bool forcesStale) {
   long cells = 0;  // cells added to a population since it was added here get their numbers
   for (const auto& p : populations_) cells += p->cellCount();
   if (cells != bodiesAssigned_) assignBodies();
@@ -282,7 +288,8 @@ void Simulation::rebuildNeighbors() {
     for (size_t k = 0; k < species_.size(); ++k) frozenMask_[k] = !species_[k].pairsAmongThemselves;
     // within a step, what an undo needs: the image counts before the wrap, and the re-sort
     if (inStep_ && !backup_.resorted) backup_.image = particles_.image;
-    neighbors_.build(box_, particles_, rc, skin_, threads_, anyUnpaired() ? &frozenMask_ : nullptr);
+    neighbors_.build(box_, particles_, rc, skin_, threads_, anyUnpaired() ? &frozenMask_ : nullptr,
+                     forcesStale);
     resumeAfterUndo_ = false;
     if (inStep_) {
       const auto& order = neighbors_.lastOrder();

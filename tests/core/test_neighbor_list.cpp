@@ -218,6 +218,46 @@ TEST_CASE("re-sorting keeps ids and the id -> index table consistent") {
   }
 }
 
+TEST_CASE("a re-sort through stale forces moves every other field as the in-place one does") {
+  // Particles::permute with forcesStale gathers through the force array; without, it follows
+  // the permutation's cycles in place. Every field but the forces must come out the same.
+  Box box({7, 6, 6.5}, {true, true, true});
+  for (int threads : {1, 2}) {
+    Particles a = randomParticles(box, 900, 11);
+    a.velHalf.resize(a.pos.size());
+    for (size_t i = 0; i < a.size(); ++i) {
+      a.species[i] = static_cast<uint8_t>(i % 3);
+      a.body[i] = static_cast<int32_t>(i % 7) - 1;
+      for (int c = 0; c < 3; ++c) {
+        a.vel[3 * i + c] = 0.1 * double(i) + c;
+        a.velHalf[3 * i + c] = -0.2 * double(i) - c;
+        a.image[3 * i + c] = static_cast<int32_t>(i % 5) - 2 + c;
+      }
+    }
+    Particles b = a;
+    // a random order (long cycles)
+    std::vector<uint32_t> order(a.size());
+    for (size_t k = 0; k < order.size(); ++k) order[k] = static_cast<uint32_t>(k);
+    std::mt19937 gen(5);
+    std::shuffle(order.begin(), order.end(), gen);
+    a.permute(order, threads, false);
+    b.permute(order, threads, true);
+    CHECK(b.force.size() == a.force.size());  // kept at its size, its values unspecified
+    CHECK(b.pos == a.pos);
+    CHECK(b.vel == a.vel);
+    CHECK(b.velHalf == a.velHalf);
+    CHECK(b.image == a.image);
+    CHECK(b.species == a.species);
+    CHECK(b.id == a.id);
+    CHECK(b.body == a.body);
+    CHECK(b.indexOfId == a.indexOfId);
+    // and both against the definition: new index k holds what old index order[k] held
+    Particles c = randomParticles(box, 900, 11);
+    for (size_t k = 0; k < order.size(); ++k)
+      for (int x = 0; x < 3; ++x) CHECK(b.pos[3 * k + x] == c.pos[3 * order[k] + x]);
+  }
+}
+
 TEST_CASE("slabs split into contiguous runs of about equal work, one per thread") {
   std::vector<int> first, last;
   hemo::system::contiguousRuns({1, 1, 1, 1}, 2, first, last);

@@ -6,6 +6,7 @@
 #include "bindings/lua_helpers.hpp"
 #include "core/parallel/communicator.hpp"
 #include "core/walls/wall.hpp"
+#include "core/walls/wall_contact.hpp"
 
 namespace hemo::lua {
 
@@ -245,6 +246,26 @@ int wallGammaFactor(lua_State* L) {
   return 1;
 }
 
+// wall:add_contact{species = s, epsilon = e, sigma = d}: the WCA repulsion of the particles of s
+// from the wall's surface (core/walls/wall_contact.hpp), in model units
+int wallAddContact(lua_State* L) {
+  auto& w = check<WallRef>(L, 1);
+  if (!lua_istable(L, 2))
+    fail("wall:add_contact: expected a table {species = ..., epsilon = ..., sigma = ...}, got ",
+         valueTypeName(L, 2));
+  Params p = toParams(L, 2, "wall:add_contact", {"species"});
+  lua_getfield(L, 2, "species");
+  if (lua_isnil(L, -1)) fail("wall:add_contact: missing required key 'species'");
+  const int s = speciesArgument(L, lua_gettop(L), *w->sim);
+  lua_pop(L, 1);
+  const double epsilon = p.number("epsilon"), sigma = p.number("sigma");
+  p.checkAllUsed();
+  if (w->sim->midStep())
+    fail("wall:add_contact: not from inside a step (a before_forces or after_forces callback)");
+  walls::WallContact::add(*w->sim, w->wall, s, epsilon, sigma);
+  return 0;
+}
+
 int wallSpecies(lua_State* L) {
   auto& w = check<WallRef>(L, 1);
   lua_pushstring(L, w->sim->species(w->wall->species()).name.c_str());
@@ -314,6 +335,7 @@ void openWalls(lua_State* L) {
                                          {"gamma_factor", wrap<wallGammaFactor>},
                                          {"distance", wrap<wallDistance>},
                                          {"inside", wrap<wallInside>},
+                                         {"add_contact", wrap<wallAddContact>},
                                          {nullptr, nullptr}};
   defineType<WallRef>(L, wallMethods, wrap<wallToString>, nullptr, "Wall:");
 

@@ -39,7 +39,8 @@ local run = experiment.start{
   summary = "white-cell adhesive dynamics in shear flow: the on-off state diagram (section 3.2, figures 10 and 11)",
   positional = { { "out", "out/adhesion", "output folder" },
                  { "mode", "quick", "quick, full or smoke", choices = { "quick", "full", "smoke" } } },
-  words = { fluid_across_membranes = fluids.across_word },
+  words = { fluid_across_membranes = fluids.across_word,
+            particle_wall_contact = "the contact force acts between the membrane and the wall's frozen particles (sim:add_interaction \"contact\"), not the wall's surface (wall:add_contact): the set-up before 2026-12-23, under which a cell pulled onto the wall by its bonds rested on the bounce-back and could blow up" },
   parameters = {
     { "centerline_velocity_um_s", 1500.0, "um/s", "V_m, the flow velocity at the channel centre", above = 0 },
     { "channel_height_um", 16.0, "um", "distance between the walls", above = 0 },
@@ -140,8 +141,14 @@ local function runCase(kon, koff, record)
   fluids.cells_in_fluid{ sim = sim, cells = cells, outer = plasma, inner = cytosol, membrane = membrane, kBT = kBT,
                          density = rho, viscosity = etaModel,
                          across = run.words.fluid_across_membranes and "fluid" or "membrane", walls = { wall } }
-  sim:add_interaction("contact", membrane, wall:species(),
-                      { epsilon = par.contact_epsilon_kBT * kBT, sigma = um(par.contact_sigma_um) })
+  -- the membrane kept off the wall's surface: its frozen particles lie too sparse (density 3) to
+  -- keep a membrane that bonds pull onto the wall off it (core/walls/wall_contact.hpp)
+  if run.words.particle_wall_contact then
+    sim:add_interaction("contact", membrane, wall:species(),
+                        { epsilon = par.contact_epsilon_kBT * kBT, sigma = um(par.contact_sigma_um) })
+  else
+    wall:add_contact{ species = membrane, epsilon = par.contact_epsilon_kBT * kBT, sigma = um(par.contact_sigma_um) }
+  end
   sim:set_body_force(plasma, { force, 0, 0 })
   sim:set_body_force(cytosol, { force, 0, 0 })
   local adhesion = sim:add_adhesion{
@@ -157,6 +164,9 @@ local function runCase(kon, koff, record)
   local last, shift = nil, 0
   local frame = 0
   local framesEvery = math.max(1, math.floor(steps / sampleSteps / 40))  -- about 40 frames a run
+  local samplesTotal = math.floor(steps / sampleSteps)
+  local progressEvery = math.max(1, math.floor(samplesTotal / 10))  -- a line every tenth of a long run
+  local started = os.time()
   sim:every(sampleSteps, function()
     local x = cells:center(1)
     if last and x - last > Lx / 2 then shift = shift - Lx elseif last and last - x > Lx / 2 then shift = shift + Lx end
@@ -164,6 +174,10 @@ local function runCase(kon, koff, record)
     times[#times + 1] = units:to_physical(sim.time, "s")
     xs[#xs + 1] = (x + shift) * lengthUnit
     bonds[#bonds + 1] = adhesion:bond_count()
+    if samplesTotal >= 4000 and #xs % progressEvery == 0 then  -- runs of 1000 strain units and more
+      print(string.format("  strain %.0f of %g: x %.1f um, %d bonds (%d s so far)", #xs * par.sample_strain, strain,
+                          xs[#xs] - xs[1], bonds[#bonds], os.time() - started))
+    end
     if record and #xs % framesEvery == 0 then
       scene:set_title(string.format("k_on/shear %g, k_off/shear %g: t = %.1f ms, %d bonds", kon, koff,
                                     units:to_physical(sim.time, "ms"), adhesion:bond_count()))
@@ -171,7 +185,6 @@ local function runCase(kon, koff, record)
       frame = frame + 1
     end
   end)
-  local started = os.time()
   sim:run(steps)
   -- the cost of the adhesion (kinetics and bond forces) against the whole step
   local total, bondsTime = 0, 0

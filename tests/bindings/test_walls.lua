@@ -141,3 +141,34 @@ assert(text:find(">mark</text>", 1, true))
 assert(hd.plot{ path = "walls_plot2.png", vector = false, legend = "none", series = {{ x = { 1, 2 }, y = { 1, 2 } }} } == nil)
 assert(not io.open("walls_plot2.svg"), "no SVG with vector = false")
 print("plot keys: ok")
+
+-- wall:add_contact: a particle near the surface of a channel is pushed off it by the WCA of its
+-- distance (by hand), and bad input is named
+do
+  local s = hd.Simulation{ box = { 6, 6, 10 }, seed = 3, threads = 1, dt = 1e-3 }
+  local f = s:add_species{ name = "fluid" }
+  s:add_interaction("dpd", f, f, { a = 25, gamma = 4.5, kBT = 1, rc = 1 })
+  local w = s:add_wall{ shape = hd.walls.channel{ axis = "z", lower = 2, upper = 8 }, fluid = f, density = 3, equilibrate = 50 }
+  local v = s:add_species{ name = "vertex" }
+  s:add_particles(v, { { 3, 3, 2.25 } }, { { 0, 0, 0 } })
+  expectError("expected a table", w.add_contact, w, 3)
+  expectError("missing required key 'species'", w.add_contact, w, { epsilon = 1, sigma = 0.3 })
+  expectError("no species named 'membrane'", w.add_contact, w, { species = "membrane", epsilon = 1, sigma = 0.3 })
+  expectError("sigma must be a positive number", w.add_contact, w, { species = v, epsilon = 1, sigma = 0 })
+  expectError("is a wall's", w.add_contact, w, { species = w:species(), epsilon = 1, sigma = 0.3 })
+  expectError("unknown key 'sigm'", w.add_contact, w, { species = v, epsilon = 1, sigm = 0.3 })
+  w:add_contact{ species = v, epsilon = 1, sigma = 0.3 }
+  s:run(1)
+  local vel = s:velocities(v)[1]
+  -- one velocity-Verlet step from rest (mass 1): the drift moves it by F(d) dt^2 / 2, and the
+  -- velocity is the mean of the forces at both ends times dt, F(d) = 24 / d (2 (0.3/d)^12 - (0.3/d)^6)
+  local function F(d)
+    local q6 = (0.3 / d) ^ 6
+    return 24 / d * (2 * q6 * q6 - q6)
+  end
+  local dt = 1e-3
+  local expected = 0.5 * dt * (F(0.25) + F(0.25 + 0.5 * F(0.25) * dt * dt))
+  assert(math.abs(vel[3] - expected) < 1e-9 * expected, "wall contact velocity " .. vel[3] .. " against " .. expected)
+  assert(vel[1] == 0 and vel[2] == 0)
+  print("wall contact: ok")
+end

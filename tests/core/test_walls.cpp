@@ -11,6 +11,7 @@
 #include "core/forces/external/reverse_poiseuille.hpp"
 #include "core/system/simulation.hpp"
 #include "core/walls/wall.hpp"
+#include "core/walls/wall_contact.hpp"
 #include "tests/relative_tolerance.hpp"
 
 using hemo::testing::within;
@@ -375,6 +376,113 @@ TEST_CASE("fluid placed before the wall is removed from inside it") {
   auto wall = addWall(sim, std::make_shared<Channel>(0, 2, 6), f);
   CHECK(insideCount(sim, *wall) == 0);
   CHECK(double(sim.count(f)) == within(before * 0.5, 0.05));
+}
+
+TEST_CASE("the wall contact: the WCA of the distance from the surface, by hand and as -dU/dd") {
+  // a channel along z with its fluid region 2 < z < 8; particles of a species with no pair
+  // forces at heights h above the lower surface (and one below the upper), nothing else moving
+  Simulation sim = makeSim({6, 6, 10}, 1, 1e-3);
+  const int fluid = addFluid(sim);
+  auto wall = addWall(sim, std::make_shared<Channel>(2, 2, 8), fluid);
+  const int vertex = sim.addSpecies("vertex", 1);
+  const double eps = 2, sigma = 0.3, reach = std::pow(2.0, 1.0 / 6.0) * sigma;
+  const std::vector<double> heights = {0.1, 0.2, 0.28, 0.33, 0.5};
+  std::vector<double> x;
+  for (size_t k = 0; k < heights.size(); ++k)
+    x.insert(x.end(), {1.0 + k, 1.0 + 0.5 * k, 2 + heights[k]});
+  x.insert(x.end(), {3.0, 5.0, 8 - 0.25});  // near the upper surface: pushed down
+  sim.addParticles(vertex, x, std::vector<double>(x.size(), 0.0));
+  auto contact = WallContact::add(sim, wall, vertex, eps, sigma);
+  CHECK(contact->reach() == doctest::Approx(reach));
+  // U(d) = 4 eps [(sigma/d)^12 - (sigma/d)^6] + eps within the reach, held at sigma / 2
+  auto U = [&](double d) {
+    if (d >= reach) return 0.0;
+    const double q6 = std::pow(sigma / d, 6);
+    return 4 * eps * (q6 * q6 - q6) + eps;
+  };
+  auto F = [&](double d) {  // -dU/dd by hand
+    if (d >= reach) return 0.0;
+    d = std::max(d, 0.5 * sigma);
+    return 24 * eps / d * (2 * std::pow(sigma / d, 12) - std::pow(sigma / d, 6));
+  };
+  sim.prepare();
+  const auto& p = sim.particles();
+  double expectedEnergy = U(0.25);  // the particle near the upper surface
+  for (size_t i = 0; i < p.size(); ++i) {
+    if (p.species[i] != vertex) continue;
+    const double z = p.pos[3 * i + 2];
+    const bool upper = z > 5;
+    const double h = upper ? 8 - z : z - 2;
+    INFO("height ", h);
+    CHECK(p.force[3 * i] == doctest::Approx(0).epsilon(1e-9).scale(1));
+    CHECK(p.force[3 * i + 1] == doctest::Approx(0).epsilon(1e-9).scale(1));
+    CHECK(p.force[3 * i + 2] == doctest::Approx(upper ? -F(h) : F(h)).epsilon(1e-6));
+    if (!upper && h > 0.5 * sigma) {
+      expectedEnergy += U(h);
+      // the force is -dU/dd: a central difference of the hand energy
+      const double dd = 1e-6;
+      CHECK(F(h) == doctest::Approx(-(U(h + dd) - U(h - dd)) / (2 * dd)).epsilon(1e-5));
+    }
+  }
+  // below sigma / 2 (the particle at 0.1) the force and the energy are those at sigma / 2
+  expectedEnergy += U(0.5 * sigma);
+  CHECK(F(0.33) > 0);
+  CHECK(F(0.5) == 0);
+  // the energy sums the contacts, over what the same set-up without the contact has
+  double without = 0;
+  {
+    Simulation bare = makeSim({6, 6, 10}, 1, 1e-3);
+    const int f2 = addFluid(bare);
+    addWall(bare, std::make_shared<Channel>(2, 2, 8), f2);
+    bare.addParticles(bare.addSpecies("vertex", 1), x, std::vector<double>(x.size(), 0.0));
+    bare.prepare();
+    without = bare.potentialEnergy();
+  }
+  CHECK(sim.potentialEnergy() - without == doctest::Approx(expectedEnergy).epsilon(1e-9));
+
+  // bad input: a wall species, a non-positive sigma, an unknown species
+  CHECK(errorOf([&] {
+          WallContact::add(sim, wall, wall->species(), eps, sigma);
+        }).find("is a wall's") != std::string::npos);
+  CHECK(errorOf([&] {
+          WallContact::add(sim, wall, vertex, eps, -1);
+        }).find("sigma must be a positive") != std::string::npos);
+  CHECK(errorOf([&] {
+          WallContact::add(sim, wall, 99, eps, sigma);
+        }).find("no species number 99") != std::string::npos);
+}
+
+TEST_CASE("the wall contact holds a particle pressed on the wall where the forces balance") {
+  // a particle pushed down by a constant body force g comes to rest (a drag damps it) where
+  // F(d) = g, found by bisection of the hand force, however close the bounce-back would let it go
+  Simulation sim = makeSim({6, 6, 10}, 1, 1e-3);
+  const int fluid = addFluid(sim);
+  auto wall = addWall(sim, std::make_shared<Channel>(2, 2, 8), fluid);
+  const int vertex = sim.addSpecies("vertex", 1);
+  const double eps = 1, sigma = 0.3, g = 40;
+  sim.addParticles(vertex, {3, 3, 2.6}, {0, 0, 0});
+  WallContact::add(sim, wall, vertex, eps, sigma);
+  sim.setBodyForce(vertex, {0, 0, -g});
+  // a viscous drag, so that it settles: v <- v exp(-dt / tau) each step
+  sim.addHook(hemo::system::Stage::EndOfStep, 1, [&](Simulation& m) {
+    auto& q = m.particles();
+    for (size_t i = 0; i < q.size(); ++i)
+      if (q.species[i] == vertex)
+        for (int a = 0; a < 3; ++a) q.vel[3 * i + a] *= 0.98;
+  });
+  sim.run(6000);
+  // the wall takes the opposite of the contact force: at rest, the particle's weight
+  wall->resetForce();
+  sim.run(100);
+  CHECK(wall->meanForce()[2] == doctest::Approx(-g).epsilon(1e-6));
+  auto F = [&](double d) {
+    return 24 * eps / d * (2 * std::pow(sigma / d, 12) - std::pow(sigma / d, 6));
+  };
+  double lo = 0.5 * sigma, hi = std::pow(2.0, 1.0 / 6.0) * sigma;
+  for (int k = 0; k < 60; ++k) ((F(0.5 * (lo + hi)) > g) ? lo : hi) = 0.5 * (lo + hi);
+  const auto& p = sim.particles();
+  for (size_t i = 0; i < p.size(); ++i)
+    if (p.species[i] == vertex) CHECK(p.pos[3 * i + 2] - 2 == doctest::Approx(lo).epsilon(1e-6));
 }
 
 TEST_CASE("bad walls are clear errors") {

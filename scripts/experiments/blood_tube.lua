@@ -75,6 +75,7 @@ local run = experiment.start{
                  { "mode", "quick", "quick, full, smoke or check", choices = { "quick", "full", "smoke", "check" } },
                  { "diameter_um", parameter = true }, { "hematocrit", parameter = true } },
   words = { no_wall_contact = "no contact force between membranes and wall particles (bounce-back alone keeps the cells inside)",
+            surface_wall_contact = "the contact force with the wall acts on each vertex's distance from its surface (wall:add_contact) instead of between vertices and the wall's frozen particles, of which about 0.8 lie within its reach of a point of the surface",
             no_contact_within_cells = "no contact force between vertices of one cell that share no edge (same_cell_beyond_edges = false): a crowded cell's faces may then be pressed through each other, leaving fluid on the wrong side",
             fluid_across_membranes = fluids.across_word,
             shardlow_coupling = fluids.shardlow_word,
@@ -264,7 +265,11 @@ local function runCase(index, D, Ht)
   sim:add_interaction("contact", membrane, membrane,
                       { epsilon = contact.epsilon, sigma = contact.sigma,
                         same_cell_beyond_edges = not run.words.no_contact_within_cells })
-  if not run.words.no_wall_contact then sim:add_interaction("contact", membrane, wall:species(), contact) end
+  if run.words.surface_wall_contact then
+    wall:add_contact{ species = membrane, epsilon = contact.epsilon, sigma = contact.sigma }
+  elseif not run.words.no_wall_contact then
+    sim:add_interaction("contact", membrane, wall:species(), contact)
+  end
   local f = bodyForce(tube)
   sim:set_body_force(plasma, { f, 0, 0 })
   sim:set_body_force(cytosol, { f, 0, 0 })

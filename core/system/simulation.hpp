@@ -267,6 +267,9 @@ class Simulation {
   Timer integratorTime_, neighborTime_;
   std::vector<Timer> forceTimes_, boundaryTimes_;
   bool midStep_ = false;  // between the drift and the final kick
+  // within a step: the force array holds only the body forces the drift wrote (no evaluation
+  // and no invalidation since), so the step's evaluation may start from them
+  bool driftBodyForces_ = false;
   std::string blowUpCheckpoint_;
   // What a step may change, kept so that a step that fails part-way is undone (undoStep): the
   // step's starting positions, velocities and forces (the integrator writes new arrays and these

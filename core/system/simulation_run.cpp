@@ -73,6 +73,7 @@ void Simulation::run(long steps, const RunControl& control) {
       a.f0 = backup_.force.data();
       bool rebuild = integrator.kickAndDrift(
           a, 0, n, check ? neighbors_.reference().data() : nullptr, threshold2, threads_);
+      driftBodyForces_ = true;  // the force array holds the body forces, until something else
       integratorTime_.add(watch.lap());
       // the boundaries move particles that ended inside them, each from where it started
       if (!boundaries_.empty() && bounceBack(a, backup_.pos, moved, modified, check))
@@ -87,7 +88,9 @@ void Simulation::run(long steps, const RunControl& control) {
       // the list rebuilt on all (the build is collective)
       if (domain_ && parallel::any(!neighbors_.built()) && neighbors_.built())
         neighbors_.invalidate();
-      bool fromDrift = forcesValid_;  // the force array holds the body forces the drift wrote
+      // the force array still holds the body forces the drift wrote, unless a component or a
+      // callback changed the state (invalidate) or evaluated the forces (prepare: a measurement)
+      bool fromDrift = forcesValid_ && driftBodyForces_;
       if (domain_ && neighbors_.built()) domain_->forward(particles_);  // the ghosts' new state
       if (!neighbors_.built()) {
         // the re-sort gathers the particles through the force array (it holds nothing else
@@ -145,6 +148,7 @@ void Simulation::beginStep() {
 
 void Simulation::undoStep() {
   inStep_ = midStep_ = false;
+  driftBodyForces_ = false;
   if (backup_.resorted) {
     // back to the earlier order: old index order[k] takes new index k
     std::vector<uint32_t> inverse(backup_.order.size());
@@ -267,6 +271,7 @@ double Simulation::pairCutoff() const {
 void Simulation::invalidate() {
   resumeAfterUndo_ = false;
   forcesValid_ = false;
+  driftBodyForces_ = false;
   neighbors_.invalidate();
 }
 
@@ -348,6 +353,7 @@ void Simulation::computeForces(uint64_t noiseStep, bool startFromBodyForce) {
   }
   energy_ = ctx.energy;
   virial_ = ctx.virial;
+  driftBodyForces_ = false;  // the array now holds whole forces
   if (domain_) {
     // energy and virial over all ranks (each pair once)
     double sums[2] = {energy_, virial_};

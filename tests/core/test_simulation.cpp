@@ -99,6 +99,28 @@ TEST_CASE("an exception in a hook ends the run at that step") {
   CHECK(sim.step() == 20);
 }
 
+TEST_CASE("a measurement in a before_forces hook after an invalidation counts no force twice") {
+  // the hook invalidates the state (as driver:set_force does) and then measures (sim:pressure
+  // evaluates the forces then): the step's own evaluation must start afresh from the body
+  // forces, not add to what the measurement left in the force array. The twin only
+  // invalidates: the same rebuilds, the same order, so the same trajectory to the last bit.
+  Simulation measured = grootWarren(5, 1, 3), twin = grootWarren(5, 1, 3);
+  for (Simulation* sim : {&measured, &twin}) {
+    sim->setBodyForce(0, {0.2, 0, 0});
+    sim->run(20);
+  }
+  measured.addHook(Stage::BeforeForces, 1, [](Simulation& s) {
+    s.invalidate();
+    s.prepare();
+  });
+  twin.addHook(Stage::BeforeForces, 1, [](Simulation& s) { s.invalidate(); });
+  measured.run(5);
+  twin.run(5);
+  CHECK(measured.particles().pos == twin.particles().pos);
+  CHECK(measured.particles().vel == twin.particles().vel);
+  CHECK(measured.particles().force == twin.particles().force);
+}
+
 TEST_CASE("an interrupt stops the run with the simulation intact") {
   Simulation sim = grootWarren(5, 1, 1);
   std::atomic<bool> stop{false};

@@ -88,18 +88,14 @@ void Simulation::run(long steps, const RunControl& control) {
       // the list rebuilt on all (the build is collective)
       if (domain_ && parallel::any(!neighbors_.built()) && neighbors_.built())
         neighbors_.invalidate();
-      // the force array still holds the body forces the drift wrote, unless a component or a
-      // callback changed the state (invalidate) or evaluated the forces (prepare: a measurement)
-      bool fromDrift = forcesValid_ && driftBodyForces_;
       if (domain_ && neighbors_.built()) domain_->forward(particles_);  // the ghosts' new state
-      if (!neighbors_.built()) {
-        // the re-sort gathers the particles through the force array (it holds nothing else
-        // here; the undo takes the step's starting forces from the backup): the evaluation
-        // writes the body forces again
-        rebuildNeighbors(true);
-        fromDrift = false;
-      }
-      computeForces(static_cast<uint64_t>(step_ + 1), fromDrift);
+      // the re-sort may gather the particles through the force array (it holds only the drift's
+      // body forces here; the undo takes the step's starting forces from the backup)
+      if (!neighbors_.built()) rebuildNeighbors(true);
+      // the evaluation starts from the drift's body forces unless a component or a callback
+      // changed the state (invalidate), evaluated the forces (prepare: a measurement) or the
+      // re-sort used the array: then it writes them again
+      computeForces(static_cast<uint64_t>(step_ + 1), driftBodyForces_);
       runStage(Stage::AfterForces);
 
       // final half kick, and a watch for blow-ups
@@ -295,6 +291,7 @@ void Simulation::rebuildNeighbors(bool forcesStale) {
     if (inStep_ && !backup_.resorted) backup_.image = particles_.image;
     neighbors_.build(box_, particles_, rc, skin_, threads_, anyUnpaired() ? &frozenMask_ : nullptr,
                      forcesStale);
+    if (forcesStale) driftBodyForces_ = false;  // the force array served as the gather's scratch
     resumeAfterUndo_ = false;
     if (inStep_) {
       const auto& order = neighbors_.lastOrder();

@@ -40,6 +40,7 @@ local run = experiment.start{
   positional = { { "out", "out/adhesion", "output folder" },
                  { "mode", "quick", "quick, full or smoke", choices = { "quick", "full", "smoke" } } },
   words = { fluid_across_membranes = fluids.across_word,
+            resume = "go on from each point's checkpoint in out/checkpoints (a run cut short, e.g. by the end of a session, continues bitwise; a point without one starts afresh, a finished one is only analysed)",
             particle_wall_contact = "the contact force acts between the membrane and the wall's frozen particles (sim:add_interaction \"contact\"), not the wall's surface (wall:add_contact): the set-up before 2026-12-23, under which a cell pulled onto the wall by its bonds rested on the bounce-back and could blow up" },
   parameters = {
     { "centerline_velocity_um_s", 1500.0, "um/s", "V_m, the flow velocity at the channel centre", above = 0 },
@@ -53,6 +54,8 @@ local run = experiment.start{
     { "kon_per_shear", 0.0, "", "k_on^0 over the wall shear rate of the one point to run (0: the mode's grid)", min = 0 },
     { "koff_per_shear", 0.0, "", "k_off^0 over the wall shear rate of the one point (with kon_per_shear)", min = 0 },
     { "sample_strain", 0.25, "", "strain between two centre-of-mass positions", above = 0 },
+    { "stop_after_minutes", 0.0, "min", "stop at the first checkpoint after this much wall-clock time, to go on later with the word 'resume' (0: run to the end)", min = 0 },
+    { "checkpoint_strain", 0.0, "", "strain between two checkpoints of a point (0: every twentieth of a run of 1000 strain units or more, none for shorter runs)", min = 0 },
     { "receptors", 90, "", "receptors on the cell", min = 1 },
     { "patches", 30, "", "receptor patches (microvilli tips; 0: uniform)", min = 0 },
     { "ligand_spacing_um", 0.5, "um", "lattice spacing of the ligands on the lower wall", above = 0 },
@@ -125,7 +128,46 @@ local mesh = hd.mesh.icosphere{ subdivisions = par.subdivisions, radius = R }
 local params = hd.rbc_parameters{ units = units, mesh = mesh, model = "wbc" }
 local sigma = par.sigma_kBT * kBT / (um(par.d_on_um) - um(par.l0_um)) ^ 2
 
+-- Checkpoints of a point: the simulation (sim:checkpoint) and the centre-of-mass samples taken so
+-- far, a Lua table written with every digit; the samples go first, so that after a crash between
+-- the two files the samples reach at least as far as the checkpoint (those beyond it are dropped).
+local checkpointSteps = 0
+if par.checkpoint_strain > 0 then
+  checkpointSteps = math.max(sampleSteps, math.floor(par.checkpoint_strain / shearRate / dt + 0.5))
+elseif strain >= 1000 then
+  checkpointSteps = math.max(sampleSteps, math.floor(steps / 20))
+end
+local function checkpointPaths(name)
+  return out .. "/checkpoints/" .. name .. ".h5", out .. "/checkpoints/" .. name .. "_samples.lua"
+end
+local function writeSamples(path, t)
+  local lines = { "return {" }
+  for _, k in ipairs{ "steps", "sample_steps", "kon", "koff", "elapsed_s" } do
+    lines[#lines + 1] = string.format("  %s = %.17g,", k, t[k] or 0)
+  end
+  for _, k in ipairs{ "step", "times", "xs", "bonds", "raw", "shifts" } do
+    local v = {}
+    for i, x in ipairs(t[k]) do v[i] = string.format("%.17g", x) end
+    lines[#lines + 1] = string.format("  %s = { %s },", k, table.concat(v, ", "))
+  end
+  lines[#lines + 1] = "}"
+  local tmp = path .. ".tmp"
+  local f = assert(io.open(tmp, "w"))
+  f:write(table.concat(lines, "\n"), "\n")
+  f:close()
+  assert(os.rename(tmp, path))
+end
+local clockStarted = hd.wall_clock()
+local stopped = false  -- set by the checkpoint that stops the run (stop_after_minutes)
+local function fileExists(path)
+  local f = io.open(path, "r")
+  if f then f:close() end
+  return f ~= nil
+end
+
 local function runCase(kon, koff, record)
+  local checkpointPath, samplesPath = checkpointPaths(record)
+  local resuming = run.words.resume and fileExists(checkpointPath) and fileExists(samplesPath)
   local sim = hd.Simulation{ box = { Lx, Ly, H + 2 * wallThickness }, periodic = { true, true, true }, dt = dt,
                              seed = par.seed, threads = run:threads(), skin = fluids.blood_solvent.skin }
   run:record(sim)
@@ -133,13 +175,13 @@ local function runCase(kon, koff, record)
   local cytosol = sim:add_species{ name = "cytosol" }
   fluids.interact(sim, { plasma, cytosol }, solvent)
   local wall = sim:add_wall{ shape = hd.walls.channel{ axis = "z", lower = zLow, upper = zHigh }, fluid = plasma,
-                             density = rho }
+                             density = rho, equilibrate = resuming and 0 or nil }  -- a restart takes them from the file
   local membrane = sim:add_species{ name = "membrane" }
   local gap = um(0.4)  -- the cell starts 0.4 um above the lower wall
   local cells = sim:add_cells{ name = "wbc", mesh = mesh, species = membrane, parameters = params,
                                centers = { { Lx / 2, Ly / 2, zLow + R + gap } }, forces = "springs,bending,area_volume" }
   fluids.cells_in_fluid{ sim = sim, cells = cells, outer = plasma, inner = cytosol, membrane = membrane, kBT = kBT,
-                         density = rho, viscosity = etaModel,
+                         density = rho, viscosity = etaModel, fill = not resuming,
                          across = run.words.fluid_across_membranes and "fluid" or "membrane", walls = { wall } }
   -- the membrane kept off the wall's surface: its frozen particles lie too sparse (density 3) to
   -- keep a membrane that bonds pull onto the wall off it (core/walls/wall_contact.hpp)
@@ -160,23 +202,50 @@ local function runCase(kon, koff, record)
 
   local scene = hd.Scene{ sim = sim, cells = cells, walls = { wall }, width = 640, height = 400, view = "y",
                           color_by = "force", length_unit_um = lengthUnit }
-  local times, xs, bonds = {}, {}, {}
+  -- per sample: its step, time (s), unwrapped position (um), bond count, and the position as
+  -- cells:center gave it (model units) with the shift that unwrapped it
+  local times, xs, bonds, sampleStep, raw, shifts = {}, {}, {}, {}, {}, {}
   local last, shift = nil, 0
   local frame = 0
   local framesEvery = math.max(1, math.floor(steps / sampleSteps / 40))  -- about 40 frames a run
   local samplesTotal = math.floor(steps / sampleSteps)
   local progressEvery = math.max(1, math.floor(samplesTotal / 10))  -- a line every tenth of a long run
-  local started = os.time()
+  local started, before = os.time(), 0  -- before: seconds run before the checkpoint resumed from
+  if resuming then
+    local saved = dofile(samplesPath)
+    if saved.steps ~= steps or saved.sample_steps ~= sampleSteps or saved.kon ~= kon or saved.koff ~= koff then
+      error(string.format("%s was written by another protocol (%d steps, a position every %d, k_on/shear %g, " ..
+                          "k_off/shear %g; this run: %d, %d, %g, %g): give another out folder or leave out 'resume'",
+                          samplesPath, saved.steps, saved.sample_steps, saved.kon, saved.koff, steps, sampleSteps,
+                          kon, koff), 0)
+    end
+    sim:restore(checkpointPath)
+    for k, s in ipairs(saved.step) do
+      if s <= sim.step then
+        sampleStep[k], times[k], xs[k], bonds[k] = s, saved.times[k], saved.xs[k], saved.bonds[k]
+        raw[k], shifts[k] = saved.raw[k], saved.shifts[k]
+      end
+    end
+    if #xs > 0 then last, shift = raw[#raw], shifts[#shifts] end
+    frame, before = math.floor(#xs / framesEvery), saved.elapsed_s
+    print(string.format("  resumed %s at step %d of %d (strain %.4g) from %s", record, sim.step, steps,
+                        sim.step * dt * shearRate, checkpointPath))
+  end
+  local startStep = sim.step
+  if startStep > steps then
+    error(string.format("%s is at step %d, beyond this run's %d", checkpointPath, startStep, steps), 0)
+  end
   sim:every(sampleSteps, function()
     local x = cells:center(1)
     if last and x - last > Lx / 2 then shift = shift - Lx elseif last and last - x > Lx / 2 then shift = shift + Lx end
     last = x
+    sampleStep[#sampleStep + 1], raw[#raw + 1], shifts[#shifts + 1] = sim.step, x, shift
     times[#times + 1] = units:to_physical(sim.time, "s")
     xs[#xs + 1] = (x + shift) * lengthUnit
     bonds[#bonds + 1] = adhesion:bond_count()
     if samplesTotal >= 4000 and #xs % progressEvery == 0 then  -- runs of 1000 strain units and more
       print(string.format("  strain %.0f of %g: x %.1f um, %d bonds (%d s so far)", #xs * par.sample_strain, strain,
-                          xs[#xs] - xs[1], bonds[#bonds], os.time() - started))
+                          xs[#xs] - xs[1], bonds[#bonds], before + os.time() - started))
     end
     if record and #xs % framesEvery == 0 then
       scene:set_title(string.format("k_on/shear %g, k_off/shear %g: t = %.1f ms, %d bonds", kon, koff,
@@ -185,7 +254,34 @@ local function runCase(kon, koff, record)
       frame = frame + 1
     end
   end)
-  sim:run(steps)
+  local function checkpoint()
+    writeSamples(samplesPath, { steps = steps, sample_steps = sampleSteps, kon = kon, koff = koff,
+                                elapsed_s = before + os.time() - started, step = sampleStep, times = times, xs = xs,
+                                bonds = bonds, raw = raw, shifts = shifts })
+    sim:checkpoint(checkpointPath)
+    if par.stop_after_minutes > 0 and hd.wall_clock() - clockStarted >= 60 * par.stop_after_minutes then
+      stopped = true
+      error("stop_after_minutes reached", 0)  -- after a complete step: sim:run stops there
+    end
+  end
+  if checkpointSteps > 0 then
+    -- what the checkpoints hold (and the folder made for them)
+    hd.write_json(out .. "/checkpoints/" .. record .. "_protocol.json",
+                  { steps = steps, sample_steps = sampleSteps, checkpoint_steps = checkpointSteps,
+                    kon_per_shear = kon, koff_per_shear = koff, strain = strain, dt = dt })
+    sim:every(checkpointSteps, checkpoint, { stage = "end_of_step", order = 900, name = "adhesion checkpoint" })
+  end
+  local ok, err = pcall(sim.run, sim, steps - startStep)
+  if not ok and stopped then
+    print(string.format("  stopped after %g minutes at step %d of %d (checkpoint %s): go on with the word 'resume'",
+                        par.stop_after_minutes, sim.step, steps, checkpointPath))
+    return nil
+  elseif not ok then
+    error(err, 0)
+  end
+  if checkpointSteps > 0 and sim.step % checkpointSteps ~= 0 and sim.step > startStep then
+    checkpoint()  -- the finished point, so that a resumed grid only analyses it
+  end
   -- the cost of the adhesion (kinetics and bond forces) against the whole step
   local total, bondsTime = 0, 0
   for _, t in ipairs(sim:timings()) do
@@ -197,7 +293,7 @@ local function runCase(kon, koff, record)
     if k <= 4 then shares[#shares + 1] = string.format("%s %.0f%%", t.name, 100 * t.seconds / total) end
   end
   print(string.format("  %d particles, %.1f steps/s; adhesion %.2f%% of the step (%s)", sim:count(),
-                      steps / math.max(1e-9, total),
+                      (steps - startStep) / math.max(1e-9, total),
                       100 * bondsTime / math.max(1e-9, total), table.concat(shares, ", ")))
   local wrong = cells:wrong_side{ outer = plasma, inner = cytosol }
   -- eq. (14)-(15) after the first tenth of the run, the chapter's thresholds scaled by f
@@ -213,17 +309,20 @@ local function runCase(kon, koff, record)
   print(string.format("k_on/shear %-6g k_off/shear %-6g: %-14s mean velocity %7.1f um/s, pause %.3g s " ..
                       "(chapter-equivalent %.3g s), %.1f bonds, %d formed, %d ruptured, %d on the wrong side, %d s",
                       kon, koff, state.state, state.mean_velocity, state.pause_time, state.pause_time / f,
-                      ba / math.max(1, #xa), adhesion:formed(), adhesion:ruptured(), wrong, os.time() - started))
+                      ba / math.max(1, #xa), adhesion:formed(), adhesion:ruptured(), wrong,
+                      before + os.time() - started))
   return { state = state, mean_bonds = ba / math.max(1, #xa), times = times, xs = xs, bonds = bonds, wrong = wrong,
            frames = frame }
 end
 
 -- ---------------------------------------------------------------- the grid
 local rows, tracks, byState = {}, {}, {}
+local halted = false  -- stop_after_minutes reached: the rest waits for 'resume'
 for _, kon in ipairs(konGrid) do
   for _, koff in ipairs(koffGrid) do
     local name = string.format("kon%g_koff%g", kon, koff)
-    local r = runCase(kon, koff, name)
+    local r = not halted and runCase(kon, koff, name)
+    if not r then halted = true; break end
     rows[#rows + 1] = { kon, koff, r.state.state, r.state.mean_velocity, r.state.pause_time, r.mean_bonds,
                         r.state.pause_time / f, r.state.arrest_fraction, r.state.pauses, r.wrong }
     if not byState[r.state.state] then
@@ -233,6 +332,11 @@ for _, kon in ipairs(konGrid) do
                                          "mean_bonds", "pause_time_chapter_s", "arrest_fraction", "pauses", "wrong_side" },
                  rows)
   end
+end
+
+if halted then
+  run:write_info("stopped", { results = { points_finished = #rows } })
+  return
 end
 
 -- trajectories of one run of each state found

@@ -1,6 +1,8 @@
 -- The adhesion experiment's outputs (a contract): one short run in smoke mode writes states.csv and
 -- trajectories.csv with their columns, the state diagram, the trajectory plots, a frame and the
--- movie; the run's track and its state agree with hd.adhesion_state on the written trajectory.
+-- movie; the run's track and its state agree with hd.adhesion_state on the written trajectory. A
+-- run stopped at a checkpoint (stop_after_minutes) and resumed writes the same files, bitwise, as
+-- the run through with the same checkpoints (writing one re-sorts the particles, sim:checkpoint).
 local hd = require "hemodpd"
 local here = debug.getinfo(1, "S").source:match("^@(.*)/tests/bindings/[^/]+$") or "."
 local out = "out_test_adhesion"
@@ -39,4 +41,29 @@ for _, name in ipairs{ "state_diagram.png", "trajectories.png", "velocities.png"
   f:close()
 end
 assert(io.open(out .. "/frames/cell_kon100_koff1.png", "rb"), "the run's frame")
-print("adhesion outputs: ok (" .. state .. ")")
+
+-- stopped at the first checkpoint (half way), then resumed: the same outputs as the run through
+local function slurp(path)
+  local f = io.open(path, "rb")
+  if not f then return nil end
+  local text = f:read("a")
+  f:close()
+  return text
+end
+local through, again = out .. "_checkpointed", out .. "_resumed"
+arg = { through, "smoke", "checkpoint_strain=0.3" }
+dofile(here .. "/scripts/experiments/adhesion.lua")
+os.remove(again .. "/states.csv")
+os.remove(again .. "/checkpoints/kon100_koff1.h5")
+os.remove(again .. "/checkpoints/kon100_koff1_samples.lua")
+arg = { again, "smoke", "checkpoint_strain=0.3", "stop_after_minutes=1e-9" }
+dofile(here .. "/scripts/experiments/adhesion.lua")
+assert(slurp(again .. "/states.csv") == nil, "a stopped run writes no states")
+assert(slurp(again .. "/run.json"):find('"status": "stopped"', 1, true), "run.json says it stopped")
+local samples = dofile(again .. "/checkpoints/kon100_koff1_samples.lua")
+assert(#samples.xs > 5 and #samples.xs < #trows / 2 + 2, "stopped half way: " .. #samples.xs .. " samples")
+arg = { again, "smoke", "checkpoint_strain=0.3", "resume" }
+dofile(here .. "/scripts/experiments/adhesion.lua")
+assert(slurp(again .. "/states.csv") == slurp(through .. "/states.csv"), "the resumed run's states.csv")
+assert(slurp(again .. "/trajectories.csv") == slurp(through .. "/trajectories.csv"), "the resumed run's trajectories")
+print("adhesion outputs: ok (" .. state .. "; stopped and resumed bitwise)")

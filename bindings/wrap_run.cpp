@@ -211,7 +211,8 @@ int run(lua_State* L) {
     // the simulation is back at the last good step: keep it for a look, or to go on from
     const std::string& path = sim.blowUpCheckpoint();
     // (over several ranks a failed step is not undone: there is no good step to write)
-    if (path.empty() || sim.domain()) throw;
+    // (nor without the undo: the state is part of a step)
+    if (path.empty() || sim.domain() || !sim.undoesSteps()) throw;
     try {
       io::writeCheckpoint(path, sim);
     } catch (const std::exception& w) {

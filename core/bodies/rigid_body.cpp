@@ -40,6 +40,9 @@ std::shared_ptr<RigidBody> RigidBody::add(system::Simulation& sim, RigidBodySetu
   std::shared_ptr<RigidBody> b(new RigidBody(std::move(setup)));
   const RigidBodySetup& s = b->setup_;
   if (s.name.empty()) fail("rigid body: the name must not be empty");
+  if (!sim.undoesSteps())
+    fail("rigid body: needs the forces each step starts from, which a simulation made with ",
+         "undo = false does not keep");
   for (const auto& c : sim.components())
     if (c->name() == s.name)
       fail("rigid body: a component named '", s.name, "' exists already (give another name)");

@@ -234,7 +234,10 @@ uint32_t NeighborList::buildSlab(int s, const Box& box, const Particles& p) {
   slab.rowStart.assign(slab.end - slab.begin + 1, 0);
   size_t used = 0;
   int firstPlane = s, endPlane = (s == slabCount - 1) ? nA : s + 1;
-  slab.neighbors.reserve(static_cast<size_t>(expectedPairs * (endPlane - firstPlane) / nA * 1.1) + 64);
+  // the mean density's count and 3% (a slab of 20,000 particles varies by well under 1%; one
+  // that holds more grows by a quarter below, once)
+  slab.neighbors.reserve(static_cast<size_t>(expectedPairs * (endPlane - firstPlane) / nA * 1.03) +
+                         64);
   // room for `extra` more entries and 16 beyond (the vector stores write whole registers)
   auto room = [&](size_t extra) {
     if (slab.neighbors.size() < used + extra + 16) {

@@ -32,11 +32,26 @@ Simulation::Simulation(Params p) {
   maxDisplacement_ = p.number("max_displacement", 0.5);
   if (!(maxDisplacement_ > 0)) fail("Simulation: max_displacement must be > 0, got ", maxDisplacement_);
   blowUpCheckpoint_ = p.string("blowup_checkpoint", "blowup_last_good_step.h5");
+  undo_ = p.boolean("undo", true);
   domain_ = Domain::fromKeys(box_, p);  // over several MPI ranks (else none)
   p.checkAllUsed();
 }
 
 // ---------------------------------------------------------------- set-up
+
+void Simulation::checkNotFailed(const char* what) const {
+  if (failedStep_ >= 0)
+    fail(what, ": step ", failedStep_, " failed part-way and the simulation was made with ",
+         "undo = false, so it was not undone and the state is unusable; restore a checkpoint ",
+         "(sim:restore) to go on");
+}
+
+const std::vector<double>& Simulation::stepStartForces() const {
+  if (inStep_ && !undo_)
+    fail("the forces a step started from are kept only with undo = true (hd.Simulation's key; ",
+         "a rigid body needs them)");
+  return inStep_ ? backup_.force : particles_.force;
+}
 
 void Simulation::checkNotMidStep(const char* what) const {
   if (midStep_)
@@ -321,6 +336,7 @@ void Simulation::restoreState(const State& state, Particles particles,
   energy_ = state.energy;
   virial_ = state.virial;
   forcesValid_ = true;
+  failedStep_ = -1;  // a step that failed without undo is forgotten: the file's state replaces it
 }
 
 // ---------------------------------------------------------------- components

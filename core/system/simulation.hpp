@@ -33,7 +33,10 @@ class Simulation {
  public:
   using Hook = std::function<void(Simulation&)>;
 
-  // Keys: box, periodic, dt, seed, threads, lambda, skin, max_displacement; over several MPI
+  // Keys: box, periodic, dt, seed, threads, lambda, skin, max_displacement, undo (true: a step
+  // that fails part-way is undone; false: the integrator works in place, 88 bytes a particle
+  // less without walls or cells, and a failed step leaves the simulation unusable until a
+  // restore); over several MPI
   // ranks decompose ("auto": the grid of boxes with the smallest cut surface; "x", "y", "z":
   // slabs; "none": each rank runs the whole simulation alone) or grid ({px, py, pz}).
   explicit Simulation(Params params);
@@ -148,9 +151,12 @@ class Simulation {
   // Within a step, between the drift and the final kick: the velocities the final kick starts
   // from (the half-step velocities: velHalf, or vel itself when lambda = 1/2).
   std::vector<double>& halfStepVelocities();
-  const std::vector<double>& stepStartForces() const {
-    return inStep_ ? backup_.force : particles_.force;
-  }
+  // (Needs undo: without it the drift overwrites them.)
+  const std::vector<double>& stepStartForces() const;
+  // Whether a step that fails part-way is undone (the key undo); without, the failed step's
+  // number (else -1): the simulation refuses to run or evaluate until a restore.
+  bool undoesSteps() const { return undo_; }
+  long failedStep() const { return failedStep_; }
 
   // --- state
   long step() const { return step_; }
@@ -271,6 +277,9 @@ class Simulation {
   // and no invalidation since), so the step's evaluation may start from them
   bool driftBodyForces_ = false;
   std::string blowUpCheckpoint_;
+  bool undo_ = true;
+  long failedStep_ = -1;  // undo = false: the step that failed part-way
+  void checkNotFailed(const char* what) const;
   // What a step may change, kept so that a step that fails part-way is undone (undoStep): the
   // step's starting positions, velocities and forces (the integrator writes new arrays and these
   // are swapped out, not copied), and, if the step re-sorts the particles, their image counts

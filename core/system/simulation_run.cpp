@@ -19,6 +19,7 @@ void Simulation::run(long steps, const RunControl& control) {
   if (steps < 0) fail("run: the number of steps must not be negative, got ", steps);
   if (midStep_)
     fail("run: cannot start a run from inside a step (a before_forces or after_forces callback)");
+  checkNotFailed("run");
   const VelocityVerlet integrator(dt_, lambda_);
   const bool modified = integrator.modified();
   const double limit2 = maxDisplacement_ * maxDisplacement_ / (dt_ * dt_);
@@ -68,9 +69,13 @@ void Simulation::run(long steps, const RunControl& control) {
     try {
       StopWatch watch;
       IntegratorArrays a = arrays();
-      a.x0 = backup_.pos.data();
-      a.v0 = backup_.vel.data();
-      a.f0 = backup_.force.data();
+      // the step's starting arrays, swapped out by beginStep: all three for the undo; without
+      // it the positions only where a boundary needs them (the integrator works in place)
+      if (!backup_.pos.empty()) a.x0 = backup_.pos.data();
+      if (undo_) {
+        a.v0 = backup_.vel.data();
+        a.f0 = backup_.force.data();
+      }
       bool rebuild = integrator.kickAndDrift(
           a, 0, n, check ? neighbors_.reference().data() : nullptr, threshold2, threads_);
       driftBodyForces_ = true;  // the force array holds the body forces, until something else
@@ -108,7 +113,9 @@ void Simulation::run(long steps, const RunControl& control) {
       if (blownUp) reportBlowUp(now);
     } catch (...) {
       // over several ranks the step cannot be undone on one rank alone: the bindings end the run
-      if (!domain_) undoStep();
+      if (!domain_ && undo_) undoStep();
+      // without the undo the state is part of a step: refused from now on, until a restore
+      if (!undo_) failedStep_ = step_ + 1;
       throw;
     }
     midStep_ = inStep_ = false;
@@ -122,14 +129,22 @@ void Simulation::run(long steps, const RunControl& control) {
 }
 
 void Simulation::beginStep() {
-  // the starting arrays are swapped out (the integrator writes fresh ones from them)
+  // the starting arrays are swapped out (the integrator writes fresh ones from them); without
+  // the undo only the positions, and only where a boundary bounces particles from where they
+  // started the step
   const size_t n3 = particles_.pos.size();
-  backup_.pos.swap(particles_.pos);
-  backup_.vel.swap(particles_.vel);
-  backup_.force.swap(particles_.force);
-  particles_.pos.resize(n3);
-  particles_.vel.resize(n3);
-  particles_.force.resize(n3);
+  if (undo_ || !boundaries_.empty()) {
+    backup_.pos.swap(particles_.pos);
+    particles_.pos.resize(n3);
+  } else {
+    std::vector<double>().swap(backup_.pos);
+  }
+  if (undo_) {
+    backup_.vel.swap(particles_.vel);
+    backup_.force.swap(particles_.force);
+    particles_.vel.resize(n3);
+    particles_.force.resize(n3);
+  }
   backup_.resorted = false;
   backup_.listBuilt = neighbors_.built();
   backup_.forcesValid = forcesValid_;
@@ -251,9 +266,10 @@ void Simulation::reportBlowUp(size_t n) const {
               species_[particles_.species[bad]].name, "') has ", what, ", |v| = ", speed,
               ", so |v| dt = ", speed * dt_, " exceeds max_displacement = ", maxDisplacement_,
               "; reduce dt or check the forces. ",
-              domain_ ? message("Over several ranks the step is not undone (rank ",
-                                parallel::rank(), " reports its fastest particle)")
-                      : message("The simulation is back at step ", step_, ", the last good one")));
+              domain_  ? message("Over several ranks the step is not undone (rank ",
+                                 parallel::rank(), " reports its fastest particle)")
+              : !undo_ ? message("With undo = false the step is not undone: restore a checkpoint")
+                       : message("The simulation is back at step ", step_, ", the last good one")));
 }
 
 // ---------------------------------------------------------------- running
@@ -288,12 +304,13 @@ void Simulation::rebuildNeighbors(bool forcesStale) {
     frozenMask_.assign(species_.size(), 0);
     for (size_t k = 0; k < species_.size(); ++k) frozenMask_[k] = !species_[k].pairsAmongThemselves;
     // within a step, what an undo needs: the image counts before the wrap, and the re-sort
-    if (inStep_ && !backup_.resorted) backup_.image = particles_.image;
+    const bool record = inStep_ && undo_;
+    if (record && !backup_.resorted) backup_.image = particles_.image;
     neighbors_.build(box_, particles_, rc, skin_, threads_, anyUnpaired() ? &frozenMask_ : nullptr,
                      forcesStale);
     if (forcesStale) driftBodyForces_ = false;  // the force array served as the gather's scratch
     resumeAfterUndo_ = false;
-    if (inStep_) {
+    if (record) {
       const auto& order = neighbors_.lastOrder();
       if (!backup_.resorted) {
         backup_.order = order;
@@ -362,6 +379,7 @@ void Simulation::computeForces(uint64_t noiseStep, bool startFromBodyForce) {
 }
 
 void Simulation::prepare() {
+  checkNotFailed("evaluate the forces");
   // after an undone step that had re-sorted the particles, the list is rebuilt where that step
   // rebuilt it, after the drift (the forces are the restored ones): the retried step is the same
   if (!neighbors_.built() && !(resumeAfterUndo_ && forcesValid_)) rebuildNeighbors();

@@ -6,7 +6,10 @@
 // memory is its own.
 //
 //   bench_dpd                      # 32k and 256k particles, 1 and 2 threads, 1e6 memory
-//   bench_dpd N THREADS [STEPS] [REPEATS] [SKIN] [gw|blood]
+//   bench_dpd N THREADS [STEPS] [REPEATS] [SKIN] [gw|blood] [undo|no_undo]
+//
+// no_undo makes the simulation with undo = false: the integrator works in place and keeps no
+// copy of the step's starting state (88 bytes a particle; the same trajectory).
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -48,7 +51,8 @@ struct Fluid {
 const Fluid kGrootWarren{"gw", 25, 4.5, 1, 1, 1, 0.01};
 const Fluid kBloodSolvent{"blood", 4, 30, 0.0945, 1.5, 0.25, 0.005};
 
-void runOne(long n, int threads, long steps, int repeats, double skin, const Fluid& fluid) {
+void runOne(long n, int threads, long steps, int repeats, double skin, const Fluid& fluid,
+            bool undo) {
   const double before = residentMiB();
   const double L = std::cbrt(n / 3.0);
   Params p;
@@ -57,6 +61,7 @@ void runOne(long n, int threads, long steps, int repeats, double skin, const Flu
   p.set("seed", 7.0);
   p.set("threads", double(threads));
   p.set("skin", skin);
+  p.set("undo", undo);
   Simulation sim(p);
   int w = sim.addSpecies("water", 1);
   Params fill;
@@ -82,20 +87,20 @@ void runOne(long n, int threads, long steps, int repeats, double skin, const Flu
       "hemodpd fluid: %s particles: %ld threads: %d particle-steps/s: %.4g (median of %d x %ld "
       "steps, "
       "min %.4g max %.4g)  ms/step: %.3f  list builds/step: %.3f  T: %.4f  P: %.3f  "
-      "peak bytes/particle: %.0f (%.0f above start)  skin: %.2f\n",
+      "peak bytes/particle: %.0f (%.0f above start)  skin: %.2f  undo: %s\n",
       fluid.name, n, threads, median, repeats, steps, rates.front(), rates.back(), 1e3 * n / median,
       perStep, sim.temperature(), sim.pressure(), peakMiB() * 1048576.0 / n,
-      (peakMiB() - before) * 1048576.0 / n, skin);
+      (peakMiB() - before) * 1048576.0 / n, skin, undo ? "yes" : "no");
   std::fflush(stdout);
 }
 
 // Runs the configuration in a child process (for a clean peak-memory figure).
 void runChild(long n, int threads, long steps, int repeats, double skin = 0.35,
-              const Fluid& fluid = kGrootWarren) {
+              const Fluid& fluid = kGrootWarren, bool undo = true) {
   std::fflush(stdout);
   pid_t pid = fork();
   if (pid == 0) {
-    runOne(n, threads, steps, repeats, skin, fluid);
+    runOne(n, threads, steps, repeats, skin, fluid, undo);
     std::fflush(stdout);
     _exit(0);
   }
@@ -117,7 +122,14 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "bench_dpd: unknown fluid '%s' (gw or blood)\n", name.c_str());
       return 2;
     }
-    runChild(n, threads, steps, repeats, skin, name == "gw" ? kGrootWarren : kBloodSolvent);
+    const std::string undo = argc > 7 ? argv[7] : "undo";
+    if (undo != "undo" && undo != "no_undo") {
+      std::fprintf(stderr, "bench_dpd: the 7th argument must be undo or no_undo, got '%s'\n",
+                   undo.c_str());
+      return 2;
+    }
+    runChild(n, threads, steps, repeats, skin, name == "gw" ? kGrootWarren : kBloodSolvent,
+             undo == "undo");
     return 0;
   }
   for (long n : {32000L, 256000L})

@@ -115,6 +115,11 @@ big=$("$bench" 1000000 1 50 1)
 big_rate=$(echo "$big" | rate)
 bytes=$(echo "$big" | grep -oE 'peak bytes/particle: [0-9]+' | awk '{print $3}')
 row "Groot-Warren fluid, large" 1000000 1 "$big_rate" "" "$(awk -v a="$big_rate" -v b="$gw_1" 'BEGIN{printf "%.2f of the 32,000-particle figure", a/b}'); $bytes bytes/particle (whole process)"
+# the same without the step's undo (hd.Simulation{undo = false}: the integrator in place)
+big=$("$bench" 1000000 1 50 1 0.35 gw no_undo)
+big_rate=$(echo "$big" | rate)
+bytes=$(echo "$big" | grep -oE 'peak bytes/particle: [0-9]+' | awk '{print $3}')
+row "Groot-Warren fluid, large, undo off" 1000000 1 "$big_rate" "" "$(awk -v a="$big_rate" -v b="$gw_1" 'BEGIN{printf "%.2f of the 32,000-particle figure", a/b}'); $bytes bytes/particle (whole process)"
 
 # cells in fluid and blood in tubes against the plain solvent of as many particles
 cells=$("$hemodpd" "$top/tests/benchmarks/bench_cells_in_fluid.lua" 1 300 "$repeats")

@@ -105,10 +105,15 @@ local sampleSteps = math.max(1, math.floor(par.sample_strain / shearRate / dt + 
 if smoke then sampleSteps = 10 end
 local sampleSeconds = units:to_physical(sampleSteps * dt, "s")
 local f = strain / (10 * shearRatePerS)  -- this run's length over the chapter's, in strain units
+-- eq. (14)-(15) take a position every 0.01 s in the chapter: scaled by f like its other times, in
+-- whole samples and never finer than the sampling (quick mode's 0.25 strain units are 2.5 times
+-- the scaled interval; a run of the chapter's length analyses every 15th sample, 0.01 s)
+local analysisStride = math.max(1, math.floor(0.01 * f / sampleSeconds + 0.5))
 print(string.format("length unit %.3g um, time unit %.3g s, dt %.3g us; wall shear rate %.4g 1/s (%.4g model), " ..
-                    "V_m %.4g model; %d steps (%g strain units, f = %.4g of the chapter's 10 s), a position every %d steps",
+                    "V_m %.4g model; %d steps (%g strain units, f = %.4g of the chapter's 10 s), a position every %d steps, " ..
+                    "eq. (14)-(15) on every %d (%.3g ms apart)",
                     lengthUnit, timeUnit, units:to_physical(dt, "s") * 1e6, shearRatePerS, shearRate, Vm, steps,
-                    strain, f, sampleSteps))
+                    strain, f, sampleSteps, analysisStride, 1e3 * analysisStride * sampleSeconds))
 
 -- the grid of k_on^0 and k_off^0 over the wall shear rate
 local konGrid, koffGrid
@@ -268,6 +273,7 @@ local function runCase(kon, koff, record)
     -- what the checkpoints hold (and the folder made for them)
     hd.write_json(out .. "/checkpoints/" .. record .. "_protocol.json",
                   { steps = steps, sample_steps = sampleSteps, checkpoint_steps = checkpointSteps,
+                    analysis_stride = analysisStride,
                     kon_per_shear = kon, koff_per_shear = koff, strain = strain, dt = dt })
     sim:every(checkpointSteps, checkpoint, { stage = "end_of_step", order = 900, name = "adhesion checkpoint" })
   end
@@ -296,12 +302,15 @@ local function runCase(kon, koff, record)
                       (steps - startStep) / math.max(1e-9, total),
                       100 * bondsTime / math.max(1e-9, total), table.concat(shares, ", ")))
   local wrong = cells:wrong_side{ outer = plasma, inner = cytosol }
-  -- eq. (14)-(15) after the first tenth of the run, the chapter's thresholds scaled by f
+  -- eq. (14)-(15) after the first tenth of the run, the chapter's thresholds scaled by f, on
+  -- every analysisStride-th position (the mean bond count over every sample)
   local first = math.max(1, math.floor(#xs / 10))
-  local xa, ta, ba = {}, {}, 0
-  for k = first, #xs do xa[#xa + 1], ta[#ta + 1], ba = xs[k], times[k], ba + bonds[k] end
-  local state = #xa >= 2 and hd.adhesion_state{ x = xa, dt = sampleSeconds, V_m = par.centerline_velocity_um_s,
-                                                firm_pause = 0.5 * f, rolling_pause = 0.1 * f }
+  local xa, ba = {}, 0
+  for k = first, #xs do ba = ba + bonds[k] end
+  for k = first, #xs, analysisStride do xa[#xa + 1] = xs[k] end
+  local state = #xa >= 2 and hd.adhesion_state{ x = xa, dt = analysisStride * sampleSeconds,
+                                                V_m = par.centerline_velocity_um_s, firm_pause = 0.5 * f,
+                                                rolling_pause = 0.1 * f }
                 or { state = "free_motion", pause_time = 0, mean_velocity = 0, pauses = 0, arrest_fraction = 0 }
   scene:set_title(string.format("k_on/shear %g, k_off/shear %g: %s, %d bonds", kon, koff, state.state,
                                 adhesion:bond_count()))
@@ -309,9 +318,9 @@ local function runCase(kon, koff, record)
   print(string.format("k_on/shear %-6g k_off/shear %-6g: %-14s mean velocity %7.1f um/s, pause %.3g s " ..
                       "(chapter-equivalent %.3g s), %.1f bonds, %d formed, %d ruptured, %d on the wrong side, %d s",
                       kon, koff, state.state, state.mean_velocity, state.pause_time, state.pause_time / f,
-                      ba / math.max(1, #xa), adhesion:formed(), adhesion:ruptured(), wrong,
+                      ba / math.max(1, #xs - first + 1), adhesion:formed(), adhesion:ruptured(), wrong,
                       before + os.time() - started))
-  return { state = state, mean_bonds = ba / math.max(1, #xa), times = times, xs = xs, bonds = bonds, wrong = wrong,
+  return { state = state, mean_bonds = ba / math.max(1, #xs - first + 1), times = times, xs = xs, bonds = bonds, wrong = wrong,
            frames = frame }
 end
 
@@ -403,4 +412,5 @@ for _, r in ipairs(rows) do
 end
 run:finish{ model_parameters = experiment.numbers(params),
             results = { cases = results, shear_rate_per_s = shearRatePerS, protocol_fraction = f,
+                        analysis_interval_s = analysisStride * sampleSeconds,
                         time_unit_s = timeUnit, length_unit_um = lengthUnit } }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 
 #include "core/base/error.hpp"
 #include "core/system/contiguous_runs.hpp"
@@ -68,6 +69,7 @@ void NeighborList::build(const Box& box, Particles& p, double cutoff, double ski
     work[s] = double(slabs_[s].neighbors.size()) + 4.0 * (slabs_[s].end - slabs_[s].begin);
   std::vector<int> first, last;
   contiguousRuns(work, std::max(1, threads), first, last);
+  std::exception_ptr failure;  // an exception may not leave the parallel region (memory)
 #pragma omp parallel num_threads(threads) reduction(max : maxRow)
   {
 #ifdef _OPENMP
@@ -75,10 +77,19 @@ void NeighborList::build(const Box& box, Particles& p, double cutoff, double ski
 #else
     const int thread = 0, team = 1;
 #endif
-    // in a team smaller than asked for, thread t takes the runs of t, t + team, ...
-    for (int owner = thread; owner < std::max(1, threads); owner += team)
-      for (int s = first[owner]; s < last[owner]; ++s)
-        maxRow = std::max(maxRow, buildSlab(s, box, p));
+    try {
+      // in a team smaller than asked for, thread t takes the runs of t, t + team, ...
+      for (int owner = thread; owner < std::max(1, threads); owner += team)
+        for (int s = first[owner]; s < last[owner]; ++s)
+          maxRow = std::max(maxRow, buildSlab(s, box, p));
+    } catch (...) {
+#pragma omp critical(neighbour_list_failure)
+      if (!failure) failure = std::current_exception();
+    }
+  }
+  if (failure) {
+    built_ = false;
+    std::rethrow_exception(failure);
   }
   maxRow_ = maxRow;
   built_ = true;
@@ -235,9 +246,11 @@ uint32_t NeighborList::buildSlab(int s, const Box& box, const Particles& p) {
   size_t used = 0;
   int firstPlane = s, endPlane = (s == slabCount - 1) ? nA : s + 1;
   // the mean density's count and 3% (a slab of 20,000 particles varies by well under 1%; one
-  // that holds more grows by a quarter below, once)
-  slab.neighbors.reserve(static_cast<size_t>(expectedPairs * (endPlane - firstPlane) / nA * 1.03) +
-                         64);
+  // that holds more grows by a quarter below, once), never more than every pair of the slab's
+  // particles with all
+  const double slabPairs = std::min(expectedPairs * (endPlane - firstPlane) / nA * 1.03,
+                                    double(slab.end - slab.begin) * double(n));
+  slab.neighbors.reserve(static_cast<size_t>(slabPairs) + 64);
   // room for `extra` more entries and 16 beyond (the vector stores write whole registers)
   auto room = [&](size_t extra) {
     if (slab.neighbors.size() < used + extra + 16) {

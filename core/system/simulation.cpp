@@ -29,6 +29,11 @@ Simulation::Simulation(Params p) {
   if (!(lambda_ >= 0 && lambda_ <= 1)) fail("Simulation: lambda must be in [0, 1], got ", lambda_);
   skin_ = p.number("skin", 0.35);
   if (!(skin_ >= 0) || !std::isfinite(skin_)) fail("Simulation: skin must be >= 0, got ", skin_);
+  const double shortest = std::min({L[0], L[1], L[2]});
+  if (skin_ >= 0.5 * shortest)
+    fail("Simulation: skin ", skin_, " is half the box's shortest side (", shortest,
+         ") or more, so every particle would list nearly every other: give a few tenths of the ",
+         "interaction cutoff");
   maxDisplacement_ = p.number("max_displacement", 0.5);
   if (!(maxDisplacement_ > 0)) fail("Simulation: max_displacement must be > 0, got ", maxDisplacement_);
   blowUpCheckpoint_ = p.string("blowup_checkpoint", "blowup_last_good_step.h5");

@@ -175,6 +175,14 @@ TEST_CASE("set-up errors are clear") {
   Params bad;
   bad.set("box", std::vector<double>{5, -1, 5});
   CHECK_THROWS_WITH_AS(Simulation{bad}, doctest::Contains("along y must be a positive"), hemo::Error);
+  // a skin of half the box or more would list every pair (it once ran out of memory inside the
+  // list's parallel build and ended the process)
+  Params wide;
+  wide.set("box", std::vector<double>{17.6, 17.6, 17.6});
+  wide.set("skin", 300.0);
+  CHECK_THROWS_WITH_AS(Simulation{wide},
+                       doctest::Contains("skin 300 is half the box's shortest side (17.6)"),
+                       hemo::Error);
   Params ok;
   ok.set("box", std::vector<double>{5, 5, 5});
   Simulation sim(ok);

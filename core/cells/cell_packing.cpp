@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/base/error.hpp"
+#include "core/base/parallel_failure.hpp"
 #include "core/base/rng.hpp"
 #include "core/cells/membrane_population.hpp"
 #include "core/forces/membrane/membrane_registry.hpp"
@@ -264,21 +265,22 @@ class Packer {
     const int n = cells();
     if (!measureOnly) {
       // a term's error (a spring stretched to its maximum length) is carried out of the threads
-      std::string error;
+      ParallelFailure failure;
 #pragma omp parallel for schedule(static) num_threads(s_.threads)
       for (int c = 0; c < n; ++c) {
         thread_local forces::CellGeometry g;
         std::fill(f.begin() + c * nv_, f.begin() + (c + 1) * nv_, Vec3::Zero());
-        try {
+        failure.run([&] {
           g.compute(population_->mesh(), &x_[c * nv_]);
           for (const auto& t : terms_)
             t->cellForces(g, &x_[c * nv_], nullptr, c, 0, 0, &f[c * nv_]);
-        } catch (const std::exception& e) {
-#pragma omp critical(packing_error)
-          if (error.empty()) error = e.what();
-        }
+        });
       }
-      if (!error.empty()) fail("pack_cells: ", error);
+      try {
+        failure.rethrow();
+      } catch (const std::exception& e) {
+        fail("pack_cells: ", e.what());
+      }
     }
     // a grid of bins at least the gap wide (and the measuring reach) over the box
     // the repulsion reaches 10% beyond the gaps, so that its balance with the membranes' forces

@@ -8,6 +8,7 @@
 #endif
 
 #include "core/base/error.hpp"
+#include "core/base/parallel_failure.hpp"
 #include "core/cells/membrane_population.hpp"
 #include "core/system/simulation.hpp"
 
@@ -243,6 +244,7 @@ void MembraneBounce::afterDrift(system::Simulation& sim, Drift& drift) {
     const auto& list = candidates_[c];
     const auto& distance = candidateDistance_[c];
     std::vector<std::vector<Meeting>> parts(threads);
+    ParallelFailure failure;  // (the parts grow)
 #pragma omp parallel for schedule(static) num_threads(list.size() > 2048 ? threads : 1)
     for (size_t q = 0; q < list.size(); ++q) {
       if (distance[q] > within) continue;
@@ -250,33 +252,29 @@ void MembraneBounce::afterDrift(system::Simulation& sim, Drift& drift) {
           earliestMeeting(list[q], c, box, p, drift.positionBefore, cell, bins, sweeps, triangles);
       if (best.triangle >= 0) {
 #ifdef _OPENMP
-        parts[omp_get_thread_num()].push_back(best);
+        failure.run([&] { parts[omp_get_thread_num()].push_back(best); });
 #else
         parts[0].push_back(best);
 #endif
       }
     }
+    failure.rethrow();
     for (auto& f : parts) found[c].insert(found[c].end(), f.begin(), f.end());
   };
   const int threads = sim.threads();
   if (cells >= 2 * threads) {
     // an error inside the threads (a missing vertex) is carried out of them and raised after
-    std::string error;
+    ParallelFailure failure;
 #pragma omp parallel num_threads(threads)
     {
       TriangleSweeps sweeps;
 #pragma omp for schedule(dynamic)
       for (int c = 0; c < cells; ++c) {
         if (candidates_[c].empty()) continue;
-        try {
-          oneCell(c, sweeps, 1);
-        } catch (const std::exception& e) {
-#pragma omp critical(membrane_bounce_error)
-          if (error.empty()) error = e.what();
-        }
+        failure.run([&] { oneCell(c, sweeps, 1); });
       }
     }
-    if (!error.empty()) fail(error);
+    failure.rethrow();
   } else {
     TriangleSweeps sweeps;
     for (int c = 0; c < cells; ++c)

@@ -5,6 +5,7 @@
 #include <exception>
 
 #include "core/base/error.hpp"
+#include "core/base/parallel_failure.hpp"
 #include "core/system/contiguous_runs.hpp"
 #include "core/system/float_search.hpp"
 #ifdef _OPENMP
@@ -32,6 +33,7 @@ Offsets axisOffsets(int n, bool periodic) {
 void NeighborList::build(const Box& box, Particles& p, double cutoff, double skin, int threads,
                          const std::vector<uint8_t>* skipBoth, bool forcesStale) {
   const char* axisName = "xyz";
+  built_ = resorted_ = false;
   if (!(cutoff > 0)) fail("neighbour list: cutoff must be positive, got ", cutoff);
   if (skin < 0) fail("neighbour list: skin must not be negative, got ", skin);
   for (int a = 0; a < 3; ++a)
@@ -69,7 +71,7 @@ void NeighborList::build(const Box& box, Particles& p, double cutoff, double ski
     work[s] = double(slabs_[s].neighbors.size()) + 4.0 * (slabs_[s].end - slabs_[s].begin);
   std::vector<int> first, last;
   contiguousRuns(work, std::max(1, threads), first, last);
-  std::exception_ptr failure;  // an exception may not leave the parallel region (memory)
+  ParallelFailure failure;  // (the slabs' growth allocates)
 #pragma omp parallel num_threads(threads) reduction(max : maxRow)
   {
 #ifdef _OPENMP
@@ -77,20 +79,14 @@ void NeighborList::build(const Box& box, Particles& p, double cutoff, double ski
 #else
     const int thread = 0, team = 1;
 #endif
-    try {
-      // in a team smaller than asked for, thread t takes the runs of t, t + team, ...
+    // in a team smaller than asked for, thread t takes the runs of t, t + team, ...
+    failure.run([&] {
       for (int owner = thread; owner < std::max(1, threads); owner += team)
         for (int s = first[owner]; s < last[owner]; ++s)
           maxRow = std::max(maxRow, buildSlab(s, box, p));
-    } catch (...) {
-#pragma omp critical(neighbour_list_failure)
-      if (!failure) failure = std::current_exception();
-    }
+    });
   }
-  if (failure) {
-    built_ = false;
-    std::rethrow_exception(failure);
-  }
+  failure.rethrow();
   maxRow_ = maxRow;
   built_ = true;
   ++builds_;
@@ -165,6 +161,7 @@ void NeighborList::sortByCell(const Box& box, Particles& p, int threads,
   }
   std::vector<uint32_t>().swap(binOf);
   p.permute(order_, threads, forcesStale);
+  resorted_ = true;
 }
 
 int NeighborList::neighbourCells(const Box& box, int s, int pa, int pb, int pc,

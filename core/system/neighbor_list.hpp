@@ -55,8 +55,10 @@ class NeighborList {
   // Marks a list that was invalidated but not rebuilt since as built again (an undone step puts
   // the particles back where this list saw them).
   void revalidate() { built_ = true; }
-  // The last build's re-sort: new index k took old index lastOrder()[k].
+  // The last build's re-sort: new index k took old index lastOrder()[k]. resorted(): whether the
+  // last build, finished or not (an error after its re-sort), re-sorted the particles.
   const std::vector<uint32_t>& lastOrder() const { return order_; }
+  bool resorted() const { return resorted_; }
   double cutoff() const { return cutoff_; }
   double skin() const { return skin_; }
   const std::vector<Slab>& slabs() const { return slabs_; }
@@ -79,6 +81,7 @@ class NeighborList {
  private:
   double cutoff_ = 0, skin_ = 0, threshold2_ = 0;
   bool built_ = false;
+  bool resorted_ = false;
   long long builds_ = 0;
   uint32_t maxRow_ = 0;
   std::array<int, 3> cells_{1, 1, 1};

@@ -1,5 +1,7 @@
 #include "core/system/particles.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cstring>
 #include <functional>
@@ -104,11 +106,12 @@ void Particles::permute(const std::vector<uint32_t>& order, int threads, bool fo
         [a, width, &order](std::vector<bool>& done) { permuteInPlace(*a, width, order, done); });
   });
   const int count = static_cast<int>(jobs.size());
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-  for (int j = 0; j < count; ++j) {
-    std::vector<bool> done(order.size());
-    jobs[j](done);
-  }
+  // each thread's marks made first: nothing in the parallel loop allocates (an exception may
+  // not leave it, and a permutation stopped half way would leave the arrays out of step)
+  const int team = std::max(1, std::min(threads, count));
+  std::vector<std::vector<bool>> marks(team, std::vector<bool>(order.size()));
+#pragma omp parallel for schedule(dynamic, 1) num_threads(team)
+  for (int j = 0; j < count; ++j) jobs[j](marks[omp_get_thread_num()]);
   reindex(threads);
 }
 

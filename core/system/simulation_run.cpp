@@ -306,11 +306,7 @@ void Simulation::rebuildNeighbors(bool forcesStale) {
     // within a step, what an undo needs: the image counts before the wrap, and the re-sort
     const bool record = inStep_ && undo_;
     if (record && !backup_.resorted) backup_.image = particles_.image;
-    neighbors_.build(box_, particles_, rc, skin_, threads_, anyUnpaired() ? &frozenMask_ : nullptr,
-                     forcesStale);
-    if (forcesStale) driftBodyForces_ = false;  // the force array served as the gather's scratch
-    resumeAfterUndo_ = false;
-    if (record) {
+    auto recordOrder = [&] {
       const auto& order = neighbors_.lastOrder();
       if (!backup_.resorted) {
         backup_.order = order;
@@ -320,7 +316,21 @@ void Simulation::rebuildNeighbors(bool forcesStale) {
         backup_.order.swap(combined);
       }
       backup_.resorted = true;
+    };
+    try {
+      neighbors_.build(box_, particles_, rc, skin_, threads_,
+                       anyUnpaired() ? &frozenMask_ : nullptr, forcesStale);
+    } catch (...) {
+      // an error after the re-sort (out of memory in the pair search): the undo must know
+      if (neighbors_.resorted()) {
+        if (forcesStale) driftBodyForces_ = false;
+        if (record) recordOrder();
+      }
+      throw;
     }
+    if (forcesStale) driftBodyForces_ = false;  // the force array served as the gather's scratch
+    resumeAfterUndo_ = false;
+    if (record) recordOrder();
     neighborTime_.add(watch.lap());
   }
   components_.afterRebuild(*this);

@@ -7,6 +7,7 @@
 #include <regex>
 
 #include "core/base/error.hpp"
+#include "core/base/parallel_failure.hpp"
 #include "core/parallel/communicator.hpp"
 #include "core/system/simulation.hpp"
 #include "core/walls/wall_setup.hpp"
@@ -124,6 +125,7 @@ void Wall::afterRebuild(system::Simulation& sim) {
   const uint8_t* ghost = p.ghost.empty() ? nullptr : p.ghost.data();
   std::vector<std::vector<uint32_t>> near(threads);
   std::vector<std::vector<std::pair<uint32_t, double>>> sampled(threads);
+  ParallelFailure failure;  // (the lists grow)
 #pragma omp parallel num_threads(threads)
   {
     auto& mine = near[omp_get_thread_num()];
@@ -133,10 +135,14 @@ void Wall::afterRebuild(system::Simulation& sim) {
       const int s = p.species[i];
       if ((!bounced_[s] && s != imaged) || (ghost && ghost[i])) continue;
       const double d = distance(&p.pos[3 * i]);
-      if (bounced_[s] && d > -margin_) mine.push_back(static_cast<uint32_t>(i));
-      if (s == imaged && d > -imageReach && d <= 0) fluid.emplace_back(static_cast<uint32_t>(i), d);
+      failure.run([&] {
+        if (bounced_[s] && d > -margin_) mine.push_back(static_cast<uint32_t>(i));
+        if (s == imaged && d > -imageReach && d <= 0)
+          fluid.emplace_back(static_cast<uint32_t>(i), d);
+      });
     }
   }
+  failure.rethrow();
   for (auto& part : near) candidates_.insert(candidates_.end(), part.begin(), part.end());
   // (the ghosts among them too: they take image velocities for the pairs listed here)
   for (size_t i = 0; i < n; ++i)
@@ -159,6 +165,7 @@ void Wall::afterDrift(system::Simulation& sim, Drift& drift) {
   double ix = 0, iy = 0, iz = 0;
   long long count = 0;
   std::vector<uint32_t> moved;
+  moved.reserve(candidates_.size());  // so that the parallel loop's push_back never allocates
   const int threads = candidates_.size() > 4096 ? sim.threads() : 1;
 #pragma omp parallel for schedule(static) num_threads(threads) reduction(+ : ix, iy, iz, count)
   for (size_t k = 0; k < candidates_.size(); ++k) {

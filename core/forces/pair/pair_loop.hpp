@@ -29,6 +29,7 @@
 #include <omp.h>
 #endif
 
+#include "core/base/parallel_failure.hpp"
 #include "core/forces/force.hpp"
 #include "core/system/box.hpp"
 #include "core/system/contiguous_runs.hpp"
@@ -133,17 +134,16 @@ void forEachPairInSlabs(ForceContext& ctx, const Kernel& kernel,
   constexpr uint32_t kFlag = system::NeighborList::kMinimumImage;
   constexpr uint32_t kMask = system::NeighborList::kIndexMask;
 
+  // the scratch is allocated before the phases: an allocation that fails is carried out of the
+  // region (an exception may not leave it), and the thread keeps to the barriers without work
+  ParallelFailure failure;
 #pragma omp parallel num_threads(ctx.threads)
   {
     // per-thread scratch: the row's pairs within their cutoff, their distance vectors and
     // squared distances, and for a kernel that batches, their magnitudes
     const size_t width = maxRow + 8;  // room to pad a row to a multiple of 8
-    std::vector<uint32_t> near(width);
-    std::vector<double> scratch((BatchesRows<Kernel>::value ? 8 : 4) * width);
-    double* nearX = scratch.data();
-    double* nearY = nearX + width;
-    double* nearZ = nearY + width;
-    double* nearR2 = nearZ + width;
+    std::vector<uint32_t> near;
+    std::vector<double> scratch;
     int thread = 0;
 #ifdef _OPENMP
     thread = omp_get_thread_num();
@@ -151,13 +151,25 @@ void forEachPairInSlabs(ForceContext& ctx, const Kernel& kernel,
 #else
     const int team = 1;
 #endif
+    // this thread's slabs of each phase (in a team smaller than asked for, thread t takes the
+    // runs of t, t + team, ...)
+    std::vector<int> mine[2];
+    bool ready = false;
+    failure.run([&] {
+      near.resize(width);
+      scratch.resize((BatchesRows<Kernel>::value ? 8 : 4) * width);
+      for (int phase = 0; phase < 2; ++phase)
+        for (int owner = thread; owner < std::max(1, ctx.threads); owner += team)
+          for (int s = runFirst[phase][owner]; s < runLast[phase][owner]; s += 2)
+            mine[phase].push_back(s);
+      ready = true;
+    });
+    double* nearX = scratch.data();
+    double* nearY = nearX + width;
+    double* nearZ = nearY + width;
+    double* nearR2 = nearZ + width;
     for (int phase = 0; phase < 2; ++phase) {
-      // this thread's slabs of the phase (in a team smaller than asked for, thread t takes the
-      // runs of t, t + team, ...)
-      std::vector<int> mine;
-      for (int owner = thread; owner < std::max(1, ctx.threads); owner += team)
-        for (int s = runFirst[phase][owner]; s < runLast[phase][owner]; s += 2) mine.push_back(s);
-      for (int s : mine) {
+      for (int s : ready ? mine[phase] : std::vector<int>()) {
         const double started = wallSeconds();
         const system::NeighborList::Slab& slab = slabs[s];
         double energy = 0, virial = 0;
@@ -241,6 +253,7 @@ void forEachPairInSlabs(ForceContext& ctx, const Kernel& kernel,
 #pragma omp barrier
     }
   }
+  failure.rethrow();
   for (int s = 0; s < slabCount; ++s) {
     ctx.energy += slabEnergy[s];
     ctx.virial += slabVirial[s];
@@ -281,40 +294,44 @@ class ShortPairList {
     constexpr uint32_t kMask = system::NeighborList::kIndexMask;
     slabs_.resize(whole.size());
     std::vector<uint32_t> longest(whole.size(), 0);
+    ParallelFailure failure;  // (the short rows grow)
 #pragma omp parallel for schedule(dynamic, 1) num_threads(ctx.threads)
-    for (size_t s = 0; s < whole.size(); ++s) {
-      const system::NeighborList::Slab& from = whole[s];
-      system::NeighborList::Slab& to = slabs_[s];
-      to.begin = from.begin;
-      to.end = from.end;
-      to.rowStart.assign(from.end - from.begin + 1, 0);
-      to.neighbors.clear();
-      for (uint32_t i = from.begin; i < from.end; ++i) {
-        const typename Kernel::Row row = kernel.row(i);
-        bool visit = true;
-        if constexpr (SkipsRows<Kernel>::value) visit = !kernel.skip(row);
-        if (visit) {
-          const double xi = ref[3 * i], yi = ref[3 * i + 1], zi = ref[3 * i + 2];
-          for (uint32_t k = from.rowStart[i - from.begin]; k < from.rowStart[i - from.begin + 1];
-               ++k) {
-            const uint32_t entry = from.neighbors[k], j = entry & kMask;
-            const double c2 = kernel.cutoff2(row, j);
-            if (!(c2 > 0)) continue;
-            double dx = xi - ref[3 * j], dy = yi - ref[3 * j + 1], dz = zi - ref[3 * j + 2];
-            if (entry & kFlag) {
-              dx -= Lx * std::rint(dx * ix);
-              dy -= Ly * std::rint(dy * iy);
-              dz -= Lz * std::rint(dz * iz);
+    for (size_t s = 0; s < whole.size(); ++s)
+      failure.run([&] {
+        const system::NeighborList::Slab& from = whole[s];
+        system::NeighborList::Slab& to = slabs_[s];
+        to.begin = from.begin;
+        to.end = from.end;
+        to.rowStart.assign(from.end - from.begin + 1, 0);
+        to.neighbors.clear();
+        for (uint32_t i = from.begin; i < from.end; ++i) {
+          const typename Kernel::Row row = kernel.row(i);
+          bool visit = true;
+          if constexpr (SkipsRows<Kernel>::value) visit = !kernel.skip(row);
+          if (visit) {
+            const double xi = ref[3 * i], yi = ref[3 * i + 1], zi = ref[3 * i + 2];
+            for (uint32_t k = from.rowStart[i - from.begin]; k < from.rowStart[i - from.begin + 1];
+                 ++k) {
+              const uint32_t entry = from.neighbors[k], j = entry & kMask;
+              const double c2 = kernel.cutoff2(row, j);
+              if (!(c2 > 0)) continue;
+              double dx = xi - ref[3 * j], dy = yi - ref[3 * j + 1], dz = zi - ref[3 * j + 2];
+              if (entry & kFlag) {
+                dx -= Lx * std::rint(dx * ix);
+                dy -= Ly * std::rint(dy * iy);
+                dz -= Lz * std::rint(dz * iz);
+              }
+              const double keep = std::sqrt(c2) + reach;
+              if (dx * dx + dy * dy + dz * dz < keep * keep) to.neighbors.push_back(entry);
             }
-            const double keep = std::sqrt(c2) + reach;
-            if (dx * dx + dy * dy + dz * dz < keep * keep) to.neighbors.push_back(entry);
           }
+          to.rowStart[i - from.begin + 1] = static_cast<uint32_t>(to.neighbors.size());
+          longest[s] =
+              std::max(longest[s], to.rowStart[i - from.begin + 1] - to.rowStart[i - from.begin]);
         }
-        to.rowStart[i - from.begin + 1] = static_cast<uint32_t>(to.neighbors.size());
-        longest[s] =
-            std::max(longest[s], to.rowStart[i - from.begin + 1] - to.rowStart[i - from.begin]);
-      }
-    }
+      });
+    if (failure.failed()) list_ = nullptr;  // made afresh at the next call
+    failure.rethrow();
     maxRow_ = longest.empty() ? 0 : *std::max_element(longest.begin(), longest.end());
     list_ = &list;
     builtFor_ = list.buildCount();

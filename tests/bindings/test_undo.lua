@@ -36,9 +36,9 @@ local function channel(undo, threads)
 end
 
 -- a plain fluid (no boundary: nothing of the step's start is kept)
-local function fluid(undo, threads)
+local function fluid(undo, threads, blowupCheckpoint)
   local sim = hd.Simulation{ box = { 6, 6, 6 }, dt = 0.01, threads = threads, seed = 9, undo = undo,
-                             blowup_checkpoint = "" }
+                             blowup_checkpoint = blowupCheckpoint or "" }
   local w = sim:add_species{ name = "water" }
   sim:fill{ species = w, density = 3, kBT = 1 }
   sim:add_interaction("dpd", w, w, { a = 25, gamma = 4.5, kBT = 1, rc = 1 })
@@ -86,14 +86,11 @@ reference:run(30)
 same(sim, reference, "restored after the failed step")
 
 -- a blow-up says that nothing was undone, and writes no checkpoint
-local hot = hd.Simulation{ box = { 5, 5, 5 }, threads = 1, undo = false, blowup_checkpoint = "out_test_undo/blowup.h5" }
-local hw = hot:add_species{ name = "w" }
-hot:fill{ species = hw, density = 3, kBT = 1 }
-hot:add_interaction("dpd", hw, hw, { a = 25, gamma = 4.5, kBT = 1 })
+local hot = fluid(false, 1, "out_test_undo/blowup.h5")
 hot:run(2)
-local hv = hot:velocities(hw)
+local hv = hot:velocities()
 hv[7] = { 1e6, 0, 0 }
-hot:set_velocities(hw, hv)
+hot:set_velocities("water", hv)
 os.remove("out_test_undo/blowup.h5")
 expect("With undo = false the step is not undone: restore a checkpoint", function() hot:run(10) end)
 assert(io.open("out_test_undo/blowup.h5") == nil, "no blow-up checkpoint of a state part-way through a step")

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <exception>
 
 #include "core/base/error.hpp"
 #include "core/base/parallel_failure.hpp"

@@ -153,10 +153,9 @@ class Simulation {
   std::vector<double>& halfStepVelocities();
   // (Needs undo: without it the drift overwrites them.)
   const std::vector<double>& stepStartForces() const;
-  // Whether a step that fails part-way is undone (the key undo); without, the failed step's
-  // number (else -1): the simulation refuses to run or evaluate until a restore.
+  // Whether a step that fails part-way is undone (the key undo); without, a failed step makes
+  // the simulation refuse to run or evaluate until a restore.
   bool undoesSteps() const { return undo_; }
-  long failedStep() const { return failedStep_; }
 
   // --- state
   long step() const { return step_; }

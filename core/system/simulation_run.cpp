@@ -136,8 +136,6 @@ void Simulation::beginStep() {
   if (undo_ || !boundaries_.empty()) {
     backup_.pos.swap(particles_.pos);
     particles_.pos.resize(n3);
-  } else {
-    std::vector<double>().swap(backup_.pos);
   }
   if (undo_) {
     backup_.vel.swap(particles_.vel);
@@ -306,7 +304,10 @@ void Simulation::rebuildNeighbors(bool forcesStale) {
     // within a step, what an undo needs: the image counts before the wrap, and the re-sort
     const bool record = inStep_ && undo_;
     if (record && !backup_.resorted) backup_.image = particles_.image;
-    auto recordOrder = [&] {
+    // after the re-sort: the force array served as the gather's scratch, and the undo must know
+    auto afterResort = [&] {
+      if (forcesStale) driftBodyForces_ = false;
+      if (!record) return;
       const auto& order = neighbors_.lastOrder();
       if (!backup_.resorted) {
         backup_.order = order;
@@ -321,16 +322,11 @@ void Simulation::rebuildNeighbors(bool forcesStale) {
       neighbors_.build(box_, particles_, rc, skin_, threads_,
                        anyUnpaired() ? &frozenMask_ : nullptr, forcesStale);
     } catch (...) {
-      // an error after the re-sort (out of memory in the pair search): the undo must know
-      if (neighbors_.resorted()) {
-        if (forcesStale) driftBodyForces_ = false;
-        if (record) recordOrder();
-      }
+      if (neighbors_.resorted()) afterResort();  // an error after it (out of memory in the search)
       throw;
     }
-    if (forcesStale) driftBodyForces_ = false;  // the force array served as the gather's scratch
+    afterResort();
     resumeAfterUndo_ = false;
-    if (record) recordOrder();
     neighborTime_.add(watch.lap());
   }
   components_.afterRebuild(*this);

@@ -307,6 +307,7 @@ local function runCase(kon, koff, record)
   local first = math.max(1, math.floor(#xs / 10))
   local xa, ba = {}, 0
   for k = first, #xs do ba = ba + bonds[k] end
+  local meanBonds = ba / math.max(1, #xs - first + 1)
   for k = first, #xs, analysisStride do xa[#xa + 1] = xs[k] end
   local state = #xa >= 2 and hd.adhesion_state{ x = xa, dt = analysisStride * sampleSeconds,
                                                 V_m = par.centerline_velocity_um_s, firm_pause = 0.5 * f,
@@ -318,9 +319,9 @@ local function runCase(kon, koff, record)
   print(string.format("k_on/shear %-6g k_off/shear %-6g: %-14s mean velocity %7.1f um/s, pause %.3g s " ..
                       "(chapter-equivalent %.3g s), %.1f bonds, %d formed, %d ruptured, %d on the wrong side, %d s",
                       kon, koff, state.state, state.mean_velocity, state.pause_time, state.pause_time / f,
-                      ba / math.max(1, #xs - first + 1), adhesion:formed(), adhesion:ruptured(), wrong,
+                      meanBonds, adhesion:formed(), adhesion:ruptured(), wrong,
                       before + os.time() - started))
-  return { state = state, mean_bonds = ba / math.max(1, #xs - first + 1), times = times, xs = xs, bonds = bonds, wrong = wrong,
+  return { state = state, mean_bonds = meanBonds, times = times, xs = xs, bonds = bonds, wrong = wrong,
            frames = frame }
 end
 

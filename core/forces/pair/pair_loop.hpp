@@ -154,7 +154,7 @@ void forEachPairInSlabs(ForceContext& ctx, const Kernel& kernel,
     // this thread's slabs of each phase (in a team smaller than asked for, thread t takes the
     // runs of t, t + team, ...)
     std::vector<int> mine[2];
-    bool ready = false;
+    bool ready = false;  // a thread whose allocation failed does no work
     failure.run([&] {
       near.resize(width);
       scratch.resize((BatchesRows<Kernel>::value ? 8 : 4) * width);
@@ -164,12 +164,16 @@ void forEachPairInSlabs(ForceContext& ctx, const Kernel& kernel,
             mine[phase].push_back(s);
       ready = true;
     });
+    if (!ready) {
+      mine[0].clear();
+      mine[1].clear();
+    }
     double* nearX = scratch.data();
     double* nearY = nearX + width;
     double* nearZ = nearY + width;
     double* nearR2 = nearZ + width;
     for (int phase = 0; phase < 2; ++phase) {
-      for (int s : ready ? mine[phase] : std::vector<int>()) {
+      for (int s : mine[phase]) {
         const double started = wallSeconds();
         const system::NeighborList::Slab& slab = slabs[s];
         double energy = 0, virial = 0;
@@ -330,8 +334,7 @@ class ShortPairList {
               std::max(longest[s], to.rowStart[i - from.begin + 1] - to.rowStart[i - from.begin]);
         }
       });
-    if (failure.failed()) list_ = nullptr;  // made afresh at the next call
-    failure.rethrow();
+    failure.rethrow();  // (the list is made afresh at the next call: builtFor_ is not set)
     maxRow_ = longest.empty() ? 0 : *std::max_element(longest.begin(), longest.end());
     list_ = &list;
     builtFor_ = list.buildCount();

@@ -40,9 +40,7 @@ WallContact::WallContact(std::shared_ptr<Wall> wall, int species, std::string sp
     : wall_(std::move(wall)),
       species_(species),
       speciesName_(std::move(speciesName)),
-      epsilon_(epsilon),
-      sigma_(sigma),
-      reach_(std::pow(2.0, 1.0 / 6.0) * sigma) {}
+      law_(forces::ContactCoefficients::make(epsilon, sigma)) {}
 
 std::string WallContact::name() const {
   return "wall_contact " + speciesName_;
@@ -50,12 +48,9 @@ std::string WallContact::name() const {
 
 double WallContact::magnitude(double distance, double& energy) const {
   const double s = -distance;  // from the surface into the fluid
-  if (s >= reach_) return 0;
-  const double d = std::max(s, 0.5 * sigma_);
-  const double q2 = (sigma_ / d) * (sigma_ / d), q6 = q2 * q2 * q2, q12 = q6 * q6;
+  if (s >= law_.rc) return 0;
   // U(d) = 4 eps [(sigma/d)^12 - (sigma/d)^6] + eps, F = -dU/dd; held at sigma / 2 below it
-  energy += 4 * epsilon_ * (q12 - q6) + epsilon_;
-  return 24 * epsilon_ / d * (2 * q12 - q6);
+  return law_.forceAt(1 / std::max(s, 0.5 * law_.sigma), energy);
 }
 
 void WallContact::compute(forces::ForceContext& ctx) {
@@ -71,7 +66,7 @@ void WallContact::compute(forces::ForceContext& ctx) {
     if (species[i] != species_ || (ghost && ghost[i])) continue;
     const Point x = wall_->wrapped(&p.pos[3 * i]);
     const double d = shape.distance(x);
-    if (-d >= reach_) continue;
+    if (-d >= law_.rc) continue;
     const double F = magnitude(d, energy);
     const Point normal = shape.gradient(x);  // into the wall: the force points against it
     f[3 * i] -= F * normal[0];

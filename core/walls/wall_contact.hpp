@@ -16,6 +16,7 @@
 #include <string>
 
 #include "core/forces/force.hpp"
+#include "core/forces/pair/contact.hpp"
 #include "core/system/component.hpp"
 
 namespace hemo::walls {
@@ -34,9 +35,9 @@ class WallContact : public system::Component {
   // fluid, the Wall's sign) along the outward normal (into the wall): returns the magnitude
   // pushing into the fluid and adds the energy.
   double magnitude(double distance, double& energy) const;
-  double epsilon() const { return epsilon_; }
-  double sigma() const { return sigma_; }
-  double reach() const { return reach_; }
+  double epsilon() const { return law_.epsilon; }
+  double sigma() const { return law_.sigma; }
+  double reach() const { return law_.rc; }
   int species() const { return species_; }
 
   // the force pass (through a force that the simulation owns)
@@ -50,7 +51,7 @@ class WallContact : public system::Component {
   std::shared_ptr<Wall> wall_;
   int species_;
   std::string speciesName_;
-  double epsilon_, sigma_, reach_;
+  forces::ContactCoefficients law_;  // the contact force's formula, in d instead of r
   double reaction_[3] = {0, 0, 0};  // the force on the wall in the last evaluation
 };
 

@@ -20,8 +20,12 @@
 -- units. What this changes: at the same k_off^0 / shear rate, a run holds f times fewer bond
 -- lifetimes, so the pause-time boundaries (firm adhesion / stop-and-go / rolling) sit at k_off^0
 -- larger by 1/f than in the chapter's diagram; the rolling / free-motion boundary, a balance of
--- bond forces against the flow, does not move. Quick mode also resolves the fluid at 1.5 um (the
--- cell is 8 um across) instead of 1 um.
+-- bond forces against the flow, does not move. The fluid is resolved at 1.5 um (the cell is 8 um
+-- across; length_unit_um=1 for 1 um, at about ten times the time).
+--   quick: k_on^0/shear 10, 100, 1000 x k_off^0/shear 0.01, 1, 100; 100 strain units (f = 0.027), ~20 min
+--   full:  k_on^0/shear 1-1000 x k_off^0/shear 0.01-1000, a point a decade (24); 400 strain units
+--          (f = 0.107), some 9 minutes a point (3.6 hours); a checkpoint every quarter of a point, so
+--          that stop_after_minutes=M and the word 'resume' spread the sweep over several sittings
 --
 -- Outputs (a contract):
 --   states.csv        kon_per_shear,koff_per_shear,state,mean_velocity_um_s,pause_time_s,mean_bonds,
@@ -49,13 +53,13 @@ local run = experiment.start{
     { "width_um", 24.0, "um", "periodic width (the cell must span less than half of it and of the length)", above = 0 },
     { "cell_diameter_um", 8.0, "um", "the white cell's diameter", above = 0 },
     { "subdivisions", 2, "", "icosphere subdivisions of the cell's mesh (2: 162 vertices, 3: 642)", min = 0, max = 5 },
-    { "length_unit_um", 0.0, "um", "the model's length unit (0: the mode's, 1.5 quick, 1 full)", min = 0 },
+    { "length_unit_um", 0.0, "um", "the model's length unit (0: 1.5; 1 resolves the fluid finer at 3.4 times the particles and about 10 times the time)", min = 0 },
     { "strain", 0.0, "", "run length in strain units (0: the mode's: 100 quick, 400 full)", min = 0 },
     { "kon_per_shear", 0.0, "", "k_on^0 over the wall shear rate of the one point to run (0: the mode's grid)", min = 0 },
     { "koff_per_shear", 0.0, "", "k_off^0 over the wall shear rate of the one point (with kon_per_shear)", min = 0 },
     { "sample_strain", 0.25, "", "strain between two centre-of-mass positions", above = 0 },
     { "stop_after_minutes", 0.0, "min", "stop at the first checkpoint after this much wall-clock time, to go on later with the word 'resume' (0: run to the end)", min = 0 },
-    { "checkpoint_strain", 0.0, "", "strain between two checkpoints of a point (0: every twentieth of a run of 1000 strain units or more, none for shorter runs)", min = 0 },
+    { "checkpoint_strain", 0.0, "", "strain between two checkpoints of a point (0: every twentieth of a run of 1000 strain units or more, every quarter of a point in full mode, none for shorter runs)", min = 0 },
     { "receptors", 90, "", "receptors on the cell", min = 1 },
     { "patches", 30, "", "receptor patches (microvilli tips; 0: uniform)", min = 0 },
     { "ligand_spacing_um", 0.5, "um", "lattice spacing of the ligands on the lower wall", above = 0 },
@@ -78,7 +82,7 @@ local smoke = mode == "smoke"
 local kBT, rho = 0.0945, 3
 local solvent = fluids.dpd(fluids.blood_solvent, { kBT = kBT })
 local etaModel = fluids.blood_solvent.viscosity
-local lengthUnit = par.length_unit_um > 0 and par.length_unit_um or (mode == "full" and 1.0 or 1.5)
+local lengthUnit = par.length_unit_um > 0 and par.length_unit_um or 1.5
 local probe = hd.Units{ length_um = lengthUnit, model_length = 1, temperature = 310, model_kBT = kBT, time = 1 }
 local timeUnit = par.plasma_viscosity_Pa_s * probe:to_model(1, "Pa s") / etaModel
 local units = hd.Units{ length_um = lengthUnit, model_length = 1, temperature = 310, model_kBT = kBT, time = timeUnit }
@@ -141,6 +145,8 @@ if par.checkpoint_strain > 0 then
   checkpointSteps = math.max(sampleSteps, math.floor(par.checkpoint_strain / shearRate / dt + 0.5))
 elseif strain >= 1000 then
   checkpointSteps = math.max(sampleSteps, math.floor(steps / 20))
+elseif mode == "full" then  -- 24 points of some 9 minutes: a sweep that goes on over several sittings
+  checkpointSteps = math.max(sampleSteps, math.floor(steps / 4))
 end
 local function checkpointPaths(name)
   return out .. "/checkpoints/" .. name .. ".h5", out .. "/checkpoints/" .. name .. "_samples.lua"

@@ -24,7 +24,7 @@
 -- across; length_unit_um=1 for 1 um, at about ten times the time).
 --   quick: k_on^0/shear 10, 100, 1000 x k_off^0/shear 0.01, 1, 100; 100 strain units (f = 0.027), ~20 min
 --   full:  k_on^0/shear 1-1000 x k_off^0/shear 0.01-1000, a point a decade (24); 400 strain units
---          (f = 0.107), some 9 minutes a point (3.6 hours); a checkpoint every quarter of a point, so
+--          (f = 0.107), some 10 minutes a point (4 hours); a checkpoint every quarter of a point, so
 --          that stop_after_minutes=M and the word 'resume' spread the sweep over several sittings
 --
 -- Outputs (a contract):
@@ -145,7 +145,7 @@ if par.checkpoint_strain > 0 then
   checkpointSteps = math.max(sampleSteps, math.floor(par.checkpoint_strain / shearRate / dt + 0.5))
 elseif strain >= 1000 then
   checkpointSteps = math.max(sampleSteps, math.floor(steps / 20))
-elseif mode == "full" then  -- 24 points of some 9 minutes: a sweep that goes on over several sittings
+elseif mode == "full" then  -- 24 points of some 10 minutes: a sweep that goes on over several sittings
   checkpointSteps = math.max(sampleSteps, math.floor(steps / 4))
 end
 local function checkpointPaths(name)

@@ -8,7 +8,10 @@
 -- bounce-back on the membranes, the no-slip membrane-fluid coupling, all four membrane terms
 -- and a body force; the plain fluid: the solvent alone in a periodic box holding as many
 -- particles as the tube's fluid and vertices together. Prints particle-steps per second (wall
--- particles not counted) and the ratio.
+-- particles not counted) and the ratio; then, to tell the walls' share from the cells', the same
+-- tube filled with plasma alone at the same density (its wall and body force, no cells; some
+-- 7,500 particles, where a particle-step costs what it does at 9,000): the tube's fluid against
+-- the plain fluid (the walls' cost) and the cells against the tube's fluid.
 local hd = require "hemodpd"
 local fluids = require "hemodpd.fluids"
 local threads = tonumber(arg and arg[1]) or 2
@@ -21,9 +24,10 @@ local units = hd.Units{ length_um = 1, model_length = 1, temperature = 310, mode
 local cell = hd.mesh.biconcave{ vertices = 500, diameter = 7.82 }
 local params = hd.rbc_parameters{ units = units, mesh = cell }
 
+local side, length = 10 + 2 * 1.5 + 1, 32
+local c = side / 2
+
 local function cellsInTube()
-  local side, length = 10 + 2 * 1.5 + 1, 32
-  local c = side / 2
   local sim = hd.Simulation{ box = { length, side, side }, dt = 0.002, seed = 5, threads = threads,
                              skin = fluids.blood_solvent.skin }  -- as the cell experiments
   local plasma = sim:add_species{ name = "plasma" }
@@ -40,6 +44,19 @@ local function cellsInTube()
   return sim, sim:count(plasma) + sim:count(cytosol) + sim:count(membrane)
 end
 
+-- the same tube and wall filled with plasma at the fluid's density, no cells
+local function fluidInTube()
+  local sim = hd.Simulation{ box = { length, side, side }, dt = 0.002, seed = 5, threads = threads,
+                             skin = fluids.blood_solvent.skin }
+  local plasma = sim:add_species{ name = "plasma" }
+  sim:add_interaction("dpd", plasma, plasma, solvent)
+  sim:add_wall{ shape = hd.walls.cylinder{ axis = "x", center = { 0, c, c }, radius = 5 }, fluid = plasma,
+                density = rho }
+  sim:fill{ species = plasma, density = rho, kBT = kBT }
+  sim:set_body_force(plasma, { 0.05, 0, 0 })
+  return sim, sim:count(plasma)
+end
+
 local function plainFluid(count)
   local L = (count / rho) ^ (1 / 3)
   local sim = hd.Simulation{ box = { L, L, L }, dt = 0.002, seed = 5, threads = threads,
@@ -52,11 +69,13 @@ end
 
 local a, na = cellsInTube()
 local b, nb = plainFluid(na)
+local w, nw = fluidInTube()
 a:run(200)
 b:run(200)
-local ta, tb = {}, {}
+w:run(200)
+local ta, tb, tw = {}, {}, {}
 for k = 1, repeats do
-  for _, case in ipairs{ { a, na, ta }, { b, nb, tb } } do
+  for _, case in ipairs{ { a, na, ta }, { b, nb, tb }, { w, nw, tw } } do
     local t0 = hd.wall_clock()
     case[1]:run(steps)
     case[3][k] = case[2] * steps / (hd.wall_clock() - t0)
@@ -64,8 +83,12 @@ for k = 1, repeats do
 end
 table.sort(ta)
 table.sort(tb)
-local ma, mb = ta[(repeats + 1) // 2], tb[(repeats + 1) // 2]
+table.sort(tw)
+local ma, mb, mw = ta[(repeats + 1) // 2], tb[(repeats + 1) // 2], tw[(repeats + 1) // 2]
 print(string.format("threads %d, %d steps x %d repeats", threads, steps, repeats))
 print(string.format("cells in a tube (%d particles: fluid and vertices): %.3g particle-steps/s", na, ma))
 print(string.format("plain fluid (%d particles): %.3g particle-steps/s", nb, mb))
 print(string.format("ratio %.2f (target >= 0.33)", ma / mb))
+-- the walls' share and the cells' (worded so that speed_table.sh's patterns match the lines above only)
+print(string.format("the same tube's plasma alone (%d particles): %.3g particle-steps/s, %.2f of the plain fluid; " ..
+                    "the cells run at %.2f of it", nw, mw, mw / mb, ma / mw))

@@ -125,6 +125,9 @@ row "Groot-Warren fluid, large, undo off" 1000000 1 "$big_rate" "" "$(awk -v a="
 cells=$("$hemodpd" "$top/tests/benchmarks/bench_cells_in_fluid.lua" 1 300 "$repeats")
 row "cells in fluid (3 cells, 10 um tube)" "$(echo "$cells" | grep -oE 'tube \([0-9]+' | grep -oE '[0-9]+')" 1 \
   "$(echo "$cells" | rate_lua)" "" "ratio to the plain solvent $(echo "$cells" | grep -oE 'ratio [0-9.]+' | awk '{print $2}')"
+alone=$(echo "$cells" | grep "plasma alone")
+row "plasma alone in that tube (its walls' cost)" "$(echo "$alone" | grep -oE 'alone \([0-9]+' | grep -oE '[0-9]+')" 1 \
+  "$(echo "$alone" | rate_lua)" "" "$(echo "$alone" | grep -oE '[0-9.]+ of the plain fluid' | awk '{print $1}') of the plain solvent; the cells $(echo "$alone" | grep -oE 'at [0-9.]+ of it' | awk '{print $2}') of it"
 blood=$("$hemodpd" "$top/tests/benchmarks/bench_blood_tube.lua" 2 200 "$repeats")
 row "blood in a 20 um tube, Ht 0.45" "$(echo "$blood" | grep -oE '[0-9]+ particles' | head -1 | awk '{print $1}')" 2 \
   "$(echo "$blood" | rate_lua)" "" "ratio to the plain solvent $(echo "$blood" | grep -oE 'ratio [0-9.]+' | awk '{print $2}')"

@@ -1,7 +1,7 @@
 -- Benchmark: cells in fluid against the plain fluid of the same particle count, alternately in
 -- the same run; medians of the repeats.
 --
---   hemodpd tests/benchmarks/bench_cells_in_fluid.lua [threads] [steps] [repeats]
+--   hemodpd tests/benchmarks/bench_cells_in_fluid.lua [threads] [steps] [repeats] [timings]
 --
 -- Cells: three red cells of 500 vertices on the axis of a tube of 10 um diameter and 32 um
 -- length (1 model length = 1 um) with inner and outer fluid (the blood model's solvent),
@@ -17,6 +17,7 @@ local fluids = require "hemodpd.fluids"
 local threads = tonumber(arg and arg[1]) or 2
 local steps = tonumber(arg and arg[2]) or 300
 local repeats = tonumber(arg and arg[3]) or 3
+local showTimings = arg and arg[4] == "timings"  -- then each case's parts of the step, ms per step
 
 local kBT, rho = 0.0945, 3
 local solvent = fluids.blood_solvent.dpd
@@ -73,6 +74,7 @@ local w, nw = fluidInTube()
 a:run(200)
 b:run(200)
 w:run(200)
+for _, sim in ipairs{ a, b, w } do sim:reset_timings() end
 local ta, tb, tw = {}, {}, {}
 for k = 1, repeats do
   for _, case in ipairs{ { a, na, ta }, { b, nb, tb }, { w, nw, tw } } do
@@ -92,3 +94,12 @@ print(string.format("ratio %.2f (target >= 0.33)", ma / mb))
 -- the walls' share and the cells' (worded so that speed_table.sh's patterns match the lines above only)
 print(string.format("the same tube's plasma alone (%d particles): %.3g particle-steps/s, %.2f of the plain fluid; " ..
                     "the cells run at %.2f of it", nw, mw, mw / mb, ma / mw))
+if showTimings then
+  for _, case in ipairs{ { "cells in a tube", a }, { "plain fluid", b }, { "plasma alone in the tube", w } } do
+    local parts = {}
+    for _, t in ipairs(case[2]:timings()) do
+      parts[#parts + 1] = string.format("%s (%s) %.3f", t.name, t.stage, 1e3 * t.seconds / (repeats * steps))
+    end
+    print(string.format("  %s, ms per step: %s", case[1], table.concat(parts, ", ")))
+  end
+end

@@ -27,16 +27,19 @@ local params = hd.rbc_parameters{ units = units, mesh = cell }
 
 local side, length = 10 + 2 * 1.5 + 1, 32
 local c = side / 2
+local tube = hd.walls.cylinder{ axis = "x", center = { 0, c, c }, radius = 5 }
+local function newSimulation(box)
+  return hd.Simulation{ box = box, dt = 0.002, seed = 5, threads = threads,
+                        skin = fluids.blood_solvent.skin }  -- as the cell experiments
+end
 
 local function cellsInTube()
-  local sim = hd.Simulation{ box = { length, side, side }, dt = 0.002, seed = 5, threads = threads,
-                             skin = fluids.blood_solvent.skin }  -- as the cell experiments
+  local sim = newSimulation{ length, side, side }
   local plasma = sim:add_species{ name = "plasma" }
   local cytosol = sim:add_species{ name = "cytosol" }
   local membrane = sim:add_species{ name = "membrane" }
   fluids.interact(sim, { plasma, cytosol }, solvent)
-  local wall = sim:add_wall{ shape = hd.walls.cylinder{ axis = "x", center = { 0, c, c }, radius = 5 }, fluid = plasma,
-                             density = rho }
+  local wall = sim:add_wall{ shape = tube, fluid = plasma, density = rho }
   local cells = sim:add_cells{ name = "rbc", mesh = cell, species = membrane, parameters = params,
                                centers = { { 5, c, c }, { 16, c, c }, { 27, c, c } },
                                rotations = { { 0, 1, 0, math.pi / 2 }, { 0, 1, 0, math.pi / 2 }, { 0, 1, 0, math.pi / 2 } } }
@@ -47,12 +50,10 @@ end
 
 -- the same tube and wall filled with plasma at the fluid's density, no cells
 local function fluidInTube()
-  local sim = hd.Simulation{ box = { length, side, side }, dt = 0.002, seed = 5, threads = threads,
-                             skin = fluids.blood_solvent.skin }
+  local sim = newSimulation{ length, side, side }
   local plasma = sim:add_species{ name = "plasma" }
   sim:add_interaction("dpd", plasma, plasma, solvent)
-  sim:add_wall{ shape = hd.walls.cylinder{ axis = "x", center = { 0, c, c }, radius = 5 }, fluid = plasma,
-                density = rho }
+  sim:add_wall{ shape = tube, fluid = plasma, density = rho }
   sim:fill{ species = plasma, density = rho, kBT = kBT }
   sim:set_body_force(plasma, { 0.05, 0, 0 })
   return sim, sim:count(plasma)
@@ -60,8 +61,7 @@ end
 
 local function plainFluid(count)
   local L = (count / rho) ^ (1 / 3)
-  local sim = hd.Simulation{ box = { L, L, L }, dt = 0.002, seed = 5, threads = threads,
-                             skin = fluids.blood_solvent.skin }
+  local sim = newSimulation{ L, L, L }
   local fluid = sim:add_species{ name = "fluid" }
   sim:add_interaction("dpd", fluid, fluid, solvent)
   sim:fill{ species = fluid, count = count, kBT = kBT }

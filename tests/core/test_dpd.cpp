@@ -373,3 +373,84 @@ TEST_CASE(
     }
   for (int s : {a, b, c, d}) CHECK(longRows[s] > 20);
 }
+
+TEST_CASE(
+    "species-pair table, rows of one coefficient set (DpdForce::RowClasses): the same forces to "
+    "the bit as gathering each pair's, and the brute-force sum") {
+  // Two fluids in layers, a sparse sheet of "vertices" between them (as cells in fluid): the
+  // fluids' own pairs share one set, fluid-vertex pairs another (the same for both fluids, so a
+  // vertex's row is of one class), the fluids' pairs across the sheet a third (conservative);
+  // vertex-vertex pairs are inactive. Rows away from the sheet are of one class, rows beside it
+  // mixed. Noise on.
+  hemo::Params p;
+  p.set("box", std::vector<double>{9, 9, 9});
+  p.set("dt", 0.005);
+  p.set("threads", 2.0);
+  Simulation sim(p);
+  const int a = sim.addSpecies("a", 1), b = sim.addSpecies("b", 1), m = sim.addSpecies("m", 1);
+  const DpdCoefficients solvent = DpdCoefficients::make(4, 30, 0.0945, 1.5, 0.25);
+  sim.dpd().set(a, a, solvent);
+  sim.dpd().set(b, b, solvent);
+  sim.dpd().set(a, b, DpdCoefficients::make(4, 0, 0.0945, 1.5, 0.25));
+  const DpdCoefficients coupling = DpdCoefficients::make(0, 12, 0.0945, 1.0, 0.25);
+  sim.dpd().set(a, m, coupling);
+  sim.dpd().set(b, m, coupling);
+  hemo::forces::DpdForce& dpd = sim.dpd();  // (sim.dpd() marks the list stale: taken once)
+  uint64_t state = 7;
+  auto uniform = [&state]() {  // a small LCG: the test's own numbers
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return double(state >> 11) * 0x1.0p-53;
+  };
+  auto add = [&](int species, int count, double xFrom, double xTo) {
+    std::vector<double> x, v;
+    for (int n = 0; n < count; ++n) {
+      x.insert(x.end(), {xFrom + (xTo - xFrom) * uniform(), 9 * uniform(), 9 * uniform()});
+      v.insert(v.end(), {2 * uniform() - 1, 2 * uniform() - 1, 2 * uniform() - 1});
+    }
+    sim.addParticles(species, x, v);
+  };
+  add(a, 3 * 4 * 81, 0, 4);  // density 3
+  add(b, 3 * 4 * 81, 4.5, 8.5);
+  add(m, 200, 4.1, 4.4);
+  sim.prepare();
+  auto& q = sim.particles();
+  const uint64_t key = hemo::stepKey(3, 11);
+  auto forces = [&](bool classes, double& energy, double& virial) {
+    dpd.useRowClasses(classes);
+    std::fill(q.force.begin(), q.force.end(), 0.0);
+    hemo::forces::ForceContext ctx{sim.box(), q, sim.neighborList(), key, sim.dt(), 2};
+    dpd.compute(ctx);
+    energy = ctx.energy;
+    virial = ctx.virial;
+    return q.force;
+  };
+  double energy, virial, energyGathered, virialGathered;
+  const std::vector<double> classed = forces(true, energy, virial);
+  // the classes: vertices and the fluids away from the sheet of one class, the fluids beside it
+  // (and across the periodic boundary in x, where a meets b) mixed
+  const auto& classes = dpd.rowClasses();
+  REQUIRE(classes.partner.size() == q.size());
+  std::vector<long> own(3, 0), mixed(3, 0);
+  for (size_t i = 0; i < q.size(); ++i)
+    (classes.partner[i] == classes.kMixed ? mixed : own)[q.species[i]] += 1;
+  CHECK(own[m] > 100);
+  CHECK(own[a] > 300);
+  CHECK(own[b] > 300);
+  CHECK(mixed[a] > 100);
+  CHECK(mixed[b] > 100);
+  for (size_t i = 0; i < q.size(); ++i)
+    if (q.species[i] == m && classes.partner[i] != classes.kMixed)
+      CHECK(dpd.get(m, classes.partner[i]).gamma == coupling.gamma);
+
+  const std::vector<double> gathered = forces(false, energyGathered, virialGathered);
+  long differ = 0;
+  for (size_t k = 0; k < classed.size(); ++k) differ += classed[k] != gathered[k];
+  CHECK(differ == 0);
+  CHECK(virial == virialGathered);
+  CHECK(energy == within(energyGathered, 1e-13));
+
+  const BruteForceDpd expected = bruteForceDpd(q, dpd, 9, key, sim.dt());
+  CHECK(wrongComponents(classed, expected.force, 1e-11) == 0);
+  CHECK(energy == within(expected.energy, 1e-12));
+  CHECK(virial == within(expected.virial, 1e-12));
+}

@@ -129,7 +129,9 @@ namespace {
 
 // eq. (16)-(19) for forEachPairInRange. Mode 0-3: every listed pair has the same coefficients,
 // of weight kind Mode (coefficients in registers, the weight fixed at compile time); 4: the
-// species-pair table.
+// species-pair table, where a row whose listed partners all have the same coefficients
+// (DpdForce::RowClasses: a vertex among fluid, a fluid particle away from the cells) goes as in
+// the uniform modes, with its coefficients in registers.
 template <int Mode>
 struct DpdKernel {
   static constexpr bool kUniform = Mode < 4;
@@ -142,6 +144,11 @@ struct DpdKernel {
   const double *columnA, *columnGamma, *columnSigma, *columnInverseRc, *columnRc, *columnK,
       *columnRc2;
   const int* rowWeight;
+  // table mode, per particle (DpdForce::RowClasses; null while the short list is built): the
+  // species whose coefficients all the row's listed partners share, or kMixed; the squared
+  // cutoff they all share, or 0
+  const uint8_t* rowPartner;
+  const double* rowRc2;
   DpdCoefficients uniform;
   double uniformRc2;
   int ns;
@@ -154,22 +161,32 @@ struct DpdKernel {
     uint32_t id;
     uint32_t column;  // table mode: where the row's species starts in the columns
     int weight;       // table mode: the weight kind of all the row's pairs, or -1
+    const DpdCoefficients* own;  // table mode: the coefficients of all the row's pairs, or null
+    double rc2;                  // table mode: the squared cutoff of all the row's pairs, or 0
   };
   Row row(uint32_t i) const {
-    return {kUniform ? table : table + species[i] * ns,
+    const DpdCoefficients* rowTable = kUniform ? table : table + species[i] * ns;
+    const bool classed = !kUniform && rowPartner;
+    const bool own = classed && rowPartner[i] != DpdForce::RowClasses::kMixed;
+    return {rowTable,
             vel[3 * i],
             vel[3 * i + 1],
             vel[3 * i + 2],
             id[i],
             kUniform ? 0u : uint32_t(species[i] * ns),
-            kUniform ? 0 : rowWeight[species[i]]};
+            kUniform ? 0 : rowWeight[species[i]],
+            own ? rowTable + rowPartner[i] : nullptr,
+            classed ? rowRc2[i] : 0.0};
   }
   double cutoff2(const Row& row, uint32_t j) const {
-    return kUniform ? uniformRc2 : columnRc2[row.column + species[j]];
+    if constexpr (kUniform) return uniformRc2;
+    return row.rc2 > 0 ? row.rc2 : columnRc2[row.column + species[j]];
   }
   double force(const Row& row, uint32_t j, double r, double inverseR, double dx, double dy, double dz,
                double& energy) const {
-    const DpdCoefficients& c = kUniform ? uniform : row.coefficients[species[j]];
+    const DpdCoefficients& c = kUniform  ? uniform
+                               : row.own ? *row.own
+                                         : row.coefficients[species[j]];
     const double vDotE = ((row.vx - vel[3 * j]) * dx + (row.vy - vel[3 * j + 1]) * dy +
                           (row.vz - vel[3 * j + 2]) * dz) * inverseR;
     const double xiNoise = pairNoise(key, row.id, id[j]);
@@ -177,44 +194,56 @@ struct DpdKernel {
                     : c.force(r, vDotE, xiNoise, noiseScale, energy);
   }
   // The same for a long row at once: a loop the compiler vectorises, gathering the partners'
-  // velocities and ids (forEachPairInSlabs). With uniform coefficients, those in registers; with
-  // the table, for a row whose pairs share one weight kind, each pair's gathered from the
-  // columns (any other row goes pair by pair).
+  // velocities and ids (forEachPairInSlabs). With uniform coefficients or a row's own, those in
+  // registers; with the table, for a row whose pairs share one weight kind, each pair's gathered
+  // from the columns (any other row goes pair by pair).
   static constexpr bool kBatch = true;
-  bool batches(const Row& row) const { return kUniform || row.weight >= 0; }
+  bool batches(const Row& row) const { return kUniform || row.own || row.weight >= 0; }
   void batch(const Row& row, const uint32_t* near, const double* dx, const double* dy,
              const double* dz, const double* r2, uint32_t m, double* f, double* r, double* fr,
              double* energy) const {
+    using W = DpdCoefficients::Weight;
     if constexpr (kUniform) {
-      batchRow<kWeight, false>(row, near, dx, dy, dz, r2, m, f, r, fr, energy);
+      batchRow<kWeight, false>(uniform, row, near, dx, dy, dz, r2, m, f, r, fr, energy);
+    } else if (row.own) {
+      const DpdCoefficients& c = *row.own;
+      switch (c.weight) {
+        case W::Linear:
+          return batchRow<W::Linear, false>(c, row, near, dx, dy, dz, r2, m, f, r, fr, energy);
+        case W::Sqrt:
+          return batchRow<W::Sqrt, false>(c, row, near, dx, dy, dz, r2, m, f, r, fr, energy);
+        case W::QuarterRoot:
+          return batchRow<W::QuarterRoot, false>(c, row, near, dx, dy, dz, r2, m, f, r, fr, energy);
+        default:
+          return batchRow<W::Power, false>(c, row, near, dx, dy, dz, r2, m, f, r, fr, energy);
+      }
     } else {
+      const DpdCoefficients& c = uniform;  // (every field the force reads is gathered per pair)
       switch (row.weight) {
-        case int(DpdCoefficients::Weight::Linear):
-          return batchRow<DpdCoefficients::Weight::Linear, true>(row, near, dx, dy, dz, r2, m, f, r,
-                                                                 fr, energy);
-        case int(DpdCoefficients::Weight::Sqrt):
-          return batchRow<DpdCoefficients::Weight::Sqrt, true>(row, near, dx, dy, dz, r2, m, f, r,
-                                                               fr, energy);
-        case int(DpdCoefficients::Weight::QuarterRoot):
-          return batchRow<DpdCoefficients::Weight::QuarterRoot, true>(row, near, dx, dy, dz, r2, m,
-                                                                      f, r, fr, energy);
+        case int(W::Linear):
+          return batchRow<W::Linear, true>(c, row, near, dx, dy, dz, r2, m, f, r, fr, energy);
+        case int(W::Sqrt):
+          return batchRow<W::Sqrt, true>(c, row, near, dx, dy, dz, r2, m, f, r, fr, energy);
+        case int(W::QuarterRoot):
+          return batchRow<W::QuarterRoot, true>(c, row, near, dx, dy, dz, r2, m, f, r, fr, energy);
         default:  // Power (a row of mixed kinds is not batched: batches())
-          return batchRow<DpdCoefficients::Weight::Power, true>(row, near, dx, dy, dz, r2, m, f, r,
-                                                                fr, energy);
+          return batchRow<W::Power, true>(c, row, near, dx, dy, dz, r2, m, f, r, fr, energy);
       }
     }
   }
-  // One long row of weight kind W: with the uniform coefficients (kGathered false, in registers)
-  // or each pair's gathered from the table's columns by the partner's species
+  // One long row of weight kind W: with the coefficients `shared` by all its pairs (kGathered
+  // false, in registers) or each pair's gathered from the table's columns by the partner's
+  // species
   template <DpdCoefficients::Weight W, bool kGathered>
-  void batchRow(const Row& row, const uint32_t* __restrict near, const double* __restrict dx,
-                const double* __restrict dy, const double* __restrict dz,
-                const double* __restrict r2, uint32_t m, double* __restrict f, double* __restrict r,
-                double* __restrict fr, double* __restrict energy) const {
+  void batchRow(const DpdCoefficients& shared, const Row& row, const uint32_t* __restrict near,
+                const double* __restrict dx, const double* __restrict dy,
+                const double* __restrict dz, const double* __restrict r2, uint32_t m,
+                double* __restrict f, double* __restrict r, double* __restrict fr,
+                double* __restrict energy) const {
     // the members in locals: the stores below cannot change them
     const double* __restrict v = vel;
     const uint32_t* __restrict ids = id;
-    const DpdCoefficients common = uniform;
+    const DpdCoefficients common = shared;
     const double* __restrict ca = kGathered ? columnA + row.column : nullptr;
     const double* __restrict cg = kGathered ? columnGamma + row.column : nullptr;
     const double* __restrict cs = kGathered ? columnSigma + row.column : nullptr;
@@ -259,7 +288,8 @@ struct DpdKernel {
 template <int Mode>
 DpdKernel<Mode> dpdKernel(const ForceContext& ctx, const PairTable<DpdCoefficients>& table,
                           const DpdCoefficients& uniform,
-                          const DpdForce::Columns* columns = nullptr) {
+                          const DpdForce::Columns* columns = nullptr,
+                          const DpdForce::RowClasses* rows = nullptr) {
   return {ctx.particles.vel.data(),
           ctx.particles.species.data(),
           ctx.particles.id.data(),
@@ -272,6 +302,8 @@ DpdKernel<Mode> dpdKernel(const ForceContext& ctx, const PairTable<DpdCoefficien
           columns ? columns->k.data() : nullptr,
           columns ? columns->rc2.data() : nullptr,
           columns ? columns->rowWeight.data() : nullptr,
+          rows ? rows->partner.data() : nullptr,
+          rows ? rows->rc2.data() : nullptr,
           uniform,
           uniform.rc2,
           table.species(),
@@ -310,10 +342,61 @@ void DpdForce::compute(ForceContext& ctx) {
   // species pairs of different reaches (cells in fluid: the solvent's 1.5, the membrane
   // coupling's 1): the force's own list drops the listed pairs beyond each pair's reach plus the
   // skin, in the list's order (the same sums, to the last bit)
-  const DpdKernel<4> k = dpdKernel<4>(ctx, table_, table_.get(0, 0), &columns());
-  shortList_.update(ctx, k, table_.version());
-  forEachPairInSlabs(ctx, k, shortList_.slabs(), shortList_.maxRow(), slabEnergy_, slabVirial_,
-                     slabSeconds_);
+  const Columns& c = columns();
+  shortList_.update(ctx, dpdKernel<4>(ctx, table_, table_.get(0, 0), &c), table_.version());
+  if (useRowClasses_ && rowClasses_.updates != shortList_.updates()) classifyRows(ctx);
+  forEachPairInSlabs(
+      ctx, dpdKernel<4>(ctx, table_, table_.get(0, 0), &c, useRowClasses_ ? &rowClasses_ : nullptr),
+      shortList_.slabs(), shortList_.maxRow(), slabEnergy_, slabVirial_, slabSeconds_);
+}
+
+void DpdForce::classifyRows(const ForceContext& ctx) {
+  const int n = table_.species();
+  constexpr uint32_t kIndexMask = system::NeighborList::kIndexMask;
+  rowClasses_.updates = shortList_.updates();
+  rowClasses_.partner.assign(ctx.particles.size(), RowClasses::kMixed);
+  rowClasses_.rc2.assign(ctx.particles.size(), 0.0);
+  if (n > RowClasses::kMixed) return;  // (a species number would read as kMixed)
+  // per species pair (a, b): the first species b' of row a with the same coefficients as b (a
+  // row's partners of different species but equal coefficients are one class)
+  std::vector<uint8_t> same(size_t(n) * n, 0);
+  auto equal = [](const DpdCoefficients& x, const DpdCoefficients& y) {
+    return x.active == y.active && x.a == y.a && x.gamma == y.gamma && x.kBT == y.kBT &&
+           x.rc == y.rc && x.k == y.k && x.sigma == y.sigma && x.inverseRc == y.inverseRc &&
+           x.rc2 == y.rc2 && x.weight == y.weight;
+  };
+  for (int a = 0; a < n; ++a)
+    for (int b = 0; b < n; ++b) {
+      int first = b;
+      for (int e = 0; e < b; ++e)
+        if (equal(table_.get(a, e), table_.get(a, b))) {
+          first = e;
+          break;
+        }
+      same[size_t(a) * n + b] = uint8_t(first);
+    }
+  const uint8_t* species = ctx.particles.species.data();
+  const auto& slabs = shortList_.slabs();
+#pragma omp parallel for schedule(dynamic, 1) num_threads(ctx.threads)
+  for (size_t s = 0; s < slabs.size(); ++s) {
+    const system::NeighborList::Slab& slab = slabs[s];
+    for (uint32_t i = slab.begin; i < slab.end; ++i) {
+      const uint32_t kBegin = slab.rowStart[i - slab.begin];
+      const uint32_t kEnd = slab.rowStart[i - slab.begin + 1];
+      if (kBegin == kEnd) continue;  // no partner: the row is never visited
+      const size_t row = size_t(species[i]) * n;
+      const uint8_t first = same[row + species[slab.neighbors[kBegin] & kIndexMask]];
+      const double rc2 = table_.data()[row + first].rc2;
+      bool one = true, oneReach = true;
+      for (uint32_t k = kBegin + 1; k < kEnd && (one || oneReach); ++k) {
+        const uint8_t b = same[row + species[slab.neighbors[k] & kIndexMask]];
+        one = one && b == first;
+        oneReach = oneReach && table_.data()[row + b].rc2 == rc2;
+      }
+      if (one) rowClasses_.partner[i] = first;
+      if (oneReach) rowClasses_.rc2[i] = rc2;
+    }
+  }
 }
 
 }  // namespace hemo::forces

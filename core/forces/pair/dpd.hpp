@@ -106,6 +106,9 @@ class DpdForce : public PairForce {
   const PairTable<DpdCoefficients>& table() const { return table_; }
   // Whether any pair's dissipation is integrated by the Shardlow sweep.
   bool anyShardlow() const;
+  // Whether the table loop computes the rows of one coefficient set with those in registers (on
+  // by default; off, every row gathers its pairs' coefficients: the same forces, for the tests)
+  void useRowClasses(bool on) { useRowClasses_ = on; }
 
   // The table's fields in columns, for the vectorised rows of the table loop (dpd.cpp): for the
   // pair (a, b) at a * species + b, and per species a, the weight kind all of a's active pairs
@@ -114,6 +117,17 @@ class DpdForce : public PairForce {
     uint64_t version = 0;
     std::vector<double> a, gamma, sigma, inverseRc, rc, k, rc2;
     std::vector<int> rowWeight;
+  };
+  // What each row of the short list holds, found once per build of the list: the species whose
+  // coefficients all the row's listed partners share (the first species of the row's table with
+  // those coefficients), or kMixed; the squared cutoff all its partners share, or 0. Such a row
+  // computes its pairs with the coefficients in registers, as the uniform loops do: the same
+  // operations on the same numbers as gathering them pair by pair (the same forces, to the bit).
+  struct RowClasses {
+    static constexpr uint8_t kMixed = 255;
+    uint64_t updates = 0;  // the short list's update they were found for
+    std::vector<uint8_t> partner;
+    std::vector<double> rc2;
   };
 
  private:
@@ -124,6 +138,13 @@ class DpdForce : public PairForce {
   ShortPairList shortList_;  // for a table of several reaches
   Columns columns_;
   const Columns& columns();
+  RowClasses rowClasses_;
+  bool useRowClasses_ = true;
+  void classifyRows(const ForceContext& ctx);
+
+ public:
+  // the rows' classes of the last table loop (for the tests)
+  const RowClasses& rowClasses() const { return rowClasses_; }
 };
 
 }  // namespace hemo::forces

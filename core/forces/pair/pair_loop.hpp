@@ -339,6 +339,11 @@ class ShortPairList {
     list_ = &list;
     builtFor_ = list.buildCount();
     version_ = version;
+    ++updates_;
+  }
+  // how many times the short list was made: a change tells a force that its rows changed
+  uint64_t updates() const {
+    return updates_;
   }
   const std::vector<system::NeighborList::Slab>& slabs() const {
     return slabs_;
@@ -357,6 +362,7 @@ class ShortPairList {
   long long builtFor_ = -1;
   uint64_t version_ = 0;
   uint32_t maxRow_ = 0;
+  uint64_t updates_ = 0;
   std::vector<system::NeighborList::Slab> slabs_;
 };
 

@@ -376,12 +376,14 @@ TEST_CASE(
 
 TEST_CASE(
     "species-pair table, rows of one coefficient set (DpdForce::RowClasses): the same forces to "
-    "the bit as gathering each pair's, and the brute-force sum") {
+    "the bit as gathering each pair's, and the brute-force sum, through a rebuild and a new "
+    "pair") {
   // Two fluids in layers, a sparse sheet of "vertices" between them (as cells in fluid): the
-  // fluids' own pairs share one set, fluid-vertex pairs another (the same for both fluids, so a
-  // vertex's row is of one class), the fluids' pairs across the sheet a third (conservative);
-  // vertex-vertex pairs are inactive. Rows away from the sheet are of one class, rows beside it
-  // mixed. Noise on.
+  // fluids' own pairs share one set (k = 0.25), fluid-vertex pairs another (k = 0.3, the same
+  // for both fluids, so a vertex's row is of one class), the fluids' pairs across the sheet a
+  // third (conservative), vertex-vertex pairs a fourth (k = 1, short). Rows away from the sheet
+  // are of one class, rows beside it mixed. Every species' pairs mix weight kinds, so where the
+  // gathering loop goes pair by pair, a row of one class is batched. Noise on.
   hemo::Params p;
   p.set("box", std::vector<double>{9, 9, 9});
   p.set("dt", 0.005);
@@ -392,9 +394,10 @@ TEST_CASE(
   sim.dpd().set(a, a, solvent);
   sim.dpd().set(b, b, solvent);
   sim.dpd().set(a, b, DpdCoefficients::make(4, 0, 0.0945, 1.5, 0.25));
-  const DpdCoefficients coupling = DpdCoefficients::make(0, 12, 0.0945, 1.0, 0.25);
+  const DpdCoefficients coupling = DpdCoefficients::make(0, 12, 0.0945, 1.0, 0.3);
   sim.dpd().set(a, m, coupling);
   sim.dpd().set(b, m, coupling);
+  sim.dpd().set(m, m, DpdCoefficients::make(10, 5, 0.0945, 0.2, 1));
   hemo::forces::DpdForce& dpd = sim.dpd();  // (sim.dpd() marks the list stale: taken once)
   uint64_t state = 7;
   auto uniform = [&state]() {  // a small LCG: the test's own numbers
@@ -411,7 +414,7 @@ TEST_CASE(
   };
   add(a, 3 * 4 * 81, 0, 4);  // density 3
   add(b, 3 * 4 * 81, 4.5, 8.5);
-  add(m, 200, 4.1, 4.4);
+  add(m, 60, 4.05, 4.45);
   sim.prepare();
   auto& q = sim.particles();
   const uint64_t key = hemo::stepKey(3, 11);
@@ -424,33 +427,64 @@ TEST_CASE(
     virial = ctx.virial;
     return q.force;
   };
-  double energy, virial, energyGathered, virialGathered;
-  const std::vector<double> classed = forces(true, energy, virial);
-  // the classes: vertices and the fluids away from the sheet of one class, the fluids beside it
-  // (and across the periodic boundary in x, where a meets b) mixed
-  const auto& classes = dpd.rowClasses();
-  REQUIRE(classes.partner.size() == q.size());
-  std::vector<long> own(3, 0), mixed(3, 0);
-  for (size_t i = 0; i < q.size(); ++i)
-    (classes.partner[i] == classes.kMixed ? mixed : own)[q.species[i]] += 1;
-  CHECK(own[m] > 100);
+  // the classes, per species: rows of one class and mixed ones
+  auto count = [&](std::vector<long>& own, std::vector<long>& mixed) {
+    const auto& classes = dpd.rowClasses();
+    REQUIRE(classes.partner.size() == q.size());
+    own.assign(3, 0);
+    mixed.assign(3, 0);
+    for (size_t i = 0; i < q.size(); ++i)
+      (classes.partner[i] == classes.kMixed ? mixed : own)[q.species[i]] += 1;
+  };
+  // with the classes and without, to the bit; both against the brute-force sum
+  auto compare = [&]() {
+    double energy, virial, energyGathered, virialGathered;
+    const std::vector<double> classed = forces(true, energy, virial);
+    std::vector<long> own, mixed;
+    count(own, mixed);
+    const std::vector<double> gathered = forces(false, energyGathered, virialGathered);
+    long differ = 0;
+    for (size_t k = 0; k < classed.size(); ++k) differ += classed[k] != gathered[k];
+    CHECK(differ == 0);
+    CHECK(virial == virialGathered);
+    CHECK(energy == within(energyGathered, 1e-13));
+    const BruteForceDpd expected = bruteForceDpd(q, dpd, 9, key, sim.dt());
+    CHECK(wrongComponents(classed, expected.force, 1e-11) == 0);
+    CHECK(energy == within(expected.energy, 1e-12));
+    CHECK(virial == within(expected.virial, 1e-12));
+  };
+
+  // vertices and the fluids away from the sheet of one class; the fluids beside it (and across
+  // the periodic boundary in x, where a meets b) mixed, and the vertices with a vertex partner
+  compare();
+  std::vector<long> own, mixed;
+  count(own, mixed);
+  CHECK(own[m] > 10);
+  CHECK(mixed[m] > 5);
   CHECK(own[a] > 300);
   CHECK(own[b] > 300);
   CHECK(mixed[a] > 100);
   CHECK(mixed[b] > 100);
   for (size_t i = 0; i < q.size(); ++i)
-    if (q.species[i] == m && classes.partner[i] != classes.kMixed)
-      CHECK(dpd.get(m, classes.partner[i]).gamma == coupling.gamma);
+    if (q.species[i] == m && dpd.rowClasses().partner[i] != dpd.rowClasses().kMixed)
+      CHECK(dpd.get(m, dpd.rowClasses().partner[i]).k == coupling.k);
 
-  const std::vector<double> gathered = forces(false, energyGathered, virialGathered);
-  long differ = 0;
-  for (size_t k = 0; k < classed.size(); ++k) differ += classed[k] != gathered[k];
-  CHECK(differ == 0);
-  CHECK(virial == virialGathered);
-  CHECK(energy == within(energyGathered, 1e-13));
+  // the particles moved (b's layer by 0.7 along y, beyond the skin): the list and the classes
+  // are made again
+  const std::vector<uint8_t> before = dpd.rowClasses().partner;
+  for (size_t i = 0; i < q.size(); ++i)
+    if (q.species[i] == b) q.pos[3 * i + 1] += 0.7;
+  sim.invalidate();
+  sim.prepare();
+  compare();
+  CHECK(dpd.rowClasses().partner != before);
+  count(own, mixed);
 
-  const BruteForceDpd expected = bruteForceDpd(q, dpd, 9, key, sim.dt());
-  CHECK(wrongComponents(classed, expected.force, 1e-11) == 0);
-  CHECK(energy == within(expected.energy, 1e-12));
-  CHECK(virial == within(expected.virial, 1e-12));
+  // b-vertex pairs differ from a-vertex ones now (the same list, a new table): a vertex with
+  // partners of both is mixed
+  dpd.set(b, m, DpdCoefficients::make(0, 15, 0.0945, 1.0, 0.3));
+  compare();
+  std::vector<long> ownAfter, mixedAfter;
+  count(ownAfter, mixedAfter);
+  CHECK(mixedAfter[m] > mixed[m] + 5);
 }

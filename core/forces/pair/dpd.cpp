@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "core/base/error.hpp"
 #include "core/base/rng.hpp"
@@ -144,9 +145,9 @@ struct DpdKernel {
   const double *columnA, *columnGamma, *columnSigma, *columnInverseRc, *columnRc, *columnK,
       *columnRc2;
   const int* rowWeight;
-  // table mode, per particle (DpdForce::RowClasses; null while the short list is built): the
-  // species whose coefficients all the row's listed partners share, or kMixed; the squared
-  // cutoff they all share, or 0
+  // table mode, per particle (DpdForce::RowClasses; null while the short list is built and with
+  // the classes off): the species whose pair's force fields all the row's listed partners
+  // share, or kMixed; the squared cutoff they all share, or 0
   const uint8_t* rowPartner;
   const double* rowRc2;
   DpdCoefficients uniform;
@@ -353,17 +354,28 @@ void DpdForce::compute(ForceContext& ctx) {
 void DpdForce::classifyRows(const ForceContext& ctx) {
   const int n = table_.species();
   constexpr uint32_t kIndexMask = system::NeighborList::kIndexMask;
-  rowClasses_.updates = shortList_.updates();
+  rowClasses_.updates = 0;  // (set at the end: an allocation that fails leaves them unmade)
   rowClasses_.partner.assign(ctx.particles.size(), RowClasses::kMixed);
   rowClasses_.rc2.assign(ctx.particles.size(), 0.0);
-  if (n > RowClasses::kMixed) return;  // (a species number would read as kMixed)
-  // per species pair (a, b): the first species b' of row a with the same coefficients as b (a
-  // row's partners of different species but equal coefficients are one class)
+  if (n > RowClasses::kMixed) {  // (a species number would read as kMixed): all rows gather
+    rowClasses_.updates = shortList_.updates();
+    return;
+  }
+  // per species pair (a, b): the first species b' of row a whose pair has the same force
+  // fields as (a, b), bit for bit (a row's partners of different species but equal
+  // coefficients are one class; dissipation and sweepGamma are the Shardlow sweep's, which
+  // does not read the classes)
   std::vector<uint8_t> same(size_t(n) * n, 0);
-  auto equal = [](const DpdCoefficients& x, const DpdCoefficients& y) {
-    return x.active == y.active && x.a == y.a && x.gamma == y.gamma && x.kBT == y.kBT &&
-           x.rc == y.rc && x.k == y.k && x.sigma == y.sigma && x.inverseRc == y.inverseRc &&
-           x.rc2 == y.rc2 && x.weight == y.weight;
+  auto bits = [](double x) {
+    uint64_t u;
+    std::memcpy(&u, &x, sizeof u);
+    return u;
+  };
+  auto equal = [&bits](const DpdCoefficients& x, const DpdCoefficients& y) {
+    return x.active == y.active && x.weight == y.weight && bits(x.a) == bits(y.a) &&
+           bits(x.gamma) == bits(y.gamma) && bits(x.sigma) == bits(y.sigma) &&
+           bits(x.rc) == bits(y.rc) && bits(x.inverseRc) == bits(y.inverseRc) &&
+           bits(x.rc2) == bits(y.rc2) && bits(x.k) == bits(y.k);
   };
   for (int a = 0; a < n; ++a)
     for (int b = 0; b < n; ++b) {
@@ -397,6 +409,7 @@ void DpdForce::classifyRows(const ForceContext& ctx) {
       if (oneReach) rowClasses_.rc2[i] = rc2;
     }
   }
+  rowClasses_.updates = shortList_.updates();
 }
 
 }  // namespace hemo::forces

@@ -119,10 +119,13 @@ class DpdForce : public PairForce {
     std::vector<int> rowWeight;
   };
   // What each row of the short list holds, found once per build of the list: the species whose
-  // coefficients all the row's listed partners share (the first species of the row's table with
-  // those coefficients), or kMixed; the squared cutoff all its partners share, or 0. Such a row
-  // computes its pairs with the coefficients in registers, as the uniform loops do: the same
-  // operations on the same numbers as gathering them pair by pair (the same forces, to the bit).
+  // pair with the row's has the force fields (a, gamma, sigma, rc, k, weight) that all the
+  // row's listed partners' pairs have (the first species of the row's table with them), or
+  // kMixed; the squared cutoff all its partners share, or 0. Such a row computes its pairs with
+  // those coefficients in registers, as the uniform loops do: the same forces, to the bit, as
+  // gathering them pair by pair (the same operations on the same numbers; where the gathering
+  // loop would go pair by pair, a row of mixed weight kinds, the batched and the pair-by-pair
+  // forces are the same too: pair_loop.hpp).
   struct RowClasses {
     static constexpr uint8_t kMixed = 255;
     uint64_t updates = 0;  // the short list's update they were found for
@@ -143,7 +146,7 @@ class DpdForce : public PairForce {
   void classifyRows(const ForceContext& ctx);
 
  public:
-  // the rows' classes of the last table loop (for the tests)
+  // the rows' classes of the last table loop that used them (for the tests)
   const RowClasses& rowClasses() const { return rowClasses_; }
 };
 

@@ -16,6 +16,28 @@ using hemo::testing::within;
 using hemo::forces::DpdCoefficients;
 using hemo::system::Simulation;
 
+namespace {
+
+// A small LCG: the tests' own numbers, uniform in [0, 1)
+struct TestNumbers {
+  uint64_t state;
+  double operator()() {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return double(state >> 11) * 0x1.0p-53;
+  }
+};
+
+// a periodic box of side L, step dt, two threads
+hemo::Params cubeOnTwoThreads(double L, double dt) {
+  hemo::Params p;
+  p.set("box", std::vector<double>{L, L, L});
+  p.set("dt", dt);
+  p.set("threads", 2.0);
+  return p;
+}
+
+}  // namespace
+
 TEST_CASE("pair force magnitude by hand, k = 1 and k = 0.25") {
   // a = 25, gamma = 4.5, kBT = 1, rc = 1 -> sigma = 3; r = 0.5, v.e = 1, xi = 0.7, dt = 0.01
   double energy = 0;
@@ -139,10 +161,7 @@ TEST_CASE(
     "and a longer rc") {
   // two species whose pairs reach 1.5, 0.8 and 1.0; no noise (kBT = 0), so the forces follow from
   // positions and velocities alone
-  hemo::Params p;
-  p.set("box", std::vector<double>{7, 7, 7});
-  p.set("dt", 0.01);
-  p.set("threads", 2.0);
+  hemo::Params p = cubeOnTwoThreads(7, 0.01);
   Simulation sim(p);
   const int a = sim.addSpecies("a", 1), b = sim.addSpecies("b", 1);
   sim.dpd().set(a, a, DpdCoefficients::make(5, 0.5, 0, 1.5, 0.25));
@@ -151,11 +170,7 @@ TEST_CASE(
   // (sim.dpd() marks the list stale: the force is taken once here, and changed later behind the
   // list's back)
   hemo::forces::DpdForce& dpd = sim.dpd();
-  uint64_t state = 777;
-  auto uniform = [&state]() {  // a small LCG: the test's own numbers
-    state = state * 6364136223846793005ull + 1442695040888963407ull;
-    return double(state >> 11) * 0x1.0p-53;
-  };
+  TestNumbers uniform{777};
   for (int s : {a, b}) {
     std::vector<double> x, v;
     for (int n = 0; n < 500; ++n)
@@ -269,19 +284,12 @@ TEST_CASE(
   // (about 6: pair by pair), with the noise on
   for (const DpdCoefficients& c :
        {DpdCoefficients::make(4, 30, 0.0945, 1.5, 0.25), DpdCoefficients::make(25, 4.5, 1, 1, 1)}) {
-    hemo::Params p;
-    p.set("box", std::vector<double>{7, 7, 7});
-    p.set("dt", 0.005);
-    p.set("threads", 2.0);
+    hemo::Params p = cubeOnTwoThreads(7, 0.005);
     Simulation sim(p);
     const int a = sim.addSpecies("a", 1);
     sim.dpd().set(a, a, c);
     hemo::forces::DpdForce& dpd = sim.dpd();  // (sim.dpd() marks the list stale: taken once)
-    uint64_t state = 4242;
-    auto uniform = [&state]() {  // a small LCG: the test's own numbers
-      state = state * 6364136223846793005ull + 1442695040888963407ull;
-      return double(state >> 11) * 0x1.0p-53;
-    };
+    TestNumbers uniform{4242};
     std::vector<double> x, v;
     for (int n = 0; n < 1029; ++n)  // density 3
       for (int k = 0; k < 3; ++k) {
@@ -316,10 +324,7 @@ TEST_CASE(
   // a's rows hold quarter-root pairs only and d's power-law pairs only, of two exponents (both
   // batched: each pair's coefficients, k too, gathered from the table's columns); b's and c's
   // rows mix two weight kinds (pair by pair); b-c, a-d and c-d are inactive. The noise on.
-  hemo::Params p;
-  p.set("box", std::vector<double>{7, 7, 7});
-  p.set("dt", 0.005);
-  p.set("threads", 2.0);
+  hemo::Params p = cubeOnTwoThreads(7, 0.005);
   Simulation sim(p);
   const int a = sim.addSpecies("a", 1), b = sim.addSpecies("b", 1), c = sim.addSpecies("c", 1),
             d = sim.addSpecies("d", 1);
@@ -331,11 +336,7 @@ TEST_CASE(
   sim.dpd().set(d, d, DpdCoefficients::make(3, 10, 0.0945, 1.5, 0.7));
   sim.dpd().set(b, d, DpdCoefficients::make(2, 8, 0.0945, 1.5, 0.3));
   hemo::forces::DpdForce& dpd = sim.dpd();  // (sim.dpd() marks the list stale: taken once)
-  uint64_t state = 99;
-  auto uniform = [&state]() {  // a small LCG: the test's own numbers
-    state = state * 6364136223846793005ull + 1442695040888963407ull;
-    return double(state >> 11) * 0x1.0p-53;
-  };
+  TestNumbers uniform{99};
   for (int s : {a, b, c, d}) {
     std::vector<double> x, v;
     for (int n = 0; n < 343; ++n)  // density 4 in all
@@ -384,10 +385,7 @@ TEST_CASE(
   // third (conservative), vertex-vertex pairs a fourth (k = 1, short). Rows away from the sheet
   // are of one class, rows beside it mixed. Every species' pairs mix weight kinds, so where the
   // gathering loop goes pair by pair, a row of one class is batched. Noise on.
-  hemo::Params p;
-  p.set("box", std::vector<double>{9, 9, 9});
-  p.set("dt", 0.005);
-  p.set("threads", 2.0);
+  hemo::Params p = cubeOnTwoThreads(9, 0.005);
   Simulation sim(p);
   const int a = sim.addSpecies("a", 1), b = sim.addSpecies("b", 1), m = sim.addSpecies("m", 1);
   const DpdCoefficients solvent = DpdCoefficients::make(4, 30, 0.0945, 1.5, 0.25);
@@ -399,11 +397,7 @@ TEST_CASE(
   sim.dpd().set(b, m, coupling);
   sim.dpd().set(m, m, DpdCoefficients::make(10, 5, 0.0945, 0.2, 1));
   hemo::forces::DpdForce& dpd = sim.dpd();  // (sim.dpd() marks the list stale: taken once)
-  uint64_t state = 7;
-  auto uniform = [&state]() {  // a small LCG: the test's own numbers
-    state = state * 6364136223846793005ull + 1442695040888963407ull;
-    return double(state >> 11) * 0x1.0p-53;
-  };
+  TestNumbers uniform{7};
   auto add = [&](int species, int count, double xFrom, double xTo) {
     std::vector<double> x, v;
     for (int n = 0; n < count; ++n) {

@@ -20,7 +20,7 @@ local function methodsOf(typeName)
 end
 
 local nameOfFunction = {} -- function value -> registered name
-local registered = {}     -- name -> "function" | "method"
+local registered = {}     -- name -> "function" | "method" | "value"
 for _, t in ipairs(typeNames) do
   for m, f in pairs(methodsOf(t)) do nameOfFunction[f] = t .. ":" .. m end
 end
@@ -30,6 +30,8 @@ local function walkModule(t, prefix, seen)
       if type(value) == "function" then
         nameOfFunction[value] = nameOfFunction[value] or prefix .. key
         registered[prefix .. key] = "function"
+      elseif type(value) == "string" or type(value) == "number" then
+        registered[prefix .. key] = "value"  -- (hd.version, hd.share_dir)
       elseif type(value) == "table" and not seen[value] then
         seen[value] = true
         walkModule(value, prefix .. key .. ".", seen)

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <random>
 #include <set>
 
@@ -216,6 +217,48 @@ TEST_CASE("re-sorting keeps ids and the id -> index table consistent") {
       CHECK(p.pos[3 * k + a] < 6);
     }
   }
+}
+
+TEST_CASE("the re-sort by cell is a stable counting sort, the same order for any thread count") {
+  // 30,000 particles, every third frozen (each cell's frozen part after the others): the order
+  // of a stable sort by (cell, frozen), checked from the cells of the particles' own positions
+  Box box({20, 20, 25}, {true, true, true});
+  const double cutoff = 1.0, skin = 0.3;
+  std::vector<uint8_t> skip{0, 1};
+  std::vector<std::vector<uint32_t>> orders;
+  for (int threads : {1, 2, 3}) {
+    Particles p = randomParticles(box, 30000, 11);
+    for (size_t i = 0; i < p.size(); ++i) p.species[i] = i % 3 == 0 ? 1 : 0;
+    NeighborList list;
+    list.build(box, p, cutoff, skin, threads, &skip);
+    orders.push_back(p.id);
+    // the particles of one cell and kind (frozen or not) lie together, in the order of their
+    // ids (the order they were made in: a stable sort), the frozen after the others
+    const auto cells = list.cellsPerAxis();
+    std::map<long, size_t> lastAt;  // (cell, kind) -> its last index so far
+    long apart = 0, unordered = 0, frozenFirst = 0;
+    for (size_t k = 0; k < p.size(); ++k) {
+      long cell = 0;
+      for (int a = 0; a < 3; ++a)
+        cell =
+            cell * cells[a] + Box::cellIndex(p.pos[3 * k + a], cells[a] / box.length(a), cells[a]);
+      const long key = 2 * cell + p.species[k];
+      const auto seen = lastAt.find(key);
+      if (seen != lastAt.end()) {
+        apart += seen->second != k - 1;
+        unordered += p.id[seen->second] > p.id[k];
+      } else if (p.species[k] == 0) {
+        frozenFirst += lastAt.count(2 * cell + 1);  // the cell's frozen part began already
+      }
+      lastAt[key] = k;
+    }
+    CHECK(lastAt.size() > 5000);
+    CHECK(apart == 0);
+    CHECK(unordered == 0);
+    CHECK(frozenFirst == 0);
+  }
+  CHECK(orders[1] == orders[0]);
+  CHECK(orders[2] == orders[0]);
 }
 
 TEST_CASE("a re-sort through stale forces moves every other field as the in-place one does") {

@@ -105,6 +105,30 @@ const DpdForce::Columns& DpdForce::columns() {
   for (auto* column : {&c.a, &c.gamma, &c.sigma, &c.inverseRc, &c.rc, &c.k, &c.rc2})
     column->assign(size_t(n) * n, 0.0);
   c.rowWeight.assign(n, -1);
+  c.samePartner.assign(size_t(n) * n, 0);
+  auto bits = [](double x) {
+    uint64_t u;
+    std::memcpy(&u, &x, sizeof u);
+    return u;
+  };
+  // the force fields, bit for bit (dissipation and sweepGamma are the Shardlow sweep's, which
+  // does not read the classes)
+  auto equal = [&bits](const DpdCoefficients& x, const DpdCoefficients& y) {
+    return x.active == y.active && x.weight == y.weight && bits(x.a) == bits(y.a) &&
+           bits(x.gamma) == bits(y.gamma) && bits(x.sigma) == bits(y.sigma) &&
+           bits(x.rc) == bits(y.rc) && bits(x.inverseRc) == bits(y.inverseRc) &&
+           bits(x.rc2) == bits(y.rc2) && bits(x.k) == bits(y.k);
+  };
+  for (int a = 0; a < n && n <= RowClasses::kMixed; ++a)
+    for (int b = 0; b < n; ++b) {
+      int first = b;
+      for (int e = 0; e < b; ++e)
+        if (equal(table_.get(a, e), table_.get(a, b))) {
+          first = e;
+          break;
+        }
+      c.samePartner[size_t(a) * n + b] = uint8_t(first);
+    }
   for (int a = 0; a < n; ++a) {
     int weight = -2;  // none yet
     for (int b = 0; b < n; ++b) {
@@ -345,13 +369,13 @@ void DpdForce::compute(ForceContext& ctx) {
   // skin, in the list's order (the same sums, to the last bit)
   const Columns& c = columns();
   shortList_.update(ctx, dpdKernel<4>(ctx, table_, table_.get(0, 0), &c), table_.version());
-  if (useRowClasses_ && rowClasses_.updates != shortList_.updates()) classifyRows(ctx);
+  if (useRowClasses_ && rowClasses_.updates != shortList_.updates()) classifyRows(ctx, c);
   forEachPairInSlabs(
       ctx, dpdKernel<4>(ctx, table_, table_.get(0, 0), &c, useRowClasses_ ? &rowClasses_ : nullptr),
       shortList_.slabs(), shortList_.maxRow(), slabEnergy_, slabVirial_, slabSeconds_);
 }
 
-void DpdForce::classifyRows(const ForceContext& ctx) {
+void DpdForce::classifyRows(const ForceContext& ctx, const Columns& columns) {
   const int n = table_.species();
   constexpr uint32_t kIndexMask = system::NeighborList::kIndexMask;
   rowClasses_.updates = 0;  // (set at the end: an allocation that fails leaves them unmade)
@@ -361,32 +385,7 @@ void DpdForce::classifyRows(const ForceContext& ctx) {
     rowClasses_.updates = shortList_.updates();
     return;
   }
-  // per species pair (a, b): the first species b' of row a whose pair has the same force
-  // fields as (a, b), bit for bit (a row's partners of different species but equal
-  // coefficients are one class; dissipation and sweepGamma are the Shardlow sweep's, which
-  // does not read the classes)
-  std::vector<uint8_t> same(size_t(n) * n, 0);
-  auto bits = [](double x) {
-    uint64_t u;
-    std::memcpy(&u, &x, sizeof u);
-    return u;
-  };
-  auto equal = [&bits](const DpdCoefficients& x, const DpdCoefficients& y) {
-    return x.active == y.active && x.weight == y.weight && bits(x.a) == bits(y.a) &&
-           bits(x.gamma) == bits(y.gamma) && bits(x.sigma) == bits(y.sigma) &&
-           bits(x.rc) == bits(y.rc) && bits(x.inverseRc) == bits(y.inverseRc) &&
-           bits(x.rc2) == bits(y.rc2) && bits(x.k) == bits(y.k);
-  };
-  for (int a = 0; a < n; ++a)
-    for (int b = 0; b < n; ++b) {
-      int first = b;
-      for (int e = 0; e < b; ++e)
-        if (equal(table_.get(a, e), table_.get(a, b))) {
-          first = e;
-          break;
-        }
-      same[size_t(a) * n + b] = uint8_t(first);
-    }
+  const uint8_t* same = columns.samePartner.data();
   const uint8_t* species = ctx.particles.species.data();
   const auto& slabs = shortList_.slabs();
 #pragma omp parallel for schedule(dynamic, 1) num_threads(ctx.threads)

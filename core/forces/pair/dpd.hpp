@@ -117,6 +117,9 @@ class DpdForce : public PairForce {
     uint64_t version = 0;
     std::vector<double> a, gamma, sigma, inverseRc, rc, k, rc2;
     std::vector<int> rowWeight;
+    // for the pair (a, b): the first species b' whose pair with a has the same force fields,
+    // bit for bit (RowClasses: partners of equal coefficients are one class)
+    std::vector<uint8_t> samePartner;
   };
   // What each row of the short list holds, found once per build of the list: the species whose
   // pair with the row's has the force fields (a, gamma, sigma, rc, k, weight) that all the
@@ -132,6 +135,8 @@ class DpdForce : public PairForce {
     std::vector<uint8_t> partner;
     std::vector<double> rc2;
   };
+  // the rows' classes of the last table loop that used them (for the tests)
+  const RowClasses& rowClasses() const { return rowClasses_; }
 
  private:
   // The coefficients every pair the neighbour list can hold shares, or nullptr.
@@ -143,11 +148,7 @@ class DpdForce : public PairForce {
   const Columns& columns();
   RowClasses rowClasses_;
   bool useRowClasses_ = true;
-  void classifyRows(const ForceContext& ctx);
-
- public:
-  // the rows' classes of the last table loop that used them (for the tests)
-  const RowClasses& rowClasses() const { return rowClasses_; }
+  void classifyRows(const ForceContext& ctx, const Columns& columns);
 };
 
 }  // namespace hemo::forces

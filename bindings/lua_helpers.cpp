@@ -174,6 +174,21 @@ Params toParams(lua_State* L, int index, const std::string& context,
   return params;
 }
 
+std::vector<double> requiredNumberList(lua_State* L, int table, const char* key, const char* what) {
+  lua_getfield(L, table, key);
+  if (!lua_istable(L, -1)) fail("missing required key '", key, "' (", what, ")");
+  std::vector<double> out;
+  const lua_Integer n = luaL_len(L, -1);
+  for (lua_Integer k = 1; k <= n; ++k) {
+    lua_rawgeti(L, -1, k);
+    if (lua_type(L, -1) != LUA_TNUMBER) fail(key, "[", k, "] must be a number");
+    out.push_back(lua_tonumber(L, -1));
+    lua_pop(L, 1);
+  }
+  lua_pop(L, 1);
+  return out;
+}
+
 std::vector<double> toPoints(lua_State* L, int index, const char* what) {
   index = lua_absindex(L, index);
   if (!lua_istable(L, index)) fail(what, " must be a table of {x, y, z}, got ", typeOf(L, index));

@@ -177,6 +177,8 @@ void pushRecords(lua_State* L, const std::vector<Entry>& entries,
 // A keyword table as Params; keys in `skip` are left for the caller. Non-table -> error.
 Params toParams(lua_State* L, int index, const std::string& context,
                 const std::vector<std::string>& skip = {});
+// The numbers under `key` of the table at `table` (required); `what` says what they are.
+std::vector<double> requiredNumberList(lua_State* L, int table, const char* key, const char* what);
 // A table of {x, y, z} tables as 3N numbers.
 std::vector<double> toPoints(lua_State* L, int index, const char* what);
 // A table {x, y, z} of three numbers.

@@ -112,28 +112,12 @@ int neighborStats(lua_State* L) {
   return 1;
 }
 
-// The numbers under `key` of the table at `table` (required); `what` says what they are.
-std::vector<double> numberList(lua_State* L, int table, const char* key, const char* what) {
-  lua_getfield(L, table, key);
-  if (!lua_istable(L, -1)) fail("missing required key '", key, "' (", what, ")");
-  std::vector<double> out;
-  const lua_Integer n = luaL_len(L, -1);
-  for (lua_Integer k = 1; k <= n; ++k) {
-    lua_rawgeti(L, -1, k);
-    if (lua_type(L, -1) != LUA_TNUMBER) fail(key, "[", k, "] must be a number");
-    out.push_back(lua_tonumber(L, -1));
-    lua_pop(L, 1);
-  }
-  lua_pop(L, 1);
-  return out;
-}
-
 // hd.adhesion_state{ x = {...}, dt = 0.01, V_m = 1500, arrest = 0.01, firm_pause = 0.5,
 //                    rolling_pause = 0.1, free = 0.8 } -> {state, pause_time, mean_velocity, ...}
 int adhesionState(lua_State* L) {
   Params p = toParams(L, 1, "adhesion_state", {"x"});
   const std::vector<double> x =
-      numberList(L, 1, "x", "the centre-of-mass positions along the flow");
+      requiredNumberList(L, 1, "x", "the centre-of-mass positions along the flow");
   analysis::AdhesionThresholds t;
   const double dt = p.number("dt"), vm = p.number("V_m");
   t.arrest = p.number("arrest", t.arrest);
@@ -160,8 +144,8 @@ int adhesionState(lua_State* L) {
 //   -> {amplitude, phase, offset, slope, amplitude_error, phase_error, residual_rms}
 int fitSinusoid(lua_State* L) {
   Params p = toParams(L, 1, "fit_sinusoid", {"t", "y"});
-  const std::vector<double> t = numberList(L, 1, "t", "the sample times"),
-                            y = numberList(L, 1, "y", "the samples");
+  const std::vector<double> t = requiredNumberList(L, 1, "t", "the sample times"),
+                            y = requiredNumberList(L, 1, "y", "the samples");
   const double omega = p.number("omega");
   const bool drift = p.boolean("drift", true);
   p.checkAllUsed();

@@ -190,6 +190,45 @@ int profileWriteCsv(lua_State* L) {
   return 0;
 }
 
+const char* kSumColumns[] = {"velocity_sum_x", "velocity_sum_y", "velocity_sum_z"};
+
+// profile:sums() -> { samples, count = {...}, velocity_sum_x, velocity_sum_y, velocity_sum_z }:
+// the running sums, for a restarted run to set back with :set_sums
+int profileSums(lua_State* L) {
+  const auto sums = profileSelf(L).sums();
+  lua_newtable(L);
+  auto pushColumn = [&](const char* name, const std::vector<double>& v) {
+    lua_createtable(L, static_cast<int>(v.size()), 0);
+    for (size_t k = 0; k < v.size(); ++k) {
+      lua_pushnumber(L, v[k]);
+      lua_rawseti(L, -2, static_cast<lua_Integer>(k + 1));
+    }
+    lua_setfield(L, -2, name);
+  };
+  pushColumn("count", sums.count);
+  for (int a = 0; a < 3; ++a) pushColumn(kSumColumns[a], sums.velocitySum[a]);
+  lua_pushinteger(L, sums.samples);
+  lua_setfield(L, -2, "samples");
+  return 1;
+}
+
+// profile:set_sums{ samples, count, velocity_sum_x, velocity_sum_y, velocity_sum_z }
+int profileSetSums(lua_State* L) {
+  auto& prof = profileSelf(L);
+  if (!lua_istable(L, 2))
+    fail("set_sums: give the table of profile:sums(), got ", luaL_typename(L, 2));
+  analysis::FlowProfile::Sums sums;
+  lua_getfield(L, 2, "samples");
+  if (!lua_isinteger(L, -1)) fail("set_sums: samples must be a whole number");
+  sums.samples = static_cast<long>(lua_tointeger(L, -1));
+  lua_pop(L, 1);
+  sums.count = requiredNumberList(L, 2, "count", "the particles per bin, summed");
+  for (int a = 0; a < 3; ++a)
+    sums.velocitySum[a] = requiredNumberList(L, 2, kSumColumns[a], "their velocities, summed");
+  prof.setSums(sums);
+  return 0;
+}
+
 int profileToString(lua_State* L) {
   auto& prof = profileSelf(L);
   const auto& s = prof.setup();
@@ -211,6 +250,8 @@ void openFlow(lua_State* L) {
                                             {"samples", wrap<profileSamples>},
                                             {"result", wrap<profileResult>},
                                             {"write_csv", wrap<profileWriteCsv>},
+                                            {"sums", wrap<profileSums>},
+                                            {"set_sums", wrap<profileSetSums>},
                                             {"remove", wrap<removeAttachment<ProfileRef>>},
                                             {nullptr, nullptr}};
   defineType<ProfileRef>(L, profileMethods, wrap<profileToString>, nullptr, "Profile:");

@@ -94,20 +94,28 @@ std::shared_ptr<const cells::MembranePopulation> cellsField(lua_State* L, int ta
 }
 
 // hd.VtuWriter{ sim = sim, folder = "out/vtu", name = "fluid", species = {water} | cells = c,
-//               every = n }
+//               every = n, earlier_times = {t1, t2, ...} }
 int newVtuWriter(lua_State* L) {
   if (!lua_istable(L, 1)) fail("expected a table of keyword arguments");
   auto sim = objectField<system::Simulation>(L, 1, "sim");
   auto membranes = cellsField(L, 1, sim);
   std::vector<int> species = speciesListField(L, 1, "species", *sim);
   if (membranes && !species.empty()) fail("give either 'species' or 'cells', not both");
-  Params p = toParams(L, 1, "VtuWriter", {"sim", "cells", "species"});
+  Params p = toParams(L, 1, "VtuWriter", {"sim", "cells", "species", "earlier_times"});
+  lua_getfield(L, 1, "earlier_times");
+  const bool continues = !lua_isnil(L, -1);
+  lua_pop(L, 1);
+  const std::vector<double> earlier =
+      continues ? requiredNumberList(L, 1, "earlier_times",
+                                     "the times of the frames written before a restart")
+                : std::vector<double>{};
   std::string folder = p.string("folder", "out/vtu");
   std::string name = p.string("name", membranes ? "cells" : "particles");
   long long every = p.integer("every", 0);
   p.checkAllUsed();
   if (every < 0) fail("every must not be negative, got ", every);
   auto series = std::make_shared<io::VtuSeries>(folder, name, species, membranes);
+  series->continueAfter(earlier);
   int component = 0;
   if (every > 0)
     component = sim->addHook(system::Stage::EndOfStep, every,
@@ -126,6 +134,16 @@ int vtuWrite(lua_State* L) {
 
 int vtuFrames(lua_State* L) {
   lua_pushinteger(L, check<VtuRef>(L, 1)->series->frames());
+  return 1;
+}
+
+int vtuTimes(lua_State* L) {
+  const auto& times = check<VtuRef>(L, 1)->series->times();
+  lua_createtable(L, static_cast<int>(times.size()), 0);
+  for (size_t k = 0; k < times.size(); ++k) {
+    lua_pushnumber(L, times[k]);
+    lua_rawseti(L, -2, static_cast<lua_Integer>(k + 1));
+  }
   return 1;
 }
 
@@ -296,10 +314,12 @@ int versions(lua_State* L) {
 }  // namespace
 
 void openIo(lua_State* L) {
-  static const Function vtuMethods[] = {
-      {"write", wrap<vtuWrite>}, {"frames", wrap<vtuFrames>},
-      {"pvd", wrap<vtuPvd>},     {"remove", wrap<removeAttachment<VtuRef>>},
-      {nullptr, nullptr}};
+  static const Function vtuMethods[] = {{"write", wrap<vtuWrite>},
+                                        {"frames", wrap<vtuFrames>},
+                                        {"times", wrap<vtuTimes>},
+                                        {"pvd", wrap<vtuPvd>},
+                                        {"remove", wrap<removeAttachment<VtuRef>>},
+                                        {nullptr, nullptr}};
   defineType<VtuRef>(L, vtuMethods, wrap<vtuToString>, nullptr, "VtuWriter:");
   static const Function trajectoryMethods[] = {{"write", wrap<trajectoryWrite>},
                                                {"frames", wrap<trajectoryFrames>},

@@ -100,4 +100,30 @@ FlowProfile::Result FlowProfile::result() const {
   return r;
 }
 
+FlowProfile::Sums FlowProfile::sums() const {
+  if (decomposed_)
+    fail("profile: its sums over several MPI ranks are each rank's own particles' only");
+  return Sums{samples_, count_, velocitySum_};
+}
+
+void FlowProfile::setSums(const Sums& sums) {
+  if (decomposed_)
+    fail("profile: its sums over several MPI ranks are each rank's own particles' only");
+  const size_t bins = static_cast<size_t>(setup_.bins);
+  auto checkBins = [&](const std::vector<double>& v, const char* name) {
+    if (v.size() != bins) fail("profile: ", name, " has ", v.size(), " bins, the profile ", bins);
+  };
+  checkBins(sums.count, "count");
+  const char* names[3] = {"velocity_sum_x", "velocity_sum_y", "velocity_sum_z"};
+  for (int a = 0; a < 3; ++a) checkBins(sums.velocitySum[a], names[a]);
+  if (sums.samples < 0) fail("profile: samples must not be negative, got ", sums.samples);
+  for (size_t k = 0; k < bins; ++k) {
+    if (!(sums.count[k] >= 0))
+      fail("profile: count[", k + 1, "] must not be negative, got ", sums.count[k]);
+  }
+  samples_ = sums.samples;
+  count_ = sums.count;
+  velocitySum_ = sums.velocitySum;
+}
+
 }  // namespace hemo::analysis

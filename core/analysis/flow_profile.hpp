@@ -28,10 +28,23 @@ class FlowProfile {
     long samples = 0;
   };
 
+  // The running sums behind result(): what a restarted run sets back to go on exactly where an
+  // earlier one stopped (its samples so far).
+  struct Sums {
+    long samples = 0;
+    std::vector<double> count;                       // particles per bin, summed over the samples
+    std::array<std::vector<double>, 3> velocitySum;  // their velocities, summed
+  };
+
   FlowProfile(const system::Simulation& sim, Setup setup);
   void sample(const system::Simulation& sim);
   Result result() const;
   void reset();
+  // This rank's sums (one rank only: over several, each holds its own particles' sums).
+  Sums sums() const;
+  // Replaces the sums; they must have this profile's bins, a sample count >= 0 and no negative
+  // count (an Error says which part is wrong).
+  void setSums(const Sums& sums);
   long samples() const { return samples_; }
   const Setup& setup() const { return setup_; }
 

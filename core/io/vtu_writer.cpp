@@ -157,11 +157,23 @@ VtuSeries::VtuSeries(std::string folder, std::string name, std::vector<int> spec
     fail("vtu: the series name must be a plain file name, got '", name_, "'");
 }
 
+void VtuSeries::continueAfter(const std::vector<double>& earlierTimes) {
+  if (!times_.empty())
+    fail("vtu: a series can go on from earlier frames only before its first write");
+  for (size_t k = 0; k < earlierTimes.size(); ++k) {
+    std::ostringstream file;
+    file << name_ << '_' << std::setw(6) << std::setfill('0') << k << ".vtu";
+    times_.push_back(earlierTimes[k]);
+    files_.push_back(file.str());
+  }
+}
+
 std::string VtuSeries::pvdPath() const { return (std::filesystem::path(folder_) / (name_ + ".pvd")).string(); }
 
 std::string VtuSeries::write(const system::Simulation& sim) {
   std::ostringstream file;
-  file << name_ << '_' << std::setw(6) << std::setfill('0') << times_.size() << ".vtu";
+  file << name_ << '_' << std::setw(6) << std::setfill('0') << times_.size()
+       << ".vtu";  // as continueAfter names them
   const std::string path = (std::filesystem::path(folder_) / file.str()).string();
   if (membranes_) writeMembranesVtu(path, sim, *membranes_);
   else writeParticlesVtu(path, sim, species_);

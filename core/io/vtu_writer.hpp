@@ -43,6 +43,11 @@ class VtuSeries {
   // Writes the next frame and rewrites the .pvd; returns the frame's path.
   std::string write(const system::Simulation& sim);
   int frames() const { return static_cast<int>(times_.size()); }
+  const std::vector<double>& times() const { return times_; }
+  // A series that goes on from an earlier run's (a restart): frames 0 to n-1 at these times are
+  // already in the folder, so the next frame is numbered n and the .pvd lists them all. Only
+  // before the first write.
+  void continueAfter(const std::vector<double>& earlierTimes);
   std::string pvdPath() const;
 
  private:

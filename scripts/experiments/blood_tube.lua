@@ -52,7 +52,10 @@
 --                  its interval), the transient first
 --   profiles.csv   diameter_um,tube_hematocrit,r_um,velocity_um_s,hematocrit,solvent_velocity_um_s:
 --                  radial profiles of the fluid's axial velocity and of the local hematocrit (the
---                  cytosol's share of the fluid), and of the solvent alone
+--                  cytosol's share of the fluid), and of the solvent alone; then plasma_velocity_um_s,
+--                  cytosol_velocity_um_s, membrane_velocity_um_s: each species' own mean axial
+--                  velocity in the ring (NaN where it has none), to see whether the cells keep pace
+--                  with the plasma beside them
 --   viscosity.png  relative apparent viscosity against diameter: ours with error bars, the Pries
 --                  fit at our discharge hematocrit, the fit's curves (figure 8); viscosity.svg
 --   profiles.png   the velocity profiles against the solvent's parabola
@@ -65,8 +68,13 @@
 -- quick: D = 10 and 20 um at Ht = 0.30 and 0.45; full adds D = 40 um and Ht = 0.15; both 30 + 30 ms.
 -- Each finished case is also written to out/cases/ (its row, series and profiles, with the
 -- settings that made it); the word `resume` reads those back instead of running them again, so
--- that full mode (hours) goes on over several sittings: stop_after_minutes=M starts no case after
--- M minutes, and the same command with `resume` runs the rest.
+-- that full mode (hours) goes on over several sittings: stop_after_minutes=M stops after M
+-- minutes, and the same command with `resume` runs the rest. A case in progress writes a
+-- checkpoint every checkpoint_ms of flow (full mode: every 5 ms; quick mode: none) to
+-- out/checkpoints/ (the simulation, and what the case has sampled so far): with checkpoints, the
+-- run stops at the first one after M minutes and `resume` goes on from it, bitwise as if it had
+-- not stopped (a run cut short by the end of a session goes on from its last one too); without
+-- them, it starts no case after M minutes.
 local hd = require "hemodpd"
 local fluids = require "hemodpd.fluids"
 local flow = require "hemodpd.flow"
@@ -105,7 +113,9 @@ local run = experiment.start{
     { "bending_rigidity_J", 2.4e-19, "J", "bending rigidity k_c", above = 0 },
     { "membrane_viscosity_Pa_s", 0.022, "Pa s", "membrane viscosity eta_m (with the word membrane_viscosity)", min = 0 },
     { "plasma_viscosity_Pa_s", 1.2e-3, "Pa s", "plasma viscosity, which sets the time unit", above = 0 },
-    { "stop_after_minutes", 0.0, "min", "start no case after this much wall-clock time, to go on later with the word 'resume' (0: run every case)", min = 0 },
+    { "stop_after_minutes", 0.0, "min", "stop at the first checkpoint (or the start of a case) after this much wall-clock time, to go on later with the word 'resume' (0: run every case)", min = 0 },
+    { "checkpoint_ms", 0.0, "ms", "flow time between two checkpoints of a case in progress, from which 'resume' goes on (0: 5 ms in full mode, none in the other modes)", min = 0 },
+    { "stop_after_checkpoints", 0, "", "stop at this run's n-th checkpoint, as stop_after_minutes does at the first after its time (0: never)", min = 0 },
     { "length_unit_um", 1.0, "um", "the model's unit of length (the solvent's cutoff is 1.5 of it): smaller resolves the plasma layer finer, at more particles", above = 0 },
   },
   seed = 41, threads = 0,
@@ -155,6 +165,13 @@ if par.sample_ms > 0 then sampleMs = par.sample_ms end
 local settleSteps = math.max(1, math.floor(settleMs / msPerStep + 0.5))
 local sampleSteps = math.max(10, math.floor(sampleMs / msPerStep + 0.5))
 local sampleEvery = smoke and 10 or 200
+-- steps between two checkpoints of a case in progress: a whole number of sample intervals, so
+-- that a checkpoint follows a sample (0: none)
+local checkpointMs = par.checkpoint_ms > 0 and par.checkpoint_ms or (mode == "full" and 5 or 0)
+local checkpointSteps = 0
+if checkpointMs > 0 then
+  checkpointSteps = sampleEvery * math.max(1, math.floor(checkpointMs / msPerStep / sampleEvery + 0.5))
+end
 local progressEvery = 10  -- a line of progress every 10 samples
 
 -- ---------------------------------------------------------------- the reference fits
@@ -178,14 +195,15 @@ local function makeTube(D, length)
   return { R = R, side = side, c = c, shape = shape, length = length }
 end
 
-local function newSimulation(tube)
+local function newSimulation(tube, restarting)
   local sim = hd.Simulation{ box = { tube.length, tube.side, tube.side }, periodic = { true, true, true }, dt = dt,
                              seed = par.seed, threads = run:threads(), skin = fluids.blood_solvent.skin }
   run:record(sim)
   local plasma = sim:add_species{ name = "plasma", mass = par.fluid_mass }
   local cytosol = sim:add_species{ name = "cytosol", mass = par.fluid_mass }
   fluids.interact(sim, { plasma, cytosol }, solvent)
-  local wall = sim:add_wall{ shape = tube.shape, fluid = plasma, density = rho }
+  -- a restart takes the wall's particles from its checkpoint
+  local wall = sim:add_wall{ shape = tube.shape, fluid = plasma, density = rho, equilibrate = restarting and 0 or nil }
   return sim, plasma, cytosol, wall
 end
 
@@ -241,6 +259,9 @@ local function cellFreeLayer(sim, membrane, tube, values)
 end
 
 local rows, seriesRows, profileRows, plotCases = {}, {}, {}, {}
+local profileColumns = { "diameter_um", "tube_hematocrit", "r_um", "velocity_um_s", "hematocrit", "solvent_velocity_um_s",
+                         "plasma_velocity_um_s", "cytosol_velocity_um_s", "membrane_velocity_um_s" }
+local nan = 0 / 0  -- a bin with none of a species: no velocity
 local viscosityColumns = { "diameter_um", "tube_hematocrit", "discharge_hematocrit", "relative_viscosity",
                            "relative_viscosity_error", "pries_relative_viscosity", "cell_free_layer_um", "wrong_side",
                            "cell_free_layer_spread_um", "ht_over_hd", "fahraeus_ht_over_hd", "particle_tube_hematocrit",
@@ -251,8 +272,7 @@ local function writeTables()
   hd.write_csv(out .. "/viscosity.csv", viscosityColumns, rows)
   hd.write_csv(out .. "/series.csv", { "diameter_um", "tube_hematocrit", "time_ms", "relative_viscosity",
                                         "discharge_hematocrit", "cell_free_layer_um" }, seriesRows)
-  hd.write_csv(out .. "/profiles.csv", { "diameter_um", "tube_hematocrit", "r_um", "velocity_um_s", "hematocrit",
-                                          "solvent_velocity_um_s" }, profileRows)
+  hd.write_csv(out .. "/profiles.csv", profileColumns, profileRows)
 end
 
 -- The record of a finished case (out/cases/<D>_<Ht>.lua, a Lua table written with every digit,
@@ -260,7 +280,9 @@ end
 -- and word that changes the case's result (not the threads: a run is the same on any count) and
 -- the case's place in the list (the packing's seed is seed + place), and the MPI ranks (a run
 -- over several follows one rank's to round-off only). The build is not part of them: a record
--- made before a rebuild is read back as it is.
+-- made before a rebuild is read back as it is. Nor is checkpoint_ms: writing a checkpoint
+-- re-sorts the particles, which changes a run's round-off, not its statistics (the records of full
+-- mode's first six cases were made before checkpoints existed).
 local function caseName(D, Ht) return string.format("%.10g_%.10g", D, Ht) end
 local function caseSettings(index, D, Ht)
   local parts = { string.format("case=%d", index), string.format("diameter_um=%.17g", D),
@@ -268,7 +290,10 @@ local function caseSettings(index, D, Ht)
                   "sample_every=" .. sampleEvery, "ranks=" .. hd.mpi.size() }
   local keys = {}
   for k in pairs(par) do
-    if k ~= "threads" and k ~= "diameter_um" and k ~= "hematocrit" and k ~= "stop_after_minutes" then keys[#keys + 1] = k end
+    if k ~= "threads" and k ~= "diameter_um" and k ~= "hematocrit" and k ~= "stop_after_minutes" and k ~= "checkpoint_ms"
+       and k ~= "stop_after_checkpoints" then
+      keys[#keys + 1] = k
+    end
   end
   table.sort(keys)
   for _, k in ipairs(keys) do
@@ -316,7 +341,37 @@ local function readCase(index, D, Ht)
   return record, path
 end
 
+-- The checkpoint of a case in progress: the simulation (out/checkpoints/<case>_<step>.h5) and a
+-- Lua table of what the case has sampled so far, with the settings and the checkpoint's name
+-- (<case>_state.lua). The table is written after the simulation and names it, and the older
+-- checkpoint goes only then, so a run killed between the two writes leaves a pair that agrees.
+local function statePath(D, Ht) return out .. "/checkpoints/" .. caseName(D, Ht) .. "_state.lua" end
+local function readState(index, D, Ht)
+  if not run.words.resume then return nil end
+  local path = statePath(D, Ht)
+  local f = io.open(path, "r")
+  if not f then return nil end
+  f:close()
+  local state, err = experiment.read_table(path)
+  if not state or type(state.settings) ~= "table" or type(state.checkpoint) ~= "string" then
+    error(string.format("%s is not a case checkpoint (%s): remove it to run the case afresh", path,
+                        tostring(err or "a part is missing")), 0)
+  end
+  local want = caseSettings(index, D, Ht)
+  for k = 1, math.max(#want, #state.settings) do
+    if want[k] ~= state.settings[k] then
+      error(string.format("%s was made with %s, this run has %s: give another output folder or leave out 'resume'",
+                          path, tostring(state.settings[k]), tostring(want[k])), 0)
+    end
+  end
+  return state, path
+end
+local function timeIsUp(clockStarted)
+  return par.stop_after_minutes > 0 and hd.wall_clock() - clockStarted >= 60 * par.stop_after_minutes
+end
+
 local clockStarted = hd.wall_clock()
+local checkpointsWritten = 0  -- by this run (stop_after_checkpoints)
 if par.stop_after_minutes > 0 and hd.mpi.size() > 1 then
   -- each rank reads its own clock: they could part at a case's start
   error("stop_after_minutes works on one MPI rank only (over several, each would read its own clock)", 0)
@@ -326,19 +381,24 @@ local function runCase(index, D, Ht)
   if record then
     rows[#rows + 1] = record.row
     for _, r in ipairs(record.series) do seriesRows[#seriesRows + 1] = r end
-    for _, r in ipairs(record.profiles) do profileRows[#profileRows + 1] = r end
+    for _, r in ipairs(record.profiles) do
+      -- a record written before the per-species columns existed: those left empty (NaN)
+      for c = #r + 1, #profileColumns do r[c] = nan end
+      profileRows[#profileRows + 1] = r
+    end
     plotCases[#plotCases + 1] = record.plot
     writeTables()
     print(string.format("D = %g um, Ht %.2f: read from %s (run in %d s): relative viscosity %.3f +- %.3f, H_D %.3f",
                         D, Ht, recordPath, record.seconds or 0, record.row[4], record.row[5], record.row[3]))
     return true
   end
-  if par.stop_after_minutes > 0 and hd.wall_clock() - clockStarted >= 60 * par.stop_after_minutes then
+  if timeIsUp(clockStarted) then
     print(string.format("D = %g um, Ht %.2f: not started (stop_after_minutes=%g reached): go on with the word 'resume'",
                         D, Ht, par.stop_after_minutes))
     return false
   end
-  local started = os.time()
+  local state, stateFile = readState(index, D, Ht)
+  local started, before = os.time(), state and state.elapsed_s or 0  -- before: seconds run before the checkpoint
   local seriesFirst, profilesFirst = #seriesRows + 1, #profileRows + 1
   -- the tube length that holds a whole number of cells at Ht
   local least = (par.length_um > 0 and par.length_um or math.max(20, D)) / lengthUnit
@@ -346,19 +406,33 @@ local function runCase(index, D, Ht)
   local count = math.max(1, math.floor(Ht * math.pi * R * R * least / cellVolume + 0.5))
   local length = count * cellVolume / (Ht * math.pi * R * R)
   local tube = makeTube(D / lengthUnit, length)
-  local packing = hd.pack_cells{ mesh = cell, parameters = params, shape = tube.shape,
-                                 box = { tube.length, tube.side, tube.side }, count = count, gap = par.gap_um / lengthUnit,
-                                 wall_gap = par.wall_gap_um / lengthUnit, seed = par.seed + index, threads = run:threads() }
+  -- the packing (a restart takes the cells' vertices from its checkpoint, and the packing's
+  -- measures from its state)
+  local packing, packed = nil, state and state.packing or nil
+  if not state then
+    packing = hd.pack_cells{ mesh = cell, parameters = params, shape = tube.shape,
+                             box = { tube.length, tube.side, tube.side }, count = count, gap = par.gap_um / lengthUnit,
+                             wall_gap = par.wall_gap_um / lengthUnit, seed = par.seed + index, threads = run:threads() }
+    if not packing.complete then error("the cells could not be packed: " .. packing.message, 0) end
+    packed = { hematocrit = packing.hematocrit, min_gap = packing.min_gap, min_wall_distance = packing.min_wall_distance,
+               description = tostring(packing) }
+  end
   print(string.format("D = %g um, Ht = %.2f: tube %.2f um long, Reynolds number %.2f, %s", D, Ht, tube.length * lengthUnit,
-                      reynolds(tube), tostring(packing)))
-  if not packing.complete then error("the cells could not be packed: " .. packing.message, 0) end
-  local sim, plasma, cytosol, wall = newSimulation(tube)
+                      reynolds(tube), packed.description))
+  -- a restart's cells start anywhere (the checkpoint holds their vertices): all at the axis
+  local restartCenters = nil
+  if state then
+    restartCenters = {}
+    for k = 1, count do restartCenters[k] = { tube.length / 2, tube.c, tube.c } end
+  end
+  local sim, plasma, cytosol, wall = newSimulation(tube, state ~= nil)
   local membrane = sim:add_species{ name = "membrane", mass = par.vertex_mass }
   local cells = sim:add_cells{ name = "rbc", mesh = cell, species = membrane, parameters = params, packing = packing,
+                               centers = restartCenters,
                                forces = "springs,bending,area_volume" .. (run.words.membrane_viscosity and ",viscosity" or ""),
                                viscosity_integration = run.words.membrane_viscosity and "exact" or "verlet" }
   fluids.cells_in_fluid{ sim = sim, cells = cells, outer = plasma, inner = cytosol, membrane = membrane,
-                         kBT = kBT, density = rho, viscosity = etaModel,
+                         kBT = kBT, density = rho, viscosity = etaModel, fill = state == nil,
                          across = run.words.fluid_across_membranes and "fluid" or "membrane", walls = { wall },
                          coupling_rc = par.coupling_rc_um > 0 and par.coupling_rc_um / lengthUnit or nil,
                          coupling_dissipation = run.words.shardlow_coupling and "shardlow" or "verlet" }
@@ -376,13 +450,23 @@ local function runCase(index, D, Ht)
   local f = bodyForce(tube)
   sim:set_body_force(plasma, { f, 0, 0 })
   sim:set_body_force(cytosol, { f, 0, 0 })
+  if state then
+    sim:restore(out .. "/checkpoints/" .. state.checkpoint)
+    if sim.step ~= state.step then
+      error(string.format("%s is at step %d, %s at %d: remove both to run the case afresh", state.checkpoint, sim.step,
+                          stateFile, state.step), 0)
+    end
+    print(string.format("  resumed at %.2f of %.2f ms from %s", units:to_physical(sim.time, "ms"),
+                        (settleSteps + sampleSteps) * msPerStep, state.checkpoint))
+  end
 
   local scene = hd.Scene{ sim = sim, cells = cells, walls = { wall }, width = 960, height = 420, view = "z",
                           color_by = "cell", length_unit_um = lengthUnit }
   local first = index == 1
-  local frame, vtu = 0, nil
+  local frame, vtu = state and state.frame or 0, nil
   if first then
-    vtu = hd.VtuWriter{ sim = sim, cells = cells, folder = out .. "/vtu", name = "cells" }
+    vtu = hd.VtuWriter{ sim = sim, cells = cells, folder = out .. "/vtu", name = "cells",
+                        earlier_times = state and state.vtu_times or nil }
     sim:every(smoke and 20 or 1000, function()
       scene:set_title(string.format("D = %g um, Ht = %.2f, t = %.1f ms", D, Ht, units:to_physical(sim.time, "ms")))
       scene:frame(string.format("%s/movie_frames/frame_%04d.png", out, frame))
@@ -399,10 +483,21 @@ local function runCase(index, D, Ht)
   -- against 0.450 in the 10 um tube at Ht 0.45).
   local plasmaCount, cytosolCount = sim:count(plasma), sim:count(cytosol)
   local fluidCount = plasmaCount + cytosolCount
-  local cellShare = packing.hematocrit
+  local cellShare = packed.hematocrit
   local samples, hdSamples, hdMembraneSamples, cflSamples, cflValues = {}, {}, {}, {}, {}
   local sampling = false
   local vProfile, cProfile = radialProfile(sim, plasma, tube), radialProfile(sim, cytosol, tube)
+  local mProfile = radialProfile(sim, membrane, tube)
+  if state then
+    -- what the case had sampled, and its solvent run, as the checkpoint left them
+    for _, r in ipairs(state.series) do seriesRows[#seriesRows + 1] = r end
+    samples, hdSamples, hdMembraneSamples = state.samples, state.hd_samples, state.hd_membrane_samples
+    cflSamples, cflValues = state.cfl_samples, state.cfl_values
+    vProfile:set_sums(state.plasma_profile)
+    cProfile:set_sums(state.cytosol_profile)
+    mProfile:set_sums(state.membrane_profile)
+    solventCache[string.format("%g_%g", 2 * tube.R, tube.length)] = state.solvent
+  end
   local solventRef = solventRun(tube, f)
   local membraneMass = sim:count(membrane) * membrane.mass
   sim:every(sampleEvery, function()
@@ -418,7 +513,7 @@ local function runCase(index, D, Ht)
     seriesRows[#seriesRows + 1] = { D, Ht, units:to_physical(sim.time, "ms"), solventRef.u / u, hdNow, mean }
     if #seriesRows % progressEvery == 0 then
       print(string.format("  t = %5.2f ms: relative viscosity %.3f, H_D %.3f, cell-free layer %.2f um (%.0f s so far)",
-                          units:to_physical(sim.time, "ms"), solventRef.u / u, hdNow, mean, os.time() - started))
+                          units:to_physical(sim.time, "ms"), solventRef.u / u, hdNow, mean, before + os.time() - started))
     end
     if sampling then
       samples[#samples + 1], hdSamples[#hdSamples + 1], cflSamples[#cflSamples + 1] = u, hdNow, mean
@@ -426,11 +521,46 @@ local function runCase(index, D, Ht)
       for _, v in ipairs(layer) do cflValues[#cflValues + 1] = v end
       vProfile:sample()
       cProfile:sample()
+      mProfile:sample()
     end
   end)
-  sim:run(settleSteps)
+  -- checkpoints (after the sample of their step) and the stop of stop_after_minutes at one
+  local stopped, checkpointName = false, state and state.checkpoint or nil
+  local function checkpoint()
+    local name = string.format("%s_%d.h5", caseName(D, Ht), sim.step)
+    sim:checkpoint(out .. "/checkpoints/" .. name)
+    local caseSeries = {}
+    for k = seriesFirst, #seriesRows do caseSeries[#caseSeries + 1] = seriesRows[k] end
+    experiment.write_table(statePath(D, Ht), {
+      settings = caseSettings(index, D, Ht), checkpoint = name, step = sim.step, elapsed_s = before + os.time() - started,
+      series = caseSeries, samples = samples, hd_samples = hdSamples, hd_membrane_samples = hdMembraneSamples,
+      cfl_samples = cflSamples, cfl_values = cflValues, plasma_profile = vProfile:sums(),
+      cytosol_profile = cProfile:sums(), membrane_profile = mProfile:sums(), solvent = solventRef, frame = frame,
+      vtu_times = vtu and vtu:times() or nil, packing = packed })
+    if checkpointName and checkpointName ~= name then os.remove(out .. "/checkpoints/" .. checkpointName) end
+    checkpointName = name
+    checkpointsWritten = checkpointsWritten + 1
+    if timeIsUp(clockStarted) or checkpointsWritten == par.stop_after_checkpoints then
+      stopped = true
+      error("stop_after_minutes reached", 0)  -- after a complete step: sim:run stops there
+    end
+  end
+  if checkpointSteps > 0 then
+    sim:every(checkpointSteps, checkpoint, { stage = "end_of_step", order = 900, name = "blood_tube checkpoint" })
+  end
+  local function runTo(step)
+    if sim.step >= step then return true end
+    local ok, err = pcall(sim.run, sim, step - sim.step)
+    if ok then return true end
+    if not stopped then error(err, 0) end
+    print(string.format("D = %g um, Ht %.2f: stopped after %.1f minutes at %.2f of %.2f ms (checkpoint %s): go on with the word 'resume'",
+                        D, Ht, (hd.wall_clock() - clockStarted) / 60, units:to_physical(sim.time, "ms"),
+                        (settleSteps + sampleSteps) * msPerStep, checkpointName))
+    return false
+  end
+  if not runTo(settleSteps) then return false end
   sampling = true
-  sim:run(sampleSteps)
+  if not runTo(settleSteps + sampleSteps) then return false end
   local wrong = cells:wrong_side{ outer = plasma, inner = cytosol }
   local crossed = cells:crossings()  -- vertices inside another cell: 0 while membranes do not cross
   local blocks = math.min(5, #samples)
@@ -445,21 +575,24 @@ local function runCase(index, D, Ht)
   for _, v in ipairs(cflValues) do spread = spread + (v - cfl) ^ 2 end
   spread = math.sqrt(spread / math.max(1, #cflValues - 1))
   local pseudoShear = units:to_physical(u, "m/s") / (D * 1e-6)
-  local row = { D, packing.hematocrit, HD, lambda, lambdaError, pries(D, HD), cfl, wrong, spread,
-                packing.hematocrit / HD, fahraeus(D, HD), HT, count, tube.length * lengthUnit,
+  local row = { D, packed.hematocrit, HD, lambda, lambdaError, pries(D, HD), cfl, wrong, spread,
+                packed.hematocrit / HD, fahraeus(D, HD), HT, count, tube.length * lengthUnit,
                 units:to_physical(solventRef.u, "um/s"), units:to_physical(u, "um/s"), pseudoShear,
-                packing.min_gap * lengthUnit, packing.min_wall_distance * lengthUnit, crossed, HDMembrane }
+                packed.min_gap * lengthUnit, packed.min_wall_distance * lengthUnit, crossed, HDMembrane }
   rows[#rows + 1] = row
   -- radial profiles: the fluid's velocity (both species, weighted by their densities), the local
   -- hematocrit, the solvent's
-  local vp, cp, sp = vProfile:result(), cProfile:result(), solventRef.profile
+  local vp, cp, sp, mp = vProfile:result(), cProfile:result(), solventRef.profile, mProfile:result()
   local caseProfile = { r = {}, v = {}, s = {}, h = {} }
   for k = 1, #vp.r do
     local np, nc = vp.density[k], cp.density[k]
     local total = np + nc
     local v = total > 0 and (np * vp.velocity_x[k] + nc * cp.velocity_x[k]) / total or 0
     profileRows[#profileRows + 1] = { D, Ht, vp.r[k] * lengthUnit, units:to_physical(v, "um/s"), total > 0 and nc / total or 0,
-                                      units:to_physical(sp.velocity_x[k], "um/s") }
+                                      units:to_physical(sp.velocity_x[k], "um/s"),
+                                      np > 0 and units:to_physical(vp.velocity_x[k], "um/s") or nan,
+                                      nc > 0 and units:to_physical(cp.velocity_x[k], "um/s") or nan,
+                                      mp.density[k] > 0 and units:to_physical(mp.velocity_x[k], "um/s") or nan }
     caseProfile.r[k], caseProfile.v[k], caseProfile.s[k] = vp.r[k] / tube.R, v / solventRef.u, sp.velocity_x[k] / solventRef.u
     caseProfile.h[k] = total > 0 and nc / total or 0
   end
@@ -468,13 +601,16 @@ local function runCase(index, D, Ht)
   scene:set_title(string.format("D = %g um, Ht = %.2f: relative viscosity %.2f, cell-free layer %.2f um", D, Ht, lambda, cfl))
   scene:frame(string.format("%s/frames/tube_%g_%.2f.png", out, D, Ht))
   print(string.format("D = %g um, Ht %.3f (particles %.3f), H_D %.3f (H_T/H_D %.3f, Fahraeus %.3f): relative viscosity %.3f +- %.3f (Pries at H_D %.3f, at H_T %.3f), cell-free layer %.2f +- %.2f um, %d on the wrong side, %d vertices inside other cells, %d s",
-                      D, packing.hematocrit, HT, HD, packing.hematocrit / HD, fahraeus(D, HD), lambda, lambdaError,
-                      pries(D, HD), pries(D, packing.hematocrit), cfl, spread, wrong, crossed, os.time() - started))
+                      D, packed.hematocrit, HT, HD, packed.hematocrit / HD, fahraeus(D, HD), lambda, lambdaError,
+                      pries(D, HD), pries(D, packed.hematocrit), cfl, spread, wrong, crossed, os.time() - started))
   local caseSeries, caseProfiles = {}, {}
   for k = seriesFirst, #seriesRows do caseSeries[#caseSeries + 1] = seriesRows[k] end
   for k = profilesFirst, #profileRows do caseProfiles[#caseProfiles + 1] = profileRows[k] end
   writeCase(index, D, Ht, { row = row, series = caseSeries, profiles = caseProfiles, plot = plotCases[#plotCases],
-                            seconds = os.time() - started })
+                            seconds = before + os.time() - started })
+  -- the record holds the case now: its checkpoint goes
+  if checkpointName then os.remove(out .. "/checkpoints/" .. checkpointName) end
+  os.remove(statePath(D, Ht))
   return true
 end
 

@@ -113,6 +113,21 @@ assert(writer:frames() == 2)
 assert(writer:remove() and not writer:remove())
 sim:run(2)
 assert(writer:frames() == 2, "detached writer wrote")
+-- a restarted series goes on after an earlier run's frames: numbered after them, all in the .pvd
+do
+  local earlier = writer:times()
+  assert(#earlier == 2 and earlier[2] > earlier[1])
+  local again = hd.VtuWriter{ sim = sim, folder = "out_test_api/vtu", species = { oil }, earlier_times = earlier }
+  assert(again:write():find("particles_000002.vtu", 1, true), "the next frame's number")
+  local f = assert(io.open(again:pvd()))
+  local pvd = f:read("a")
+  f:close()
+  local listed = 0
+  for _ in pvd:gmatch("<DataSet") do listed = listed + 1 end
+  assert(listed == 3 and pvd:find("particles_000000.vtu", 1, true), pvd)
+  local ok, err = pcall(hd.VtuWriter, { sim = sim, folder = "out_test_api/vtu", species = { oil }, earlier_times = { 1, "x" } })
+  assert(not ok and tostring(err):find("earlier_times[2] must be a number", 1, true), tostring(err))
+end
 
 -- CSV output through a temporary file
 hd.write_csv("out_test_api/table.csv", {"r", "g"}, {{0.5, 1.25}, {1.0, 0.75}})

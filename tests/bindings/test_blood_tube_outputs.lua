@@ -29,7 +29,8 @@ assert(value("cell_free_layer_um") > 0 and value("cell_free_layer_um") < 5)
 local _, scol, srows = readCsv(out .. "/series.csv")
 assert(#srows >= 2 and scol.relative_viscosity and scol.time_ms, "series")
 local pheader, _, prows = readCsv(out .. "/profiles.csv")
-assert(pheader == "diameter_um,tube_hematocrit,r_um,velocity_um_s,hematocrit,solvent_velocity_um_s", pheader)
+assert(pheader == "diameter_um,tube_hematocrit,r_um,velocity_um_s,hematocrit,solvent_velocity_um_s,plasma_velocity_um_s,"
+       .. "cytosol_velocity_um_s,membrane_velocity_um_s", pheader)
 assert(#prows == 20, "20 radial bins")
 for _, path in ipairs{ "/viscosity.png", "/viscosity.svg", "/profiles.png", "/series.png", "/hematocrit.png", "/frames/tube_10_0.30.png",
                        "/vtu/cells_000000.vtu", "/movie_frames/frame_0000.png", "/run.json" } do
@@ -72,4 +73,36 @@ dofile(here .. "/scripts/experiments/blood_tube.lua")
 local stoppedInfo = slurp(stoppedOut .. "/run.json")
 assert(stoppedInfo:find('"status": "stopped"', 1, true) and stoppedInfo:find('"cases_finished": 0', 1, true), stoppedInfo)
 assert(not io.open(stoppedOut .. "/viscosity.csv") and not io.open(stoppedOut .. "/cases/10_0.3.lua"), "a stopped run ran a case")
+-- checkpoints of a case in progress: a run stopped at its second checkpoint (in the settling),
+-- resumed and stopped at the next (in the sampling), then resumed to the end, writes the same
+-- tables to the byte, and the same VTU series, as the run that did not stop; the finished case's
+-- checkpoints are gone
+local whole, parted = out .. "_whole", out .. "_parted"
+os.execute(string.format("rm -rf '%s' '%s' '%s_other'", whole, parted, parted))  -- an earlier run's
+local common = { "smoke", "checkpoint_ms=0.05" }  -- every 60 steps of the 244
+local function runWith(folder, ...)
+  arg = { folder, table.unpack(common) }
+  for _, a in ipairs{ ... } do arg[#arg + 1] = a end
+  dofile(here .. "/scripts/experiments/blood_tube.lua")
+end
+runWith(whole)
+runWith(parted, "stop_after_checkpoints=2")
+assert(not io.open(parted .. "/viscosity.csv"), "a run stopped within its case wrote the case")
+assert(io.open(parted .. "/checkpoints/10_0.3_120.h5"), "the checkpoint of step 120"):close()
+assert(not io.open(parted .. "/checkpoints/10_0.3_60.h5"), "the older checkpoint left behind")
+assert(slurp(parted .. "/run.json"):find('"cases_finished": 0', 1, true))
+runWith(parted, "resume", "stop_after_checkpoints=1")
+assert(io.open(parted .. "/checkpoints/10_0.3_180.h5"), "the checkpoint of step 180"):close()
+runWith(parted, "resume")
+for _, name in ipairs{ "viscosity.csv", "series.csv", "profiles.csv", "vtu/cells.pvd" } do
+  assert(slurp(whole .. "/" .. name) == slurp(parted .. "/" .. name), name .. " differs after two stops")
+end
+assert(io.open(parted .. "/vtu/cells_000011.vtu"), "the VTU series went on after the stops"):close()
+assert(not io.open(parted .. "/checkpoints/10_0.3_180.h5") and not io.open(parted .. "/checkpoints/10_0.3_state.lua"),
+       "a finished case's checkpoint left behind")
+-- a checkpoint made with other settings is refused, with the setting named
+runWith(parted .. "_other", "stop_after_checkpoints=1")
+local okOther, errOther = pcall(runWith, parted .. "_other", "resume", "gap_um=0.75")
+assert(not okOther and tostring(errOther):find("gap_um=0.75", 1, true) and tostring(errOther):find("10_0.3_state.lua", 1, true),
+       tostring(errOther))
 print("blood tube outputs ok")

@@ -72,6 +72,35 @@ sim:run(20)
 assert(profile:samples() == 10)
 local r = profile:result()
 assert(#r.r == 6 and #r.velocity_x == 6 and r.samples == 10)
+-- the running sums: a profile given them (a restart) goes on exactly as the one it took them from
+do
+  local sums = profile:sums()
+  assert(sums.samples == 10 and #sums.count == 6 and #sums.velocity_sum_z == 6)
+  local total = 0
+  for k = 1, 6 do total = total + sums.count[k] end
+  assert(math.abs(total / 10 - r.count[1] - r.count[2] - r.count[3] - r.count[4] - r.count[5] - r.count[6]) < 1e-9)
+  local copy = hd.Profile{ sim = sim, species = fluid, radial = "x", center = { 0, 5, 5 }, upper = 3, bins = 6 }
+  copy:set_sums(sums)
+  profile:sample()
+  copy:sample()
+  local a, b = profile:result(), copy:result()
+  for k = 1, 6 do
+    assert(a.density[k] == b.density[k] and a.velocity_x[k] == b.velocity_x[k] and a.velocity_y[k] == b.velocity_y[k],
+           "bin " .. k .. " of the restarted profile")
+  end
+  assert(b.samples == 11)
+  expectError("count has 6 bins, the profile 4",
+              function() hd.Profile{ sim = sim, species = fluid, axis = "z", bins = 4 }:set_sums(sums) end)
+  local bad = profile:sums()
+  bad.count[2] = -1
+  expectError("count[2] must not be negative", copy.set_sums, copy, bad)
+  bad = profile:sums()
+  bad.samples = 1.5
+  expectError("samples must be a whole number", copy.set_sums, copy, bad)
+  bad.samples, bad.velocity_sum_y = 3, nil
+  expectError("missing required key 'velocity_sum_y'", copy.set_sums, copy, bad)
+  expectError("give the table of profile:sums()", copy.set_sums, copy, 5)
+end
 assert(wall:samples() == 20 and wall:bounces() > 0)
 assert(wall:force() > 0, "the fluid pushed along the flow drags the wall along +x")
 -- the fluid's momentum balance over 300 more steps: what the body force put in less what the

@@ -176,7 +176,9 @@ Params toParams(lua_State* L, int index, const std::string& context,
 
 std::vector<double> requiredNumberList(lua_State* L, int table, const char* key, const char* what) {
   lua_getfield(L, table, key);
-  if (!lua_istable(L, -1)) fail("missing required key '", key, "' (", what, ")");
+  if (lua_isnil(L, -1)) fail("missing required key '", key, "' (", what, ")");
+  if (!lua_istable(L, -1))
+    fail(key, " must be a list of numbers (", what, "), got a ", luaL_typename(L, -1));
   std::vector<double> out;
   const lua_Integer n = luaL_len(L, -1);
   for (lua_Integer k = 1; k <= n; ++k) {

@@ -219,8 +219,11 @@ int profileSetSums(lua_State* L) {
     fail("set_sums: give the table of profile:sums(), got ", luaL_typename(L, 2));
   analysis::FlowProfile::Sums sums;
   lua_getfield(L, 2, "samples");
-  if (!lua_isinteger(L, -1)) fail("set_sums: samples must be a whole number");
-  sums.samples = static_cast<long>(lua_tointeger(L, -1));
+  int whole = 0;
+  const lua_Integer samples = lua_tointegerx(L, -1, &whole);
+  if (!whole)
+    fail("set_sums: samples must be a whole number, got ", luaL_tolstring(L, -1, nullptr));
+  sums.samples = static_cast<long>(samples);
   lua_pop(L, 1);
   sums.count = requiredNumberList(L, 2, "count", "the particles per bin, summed");
   for (int a = 0; a < 3; ++a)

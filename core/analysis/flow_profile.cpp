@@ -118,8 +118,14 @@ void FlowProfile::setSums(const Sums& sums) {
   for (int a = 0; a < 3; ++a) checkBins(sums.velocitySum[a], names[a]);
   if (sums.samples < 0) fail("profile: samples must not be negative, got ", sums.samples);
   for (size_t k = 0; k < bins; ++k) {
-    if (!(sums.count[k] >= 0))
-      fail("profile: count[", k + 1, "] must not be negative, got ", sums.count[k]);
+    if (!(sums.count[k] >= 0) || !std::isfinite(sums.count[k]))
+      fail("profile: count[", k + 1, "] must be a finite number >= 0, got ", sums.count[k]);
+    if (sums.samples == 0 && sums.count[k] != 0)
+      fail("profile: count[", k + 1, "] is ", sums.count[k], " with no samples");
+    for (int a = 0; a < 3; ++a) {
+      if (!std::isfinite(sums.velocitySum[a][k]))
+        fail("profile: ", names[a], "[", k + 1, "] must be finite, got ", sums.velocitySum[a][k]);
+    }
   }
   samples_ = sums.samples;
   count_ = sums.count;

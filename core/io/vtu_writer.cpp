@@ -10,6 +10,7 @@
 #include <vtkXMLUnstructuredGridWriter.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iomanip>
@@ -160,6 +161,11 @@ VtuSeries::VtuSeries(std::string folder, std::string name, std::vector<int> spec
 void VtuSeries::continueAfter(const std::vector<double>& earlierTimes) {
   if (!times_.empty())
     fail("vtu: a series can go on from earlier frames only before its first write");
+  for (size_t k = 0; k < earlierTimes.size(); ++k) {
+    if (!std::isfinite(earlierTimes[k]) || (k > 0 && earlierTimes[k] < earlierTimes[k - 1]))
+      fail("vtu: the earlier frames' times must be finite and in order, got ", earlierTimes[k],
+           " at ", k + 1);
+  }
   for (size_t k = 0; k < earlierTimes.size(); ++k) {
     std::ostringstream file;
     file << name_ << '_' << std::setw(6) << std::setfill('0') << k << ".vtu";

@@ -91,7 +91,7 @@ local run = experiment.start{
             no_contact_within_cells = "no contact force between vertices of one cell that share no edge (same_cell_beyond_edges = false): a crowded cell's faces may then be pressed through each other, leaving fluid on the wrong side",
             fluid_across_membranes = fluids.across_word,
             shardlow_coupling = fluids.shardlow_word,
-            resume = "read the cases already finished in out/cases (made with the same settings) instead of running them again; the rest are run",
+            resume = "read the cases already finished in out/cases (made with the same settings) instead of running them again, and go on from the checkpoint of a case in progress in out/checkpoints; the rest are run",
             membrane_viscosity = "include the membrane-viscosity term of eq. (3)-(4) at membrane_viscosity_Pa_s, integrated exactly edge by edge (add_cells' viscosity_integration = \"exact\"; one MPI rank)" },
   parameters = {
     { "diameter_um", 0.0, "um", "tube diameter of the one case to run (0: the mode's cases)", min = 0 },
@@ -114,7 +114,7 @@ local run = experiment.start{
     { "membrane_viscosity_Pa_s", 0.022, "Pa s", "membrane viscosity eta_m (with the word membrane_viscosity)", min = 0 },
     { "plasma_viscosity_Pa_s", 1.2e-3, "Pa s", "plasma viscosity, which sets the time unit", above = 0 },
     { "stop_after_minutes", 0.0, "min", "stop at the first checkpoint (or the start of a case) after this much wall-clock time, to go on later with the word 'resume' (0: run every case)", min = 0 },
-    { "checkpoint_ms", 0.0, "ms", "flow time between two checkpoints of a case in progress, from which 'resume' goes on (0: 5 ms in full mode, none in the other modes)", min = 0 },
+    { "checkpoint_ms", 0.0, "ms", "flow time between two checkpoints of a case in progress, from which 'resume' goes on (0: 5 ms in full mode on one MPI rank, none in the other modes or over several ranks)", min = 0 },
     { "stop_after_checkpoints", 0, "", "stop at this run's n-th checkpoint, as stop_after_minutes does at the first after its time (0: never)", min = 0 },
     { "length_unit_um", 1.0, "um", "the model's unit of length (the solvent's cutoff is 1.5 of it): smaller resolves the plasma layer finer, at more particles", above = 0 },
   },
@@ -167,7 +167,11 @@ local sampleSteps = math.max(10, math.floor(sampleMs / msPerStep + 0.5))
 local sampleEvery = smoke and 10 or 200
 -- steps between two checkpoints of a case in progress: a whole number of sample intervals, so
 -- that a checkpoint follows a sample (0: none)
-local checkpointMs = par.checkpoint_ms > 0 and par.checkpoint_ms or (mode == "full" and 5 or 0)
+-- One MPI rank only: the profiles' running sums are each rank's own there.
+if par.checkpoint_ms > 0 and hd.mpi.size() > 1 then
+  error("checkpoint_ms works on one MPI rank only (over several, each holds only its own particles' profile sums)", 0)
+end
+local checkpointMs = par.checkpoint_ms > 0 and par.checkpoint_ms or ((mode == "full" and hd.mpi.size() == 1) and 5 or 0)
 local checkpointSteps = 0
 if checkpointMs > 0 then
   checkpointSteps = sampleEvery * math.max(1, math.floor(checkpointMs / msPerStep / sampleEvery + 0.5))
@@ -353,18 +357,47 @@ local function readState(index, D, Ht)
   if not f then return nil end
   f:close()
   local state, err = experiment.read_table(path)
-  if not state or type(state.settings) ~= "table" or type(state.checkpoint) ~= "string" then
-    error(string.format("%s is not a case checkpoint (%s): remove it to run the case afresh", path,
-                        tostring(err or "a part is missing")), 0)
+  local missing = state == nil and tostring(err) or nil
+  local kinds = { settings = "table", checkpoint = "string", step = "number", elapsed_s = "number", series = "table",
+                  samples = "table", hd_samples = "table", hd_membrane_samples = "table", cfl_samples = "table",
+                  cfl_values = "table", plasma_profile = "table", cytosol_profile = "table", membrane_profile = "table",
+                  solvent = "table", frame = "number", packing = "table" }
+  for _, k in ipairs{ "settings", "checkpoint", "step", "elapsed_s", "series", "samples", "hd_samples",
+                      "hd_membrane_samples", "cfl_samples", "cfl_values", "plasma_profile", "cytosol_profile",
+                      "membrane_profile", "solvent", "frame", "packing" } do
+    if not missing and type(state[k]) ~= kinds[k] then missing = "its " .. k .. " is missing" end
+  end
+  if missing then
+    error(string.format("%s is not a case checkpoint (%s): remove it to run the case afresh", path, missing), 0)
   end
   local want = caseSettings(index, D, Ht)
   for k = 1, math.max(#want, #state.settings) do
     if want[k] ~= state.settings[k] then
-      error(string.format("%s was made with %s, this run has %s: give another output folder or leave out 'resume'",
+      error(string.format("%s was made with %s, this run has %s: give another output folder, or remove it to run the case afresh",
                           path, tostring(state.settings[k]), tostring(want[k])), 0)
     end
   end
+  local h5 = io.open(out .. "/checkpoints/" .. state.checkpoint, "r")
+  if not h5 then
+    error(string.format("%s names the checkpoint %s, which is not there: remove it to run the case afresh", path,
+                        state.checkpoint), 0)
+  end
+  h5:close()
   return state, path
+end
+-- removes the state of a case and the checkpoints it names (a case finished, or started afresh)
+local function removeState(D, Ht)
+  local path = statePath(D, Ht)
+  local f = io.open(path, "r")
+  if not f then return end
+  f:close()
+  local state = experiment.read_table(path)
+  if type(state) == "table" then
+    for _, k in ipairs{ "checkpoint", "previous" } do
+      if type(state[k]) == "string" then os.remove(out .. "/checkpoints/" .. state[k]) end
+    end
+  end
+  os.remove(path)
 end
 local function timeIsUp(clockStarted)
   return par.stop_after_minutes > 0 and hd.wall_clock() - clockStarted >= 60 * par.stop_after_minutes
@@ -387,6 +420,7 @@ local function runCase(index, D, Ht)
       profileRows[#profileRows + 1] = r
     end
     plotCases[#plotCases + 1] = record.plot
+    removeState(D, Ht)  -- a checkpoint left by a run killed as it finished the case
     writeTables()
     print(string.format("D = %g um, Ht %.2f: read from %s (run in %d s): relative viscosity %.3f +- %.3f, H_D %.3f",
                         D, Ht, recordPath, record.seconds or 0, record.row[4], record.row[5], record.row[3]))
@@ -398,6 +432,7 @@ local function runCase(index, D, Ht)
     return false
   end
   local state, stateFile = readState(index, D, Ht)
+  if not state then removeState(D, Ht) end  -- a checkpoint of an earlier run, without 'resume': the case starts afresh
   local started, before = os.time(), state and state.elapsed_s or 0  -- before: seconds run before the checkpoint
   local seriesFirst, profilesFirst = #seriesRows + 1, #profileRows + 1
   -- the tube length that holds a whole number of cells at Ht
@@ -458,6 +493,8 @@ local function runCase(index, D, Ht)
     end
     print(string.format("  resumed at %.2f of %.2f ms from %s", units:to_physical(sim.time, "ms"),
                         (settleSteps + sampleSteps) * msPerStep, state.checkpoint))
+    -- the checkpoint before it, if a run was killed before it could remove that one
+    if state.previous then os.remove(out .. "/checkpoints/" .. state.previous) end
   end
 
   local scene = hd.Scene{ sim = sim, cells = cells, walls = { wall }, width = 960, height = 420, view = "z",
@@ -536,13 +573,14 @@ local function runCase(index, D, Ht)
       series = caseSeries, samples = samples, hd_samples = hdSamples, hd_membrane_samples = hdMembraneSamples,
       cfl_samples = cflSamples, cfl_values = cflValues, plasma_profile = vProfile:sums(),
       cytosol_profile = cProfile:sums(), membrane_profile = mProfile:sums(), solvent = solventRef, frame = frame,
-      vtu_times = vtu and vtu:times() or nil, packing = packed })
+      vtu_times = vtu and vtu:times() or nil, packing = packed, previous = checkpointName })
     if checkpointName and checkpointName ~= name then os.remove(out .. "/checkpoints/" .. checkpointName) end
     checkpointName = name
     checkpointsWritten = checkpointsWritten + 1
-    if timeIsUp(clockStarted) or checkpointsWritten == par.stop_after_checkpoints then
+    -- (not at the case's last step: what is left there is its analysis)
+    if sim.step < settleSteps + sampleSteps and (timeIsUp(clockStarted) or checkpointsWritten == par.stop_after_checkpoints) then
       stopped = true
-      error("stop_after_minutes reached", 0)  -- after a complete step: sim:run stops there
+      error("stopped at a checkpoint", 0)  -- after a complete step: sim:run stops there
     end
   end
   if checkpointSteps > 0 then
@@ -602,15 +640,13 @@ local function runCase(index, D, Ht)
   scene:frame(string.format("%s/frames/tube_%g_%.2f.png", out, D, Ht))
   print(string.format("D = %g um, Ht %.3f (particles %.3f), H_D %.3f (H_T/H_D %.3f, Fahraeus %.3f): relative viscosity %.3f +- %.3f (Pries at H_D %.3f, at H_T %.3f), cell-free layer %.2f +- %.2f um, %d on the wrong side, %d vertices inside other cells, %d s",
                       D, packed.hematocrit, HT, HD, packed.hematocrit / HD, fahraeus(D, HD), lambda, lambdaError,
-                      pries(D, HD), pries(D, packed.hematocrit), cfl, spread, wrong, crossed, os.time() - started))
+                      pries(D, HD), pries(D, packed.hematocrit), cfl, spread, wrong, crossed, before + os.time() - started))
   local caseSeries, caseProfiles = {}, {}
   for k = seriesFirst, #seriesRows do caseSeries[#caseSeries + 1] = seriesRows[k] end
   for k = profilesFirst, #profileRows do caseProfiles[#caseProfiles + 1] = profileRows[k] end
   writeCase(index, D, Ht, { row = row, series = caseSeries, profiles = caseProfiles, plot = plotCases[#plotCases],
                             seconds = before + os.time() - started })
-  -- the record holds the case now: its checkpoint goes
-  if checkpointName then os.remove(out .. "/checkpoints/" .. checkpointName) end
-  os.remove(statePath(D, Ht))
+  removeState(D, Ht)  -- the record holds the case now: its checkpoint goes
   return true
 end
 
@@ -703,8 +739,7 @@ end
 if stoppedEarly then
   run:write_info("stopped", { model_parameters = experiment.numbers(params),
                               results = { cases_finished = finished, cases = #cases, finished = results, time_unit_s = timeUnit } })
-  print(string.format("stopped after %d of %d cases (stop_after_minutes=%g): the figures hold those; go on with the word 'resume'",
-                      finished, #cases, par.stop_after_minutes))
+  print(string.format("stopped after %d of %d cases: the figures hold those; go on with the word 'resume'", finished, #cases))
 else
   run:finish{ model_parameters = experiment.numbers(params), results = { cases = results, time_unit_s = timeUnit } }
 end

@@ -127,6 +127,8 @@ do
   assert(listed == 3 and pvd:find("particles_000000.vtu", 1, true), pvd)
   local ok, err = pcall(hd.VtuWriter, { sim = sim, folder = "out_test_api/vtu", species = { oil }, earlier_times = { 1, "x" } })
   assert(not ok and tostring(err):find("earlier_times[2] must be a number", 1, true), tostring(err))
+  ok, err = pcall(hd.VtuWriter, { sim = sim, folder = "out_test_api/vtu", species = { oil }, earlier_times = { 2, 1 } })
+  assert(not ok and tostring(err):find("must be finite and in order", 1, true), tostring(err))
 end
 
 -- CSV output through a temporary file

@@ -105,4 +105,24 @@ runWith(parted .. "_other", "stop_after_checkpoints=1")
 local okOther, errOther = pcall(runWith, parted .. "_other", "resume", "gap_um=0.75")
 assert(not okOther and tostring(errOther):find("gap_um=0.75", 1, true) and tostring(errOther):find("10_0.3_state.lua", 1, true),
        tostring(errOther))
+-- a damaged state, or one whose checkpoint is gone, is refused before anything runs
+local statePath = parted .. "_other/checkpoints/10_0.3_state.lua"
+local experiment = require "hemodpd.experiment"
+local state = assert(experiment.read_table(statePath))
+local damaged = {}
+for k, v in pairs(state) do damaged[k] = v end
+damaged.cfl_values = nil
+experiment.write_table(statePath, damaged)
+local okDamaged, errDamaged = pcall(runWith, parted .. "_other", "resume")
+assert(not okDamaged and tostring(errDamaged):find("its cfl_values is missing", 1, true), tostring(errDamaged))
+damaged.cfl_values, damaged.checkpoint = state.cfl_values, "10_0.3_99.h5"
+experiment.write_table(statePath, damaged)
+okDamaged, errDamaged = pcall(runWith, parted .. "_other", "resume")
+assert(not okDamaged and tostring(errDamaged):find("10_0.3_99.h5, which is not there", 1, true), tostring(errDamaged))
+-- without 'resume' the case starts afresh and its old checkpoint goes (a run that went on from it
+-- would have written step 120's, naming step 60's as the previous)
+experiment.write_table(statePath, state)
+runWith(parted .. "_other", "stop_after_checkpoints=1")
+local fresh = assert(experiment.read_table(statePath))
+assert(fresh.checkpoint == "10_0.3_60.h5" and fresh.previous == nil, "a run without 'resume' went on from the old state")
 print("blood tube outputs ok")

@@ -93,7 +93,18 @@ do
               function() hd.Profile{ sim = sim, species = fluid, axis = "z", bins = 4 }:set_sums(sums) end)
   local bad = profile:sums()
   bad.count[2] = -1
-  expectError("count[2] must not be negative", copy.set_sums, copy, bad)
+  expectError("count[2] must be a finite number >= 0", copy.set_sums, copy, bad)
+  bad = profile:sums()
+  bad.velocity_sum_x[3] = 0 / 0
+  expectError("velocity_sum_x[3] must be finite", copy.set_sums, copy, bad)
+  bad = profile:sums()
+  bad.samples = 0
+  expectError("with no samples", copy.set_sums, copy, bad)
+  bad = profile:sums()
+  bad.samples = 10.0  -- a whole number written as a float is one
+  copy:set_sums(bad)
+  bad.velocity_sum_z = 7
+  expectError("velocity_sum_z must be a list of numbers", copy.set_sums, copy, bad)
   bad = profile:sums()
   bad.samples = 1.5
   expectError("samples must be a whole number", copy.set_sums, copy, bad)

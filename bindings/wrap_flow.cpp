@@ -153,22 +153,24 @@ const std::vector<double>& column(const analysis::FlowProfile::Result& r, int k)
   }
 }
 
+// sets field `name` of the table on top of the stack to the list of numbers `v`
+void pushColumn(lua_State* L, const char* name, const std::vector<double>& v) {
+  lua_createtable(L, static_cast<int>(v.size()), 0);
+  for (size_t k = 0; k < v.size(); ++k) {
+    lua_pushnumber(L, v[k]);
+    lua_rawseti(L, -2, static_cast<lua_Integer>(k + 1));
+  }
+  lua_setfield(L, -2, name);
+}
+
 // profile:result() -> { position = {...} (or r), density, velocity_x, velocity_y, velocity_z,
 //                       count, samples }
 int profileResult(lua_State* L) {
   auto& prof = profileSelf(L);
   auto r = prof.result();
   lua_newtable(L);
-  auto pushColumn = [&](const char* name, const std::vector<double>& v) {
-    lua_createtable(L, static_cast<int>(v.size()), 0);
-    for (size_t k = 0; k < v.size(); ++k) {
-      lua_pushnumber(L, v[k]);
-      lua_rawseti(L, -2, static_cast<lua_Integer>(k + 1));
-    }
-    lua_setfield(L, -2, name);
-  };
-  pushColumn(prof.setup().radial ? "r" : "position", r.position);
-  for (int k = 0; k < 5; ++k) pushColumn(kColumns[k], column(r, k));
+  pushColumn(L, prof.setup().radial ? "r" : "position", r.position);
+  for (int k = 0; k < 5; ++k) pushColumn(L, kColumns[k], column(r, k));
   lua_pushinteger(L, r.samples);
   lua_setfield(L, -2, "samples");
   return 1;
@@ -197,16 +199,8 @@ const char* kSumColumns[] = {"velocity_sum_x", "velocity_sum_y", "velocity_sum_z
 int profileSums(lua_State* L) {
   const auto sums = profileSelf(L).sums();
   lua_newtable(L);
-  auto pushColumn = [&](const char* name, const std::vector<double>& v) {
-    lua_createtable(L, static_cast<int>(v.size()), 0);
-    for (size_t k = 0; k < v.size(); ++k) {
-      lua_pushnumber(L, v[k]);
-      lua_rawseti(L, -2, static_cast<lua_Integer>(k + 1));
-    }
-    lua_setfield(L, -2, name);
-  };
-  pushColumn("count", sums.count);
-  for (int a = 0; a < 3; ++a) pushColumn(kSumColumns[a], sums.velocitySum[a]);
+  pushColumn(L, "count", sums.count);
+  for (int a = 0; a < 3; ++a) pushColumn(L, kSumColumns[a], sums.velocitySum[a]);
   lua_pushinteger(L, sums.samples);
   lua_setfield(L, -2, "samples");
   return 1;

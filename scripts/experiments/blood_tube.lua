@@ -318,6 +318,14 @@ local function writeCase(index, D, Ht, record)
   hd.write_json(base .. ".json", summary)  -- also makes the folder
   experiment.write_table(base .. ".lua", record)  -- every digit (over several ranks, rank 0)
 end
+-- an error naming the first setting of `saved` (read from `path`) that differs from `want`
+local function checkSettings(path, saved, want, advice)
+  for k = 1, math.max(#want, #saved) do
+    if want[k] ~= saved[k] then
+      error(string.format("%s was made with %s, this run has %s: %s", path, tostring(saved[k]), tostring(want[k]), advice), 0)
+    end
+  end
+end
 -- the record of case `index` if `resume` is on and one was written with the same settings; an
 -- error names the first setting that differs
 local function readCase(index, D, Ht)
@@ -335,13 +343,7 @@ local function readCase(index, D, Ht)
     error(string.format("%s is not a case record (%s): remove it to run the case again", path,
                         tostring(err or "a part is missing")), 0)
   end
-  local want = caseSettings(index, D, Ht)
-  for k = 1, math.max(#want, #record.settings) do
-    if want[k] ~= record.settings[k] then
-      error(string.format("%s was made with %s, this run has %s: give another output folder or leave out 'resume'",
-                          path, tostring(record.settings[k]), tostring(want[k])), 0)
-    end
-  end
+  checkSettings(path, record.settings, caseSettings(index, D, Ht), "give another output folder or leave out 'resume'")
   return record, path
 end
 
@@ -370,13 +372,8 @@ local function readState(index, D, Ht)
   if missing then
     error(string.format("%s is not a case checkpoint (%s): remove it to run the case afresh", path, missing), 0)
   end
-  local want = caseSettings(index, D, Ht)
-  for k = 1, math.max(#want, #state.settings) do
-    if want[k] ~= state.settings[k] then
-      error(string.format("%s was made with %s, this run has %s: give another output folder, or remove it to run the case afresh",
-                          path, tostring(state.settings[k]), tostring(want[k])), 0)
-    end
-  end
+  checkSettings(path, state.settings, caseSettings(index, D, Ht),
+                "give another output folder, or remove it to run the case afresh")
   local h5 = io.open(out .. "/checkpoints/" .. state.checkpoint, "r")
   if not h5 then
     error(string.format("%s names the checkpoint %s, which is not there: remove it to run the case afresh", path,

@@ -48,8 +48,10 @@
 --                  two membranes cross), and discharge_hematocrit_membranes: H_D from the
 --                  membranes' mean velocity instead of the cytosol's (a check)
 --   series.csv     diameter_um,tube_hematocrit,time_ms,relative_viscosity,discharge_hematocrit,
---                  cell_free_layer_um: the relative viscosity over time (each sample's mean over
---                  its interval), the transient first
+--                  cell_free_layer_um,mean_cell_radius_um: the relative viscosity over time (each
+--                  sample's mean over its interval), the transient first; the last column is the
+--                  cells' centroids' mean distance from the axis (how far they have migrated;
+--                  NaN in the rows of records made before it existed)
 --   profiles.csv   diameter_um,tube_hematocrit,r_um,velocity_um_s,hematocrit,solvent_velocity_um_s:
 --                  radial profiles of the fluid's axial velocity and of the local hematocrit (the
 --                  cytosol's share of the fluid), and of the solvent alone; then plasma_velocity_um_s,
@@ -265,7 +267,13 @@ end
 local rows, seriesRows, profileRows, plotCases = {}, {}, {}, {}
 local profileColumns = { "diameter_um", "tube_hematocrit", "r_um", "velocity_um_s", "hematocrit", "solvent_velocity_um_s",
                          "plasma_velocity_um_s", "cytosol_velocity_um_s", "membrane_velocity_um_s" }
-local nan = 0 / 0  -- a bin with none of a species: no velocity
+local nan = math.abs(0 / 0)  -- a bin with none of a species: no velocity (abs: written "nan", not "-nan")
+-- row r with NaN in the columns after its own up to `columns` (a row read back from a record or a
+-- checkpoint written before those columns existed)
+local function padded(r, columns)
+  for c = #r + 1, columns do r[c] = nan end
+  return r
+end
 local viscosityColumns = { "diameter_um", "tube_hematocrit", "discharge_hematocrit", "relative_viscosity",
                            "relative_viscosity_error", "pries_relative_viscosity", "cell_free_layer_um", "wrong_side",
                            "cell_free_layer_spread_um", "ht_over_hd", "fahraeus_ht_over_hd", "particle_tube_hematocrit",
@@ -275,7 +283,7 @@ local viscosityColumns = { "diameter_um", "tube_hematocrit", "discharge_hematocr
 local function writeTables()
   hd.write_csv(out .. "/viscosity.csv", viscosityColumns, rows)
   hd.write_csv(out .. "/series.csv", { "diameter_um", "tube_hematocrit", "time_ms", "relative_viscosity",
-                                        "discharge_hematocrit", "cell_free_layer_um" }, seriesRows)
+                                        "discharge_hematocrit", "cell_free_layer_um", "mean_cell_radius_um" }, seriesRows)
   hd.write_csv(out .. "/profiles.csv", profileColumns, profileRows)
 end
 
@@ -410,12 +418,9 @@ local function runCase(index, D, Ht)
   local record, recordPath = readCase(index, D, Ht)
   if record then
     rows[#rows + 1] = record.row
-    for _, r in ipairs(record.series) do seriesRows[#seriesRows + 1] = r end
-    for _, r in ipairs(record.profiles) do
-      -- a record written before the per-species columns existed: those left empty (NaN)
-      for c = #r + 1, #profileColumns do r[c] = nan end
-      profileRows[#profileRows + 1] = r
-    end
+    for _, r in ipairs(record.series) do seriesRows[#seriesRows + 1] = padded(r, 7) end
+    -- (a record written before the per-species profiles or the cells' radius existed: those NaN)
+    for _, r in ipairs(record.profiles) do profileRows[#profileRows + 1] = padded(r, #profileColumns) end
     plotCases[#plotCases + 1] = record.plot
     removeState(D, Ht)  -- a checkpoint left by a run killed as it finished the case
     writeTables()
@@ -524,7 +529,7 @@ local function runCase(index, D, Ht)
   local mProfile = radialProfile(sim, membrane, tube)
   if state then
     -- what the case had sampled, and its solvent run, as the checkpoint left them
-    for _, r in ipairs(state.series) do seriesRows[#seriesRows + 1] = r end
+    for _, r in ipairs(state.series) do seriesRows[#seriesRows + 1] = padded(r, 7) end
     samples, hdSamples, hdMembraneSamples = state.samples, state.hd_samples, state.hd_membrane_samples
     cflSamples, cflValues = state.cfl_samples, state.cfl_values
     vProfile:set_sums(state.plasma_profile)
@@ -544,7 +549,14 @@ local function runCase(index, D, Ht)
     local layer = {}
     cellFreeLayer(sim, membrane, tube, layer)
     local mean = flow.mean_and_error(layer)
-    seriesRows[#seriesRows + 1] = { D, Ht, units:to_physical(sim.time, "ms"), solventRef.u / u, hdNow, mean }
+    -- where the cells are: the mean distance of their centroids from the axis (migration)
+    local radius = 0
+    for i = 1, count do
+      local _, cy, cz = cells:center(i)
+      radius = radius + math.sqrt((cy - tube.c) ^ 2 + (cz - tube.c) ^ 2)
+    end
+    seriesRows[#seriesRows + 1] = { D, Ht, units:to_physical(sim.time, "ms"), solventRef.u / u, hdNow, mean,
+                                    radius / count * lengthUnit }
     if #seriesRows % progressEvery == 0 then
       print(string.format("  t = %5.2f ms: relative viscosity %.3f, H_D %.3f, cell-free layer %.2f um (%.0f s so far)",
                           units:to_physical(sim.time, "ms"), solventRef.u / u, hdNow, mean, before + os.time() - started))

@@ -28,6 +28,11 @@ assert(math.abs(pries(0.425) - 1.30) < 0.01 and math.abs(pries(0.45) - 1.33) < 0
 assert(value("cell_free_layer_um") > 0 and value("cell_free_layer_um") < 5)
 local _, scol, srows = readCsv(out .. "/series.csv")
 assert(#srows >= 2 and scol.relative_viscosity and scol.time_ms, "series")
+-- the cells' centroids lie inside the 10 um tube, at least half a cell's thickness (1 um) from its wall
+for _, r in ipairs(srows) do
+  local radius = tonumber(r[scol.mean_cell_radius_um])
+  assert(radius and radius > 0 and radius < 4, "mean cell radius " .. tostring(r[scol.mean_cell_radius_um]))
+end
 local pheader, _, prows = readCsv(out .. "/profiles.csv")
 assert(pheader == "diameter_um,tube_hematocrit,r_um,velocity_um_s,hematocrit,solvent_velocity_um_s,plasma_velocity_um_s,"
        .. "cytosol_velocity_um_s,membrane_velocity_um_s", pheader)

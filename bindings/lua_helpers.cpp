@@ -238,6 +238,14 @@ void pushVector3(lua_State* L, const std::array<double, 3>& v) {
   for (double c : v) lua_pushnumber(L, c);
 }
 
+void pushNumbers(lua_State* L, const std::vector<double>& values) {
+  lua_createtable(L, static_cast<int>(values.size()), 0);
+  for (size_t k = 0; k < values.size(); ++k) {
+    lua_pushnumber(L, values[k]);
+    lua_rawseti(L, -2, static_cast<lua_Integer>(k + 1));
+  }
+}
+
 void pushPoints(lua_State* L, const std::vector<double>& xyz) {
   const size_t n = xyz.size() / 3;
   lua_createtable(L, static_cast<int>(n), 0);

@@ -185,6 +185,8 @@ std::vector<double> toPoints(lua_State* L, int index, const char* what);
 std::array<double, 3> toVector3(lua_State* L, int index, const char* what);
 // 3N numbers as a table of {x, y, z} tables.
 void pushPoints(lua_State* L, const std::vector<double>& xyz);
+// N numbers as a list.
+void pushNumbers(lua_State* L, const std::vector<double>& values);
 // A vector as three return values (x, y, z).
 void pushVector3(lua_State* L, const std::array<double, 3>& v);
 // An integer argument, with a clear error for non-integers.

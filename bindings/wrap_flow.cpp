@@ -155,11 +155,7 @@ const std::vector<double>& column(const analysis::FlowProfile::Result& r, int k)
 
 // sets field `name` of the table on top of the stack to the list of numbers `v`
 void pushColumn(lua_State* L, const char* name, const std::vector<double>& v) {
-  lua_createtable(L, static_cast<int>(v.size()), 0);
-  for (size_t k = 0; k < v.size(); ++k) {
-    lua_pushnumber(L, v[k]);
-    lua_rawseti(L, -2, static_cast<lua_Integer>(k + 1));
-  }
+  pushNumbers(L, v);
   lua_setfield(L, -2, name);
 }
 

@@ -138,12 +138,7 @@ int vtuFrames(lua_State* L) {
 }
 
 int vtuTimes(lua_State* L) {
-  const auto& times = check<VtuRef>(L, 1)->series->times();
-  lua_createtable(L, static_cast<int>(times.size()), 0);
-  for (size_t k = 0; k < times.size(); ++k) {
-    lua_pushnumber(L, times[k]);
-    lua_rawseti(L, -2, static_cast<lua_Integer>(k + 1));
-  }
+  pushNumbers(L, check<VtuRef>(L, 1)->series->times());
   return 1;
 }
 

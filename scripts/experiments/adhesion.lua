@@ -153,15 +153,11 @@ local function checkpointPaths(name)
 end
 local clockStarted = hd.wall_clock()
 local stopped = false  -- set by the checkpoint that stops the run (stop_after_minutes)
-local function fileExists(path)
-  local f = io.open(path, "r")
-  if f then f:close() end
-  return f ~= nil
-end
 
 local function runCase(kon, koff, record)
   local checkpointPath, samplesPath = checkpointPaths(record)
-  local resuming = run.words.resume and fileExists(checkpointPath) and fileExists(samplesPath)
+  local resuming = run.words.resume and experiment.file_exists(checkpointPath)
+                   and experiment.file_exists(samplesPath)
   local sim = hd.Simulation{ box = { Lx, Ly, H + 2 * wallThickness }, periodic = { true, true, true }, dt = dt,
                              seed = par.seed, threads = run:threads(), skin = fluids.blood_solvent.skin }
   run:record(sim)

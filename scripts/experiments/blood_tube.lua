@@ -339,9 +339,7 @@ end
 local function readCase(index, D, Ht)
   if not run.words.resume then return nil end
   local path = out .. "/cases/" .. caseName(D, Ht) .. ".lua"
-  local f = io.open(path, "r")
-  if not f then return nil end
-  f:close()
+  if not experiment.file_exists(path) then return nil end
   local record, err = experiment.read_table(path)
   local whole = record ~= nil
   for _, k in ipairs{ "settings", "row", "series", "profiles", "plot" } do
@@ -363,39 +361,33 @@ local function statePath(D, Ht) return out .. "/checkpoints/" .. caseName(D, Ht)
 local function readState(index, D, Ht)
   if not run.words.resume then return nil end
   local path = statePath(D, Ht)
-  local f = io.open(path, "r")
-  if not f then return nil end
-  f:close()
+  if not experiment.file_exists(path) then return nil end
   local state, err = experiment.read_table(path)
   local missing = state == nil and tostring(err) or nil
-  local kinds = { settings = "table", checkpoint = "string", step = "number", elapsed_s = "number", series = "table",
-                  samples = "table", hd_samples = "table", hd_membrane_samples = "table", cfl_samples = "table",
-                  cfl_values = "table", plasma_profile = "table", cytosol_profile = "table", membrane_profile = "table",
-                  solvent = "table", frame = "number", packing = "table" }
-  for _, k in ipairs{ "settings", "checkpoint", "step", "elapsed_s", "series", "samples", "hd_samples",
-                      "hd_membrane_samples", "cfl_samples", "cfl_values", "plasma_profile", "cytosol_profile",
-                      "membrane_profile", "solvent", "frame", "packing" } do
-    if not missing and type(state[k]) ~= kinds[k] then missing = "its " .. k .. " is missing" end
+  -- every part of the state, with its type, in the order it is checked
+  local parts = { { "settings", "table" }, { "checkpoint", "string" }, { "step", "number" }, { "elapsed_s", "number" },
+                  { "series", "table" }, { "samples", "table" }, { "hd_samples", "table" },
+                  { "hd_membrane_samples", "table" }, { "cfl_samples", "table" }, { "cfl_values", "table" },
+                  { "plasma_profile", "table" }, { "cytosol_profile", "table" }, { "membrane_profile", "table" },
+                  { "solvent", "table" }, { "frame", "number" }, { "packing", "table" } }
+  for _, part in ipairs(parts) do
+    if not missing and type(state[part[1]]) ~= part[2] then missing = "its " .. part[1] .. " is missing" end
   end
   if missing then
     error(string.format("%s is not a case checkpoint (%s): remove it to run the case afresh", path, missing), 0)
   end
   checkSettings(path, state.settings, caseSettings(index, D, Ht),
                 "give another output folder, or remove it to run the case afresh")
-  local h5 = io.open(out .. "/checkpoints/" .. state.checkpoint, "r")
-  if not h5 then
+  if not experiment.file_exists(out .. "/checkpoints/" .. state.checkpoint) then
     error(string.format("%s names the checkpoint %s, which is not there: remove it to run the case afresh", path,
                         state.checkpoint), 0)
   end
-  h5:close()
   return state, path
 end
 -- removes the state of a case and the checkpoints it names (a case finished, or started afresh)
 local function removeState(D, Ht)
   local path = statePath(D, Ht)
-  local f = io.open(path, "r")
-  if not f then return end
-  f:close()
+  if not experiment.file_exists(path) then return end
   local state = experiment.read_table(path)
   if type(state) == "table" then
     for _, k in ipairs{ "checkpoint", "previous" } do

@@ -299,12 +299,17 @@ function M.write_table(path, t)
   if not renamed then error("write_table: cannot rename " .. tmp .. " to " .. path .. ": " .. tostring(rerr), 0) end
 end
 
+-- whether a file can be opened for reading at path
+function M.file_exists(path)
+  local f = io.open(path, "r")
+  if f then f:close() end
+  return f ~= nil
+end
+
 -- Reads a table written by write_table (the file runs with no globals): the table, or nil and
 -- what is wrong (no file, not Lua, not a table).
 function M.read_table(path)
-  local f = io.open(path, "r")
-  if not f then return nil, path .. ": no such file" end
-  f:close()
+  if not M.file_exists(path) then return nil, path .. ": no such file" end
   local chunk, err = loadfile(path, "t", {})
   if not chunk then return nil, err end
   local ok, t = pcall(chunk)

@@ -115,6 +115,14 @@ int rbcParameters(lua_State* L) {
   q.kv = p.number("kv", q.kv);
   q.x0 = p.number("x0", q.x0);
   q.n = p.number("n", q.n);
+  const std::string form = p.string("viscosity_form", "chapter");
+  if (form == "central")
+    q.viscosityForm = cells::RbcProperties::ViscosityForm::central;
+  else if (form != "chapter")
+    fail(
+        "rbc_parameters: viscosity_form must be 'chapter' (gamma^C = gamma^T / 3) or 'central' "
+        "(gamma^T = 0), got '",
+        form, "'");
   p.checkAllUsed();
   cells::RbcParameters r = cells::rbcParameters(q, *units, *m);
   lua_createtable(L, 0, 24);
@@ -145,6 +153,8 @@ int rbcParameters(lua_State* L) {
   lua_setfield(L, -2, "model");
   lua_pushstring(L, model.terms);
   lua_setfield(L, -2, "terms");
+  lua_pushstring(L, form.c_str());
+  lua_setfield(L, -2, "viscosity_form");
   return 1;
 }
 

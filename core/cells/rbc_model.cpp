@@ -28,9 +28,15 @@ RbcParameters rbcParameters(const RbcProperties& q, const Units& u, const mesh::
   const Units published = publishedRbcUnits();
   p.etaM = u.toModel(q.membraneViscosity, "Pa s") * (published.lengthScale() / u.lengthScale());
   p.kb = 2 * p.kc / std::sqrt(3.0);
-  // eta_m = sqrt(3) (gamma^T + gamma^C / 4), gamma^C = ratio gamma^T
-  p.gammaT = p.etaM / (std::sqrt(3.0) * (1 + q.gammaCRatio / 4));
-  p.gammaC = q.gammaCRatio * p.gammaT;
+  // eta_m = sqrt(3) (gamma^T + gamma^C / 4): the chapter's gamma^C = ratio gamma^T, or the
+  // central form's gamma^T = 0
+  if (q.viscosityForm == RbcProperties::ViscosityForm::central) {
+    p.gammaT = 0;
+    p.gammaC = 4 * p.etaM / std::sqrt(3.0);
+  } else {
+    p.gammaT = p.etaM / (std::sqrt(3.0) * (1 + q.gammaCRatio / 4));
+    p.gammaC = q.gammaCRatio * p.gammaT;
+  }
   // eq. (6)'s coefficients: moduli given in the published units, converted (a ratio of exactly 1
   // in the published units themselves)
   const double perArea = published.scaleOf(Units::unit("N/m")) / u.scaleOf(Units::unit("N/m"));

@@ -29,6 +29,14 @@ struct RbcProperties {
   double x0 = 1 / 2.2;  // l0 / lm, the convention of eq. (7)
   double n = 2;         // power of the POW spring
   double gammaCRatio = 1.0 / 3.0;  // gamma^C = gamma^T / 3
+  // How eta_m = sqrt(3) (gamma^T + gamma^C / 4) is split between eq. (3)'s two parameters.
+  // Chapter (the default): gamma^C = gammaCRatio gamma^T. Central, a departure: gamma^T = 0 and
+  // gamma^C = 4 eta_m / sqrt(3), the same shear viscosity of a hexagonal network from dashpots
+  // along the edges alone. Eq. (3)'s gamma^T acts on the whole relative velocity of an edge's
+  // vertices, so its pair forces are not central: they brake a cell's rigid rotation, which no
+  // membrane viscosity resists; central forces conserve angular momentum.
+  enum class ViscosityForm { chapter, central };
+  ViscosityForm viscosityForm = ViscosityForm::chapter;
 };
 
 // Model parameters, all in model units.

@@ -99,7 +99,8 @@ local run = experiment.start{
             fluid_across_membranes = fluids.across_word,
             shardlow_coupling = fluids.shardlow_word,
             resume = "read the cases already finished in out/cases (made with the same settings) instead of running them again, and go on from the checkpoint of a case in progress in out/checkpoints; the rest are run",
-            membrane_viscosity = "include the membrane-viscosity term of eq. (3)-(4) at membrane_viscosity_Pa_s, integrated exactly edge by edge (add_cells' viscosity_integration = \"exact\"; one MPI rank)" },
+            membrane_viscosity = "include the membrane-viscosity term of eq. (3)-(4) at membrane_viscosity_Pa_s, integrated exactly edge by edge (add_cells' viscosity_integration = \"exact\"; one MPI rank)",
+            central_membrane_viscosity = "include the membrane-viscosity term in its central form, a departure (hd.rbc_parameters' viscosity_form = \"central\": gamma^T = 0 and gamma^C = 4 eta_m / sqrt(3), the same shear viscosity from forces along the edges, which do not brake a cell's rigid rotation as eq. (3)'s gamma^T does); integrated as membrane_viscosity is" },
   parameters = {
     { "diameter_um", 0.0, "um", "tube diameter of the one case to run (0: the mode's cases)", min = 0 },
     { "hematocrit", 0.0, "", "tube hematocrit of the one case (with diameter_um)", min = 0, max = 0.6 },
@@ -146,7 +147,12 @@ print(string.format("model time unit %.3g s, dt = %.3g ms", timeUnit, msPerStep)
 
 local cell = hd.mesh.biconcave{ vertices = par.vertices, diameter = 7.82 / lengthUnit }
 local params = hd.rbc_parameters{ units = units, mesh = cell, shear_modulus = par.shear_modulus_N_m,
-                                  bending_rigidity = par.bending_rigidity_J, membrane_viscosity = par.membrane_viscosity_Pa_s }
+                                  bending_rigidity = par.bending_rigidity_J, membrane_viscosity = par.membrane_viscosity_Pa_s,
+                                  viscosity_form = run.words.central_membrane_viscosity and "central" or "chapter" }
+local withMembraneViscosity = run.words.membrane_viscosity or run.words.central_membrane_viscosity
+if run.words.membrane_viscosity and run.words.central_membrane_viscosity then
+  error("give membrane_viscosity (the chapter's form) or central_membrane_viscosity, not both", 0)
+end
 local cellVolume = cell:volume()
 
 -- the cases: {diameter um, tube hematocrit}
@@ -469,8 +475,8 @@ local function runCase(index, D, Ht)
   local membrane = sim:add_species{ name = "membrane", mass = par.vertex_mass }
   local cells = sim:add_cells{ name = "rbc", mesh = cell, species = membrane, parameters = params, packing = packing,
                                centers = restartCenters,
-                               forces = "springs,bending,area_volume" .. (run.words.membrane_viscosity and ",viscosity" or ""),
-                               viscosity_integration = run.words.membrane_viscosity and "exact" or "verlet" }
+                               forces = "springs,bending,area_volume" .. (withMembraneViscosity and ",viscosity" or ""),
+                               viscosity_integration = withMembraneViscosity and "exact" or "verlet" }
   fluids.cells_in_fluid{ sim = sim, cells = cells, outer = plasma, inner = cytosol, membrane = membrane,
                          kBT = kBT, density = rho, viscosity = etaModel, fill = state == nil,
                          across = run.words.fluid_across_membranes and "fluid" or "membrane", walls = { wall },

@@ -45,4 +45,13 @@ local top = cells2:select{ cell = 1, fraction = 0.04, axis = "z", side = "max" }
 s2:add_rigid_body{ name = "glue", attach = { cells = cells2, vertices = top } }
 expect("vertices of cell 1 belong to a rigid body", function() s2:run(1) end)
 assert(s2.step == 0, "the refused step was not undone")
+-- the central form (a departure): gamma^T = 0, the same eta_m = sqrt(3) (gamma^T + gamma^C / 4)
+local central = hd.rbc_parameters{ units = units, mesh = mesh, membrane_viscosity = 0.022, viscosity_form = "central" }
+assert(params.viscosity_form == "chapter" and central.viscosity_form == "central")
+assert(central.gamma_T == 0, "central gamma_T " .. central.gamma_T)
+local etaChapter = math.sqrt(3) * (params.gamma_T + params.gamma_C / 4)
+local etaCentral = math.sqrt(3) * (central.gamma_T + central.gamma_C / 4)
+assert(math.abs(etaCentral / etaChapter - 1) < 1e-12, etaCentral .. " against " .. etaChapter)
+expect("viscosity_form must be 'chapter' (gamma^C = gamma^T / 3) or 'central' (gamma^T = 0), got 'radial'",
+       function() hd.rbc_parameters{ units = units, mesh = mesh, viscosity_form = "radial" } end)
 print("membrane viscosity sweep ok")

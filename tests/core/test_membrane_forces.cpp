@@ -9,6 +9,7 @@
 
 #include "core/base/error.hpp"
 #include "core/cells/cell_assembly.hpp"
+#include "core/cells/rbc_model.hpp"
 #include "core/forces/membrane/area_volume_constraint.hpp"
 #include "core/forces/membrane/kantor_bending.hpp"
 #include "core/forces/membrane/membrane_viscosity.hpp"
@@ -202,6 +203,109 @@ TEST_CASE("membrane viscosity: equal and opposite pair forces, and kBT in equili
   auto cellNow = m.withVertices(now);
   CHECK(cellNow.area() == within(m.area(), 0.02));
   CHECK(cellNow.volume() == within(m.volume(), 0.02));
+}
+
+TEST_CASE("eq. (3): the 2D viscosity of a regular triangular network, chapter and central forms") {
+  // One vertex per unit cell of area sqrt(3)/2 l^2, edges along e1, e2, e3. For a velocity field
+  // v = G x (G 2x2) the edges dissipate P = sum_e gammaT |G e|^2 + gammaC (e.(G e))^2 / l^2 per
+  // cell; a Newtonian 2D fluid of viscosity eta dissipates 2 eta |D|^2 per area (D the symmetric
+  // part of G). Simple shear (D and a rotation) gives eta_m = sqrt(3) (gammaT + gammaC / 4), the
+  // relation the chapter uses; a pure strain gives sqrt(3) (gammaT / 2 + gammaC / 4), and a rigid
+  // rotation dissipates 2 sqrt(3) gammaT Omega^2 per area, which a fluid does not. The central form
+  // (gammaT = 0) has one viscosity for both and no dissipation in a rotation.
+  const double l = 0.7, etaM = 1.3, rate = 0.2;
+  const Vec3 e[3] = {
+      {l, 0, 0}, {0.5 * l, std::sqrt(3.0) / 2 * l, 0}, {-0.5 * l, std::sqrt(3.0) / 2 * l, 0}};
+  const double cellArea = std::sqrt(3.0) / 2 * l * l;
+  auto dissipation = [&](double gammaT, double gammaC, const Eigen::Matrix3d& G) {
+    double p = 0;
+    for (const auto& ek : e) {
+      const Vec3 dv = G * ek, n = ek.normalized();
+      const Vec3 f = -gammaT * dv - gammaC * dv.dot(n) * n;  // eq. (3), dissipative part
+      p -= f.dot(dv);
+    }
+    return p / cellArea;
+  };
+  Eigen::Matrix3d simple = Eigen::Matrix3d::Zero(), pure = Eigen::Matrix3d::Zero(),
+                  rotation = Eigen::Matrix3d::Zero();
+  simple(0, 1) = rate;
+  pure(0, 1) = pure(1, 0) = rate / 2;
+  rotation(0, 1) = -rate / 2;
+  rotation(1, 0) = rate / 2;
+  // the continuum's dissipation: 2 eta |D|^2 = eta rate^2 for both (the same strain rate)
+  const double fluid = etaM * rate * rate;
+  // the chapter's split (gammaC = gammaT / 3) and the central one, as hd.rbc_parameters makes them
+  const Units units = Units::fromScales(1e-6, 1, 310, 0.0945);
+  const auto cellMesh = mesh::biconcave(150, mesh::BiconcaveShape{}, 100);
+  cells::RbcProperties q;
+  q.membraneViscosity = etaM * units.toPhysical(1, "Pa s");  // eta_m = etaM in model units
+  const auto chapter = cells::rbcParameters(q, units, cellMesh);
+  q.viscosityForm = cells::RbcProperties::ViscosityForm::central;
+  const auto central = cells::rbcParameters(q, units, cellMesh);
+  REQUIRE(chapter.etaM == doctest::Approx(etaM).epsilon(1e-12));
+  CHECK(chapter.gammaC == doctest::Approx(chapter.gammaT / 3).epsilon(1e-12));
+  CHECK(central.gammaT == 0);
+  for (const auto* form : {&chapter, &central})
+    CHECK(std::sqrt(3.0) * (form->gammaT + form->gammaC / 4) ==
+          doctest::Approx(etaM).epsilon(1e-12));
+  // simple shear: eta_m for both
+  CHECK(dissipation(chapter.gammaT, chapter.gammaC, simple) ==
+        doctest::Approx(fluid).epsilon(1e-12));
+  CHECK(dissipation(central.gammaT, central.gammaC, simple) ==
+        doctest::Approx(fluid).epsilon(1e-12));
+  // pure strain: the central form's is the same; the chapter's is 7/13 of it
+  CHECK(dissipation(central.gammaT, central.gammaC, pure) == doctest::Approx(fluid).epsilon(1e-12));
+  CHECK(dissipation(chapter.gammaT, chapter.gammaC, pure) ==
+        doctest::Approx(7.0 / 13 * fluid).epsilon(1e-12));
+  // a rigid rotation: the chapter's gammaT brakes it, the central form does not
+  CHECK(dissipation(chapter.gammaT, chapter.gammaC, rotation) ==
+        doctest::Approx(2 * std::sqrt(3.0) * chapter.gammaT * rate * rate / 4).epsilon(1e-12));
+  CHECK(dissipation(central.gammaT, central.gammaC, rotation) == doctest::Approx(0).scale(1e-15));
+}
+
+TEST_CASE(
+    "eq. (3) on a cell: the chapter's gammaT torques a rigid rotation, the central form does not") {
+  // kBT = 0: the dissipative forces alone, on a red cell turning rigidly about an axis through its
+  // centre. Hand-computed: each edge's force is -gammaT (omega x r_ab) (the rotation has no
+  // component along the edge), so the torque is -gammaT sum_e r_ab x (omega x r_ab).
+  auto pop = population(150);
+  pop->addCell(0);
+  const auto x = perturbed(*pop, 0.03, 1);
+  Vec3 centre = Vec3::Zero();
+  for (const auto& xi : x) centre += xi;
+  centre /= static_cast<double>(x.size());
+  const Vec3 omega(0.3, -0.2, 0.5);
+  std::vector<Vec3> v;
+  for (const auto& xi : x) v.push_back(omega.cross(xi - centre));
+  auto torqueOf = [&](double gammaT, double gammaC) {
+    forces::MembraneViscosity force(pop, gammaT, gammaC, 0.0);
+    std::vector<Vec3> f(x.size(), Vec3::Zero());
+    force.cellForces(x, v, 0, 1, 0.01, f);
+    Vec3 net = Vec3::Zero(), torque = Vec3::Zero();
+    double largest = 0;
+    for (size_t k = 0; k < x.size(); ++k) {
+      net += f[k];
+      torque += (x[k] - centre).cross(f[k]);
+      largest = std::max(largest, f[k].norm());
+    }
+    CHECK(net.norm() < 1e-12 * (1 + largest));
+    return std::make_pair(torque, largest);
+  };
+  const double gammaT = 6, gammaC = 2;
+  Vec3 expected = Vec3::Zero();
+  for (const auto& ed : pop->mesh().edges()) {
+    const Vec3 r = x[ed.a] - x[ed.b];
+    expected -= gammaT * r.cross(omega.cross(r));
+  }
+  const auto [chapterTorque, chapterLargest] = torqueOf(gammaT, gammaC);
+  MESSAGE("chapter's form: torque ", chapterTorque.transpose(), ", hand-computed ",
+          expected.transpose());
+  CHECK((chapterTorque - expected).norm() < 1e-10 * expected.norm());
+  CHECK(chapterTorque.dot(omega) < 0);  // it opposes the turn
+  const auto [centralTorque, centralLargest] = torqueOf(0, 4 * gammaT + gammaC);
+  MESSAGE("central form: largest force ", centralLargest, " against ", chapterLargest);
+  CHECK(centralLargest < 1e-12 * chapterLargest);
+  CHECK(centralTorque.norm() < 1e-12 * expected.norm());
 }
 
 TEST_CASE("eq. (4): the random force's covariance, trace term included") {

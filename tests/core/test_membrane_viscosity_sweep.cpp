@@ -129,3 +129,43 @@ TEST_CASE("membrane viscosity sweep: the same on 1 and 2 threads") {
   CHECK(one.sim->positions(one.species) == two.sim->positions(two.species));
   CHECK(one.sim->velocities(one.species) == two.sim->velocities(two.species));
 }
+
+TEST_CASE("membrane viscosity sweep: the central form keeps a spinning cell's angular momentum") {
+  // A cell (springs and area/volume holding its shape, kBT 0.1) set turning rigidly about z. The
+  // sweep gives each edge an impulse along the edge, so with gammaT = 0 (the central form,
+  // hd.rbc_parameters{viscosity_form = "central"}) the angular momentum stays what it was, noise
+  // included; the chapter's gammaT acts across the edges and stops the turn (the same eta_m:
+  // sqrt(3) (gammaT + gammaC / 4) = 300 sqrt(3) (1 + 1/12) both times).
+  auto spin = [](double gammaT, double gammaC) {
+    Membranes m = membranes(gammaT, gammaC, 0.1, true, true, 1);
+    const std::vector<double> x = m.sim->positions(m.species);
+    const size_t n = x.size() / 3;
+    double cx = 0, cy = 0;
+    for (size_t i = 0; i < n; ++i) {
+      cx += x[3 * i] / n;
+      cy += x[3 * i + 1] / n;
+    }
+    const double omega = 0.2;  // L(0) about 10 times the thermal spread of L
+    std::vector<double> v(x.size(), 0.0);
+    for (size_t i = 0; i < n; ++i) {
+      v[3 * i] = -omega * (x[3 * i + 1] - cy);
+      v[3 * i + 1] = omega * (x[3 * i] - cx);
+    }
+    m.sim->setVelocities(m.species, v);
+    auto angularMomentum = [&] {
+      const std::vector<double> xs = m.sim->positions(m.species), vs = m.sim->velocities(m.species);
+      double L = 0;
+      for (size_t i = 0; i < n; ++i)
+        L += (xs[3 * i] - cx) * vs[3 * i + 1] - (xs[3 * i + 1] - cy) * vs[3 * i];
+      return L;
+    };
+    const double L0 = angularMomentum();
+    m.sim->run(100);
+    return angularMomentum() / L0;
+  };
+  const double chapter = spin(300, 100), central = spin(0, 4 * 300 * (1 + 1.0 / 12));
+  MESSAGE("L_z / L_z(0) after 100 steps: chapter's form ", chapter, ", central form 1 + ",
+          central - 1);
+  CHECK(std::abs(chapter) < 0.3);
+  CHECK(std::abs(central - 1) < 1e-9);
+}

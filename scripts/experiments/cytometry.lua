@@ -37,6 +37,7 @@ local run = experiment.start{
   summary = "twisting-torque cytometry of a red cell: the complex modulus g'(w), g''(w) (section 2.4, figures 5 and 6)",
   positional = { { "out", "out/cytometry", "output folder" },
                  { "mode", "quick", "quick, full or smoke", choices = { "quick", "full", "smoke" } } },
+  words = { central_membrane_viscosity = "the membrane viscosity in its central form, a departure (hd.rbc_parameters' viscosity_form = \"central\": gamma^T = 0 and gamma^C = 4 eta_m / sqrt(3), the same shear viscosity from forces along the edges, which do not resist the edges' rotations as eq. (3)'s gamma^T does); its gamma^C is 3.25 times the chapter's gamma^T + gamma^C along an edge, so give a dt_us below 5" },
   parameters = {
     { "vertices", 500, "", "mesh vertices of the cell", min = 100 },
     { "diameter_um", 7.82, "um", "cell diameter at rest", above = 0 },
@@ -115,7 +116,8 @@ local function runOne(set, f, torque, beadMass, record, film)
   local dtSeconds = par.dt_us * 1e-6 * mass / par.vertex_mass
   local dt = units:to_model(dtSeconds, "s")
   local params = hd.rbc_parameters{ units = units, mesh = cellMesh, shear_modulus = par.shear_modulus_N_m,
-                                    bending_rigidity = set.kc, membrane_viscosity = set.eta }
+                                    bending_rigidity = set.kc, membrane_viscosity = set.eta,
+                                    viscosity_form = run.words.central_membrane_viscosity and "central" or "chapter" }
   modelParameters[set.name] = modelParameters[set.name] or experiment.numbers(params)
   local sim = hd.Simulation{ box = { side, side, side }, dt = dt, seed = par.seed, threads = run:threads() }
   run:record(sim)

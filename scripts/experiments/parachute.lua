@@ -59,7 +59,8 @@ local run = experiment.start{
   summary = "a red cell in Poiseuille flow through a tube: biconcave to parachute (section 2.5, figure 7)",
   positional = { { "out", "out/parachute", "output folder" },
                  { "mode", "full", "quick, smoke, check or full", choices = { "quick", "smoke", "check", "full" } } },
-  words = { viscosity = "include the membrane-viscosity term (dt = 0.0001: 20 times the steps)",
+  words = { viscosity = "include the membrane-viscosity term as a force (dt = 0.0001: 20 times the steps)",
+            membrane_viscosity = "include the membrane-viscosity term integrated exactly edge by edge at the usual dt (add_cells' viscosity_integration = \"exact\", as blood_tube.lua does; one MPI rank)",
             per_edge_angles = "bending with each edge's own angle as reference (a departure from the chapter)",
             fluid_across_membranes = fluids.across_word },
   parameters = {
@@ -126,9 +127,11 @@ local cell = hd.mesh.biconcave{ vertices = par.vertices, diameter = par.cell_dia
 -- for the same time. With it the shape changes far more slowly than eta_m / mu0 = 3.5 ms
 -- suggests: at 202 um/s still a disc after 16 ms (axial eigenvalue 0.880 um^2, a parachute at
 -- 1.12 without it; README). The fluid coupling thermostats the membrane.
-local withViscosity = options.viscosity
+local exactViscosity = run.words.membrane_viscosity
+if options.viscosity and exactViscosity then error("give viscosity (the force) or membrane_viscosity (the exact sweep), not both", 0) end
+local withViscosity = options.viscosity or exactViscosity
 local membraneTerms = withViscosity and "springs,bending,area_volume,viscosity" or "springs,bending,area_volume"
-if withViscosity then dt = 0.0001 end
+if options.viscosity then dt = 0.0001 end
 
 local healthy = 2.4e-19
 local rigidities = quick and { healthy } or { healthy, 2 * healthy, 4 * healthy }
@@ -179,7 +182,8 @@ local function runOne(kc, velocityUm, movie)
   -- symmetry axis (z of the mesh) turned onto the tube axis x
   local cells = sim:add_cells{ name = "rbc", mesh = cell, species = membrane, parameters = params,
                                centers = { { length / 2, c, c } }, rotations = { { 0, 1, 0, math.pi / 2 } },
-                               forces = membraneTerms, per_edge_angles = options.per_edge_angles }
+                               forces = membraneTerms, per_edge_angles = options.per_edge_angles,
+                               viscosity_integration = exactViscosity and "exact" or "verlet" }
   fluids.cells_in_fluid{ sim = sim, cells = cells, outer = plasma, inner = cytosol, membrane = membrane,
                          kBT = kBT, density = rho, viscosity = etaModel,
                          across = run.words.fluid_across_membranes and "fluid" or "membrane", walls = { tube },

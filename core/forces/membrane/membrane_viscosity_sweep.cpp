@@ -11,7 +11,7 @@ namespace hemo::forces {
 
 namespace {
 constexpr uint64_t kSweepStream = 0x5a4d11;  // apart from the forces' and the DPD sweep's noise
-constexpr int kSweepOrder = 51;              // after_forces, after the DPD pairs' sweep
+constexpr int kSweepOrder = 51;              // before_forces (the header says why)
 }  // namespace
 
 MembraneViscositySweep::MembraneViscositySweep(
@@ -23,7 +23,7 @@ MembraneViscositySweep::MembraneViscositySweep(
 }
 
 std::vector<MembraneViscositySweep::Slot> MembraneViscositySweep::slots() const {
-  return {{system::Stage::AfterForces, kSweepOrder}};
+  return {{system::Stage::BeforeForces, kSweepOrder}};
 }
 
 void MembraneViscositySweep::refuseOverRanks(const system::Simulation& sim) {

@@ -1,5 +1,5 @@
 #pragma once
-// Eq. (3)-(4), the membrane viscosity, integrated exactly edge by edge after the step's forces
+// Eq. (3)-(4), the membrane viscosity, integrated exactly edge by edge before the step's forces
 // instead of as a force (`add_cells{viscosity_integration = "exact"}`; the force is the default).
 // For one edge (a, b) the dissipative and random forces of eq. (3)-(4) change only the relative
 // velocity w = v_a - v_b: its component along e_ab relaxes at the rate (gammaT + gammaC) M and
@@ -11,12 +11,15 @@
 // its opposite to b. The edges are visited one after the other (each cell's in the mesh's edge
 // order, from the velocities the earlier ones left): each update is a contraction, so the
 // membrane viscosity of the chapter (eta_m = 0.022 Pa s, gammaT in the hundreds in model units)
-// runs at the step the other terms allow, where the force needs gammaT M dt well below 1. As in
-// the Shardlow sweep of the DPD pairs (shardlow_sweep.hpp): between the drift and the final half
-// kick, on the half-step velocities; cells in parallel (they share no vertex), so the result
-// does not depend on the thread count; the noise is a pure function of (seed, step, the edge's
-// ids). The equilibrium distribution is the force's; a trajectory is not (other random numbers,
-// another splitting).
+// runs at the step the other terms allow, where the force needs gammaT M dt well below 1. After
+// the drift and before the step's forces, on the half-step velocities (and the predicted ones),
+// so that the velocity-dependent forces computed next (the membrane-fluid coupling's
+// dissipation) see the velocities it left: run after them (until 2026-12-24), a cell beside
+// the explicit no-slip coupling could run away within a few steps, each velocity change of one
+// sub-step undone with interest by the other. Cells in parallel (they share no vertex), so the
+// result does not depend on the thread count; the noise is a pure function of (seed, step, the
+// edge's ids). The equilibrium distribution is the force's; a trajectory is not (other random
+// numbers, another splitting).
 //
 // Refused: over several MPI ranks (an edge's two vertices may live on two ranks), a vertex
 // species that is not integrated, and vertices of a rigid body (moved by forces, they would not

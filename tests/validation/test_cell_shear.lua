@@ -14,9 +14,14 @@
 -- closed form with the planar dissipation integral it comes from, and
 -- tests/validation/test_solvent_temperature.lua the membrane's temperature with it. Without any
 -- dissipative coupling the bounces heat a membrane that has no thermostat of its own.
--- The membrane-viscosity term is left out here: its gamma^T part (eq. 3) damps any relative
--- velocity of the two ends of an edge, rigid rotation included, and slows the membrane by itself
--- (to 0.87 of half the shear rate in this set-up).
+-- The membrane-viscosity term is left out of that check: its gamma^T part (eq. 3) damps any
+-- relative velocity of the two ends of an edge, rigid rotation included, and slows the membrane
+-- by itself. With eta_m = 0.022 Pa s in the blood experiments' time unit (4.08e-4 s: gamma^T =
+-- 634, integrated exactly), over 4000 steps (seed 8): 0.435 of half the shear rate with the
+-- chapter's form, 0.984 with its central form (gamma^T = 0, the same eta_m; 1.007 without the
+-- term over the same steps). A sphere turning rigidly deforms nothing, so a membrane viscosity
+-- should not slow it: checked below 0.6 for the chapter's form and within 0.93-1.05 for the
+-- central one (3000-step runs scatter by 0.02).
 local hd = require "hemodpd"
 local flow = require "hemodpd.flow"
 local fluids = require "hemodpd.fluids"
@@ -27,10 +32,12 @@ local solvent = fluids.blood_solvent.dpd
 local units = hd.Units{ length_um = 1, model_length = 1, temperature = 310, model_kBT = kBT, time = 1e-2 }
 local sphere = hd.mesh.icosphere{ subdivisions = 3, radius = 3 }
 local params = hd.rbc_parameters{ units = units, mesh = sphere }
+-- the blood experiments' time unit, for the membrane viscosity's gammas
+local flowUnits = hd.Units{ length_um = 1, model_length = 1, temperature = 310, model_kBT = kBT, time = 4.08e-4 }
 local L, lo, hi, U = 14, 2, 16, 2
 
 -- returns the membrane's mean angular velocity over half the measured shear rate
-local function rotation(gamma, steps)
+local function rotation(gamma, steps, viscosityForm)
   local sim = hd.Simulation{ box = { L, L, 18 }, periodic = { true, true, false }, dt = 0.002, seed = seed }
   local plasma = sim:add_species{ name = "plasma" }
   local cytosol = sim:add_species{ name = "cytosol" }
@@ -40,8 +47,12 @@ local function rotation(gamma, steps)
                 density = rho, velocity = { -U, 0, 0 } }
   sim:add_wall{ shape = hd.walls.plane{ point = { 0, 0, hi }, normal = { 0, 0, -1 } }, fluid = plasma,
                 density = rho, velocity = { U, 0, 0 } }
-  local cells = sim:add_cells{ name = "cell", mesh = sphere, species = membrane, parameters = params,
-                               centers = { { L / 2, L / 2, (lo + hi) / 2 } }, forces = "springs,bending,area_volume" }
+  local cellParams = viscosityForm and hd.rbc_parameters{ units = flowUnits, mesh = sphere, viscosity_form = viscosityForm }
+                     or params
+  local cells = sim:add_cells{ name = "cell", mesh = sphere, species = membrane, parameters = cellParams,
+                               centers = { { L / 2, L / 2, (lo + hi) / 2 } },
+                               forces = "springs,bending,area_volume" .. (viscosityForm and ",viscosity" or ""),
+                               viscosity_integration = viscosityForm and "exact" or "verlet" }
   gamma = fluids.cells_in_fluid{ sim = sim, cells = cells, outer = plasma, inner = cytosol, membrane = membrane,
                                  gamma = gamma }.gamma
   local x, v = sim:positions(plasma), sim:velocities(plasma)
@@ -77,3 +88,9 @@ end
 local noSlip = rotation("no_slip", 12000)
 assert(noSlip > 0.96 and noSlip < 1.03, string.format("with the no-slip gamma the membrane turns at %.3f of half the shear rate", noSlip))
 print("no slip at the membrane: ok")
+local chapter = rotation("no_slip", 4000, "chapter")
+assert(chapter < 0.6, string.format("the chapter's membrane viscosity: %.3f of half the shear rate", chapter))
+local central = rotation("no_slip", 4000, "central")
+assert(central > 0.93 and central < 1.05, string.format("the central membrane viscosity: %.3f of half the shear rate", central))
+print(string.format("membrane viscosity in shear: the chapter's form turns the sphere at %.3f, the central form at %.3f: ok",
+                    chapter, central))

@@ -101,6 +101,8 @@ if(HEMODPD_MPI)
   foreach(ranks 2 3)
     hemodpd_mpi_test(mpi.test_decomposed_adhesion_${ranks} ${ranks} test_decomposed_adhesion.lua)
   endforeach()
+  # the blood tube's default (the membrane viscosity's exact sweep) is refused over 2 ranks
+  hemodpd_mpi_test(mpi.test_blood_tube_membrane_viscosity_2 2 test_blood_tube_membrane_viscosity.lua)
   # the experiments' smoke runs on 2 ranks against their outputs tests' runs on one
   foreach(experiment parachute blood_tube cytometry adhesion)
     if(experiment STREQUAL "parachute")
@@ -114,11 +116,17 @@ if(HEMODPD_MPI)
       set(csv states.csv)
       set(files state_diagram.png trajectories.csv)
     else()
+      # the membrane viscosity's exact sweep runs on one rank: the departure without it, against
+      # the outputs test's one-rank run of the same
       set(csv viscosity.csv)
-      set(files profiles.csv series.csv viscosity.png)
+      set(files profiles.csv series.csv viscosity.png word=no_membrane_viscosity)
+    endif()
+    set(reference out_test_${experiment})
+    if(experiment STREQUAL "blood_tube")
+      set(reference out_test_blood_tube_no_membrane_viscosity)
     endif()
     hemodpd_mpi_test(mpi.test_${experiment}_smoke_2 2 test_experiment_smoke.lua ${experiment} ${csv}
-                     out_test_${experiment} ${files})
+                     ${reference} ${files})
     set_tests_properties(bindings.test_${experiment}_outputs PROPERTIES
                          FIXTURES_SETUP ${experiment}_one_rank)
     set_tests_properties(mpi.test_${experiment}_smoke_2 PROPERTIES

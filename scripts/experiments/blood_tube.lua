@@ -11,8 +11,11 @@
 -- Physical units in, model units inside, as in the parachute experiment: 1 model length = 1 um,
 -- kBT = 0.0945 at 310 K, the time unit chosen so that the blood model's solvent is plasma of
 -- 1.2 mPa s. The cells: the healthy red cell (500 vertices, mu0 = 6.3e-6 N/m, k_c = 2.4e-19 J),
--- springs, bending and area/volume terms (the membrane-viscosity term is left out, as in the
--- parachute experiment: it needs dt = 0.0001). Each case:
+-- springs, bending and area/volume terms and the chapter's membrane viscosity (eq. 3-4, eta_m
+-- 0.022 Pa s, integrated exactly edge by edge; since 2026-12-24: the chapter sets gamma^C =
+-- gamma^T / 3 "in all simulations"). The words no_membrane_viscosity (the term left out, the
+-- default before; over several MPI ranks the only choice) and central_membrane_viscosity (its
+-- central form) are departures. Each case:
 --   1. hd.pack_cells places N cells (N = Ht x tube volume / cell volume, the tube length chosen
 --      so that N is whole) at random positions and orientations, started at half size and grown
 --      to full size with the vertices of different cells and the wall kept `gap` apart;
@@ -99,8 +102,9 @@ local run = experiment.start{
             fluid_across_membranes = fluids.across_word,
             shardlow_coupling = fluids.shardlow_word,
             resume = "read the cases already finished in out/cases (made with the same settings) instead of running them again, and go on from the checkpoint of a case in progress in out/checkpoints; the rest are run",
-            membrane_viscosity = "include the membrane-viscosity term of eq. (3)-(4) at membrane_viscosity_Pa_s, integrated exactly edge by edge (add_cells' viscosity_integration = \"exact\"; one MPI rank)",
-            central_membrane_viscosity = "include the membrane-viscosity term in its central form, a departure (hd.rbc_parameters' viscosity_form = \"central\": gamma^T = 0 and gamma^C = 4 eta_m / sqrt(3), the same shear viscosity from forces along the edges, which do not brake a cell's rigid rotation as eq. (3)'s gamma^T does); integrated as membrane_viscosity is" },
+            membrane_viscosity = "the chapter's membrane-viscosity term of eq. (3)-(4) at membrane_viscosity_Pa_s, integrated exactly edge by edge (add_cells' viscosity_integration = \"exact\"): the default since 2026-12-24, the word kept so that older commands run",
+            no_membrane_viscosity = "leave the membrane-viscosity term out, a departure (the default until 2026-12-24; the only choice over several MPI ranks, where the exact sweep does not run)",
+            central_membrane_viscosity = "the membrane-viscosity term in its central form, a departure (hd.rbc_parameters' viscosity_form = \"central\": gamma^T = 0 and gamma^C = 4 eta_m / sqrt(3), the same shear viscosity from forces along the edges, which do not brake a cell's rigid rotation as eq. (3)'s gamma^T does), integrated as the chapter's is" },
   parameters = {
     { "diameter_um", 0.0, "um", "tube diameter of the one case to run (0: the mode's cases)", min = 0 },
     { "hematocrit", 0.0, "", "tube hematocrit of the one case (with diameter_um)", min = 0, max = 0.6 },
@@ -119,7 +123,7 @@ local run = experiment.start{
     { "contact_epsilon_kBT", 10.0, "kBT", "epsilon of the contact force", above = 0 },
     { "shear_modulus_N_m", 6.3e-6, "N/m", "membrane shear modulus mu0", above = 0 },
     { "bending_rigidity_J", 2.4e-19, "J", "bending rigidity k_c", above = 0 },
-    { "membrane_viscosity_Pa_s", 0.022, "Pa s", "membrane viscosity eta_m (with the word membrane_viscosity)", min = 0 },
+    { "membrane_viscosity_Pa_s", 0.022, "Pa s", "membrane viscosity eta_m (unless no_membrane_viscosity)", min = 0 },
     { "plasma_viscosity_Pa_s", 1.2e-3, "Pa s", "plasma viscosity, which sets the time unit", above = 0 },
     { "stop_after_minutes", 0.0, "min", "stop at the first checkpoint (or the start of a case) after this much wall-clock time, to go on later with the word 'resume' (0: run every case)", min = 0 },
     { "checkpoint_ms", 0.0, "ms", "flow time between two checkpoints of a case in progress, from which 'resume' goes on (0: 5 ms in full mode on one MPI rank, none in the other modes or over several ranks)", min = 0 },
@@ -146,13 +150,28 @@ local msPerStep = units:to_physical(dt, "ms")
 print(string.format("model time unit %.3g s, dt = %.3g ms", timeUnit, msPerStep))
 
 local cell = hd.mesh.biconcave{ vertices = par.vertices, diameter = 7.82 / lengthUnit }
+-- The membrane viscosity: the chapter's form (the default), its central form, or none
+local membraneViscosityForm = "chapter"
+do
+  local given = {}
+  for _, w in ipairs{ "membrane_viscosity", "no_membrane_viscosity", "central_membrane_viscosity" } do
+    if run.words[w] then given[#given + 1] = w end
+  end
+  if #given > 1 then error("give only one of " .. table.concat(given, " and "), 0) end
+  if run.words.no_membrane_viscosity then membraneViscosityForm = "none" end
+  if run.words.central_membrane_viscosity then membraneViscosityForm = "central" end
+end
+if membraneViscosityForm ~= "none" and hd.mpi.size() > 1 then
+  error("the membrane viscosity is integrated exactly edge by edge, which runs on one MPI rank only: " ..
+        "give no_membrane_viscosity to run over " .. hd.mpi.size() .. " ranks", 0)
+end
+local withMembraneViscosity = membraneViscosityForm ~= "none"
 local params = hd.rbc_parameters{ units = units, mesh = cell, shear_modulus = par.shear_modulus_N_m,
                                   bending_rigidity = par.bending_rigidity_J, membrane_viscosity = par.membrane_viscosity_Pa_s,
-                                  viscosity_form = run.words.central_membrane_viscosity and "central" or "chapter" }
-local withMembraneViscosity = run.words.membrane_viscosity or run.words.central_membrane_viscosity
-if run.words.membrane_viscosity and run.words.central_membrane_viscosity then
-  error("give membrane_viscosity (the chapter's form) or central_membrane_viscosity, not both", 0)
-end
+                                  viscosity_form = membraneViscosityForm == "central" and "central" or "chapter" }
+print(membraneViscosityForm == "none" and "membrane viscosity: left out (no_membrane_viscosity, a departure)" or
+      string.format("membrane viscosity: eta_m %g Pa s, %s (gamma^T %.4g, gamma^C %.4g), integrated exactly", par.membrane_viscosity_Pa_s,
+                    membraneViscosityForm == "central" and "the central form, a departure" or "the chapter's form", params.gamma_T, params.gamma_C))
 local cellVolume = cell:volume()
 
 -- the cases: {diameter um, tube hematocrit}
@@ -328,9 +347,14 @@ local function caseSettings(index, D, Ht)
     parts[#parts + 1] = k .. "=" .. (type(v) == "number" and string.format("%.17g", v) or tostring(v))
   end
   local words = {}
-  for w, on in pairs(run.words) do if on and w ~= "resume" then words[#words + 1] = w end end
+  for w, on in pairs(run.words) do
+    -- resume changes nothing; the membrane viscosity's words are the form below
+    if on and w ~= "resume" and not w:find("membrane_viscosity", 1, true) then words[#words + 1] = w end
+  end
   table.sort(words)
   parts[#parts + 1] = "words=" .. table.concat(words, ",")
+  -- the default changed on 2026-12-24 (none before): a record without this line is refused
+  parts[#parts + 1] = "membrane_viscosity=" .. membraneViscosityForm
   return parts
 end
 local function writeCase(index, D, Ht, record)
@@ -790,5 +814,6 @@ if stoppedEarly then
                               results = { cases_finished = finished, cases = #cases, finished = results, time_unit_s = timeUnit } })
   print(string.format("stopped after %d of %d cases: the figures hold those; go on with the word 'resume'", finished, #cases))
 else
-  run:finish{ model_parameters = experiment.numbers(params), results = { cases = results, time_unit_s = timeUnit } }
+  run:finish{ model_parameters = experiment.numbers(params),
+              results = { cases = results, time_unit_s = timeUnit, membrane_viscosity = membraneViscosityForm } }
 end

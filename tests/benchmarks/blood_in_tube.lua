@@ -4,7 +4,10 @@
 -- blood model's solvent), bounce-back, the no-slip coupling at the experiment's reach (1 um),
 -- the springs, bending and area/volume terms, the contact force between cells, within a cell
 -- beyond its edges and with the wall, and a body force. Loaded with dofile; returns
--- function(D, Ht, threads) -> a table {sim, plasma, cytosol, membrane, cells, placed}.
+-- function(D, Ht, threads, membraneViscosity) -> a table {sim, plasma, cytosol, membrane, cells,
+-- placed}. With membraneViscosity the cells also have the experiment's default membrane
+-- viscosity (eta_m = 0.022 Pa s in the experiment's time unit, the exact sweep); without it
+-- (the fingerprint) they have not.
 local hd = require "hemodpd"
 local fluids = require "hemodpd.fluids"
 
@@ -13,8 +16,11 @@ local solvent = fluids.blood_solvent.dpd
 local units = hd.Units{ length_um = 1, model_length = 1, temperature = 310, model_kBT = kBT, time = 1e-2 }
 local cell = hd.mesh.biconcave{ vertices = 500, diameter = 7.82 }
 local params = hd.rbc_parameters{ units = units, mesh = cell }
+-- the experiment's time unit (blood_tube.lua prints it), for the membrane viscosity's gammas
+local flowUnits = hd.Units{ length_um = 1, model_length = 1, temperature = 310, model_kBT = kBT, time = 4.08e-4 }
+local viscousParams = hd.rbc_parameters{ units = flowUnits, mesh = cell, membrane_viscosity = 0.022 }
 
-return function(D, Ht, threads)
+return function(D, Ht, threads, membraneViscosity)
   local R = D / 2
   local count = math.max(1, math.floor(Ht * math.pi * R * R * math.max(20, D) / cell:volume() + 0.5))
   local length = count * cell:volume() / (Ht * math.pi * R * R)
@@ -31,8 +37,10 @@ return function(D, Ht, threads)
   local membrane = sim:add_species{ name = "membrane" }
   fluids.interact(sim, { plasma, cytosol }, solvent)
   local wall = sim:add_wall{ shape = shape, fluid = plasma, density = rho }
-  local cells = sim:add_cells{ name = "rbc", mesh = cell, species = membrane, parameters = params, packing = packing,
-                               forces = "springs,bending,area_volume" }
+  local cells = sim:add_cells{ name = "rbc", mesh = cell, species = membrane, packing = packing,
+                               parameters = membraneViscosity and viscousParams or params,
+                               forces = "springs,bending,area_volume" .. (membraneViscosity and ",viscosity" or ""),
+                               viscosity_integration = membraneViscosity and "exact" or "verlet" }
   fluids.cells_in_fluid{ sim = sim, cells = cells, outer = plasma, inner = cytosol, membrane = membrane,
                          walls = { wall }, coupling_rc = 1.0 }  -- the experiment's (1 um)
   local contact = { epsilon = 10 * kBT, sigma = 0.45 }

@@ -54,7 +54,8 @@ end
 assert(flow.uniform_core_ht_over_hd(0.99) ~= flow.uniform_core_ht_over_hd(0.99), "no bound below a relative viscosity of 1")
 local bound = row[column.uniform_core_ht_over_hd]  -- written "nan" below a relative viscosity of 1
 local expected = flow.uniform_core_ht_over_hd(value("relative_viscosity"))
-assert(expected ~= expected and bound == "nan" or math.abs(tonumber(bound) - expected) < 1e-9,
+-- (the CSV's relative viscosity has 10 digits, and the bound's slope is large just above 1: 16 at 1.001)
+assert(expected ~= expected and bound == "nan" or math.abs(tonumber(bound) - expected) < 1e-7,
        "uniform_core_ht_over_hd " .. tostring(bound) .. " against " .. expected)
 local _, scol, srows = readCsv(out .. "/series.csv")
 assert(#srows >= 2 and scol.relative_viscosity and scol.time_ms, "series")
@@ -161,4 +162,31 @@ experiment.write_table(statePath, state)
 runWith(parted .. "_other", "stop_after_checkpoints=1")
 local fresh = assert(experiment.read_table(statePath))
 assert(fresh.checkpoint == "10_0.3_60.h5" and fresh.previous == nil, "a run without 'resume' went on from the old state")
+-- the membrane viscosity: the chapter's form by default (run.json says so); the departure without
+-- it (no_membrane_viscosity, the MPI smoke test's one-rank reference) flows otherwise; two of
+-- the words at once are refused; a record made before the default changed (no membrane_viscosity
+-- line in its settings) is refused, with the line named
+assert(info:find('"membrane_viscosity": "chapter"', 1, true), "run.json lacks the membrane viscosity's form")
+local noViscosity = "out_test_blood_tube_no_membrane_viscosity"
+arg = { noViscosity, "smoke", "no_membrane_viscosity" }
+dofile(here .. "/scripts/experiments/blood_tube.lua")
+assert(slurp(noViscosity .. "/run.json"):find('"membrane_viscosity": "none"', 1, true), "run.json of the departure")
+local _, _, noRows = readCsv(noViscosity .. "/viscosity.csv")
+local withTerm, withoutTerm = value("relative_viscosity"), tonumber(noRows[1][column.relative_viscosity])
+print(string.format("smoke: relative viscosity %.4f with the membrane viscosity, %.4f without", withTerm, withoutTerm))
+assert(math.abs(withTerm - withoutTerm) > 1e-3, "the membrane viscosity changed nothing")
+local okBoth, errBoth = pcall(runWith, out .. "_both", "no_membrane_viscosity", "central_membrane_viscosity")
+assert(not okBoth and tostring(errBoth):find("give only one of no_membrane_viscosity and central_membrane_viscosity", 1, true),
+       tostring(errBoth))
+local recordPath = out .. "/cases/10_0.3.lua"
+local record = assert(experiment.read_table(recordPath))
+local older = {}
+for _, line in ipairs(record.settings) do
+  if not line:find("^membrane_viscosity=") then older[#older + 1] = line end
+end
+record.settings = older
+experiment.write_table(recordPath, record)
+arg = { out, "smoke", "resume" }
+local okOld, errOld = pcall(dofile, here .. "/scripts/experiments/blood_tube.lua")
+assert(not okOld and tostring(errOld):find("membrane_viscosity=chapter", 1, true), tostring(errOld))
 print("blood tube outputs ok")

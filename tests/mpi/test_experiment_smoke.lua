@@ -1,7 +1,7 @@
 -- An experiment's smoke run under mpirun against the same run on one rank: the experiment script
 -- unchanged, its CSV rows the one-rank run's.
 --
---   mpirun -np 2 hemodpd tests/mpi/test_experiment_smoke.lua EXPERIMENT CSV ONE_RANK_FOLDER
+--   mpirun -np 2 hemodpd tests/mpi/test_experiment_smoke.lua EXPERIMENT CSV ONE_RANK_FOLDER [FILE | word=W ...]
 --
 -- runs scripts/experiments/EXPERIMENT.lua in smoke mode into out_mpi_EXPERIMENT_<ranks> and
 -- compares its CSV with the one in ONE_RANK_FOLDER (written by the experiment's outputs test,
@@ -16,12 +16,18 @@ assert(experiment and csv and reference, "usage: test_experiment_smoke.lua EXPER
 local ranks = hd.mpi.size()
 assert(ranks > 1, "run under mpirun -np 2 or more")
 local out = "out_mpi_" .. experiment .. "_" .. ranks
-local files = { table.unpack(arg, 4) }
+-- the files the outputs test asks for, and `word=W`: a word given to the experiment (the one-rank
+-- run in ONE_RANK_FOLDER was made with the same)
+local files, words = {}, {}
+for _, a in ipairs{ table.unpack(arg, 4) } do
+  local w = a:match("^word=(.+)$")
+  if w then words[#words + 1] = w else files[#files + 1] = a end
+end
 
 local readCsv = dofile(here .. "/tests/bindings/read_csv.lua")
 
 local saved = arg
-arg = { out, "smoke" }
+arg = { out, "smoke", table.unpack(words) }
 dofile(here .. "/scripts/experiments/" .. experiment .. ".lua")
 arg = saved
 hd.mpi.barrier()

@@ -115,14 +115,13 @@ if(HEMODPD_MPI)
     elseif(experiment STREQUAL "adhesion")
       set(csv states.csv)
       set(files state_diagram.png trajectories.csv)
-    else()
+    endif()
+    set(reference out_test_${experiment})
+    if(experiment STREQUAL "blood_tube")
       # the membrane viscosity's exact sweep runs on one rank: the departure without it, against
       # the outputs test's one-rank run of the same
       set(csv viscosity.csv)
       set(files profiles.csv series.csv viscosity.png word=no_membrane_viscosity)
-    endif()
-    set(reference out_test_${experiment})
-    if(experiment STREQUAL "blood_tube")
       set(reference out_test_blood_tube_no_membrane_viscosity)
     endif()
     hemodpd_mpi_test(mpi.test_${experiment}_smoke_2 2 test_experiment_smoke.lua ${experiment} ${csv}

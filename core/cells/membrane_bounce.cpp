@@ -16,8 +16,17 @@ namespace hemo::cells {
 
 namespace {
 
-// How far off the surface a bounced particle is put, on the side it came from.
-constexpr double kOffset = 1e-7;
+// How far off the surface a bounced particle is put, on the side it came from, as a share of
+// the longest edge of the triangle it met. The point is kept inside the triangle by weights of
+// at least kMinimumWeight, so it may lie that share of the triangle's height from an edge; next
+// to a ridge of the surface (the neighbour across that edge bent away by an angle theta) it is
+// on its side of the neighbour's plane too only if the offset exceeds that distance times
+// tan(theta). With 1e-7 of a model length it was not beyond 13 degrees: a plasma particle at a
+// 27-degree ridge of a resting cell, put on the triangle's side but under its neighbour's plane,
+// met the neighbour from under it in the next step and was bounced into the cell. 100 times the
+// weight's share holds to 89 degrees (tests/core/test_membrane_bounce.cpp, "next to a ridge").
+constexpr double kMinimumWeight = 1e-6;
+constexpr double kOffsetShare = 1e-4;
 
 }  // namespace
 
@@ -318,13 +327,16 @@ void MembraneBounce::bounce(system::Simulation& sim, Drift& drift, uint32_t part
   for (int a = 0; a < 3; ++a) pn[a] = origin[a] + box.minimumImage(a, p.pos[3 * i + a] - origin[a]);
   const double side = hit.side;  // of the triangle's plane, just before they met
   // the end of the step: on the triangle where it is then (weights kept a little inside it),
-  // a hair off its surface on the particle's side
+  // a small share of its size off its surface on the particle's side (kOffsetShare says why)
   double wc[3], total = 0;
-  for (int v = 0; v < 3; ++v) total += (wc[v] = std::max(w[v], 1e-6));
+  for (int v = 0; v < 3; ++v) total += (wc[v] = std::max(w[v], kMinimumWeight));
   Vec3 onTriangle = Vec3::Zero();
   for (int v = 0; v < 3; ++v) onTriangle += (wc[v] / total) * xn[tri[v]];
   const Vec3 normalNew = (xn[tri[1]] - xn[tri[0]]).cross(xn[tri[2]] - xn[tri[0]]).normalized();
-  const Vec3 end = onTriangle + side * kOffset * normalNew;
+  const double longestEdge = std::sqrt(
+      std::max({(xn[tri[1]] - xn[tri[0]]).squaredNorm(), (xn[tri[2]] - xn[tri[1]]).squaredNorm(),
+                (xn[tri[0]] - xn[tri[2]]).squaredNorm()}));
+  const Vec3 end = onTriangle + side * kOffsetShare * longestEdge * normalNew;
   // an elastic collision of the particle with the point of the triangle it met, whose mass is
   // M = 1 / sum(w_v^2 / m_v) when an impulse J moves vertex v by w_v J / m_v: the relative
   // velocity reverses, J = 2 mu (v - U) with mu = m M / (m + M), and momentum and kinetic

@@ -209,9 +209,10 @@ TEST_CASE("one particle bounces off a moving cell: an elastic, no-slip collision
   double cellMomentum = 0;
   for (size_t k = 0; k < vm.size(); k += 3) cellMomentum += 2 * vm[k];
   CHECK(cellMomentum - 2 * 0.5 * sphere.vertexCount() == within(10 - vf[0], 1e-12));
-  // it ends on the cell's surface where the cell is after the step, on the outside
+  // it ends on the cell's surface where the cell is after the step, on the outside (put 1e-4
+  // of the longest edge of the face it met off the surface: under 1e-4 here)
   const auto xf = sim.positions(fluid);
-  CHECK(xf[0] > 6 - 2.0 + 0.005 - 1e-9);
+  CHECK(xf[0] > 6 - 2.0 + 0.005 - 1e-4);
   CHECK(xf[0] < 6 - 2.0 * std::cos(0.2) + 0.005);
   CHECK_FALSE(cells::insideCell(sim, *pop, 0, xf.data()));
 }
@@ -346,6 +347,68 @@ TEST_CASE("a cell pressed onto a wall: both bounce-backs in one step, no particl
   CHECK(lowest < 2.3);
   CHECK(lowest > 2.2 - 1e-9);
   MESSAGE("lowest vertex at z = ", lowest, " (the wall at 2.2), ", s.bounce->bounces(), " bounces");
+}
+
+TEST_CASE("a particle bounced next to a ridge ends outside the planes of both faces at the edge") {
+  // An icosahedron (its neighbouring faces' normals 41.8 degrees apart) at rest; a particle
+  // flies at one face and meets it 1e-9 of the face's height from an edge. It is put back on
+  // the face, kept 1e-6 of the height inside it, off its surface: far enough off that it is also
+  // over the plane of the face across the edge. Put 1e-7 off (until 2026-12-24) it was under that
+  // plane, and a later step could meet that face from under it and bounce the particle inside.
+  Params p;
+  p.set("box", std::vector<double>{12, 12, 12});
+  p.set("dt", 0.01);
+  p.set("threads", 1.0);
+  system::Simulation sim(p);
+  const int fluid = sim.addSpecies("fluid", 1), membrane = sim.addSpecies("membrane", 1);
+  const auto ico = mesh::icosphere(0, 2.0);
+  cells::CellSetup cell;
+  cell.name = "cell";
+  cell.mesh = ico;
+  cell.species = membrane;
+  cell.terms = {};
+  cell.centers = {Vec3(6, 6, 6)};
+  auto pop = cells::addCells(sim, cell);
+  const auto xs = sim.positions(membrane);
+  auto vertex = [&](int k) { return Vec3(xs[3 * k], xs[3 * k + 1], xs[3 * k + 2]); };
+  const Vec3 centre = Vec3::Zero() + Vec3(6, 6, 6);
+  auto outwardNormal = [&](const std::array<int, 3>& t) {
+    Vec3 n = (vertex(t[1]) - vertex(t[0])).cross(vertex(t[2]) - vertex(t[0])).normalized();
+    return (vertex(t[0]) - centre).dot(n) > 0 ? n : Vec3(-n);
+  };
+  // face A, its edge (a, b) and the face B across it
+  const auto& faces = ico.triangles();
+  const auto A = faces[0];
+  const int a = A[0], b = A[1], c = A[2];
+  int across = -1;
+  for (size_t f = 1; f < faces.size(); ++f) {
+    int shared = 0;
+    for (int v : faces[f]) shared += (v == a || v == b);
+    if (shared == 2) across = static_cast<int>(f);
+  }
+  REQUIRE(across > 0);
+  const Vec3 nA = outwardNormal(A), nB = outwardNormal(faces[across]);
+  CHECK(std::acos(nA.dot(nB)) * 180 / M_PI == within(41.81, 1e-3));
+  // the meeting point: the edge's midpoint moved 1e-9 of the way to c
+  const Vec3 mid = 0.5 * (vertex(a) + vertex(b));
+  const Vec3 meet = mid + 1e-9 * (vertex(c) - mid);
+  const Vec3 start = meet + 0.01 * nA;
+  sim.addParticles(fluid, {start.x(), start.y(), start.z()},
+                   {-2 * nA.x(), -2 * nA.y(), -2 * nA.z()});  // 0.02 in the step, through A
+  auto bounce = std::make_shared<cells::MembraneBounce>(pop, std::vector<int>{fluid});
+  sim.addBoundary(bounce);
+  sim.run(1);
+  REQUIRE(bounce->bounces() == 1);
+  const auto xf = sim.positions(fluid);
+  const Vec3 end(xf[0], xf[1], xf[2]);
+  // the faces moved only by the particle's impulse (1e-4 of an edge or so): their planes now
+  const auto now = sim.positions(membrane);
+  auto at = [&](int k) { return Vec3(now[3 * k], now[3 * k + 1], now[3 * k + 2]); };
+  const double overA = (end - at(a)).dot(nA), overB = (end - at(a)).dot(nB);
+  MESSAGE("over the face met ", overA, ", over the face across the edge ", overB);
+  CHECK(overA > 0);
+  CHECK(overB > 0);
+  CHECK_FALSE(cells::insideCell(sim, *pop, 0, xf.data()));
 }
 
 TEST_CASE("split_inside and bounce_back check their arguments in core") {

@@ -58,6 +58,20 @@ inline double gaussianPairNoise(uint64_t key, uint32_t idA, uint32_t idB) {
   return std::sqrt(-2 * std::log(u1)) * std::cos(2 * M_PI * u2);
 }
 
+// Two independent Gaussian numbers of unit variance from one hash of the pair (Box-Muller's
+// cosine and sine of the same two uniform numbers); the first is gaussianPairNoise's.
+inline void gaussianPairNoise2(uint64_t key, uint32_t idA, uint32_t idB, double& first,
+                               double& second) {
+  double u, w;
+  pairNoise2(key, idA, idB, u, w);
+  constexpr double kInverseRoot3 = 0.57735026918962576;
+  const double u1 = 1 - 0.5 * (u * kInverseRoot3 + 1);  // (0, 1]
+  const double u2 = 0.5 * (w * kInverseRoot3 + 1);      // [0, 1)
+  const double radius = std::sqrt(-2 * std::log(u1));
+  first = radius * std::cos(2 * M_PI * u2);
+  second = radius * std::sin(2 * M_PI * u2);
+}
+
 // A uniform number in [0, 1) from a key.
 inline double uniform01(uint64_t key) {
   return static_cast<double>(mix64(key) >> 11) * (1.0 / 9007199254740992.0);

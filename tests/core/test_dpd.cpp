@@ -156,6 +156,42 @@ TEST_CASE("pair noise: symmetric, a pure function of its key, zero mean and unit
   CHECK(maxAbs <= std::sqrt(3.0));
 }
 
+TEST_CASE("Gaussian pair noise: symmetric, a pure function of its key, two independent normals") {
+  // gaussianPairNoise (the DPD sweep's and the membrane viscosity sweep's) and gaussianPairNoise2
+  // (Box-Muller's cosine and sine of one hash: the membrane sweep's two components across an edge)
+  const uint64_t key = hemo::stepKey(5, 77);
+  double a1, a2, b1, b2;
+  hemo::gaussianPairNoise2(key, 4, 11, a1, a2);
+  hemo::gaussianPairNoise2(key, 11, 4, b1, b2);
+  CHECK(a1 == b1);
+  CHECK(a2 == b2);
+  CHECK(a1 == hemo::gaussianPairNoise(key, 4, 11));
+  hemo::gaussianPairNoise2(hemo::stepKey(5, 78), 4, 11, b1, b2);
+  CHECK(a1 != b1);
+  // moments over pairs and steps: n = 1e6 gives standard errors of 1e-3 on the mean and the
+  // correlation, 1.4e-3 on the variance and 1e-2 on the fourth moment (its variance is 96)
+  const int n = 1000000;
+  double m1[2] = {0, 0}, m2[2] = {0, 0}, m4[2] = {0, 0}, cross = 0, tail[2] = {0, 0};
+  for (int k = 0; k < n; ++k) {
+    double x[2];
+    hemo::gaussianPairNoise2(hemo::stepKey(9, k / 1000), k % 1000, 1000 + k % 997, x[0], x[1]);
+    for (int c = 0; c < 2; ++c) {
+      m1[c] += x[c];
+      m2[c] += x[c] * x[c];
+      m4[c] += x[c] * x[c] * x[c] * x[c];
+      tail[c] += std::abs(x[c]) > 2;  // P(|x| > 2) = 0.0455 for a normal number
+    }
+    cross += x[0] * x[1];
+  }
+  for (int c = 0; c < 2; ++c) {
+    CHECK(std::abs(m1[c] / n) < 5e-3);
+    CHECK(m2[c] / n == within(1.0, 7e-3));
+    CHECK(m4[c] / n == within(3.0, 0.017));
+    CHECK(tail[c] / n == within(0.0455, 0.025));  // s.e. 2.1e-4: 0.5% of it
+  }
+  CHECK(std::abs(cross / n) < 5e-3);
+}
+
 TEST_CASE(
     "pairs of several reaches (the force's own short list): brute-force forces through rebuilds "
     "and a longer rc") {

@@ -57,6 +57,7 @@ void MembraneViscositySweep::act(system::Stage, system::Simulation& sim) {
   const double* x = p.pos.data();
   const auto& edges = population_->mesh().edges();
   const double inverseMass = 1 / species.mass, M = 2 * inverseMass;
+  const double share = inverseMass / M;  // of the change of w, each vertex's (1/2 here)
   const double dt = sim.dt();
   // the exact decay of the components along and across the edge, and their noise amplitudes
   const double decayAlong = std::exp(-(gammaT_ + gammaC_) * M * dt);
@@ -64,57 +65,72 @@ void MembraneViscositySweep::act(system::Stage, system::Simulation& sim) {
   const double noiseAlong = std::sqrt(kBT_ * M * (1 - decayAlong * decayAlong));
   const double noiseAcross = std::sqrt(kBT_ * M * (1 - decayAcross * decayAcross));
   const uint64_t key = stepKey(sim.seed(), static_cast<uint64_t>(sim.step() + 1), kSweepStream);
-  uint64_t keys[3];
-  for (int m = 0; m < 3; ++m) keys[m] = mix64(key + 0x9e3779b97f4a7c15ULL * (m + 1));
+  uint64_t keys[2];
+  for (int m = 0; m < 2; ++m) keys[m] = mix64(key + 0x9e3779b97f4a7c15ULL * (m + 1));
   const system::Box& box = sim.box();
   const double L[3] = {box.length(0), box.length(1), box.length(2)};
   const double inverseL[3] = {box.inversePeriod(0), box.inversePeriod(1), box.inversePeriod(2)};
-#pragma omp parallel for schedule(dynamic, 1) num_threads(sim.threads())
-  for (int cell = 0; cell < cells; ++cell) {
-    const uint32_t first = population_->firstId(cell);
-    for (const auto& e : edges) {
-      const uint32_t idA = first + e.a, idB = first + e.b;
-      const uint32_t a = p.indexOfId[idA], b = p.indexOfId[idB];
-      double n[3], w[3];
-      for (int k = 0; k < 3; ++k) {
-        n[k] = x[3 * a + k] - x[3 * b + k];
-        n[k] -= L[k] * std::rint(n[k] * inverseL[k]);  // the minimum image (0 on a closed axis)
-        w[k] = v[3 * a + k] - v[3 * b + k];
-      }
-      const double length = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-      if (!(length > 0)) continue;
-      for (double& c : n) c /= length;
-      // two unit vectors across the edge: t1 from the axis least aligned with n, t2 = n x t1
-      const int least = std::fabs(n[0]) <= std::fabs(n[1])
-                            ? (std::fabs(n[0]) <= std::fabs(n[2]) ? 0 : 2)
-                            : (std::fabs(n[1]) <= std::fabs(n[2]) ? 1 : 2);
-      double t1[3] = {-n[least] * n[0], -n[least] * n[1], -n[least] * n[2]};
-      t1[least] += 1;
-      const double t1Length = std::sqrt(t1[0] * t1[0] + t1[1] * t1[1] + t1[2] * t1[2]);
-      for (double& c : t1) c /= t1Length;
-      const double t2[3] = {n[1] * t1[2] - n[2] * t1[1], n[2] * t1[0] - n[0] * t1[2],
-                            n[0] * t1[1] - n[1] * t1[0]};
-      const double along = w[0] * n[0] + w[1] * n[1] + w[2] * n[2];
-      const double across1 = w[0] * t1[0] + w[1] * t1[1] + w[2] * t1[2];
-      const double across2 = w[0] * t2[0] + w[1] * t2[1] + w[2] * t2[2];
-      // eq. (3)-(4) for w, solved exactly over dt (the header)
-      const double dAlong =
-          along * (decayAlong - 1) + noiseAlong * gaussianPairNoise(keys[0], idA, idB);
-      const double dAcross1 =
-          across1 * (decayAcross - 1) + noiseAcross * gaussianPairNoise(keys[1], idA, idB);
-      const double dAcross2 =
-          across2 * (decayAcross - 1) + noiseAcross * gaussianPairNoise(keys[2], idA, idB);
-      for (int k = 0; k < 3; ++k) {
-        // the change of w, split between the two vertices by their masses (equal here)
-        const double dw = dAlong * n[k] + dAcross1 * t1[k] + dAcross2 * t2[k];
-        const double half = dw / M * inverseMass;
-        v[3 * a + k] += half;
-        v[3 * b + k] -= half;
-        if (predicted) {
-          predicted[3 * a + k] += half;
-          predicted[3 * b + k] -= half;
+  // each cell's vertices are gathered once into a thread's own arrays (the sweep visits each
+  // vertex about six times, from edges in the mesh's order, and the particle arrays are in the
+  // neighbour list's order, where a cell's vertices lie far apart), relaxed there edge by edge,
+  // and written back
+#pragma omp parallel num_threads(sim.threads())
+  {
+    std::vector<uint32_t> index(nv);
+    std::vector<double> xl(3 * size_t(nv)), vl(3 * size_t(nv)), pl(predicted ? 3 * size_t(nv) : 0);
+#pragma omp for schedule(dynamic, 1)
+    for (int cell = 0; cell < cells; ++cell) {
+      const uint32_t first = population_->firstId(cell);
+      for (uint32_t k = 0; k < nv; ++k) {
+        const uint32_t i = index[k] = p.indexOfId[first + k];
+        for (int a = 0; a < 3; ++a) {
+          xl[3 * k + a] = x[3 * size_t(i) + a];
+          vl[3 * k + a] = v[3 * size_t(i) + a];
+          if (predicted) pl[3 * k + a] = predicted[3 * size_t(i) + a];
         }
       }
+      for (const auto& e : edges) {
+        const uint32_t idA = first + e.a, idB = first + e.b;
+        const size_t a = 3 * size_t(e.a), b = 3 * size_t(e.b);
+        double n[3], w[3];
+        for (int k = 0; k < 3; ++k) {
+          n[k] = xl[a + k] - xl[b + k];
+          n[k] -= L[k] * std::rint(n[k] * inverseL[k]);  // the minimum image (0 on a closed axis)
+          w[k] = vl[a + k] - vl[b + k];
+        }
+        const double length2 = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+        if (!(length2 > 0)) continue;
+        const double inverseLength = 1 / std::sqrt(length2);
+        for (double& c : n) c *= inverseLength;
+        // eq. (3)-(4) for w, solved exactly over dt (the header): the component along the edge
+        // and the two across it, each with its decay and its Gaussian noise. The noise is one
+        // Gaussian vector g of the lab's axes split the same way: its part along the edge and
+        // its part across it are independent, of unit variance per direction, as three
+        // numbers on the edge's own axes would be.
+        double g[3];
+        gaussianPairNoise2(keys[0], idA, idB, g[0], g[1]);
+        g[2] = gaussianPairNoise(keys[1], idA, idB);
+        const double along = w[0] * n[0] + w[1] * n[1] + w[2] * n[2];
+        const double gAlong = g[0] * n[0] + g[1] * n[1] + g[2] * n[2];
+        const double changeAlong = along * (decayAlong - 1) + noiseAlong * gAlong;
+        for (int k = 0; k < 3; ++k) {
+          // the change of w, split between the two vertices by their masses (equal here)
+          const double dw = changeAlong * n[k] + (decayAcross - 1) * (w[k] - along * n[k]) +
+                            noiseAcross * (g[k] - gAlong * n[k]);
+          const double half = dw * share;
+          vl[a + k] += half;
+          vl[b + k] -= half;
+          if (predicted) {
+            pl[a + k] += half;
+            pl[b + k] -= half;
+          }
+        }
+      }
+      for (uint32_t k = 0; k < nv; ++k)
+        for (int a = 0; a < 3; ++a) {
+          v[3 * size_t(index[k]) + a] = vl[3 * k + a];
+          if (predicted) predicted[3 * size_t(index[k]) + a] = pl[3 * k + a];
+        }
     }
   }
 }

@@ -7,16 +7,17 @@
 // that keeps each component at kBT M (its variance per direction is 2 kBT times the rate over M).
 // Each component is an Ornstein-Uhlenbeck process with the exact solution over dt
 //   w' = w exp(-lambda dt) + sqrt(kBT M (1 - exp(-2 lambda dt))) xi,
-// xi a Gaussian number of unit variance, and the change of momentum (w' - w) / M goes to a and
-// its opposite to b. The edges are visited one after the other (each cell's in the mesh's edge
-// order, from the velocities the earlier ones left): each update is a contraction, so the
-// membrane viscosity of the chapter (eta_m = 0.022 Pa s, gammaT in the hundreds in model units)
-// runs at the step the other terms allow, where the force needs gammaT M dt well below 1. After
-// the drift and before the step's forces, on the half-step velocities (and the predicted ones),
-// so that the velocity-dependent forces computed next (the membrane-fluid coupling's
-// dissipation) see the velocities it left: run after them (until 2026-12-24), a cell beside
-// the explicit no-slip coupling could run away within a few steps, each velocity change of one
-// sub-step undone with interest by the other. Cells in parallel (they share no vertex), so the
+// xi a Gaussian number of unit variance (the three of an edge: one Gaussian vector of the lab's
+// axes, split into its part along the edge and its part across it), and the change of momentum
+// (w' - w) / M goes to a and its opposite to b. The edges are visited one after the other (each
+// cell's in the mesh's edge order, from the velocities the earlier ones left): each update is a
+// contraction, so the membrane viscosity of the chapter (eta_m = 0.022 Pa s, gammaT in the hundreds
+// in model units) runs at the step the other terms allow, where the force needs gammaT M dt well
+// below 1. After the drift and before the step's forces, on the half-step velocities (and the
+// predicted ones), so that the velocity-dependent forces computed next (the membrane-fluid
+// coupling's dissipation) see the velocities it left: run after them (until 2026-12-24), a cell
+// beside the explicit no-slip coupling could run away within a few steps, each velocity change of
+// one sub-step undone with interest by the other. Cells in parallel (they share no vertex), so the
 // result does not depend on the thread count; the noise is a pure function of (seed, step, the
 // edge's ids). The equilibrium distribution is the force's; a trajectory is not (other random
 // numbers, another splitting).

@@ -9,7 +9,9 @@
 --
 -- `help` as the first argument lists every parameter (the tube, the cell, the plasma, threads)
 -- with its default and unit; each is key=value after the mode.
--- options (any order): `viscosity` (include the membrane-viscosity term), `per_edge_angles`
+-- options (any order): `viscosity` (include the membrane-viscosity term as a force, at dt 0.0001),
+-- `membrane_viscosity` (the same term integrated exactly at the usual dt), `central_membrane_viscosity`
+-- (its central form, a departure, integrated so), `per_edge_angles`
 -- (bending with each edge's own angle as reference, a departure from the chapter's one theta0),
 -- `seed=N` (the random seed, default 31: repeats of a run), `velocities=V1,V2,...` (the mean
 -- velocities to run, um/s, instead of the mode's; include 0 for the excess to be measured from
@@ -61,6 +63,7 @@ local run = experiment.start{
                  { "mode", "full", "quick, smoke, check or full", choices = { "quick", "smoke", "check", "full" } } },
   words = { viscosity = "include the membrane-viscosity term as a force (dt = 0.0001: 20 times the steps)",
             membrane_viscosity = "include the membrane-viscosity term integrated exactly edge by edge at the usual dt (add_cells' viscosity_integration = \"exact\", as blood_tube.lua does; one MPI rank)",
+            central_membrane_viscosity = "the membrane-viscosity term in its central form, a departure (hd.rbc_parameters' viscosity_form = \"central\": gamma^T = 0, gamma^C = 4 eta_m / sqrt(3), forces along the edges only), integrated exactly as membrane_viscosity is",
             per_edge_angles = "bending with each edge's own angle as reference (a departure from the chapter)",
             fluid_across_membranes = fluids.across_word },
   parameters = {
@@ -73,7 +76,7 @@ local run = experiment.start{
     { "vertices", 500, "", "membrane vertices", min = 12 },
     { "cell_diameter_um", 7.82, "um", "cell diameter at rest", above = 0 },
     { "shear_modulus_N_m", 6.3e-6, "N/m", "membrane shear modulus mu0", above = 0 },
-    { "membrane_viscosity_Pa_s", 0.022, "Pa s", "membrane viscosity eta_m (used with the word viscosity)", min = 0 },
+    { "membrane_viscosity_Pa_s", 0.022, "Pa s", "membrane viscosity eta_m (used with the words viscosity, membrane_viscosity and central_membrane_viscosity)", min = 0 },
     { "plasma_viscosity_Pa_s", 1.2e-3, "Pa s", "plasma viscosity, which sets the time unit", above = 0 },
     fluids.coupling_rc_parameter,
   },
@@ -127,8 +130,12 @@ local cell = hd.mesh.biconcave{ vertices = par.vertices, diameter = par.cell_dia
 -- for the same time. With it the shape changes far more slowly than eta_m / mu0 = 3.5 ms
 -- suggests: at 202 um/s still a disc after 16 ms (axial eigenvalue 0.880 um^2, a parachute at
 -- 1.12 without it; README). The fluid coupling thermostats the membrane.
-local exactViscosity = run.words.membrane_viscosity
-if options.viscosity and exactViscosity then error("give viscosity (the force) or membrane_viscosity (the exact sweep), not both", 0) end
+local centralViscosity = run.words.central_membrane_viscosity
+if centralViscosity and run.words.membrane_viscosity then
+  error("give membrane_viscosity (the chapter's form) or central_membrane_viscosity, not both", 0)
+end
+local exactViscosity = run.words.membrane_viscosity or centralViscosity
+if options.viscosity and exactViscosity then error("give viscosity (the force) or " .. (centralViscosity and "central_membrane_viscosity" or "membrane_viscosity") .. " (the exact sweep), not both", 0) end
 local withViscosity = options.viscosity or exactViscosity
 local membraneTerms = withViscosity and "springs,bending,area_volume,viscosity" or "springs,bending,area_volume"
 if options.viscosity then dt = 0.0001 end
@@ -167,7 +174,8 @@ local restAxial, restError = {}, {}  -- by k_c: the resting cell's mean axial ei
 local modelParameters = {}  -- by k_c: the membrane's model parameters, for run.json
 local function runOne(kc, velocityUm, movie)
   local params = hd.rbc_parameters{ units = units, mesh = cell, shear_modulus = par.shear_modulus_N_m, bending_rigidity = kc,
-                                    membrane_viscosity = par.membrane_viscosity_Pa_s }
+                                    membrane_viscosity = par.membrane_viscosity_Pa_s,
+                                    viscosity_form = centralViscosity and "central" or "chapter" }
   modelParameters[string.format("kc_%.3g", kc)] = experiment.numbers(params)
   local sim = hd.Simulation{ box = { length, side, side }, periodic = { true, true, true }, dt = dt, seed = options.seed,
                              threads = run:threads(), skin = fluids.blood_solvent.skin }
@@ -299,4 +307,6 @@ for _, t in ipairs(transitions) do
   results[#results + 1] = { bending_rigidity_J = t[1], transition_velocity_um_s = t[2], onset_velocity_um_s = t[3] }
 end
 run:finish{ model_parameters = modelParameters, results = { transitions = results, solvent_viscosity_model = etaModel, viscosity_source = etaSource,
-                        time_unit_s = timeUnit } }
+                        time_unit_s = timeUnit,
+                        membrane_viscosity = not withViscosity and "none"
+                          or (centralViscosity and "central" or (options.viscosity and "chapter (the force)" or "chapter")) } }

@@ -9,9 +9,12 @@
 --
 -- `help` as the first argument lists every parameter (the tube, the cell, the plasma, threads)
 -- with its default and unit; each is key=value after the mode.
--- options (any order): `viscosity` (include the membrane-viscosity term as a force, at dt 0.0001),
--- `membrane_viscosity` (the same term integrated exactly at the usual dt), `central_membrane_viscosity`
--- (its central form, a departure, integrated so), `per_edge_angles`
+-- The membrane has the chapter's membrane viscosity (eq. 3-4, eta_m = 0.022 Pa s) integrated
+-- exactly edge by edge, the default since 2026-12-24. Options (any order): `no_membrane_viscosity`
+-- (the term left out, a departure: the default until 2026-12-24, the same steady shapes reached in
+-- a third of the time; the only choice over several MPI ranks), `viscosity` (the term as a force,
+-- at dt 0.0001), `central_membrane_viscosity` (its central form, a departure, integrated exactly),
+-- `membrane_viscosity` (the default, kept so that older commands run), `per_edge_angles`
 -- (bending with each edge's own angle as reference, a departure from the chapter's one theta0),
 -- `seed=N` (the random seed, default 31: repeats of a run), `velocities=V1,V2,...` (the mean
 -- velocities to run, um/s, instead of the mode's; include 0 for the excess to be measured from
@@ -46,10 +49,12 @@
 --   transition.csv  bending_rigidity_J,transition_velocity_um_s,onset_velocity_um_s (excess
 --               0.1 and 0.05 um^2; -1: not reached within the velocities run)
 -- smoke: one short run that writes every output (for the tests of the outputs).
--- check: the healthy cell at rest and at 200 um/s, short runs (about 3 minutes on 2 cores): the
--- validation test of the physics (tests/validation/test_parachute.lua).
--- quick: the healthy cell at four velocities (about 8 minutes on 2 cores); the full sweep (seven
--- velocities for k_c and twice and four times k_c: about 45 minutes on 2 cores, 75 on one).
+-- check: the healthy cell at rest and at 200 um/s, short runs (about 4 minutes on 2 cores; 2
+-- without the membrane viscosity): the validation test of the physics
+-- (tests/validation/test_parachute.lua).
+-- quick: the healthy cell at four velocities (about 18 minutes on 2 cores; 5 without the membrane
+-- viscosity); the full sweep (seven velocities for k_c and twice and four times k_c: about 2.5
+-- hours on 2 cores, 45 minutes without the membrane viscosity).
 local hd = require "hemodpd"
 local fluids = require "hemodpd.fluids"
 local flow = require "hemodpd.flow"
@@ -61,9 +66,10 @@ local run = experiment.start{
   summary = "a red cell in Poiseuille flow through a tube: biconcave to parachute (section 2.5, figure 7)",
   positional = { { "out", "out/parachute", "output folder" },
                  { "mode", "full", "quick, smoke, check or full", choices = { "quick", "smoke", "check", "full" } } },
-  words = { viscosity = "include the membrane-viscosity term as a force (dt = 0.0001: 20 times the steps)",
-            membrane_viscosity = "include the membrane-viscosity term integrated exactly edge by edge at the usual dt (add_cells' viscosity_integration = \"exact\", as blood_tube.lua does; one MPI rank)",
-            central_membrane_viscosity = "the membrane-viscosity term in its central form, a departure (hd.rbc_parameters' viscosity_form = \"central\": gamma^T = 0, gamma^C = 4 eta_m / sqrt(3), forces along the edges only), integrated exactly as membrane_viscosity is",
+  words = { viscosity = "the chapter's membrane-viscosity term as a force (dt = 0.0001: 20 times the steps)",
+            membrane_viscosity = "the chapter's membrane-viscosity term of eq. (3)-(4), integrated exactly edge by edge at the usual dt (add_cells' viscosity_integration = \"exact\"): the default since 2026-12-24, the word kept so that older commands run",
+            no_membrane_viscosity = "leave the membrane-viscosity term out, a departure (the default until 2026-12-24: the same steady shapes, reached in a third of the time; the only choice over several MPI ranks)",
+            central_membrane_viscosity = "the membrane-viscosity term in its central form, a departure (hd.rbc_parameters' viscosity_form = \"central\": gamma^T = 0, gamma^C = 4 eta_m / sqrt(3), forces along the edges only), integrated exactly as the chapter's is",
             per_edge_angles = "bending with each edge's own angle as reference (a departure from the chapter)",
             fluid_across_membranes = fluids.across_word },
   parameters = {
@@ -94,6 +100,24 @@ local options = { seed = par.seed, viscosity = run.words.viscosity, per_edge_ang
 local check = mode == "check"  -- the validation test's short runs
 local smoke = mode == "smoke"  -- one short run: the test of the outputs, not of the physics
 local quick = mode == "quick" or smoke or check
+-- the membrane viscosity (the words; why the chapter's form settles longer: below)
+local membraneViscosityForm = "chapter"
+do
+  local given = {}
+  for _, w in ipairs{ "viscosity", "membrane_viscosity", "no_membrane_viscosity", "central_membrane_viscosity" } do
+    if run.words[w] then given[#given + 1] = w end
+  end
+  if #given > 1 then error("give only one of " .. table.concat(given, " and "), 0) end
+  if run.words.no_membrane_viscosity then membraneViscosityForm = "none" end
+  if run.words.central_membrane_viscosity then membraneViscosityForm = "central" end
+end
+local withViscosity = membraneViscosityForm ~= "none"
+local exactViscosity = withViscosity and not options.viscosity
+local centralViscosity = membraneViscosityForm == "central"
+if exactViscosity and hd.mpi.size() > 1 then
+  error("the membrane viscosity is integrated exactly edge by edge, which runs on one MPI rank only: " ..
+        "give no_membrane_viscosity to run over " .. hd.mpi.size() .. " ranks", 0)
+end
 
 -- ---------------------------------------------------------------- units and parameters
 local kBT, rho = 0.0945, 3
@@ -123,33 +147,37 @@ local side = diameter + 2 * solvent.rc + 1
 local dt = 0.002
 local cell = hd.mesh.biconcave{ vertices = par.vertices, diameter = par.cell_diameter_um }
 
--- The membrane-viscosity term is left out (unless `viscosity` is given): the membrane of a
--- steady shape in steady axisymmetric flow is at rest in the cell's frame, so the term does no
--- work there, while its gamma^T (eta_m = 0.022 Pa s is 18 times the plasma's viscosity times
--- 1 um: gamma^T = 634 here) needs dt = 0.0001 to stay stable (0.0003 is not): 20 times the steps
--- for the same time. With it the shape changes far more slowly than eta_m / mu0 = 3.5 ms
--- suggests: at 202 um/s still a disc after 16 ms (axial eigenvalue 0.880 um^2, a parachute at
--- 1.12 without it; README). The fluid coupling thermostats the membrane.
-local centralViscosity = run.words.central_membrane_viscosity
-if centralViscosity and run.words.membrane_viscosity then
-  error("give membrane_viscosity (the chapter's form) or central_membrane_viscosity, not both", 0)
-end
-local exactViscosity = run.words.membrane_viscosity or centralViscosity
-if options.viscosity and exactViscosity then error("give viscosity (the force) or " .. (centralViscosity and "central_membrane_viscosity" or "membrane_viscosity") .. " (the exact sweep), not both", 0) end
-local withViscosity = options.viscosity or exactViscosity
+-- The membrane viscosity of eq. (3)-(4): the chapter's form by default (its section 2.2 sets
+-- gamma^C = gamma^T / 3 "in all simulations"), integrated exactly edge by edge at dt = 0.002
+-- (eta_m = 0.022 Pa s is 18 times the plasma's viscosity times 1 um: gamma^T = 634 here, and the
+-- force needs dt = 0.0001, which the word viscosity gives). With it the shape settles about three
+-- times more slowly than without (at 48 um/s the excess is 0.018 um^2 after 33 ms and 0.098
+-- after 100 ms, where without the term it is 0.101 at 33 ms): the runs settle for 100 ms (quick)
+-- and 150 ms (full) instead of 33 and 50. The steady shapes are the same with and without it
+-- within 0.01-0.02 um^2 (the membrane of a steady shape moves little in the cell's frame, where the
+-- term does little work), at a flow 3-7% slower for the same body force: no_membrane_viscosity,
+-- the default until 2026-12-24, is a departure that reaches them sooner.
+-- The fluid coupling thermostats the membrane as well.
 local membraneTerms = withViscosity and "springs,bending,area_volume,viscosity" or "springs,bending,area_volume"
 if options.viscosity then dt = 0.0001 end
+print(not withViscosity and "membrane viscosity: left out (no_membrane_viscosity, a departure)" or
+      string.format("membrane viscosity: eta_m %g Pa s, %s, %s", par.membrane_viscosity_Pa_s,
+                    centralViscosity and "the central form, a departure" or "the chapter's form",
+                    exactViscosity and "integrated exactly" or "as a force at dt 0.0001"))
 
 local healthy = 2.4e-19
 local rigidities = quick and { healthy } or { healthy, 2 * healthy, 4 * healthy }
 local velocities = quick and { 0, 65, 130, 250 } or { 0, 30, 60, 100, 150, 220, 320 }
--- near the transition the shape settles slowly: at 130 um/s the axial eigenvalue still grows
--- between 12,000 and 40,000 steps (10 and 33 ms), at 65 um/s it is flat from the start
--- (in model time: 80 or 120 units to settle, 10 or 20 to sample; 1 unit = 0.41 ms)
-local relaxSteps = math.floor((quick and 80 or 120) / dt + 0.5)
+-- near the transition the shape settles slowly: without the membrane viscosity at 130 um/s the
+-- axial eigenvalue still grows between 12,000 and 40,000 steps (10 and 33 ms), at 65 um/s it is
+-- flat from the start; with it three times as long (in model time: 80 or 120 units to settle
+-- without it, 240 or 360 with it, 10 or 20 to sample; 1 unit = 0.41 ms)
+local settleUnits = quick and 80 or 120
+if withViscosity then settleUnits = 3 * settleUnits end
+local relaxSteps = math.floor(settleUnits / dt + 0.5)
 local sampleSteps = math.floor((quick and 10 or 20) / dt + 0.5)
 if smoke then velocities, relaxSteps, sampleSteps = { 130 }, 1000, 200 end
-if check then velocities, relaxSteps, sampleSteps = { 0, 200 }, 15000, 2500 end
+if check then velocities, relaxSteps, sampleSteps = { 0, 200 }, withViscosity and 45000 or 15000, 2500 end
 if options.velocities then velocities = options.velocities end
 if options.bending_rigidities_J then rigidities = options.bending_rigidities_J end
 local msPerStep = units:to_physical(dt, "ms")
@@ -308,5 +336,5 @@ for _, t in ipairs(transitions) do
 end
 run:finish{ model_parameters = modelParameters, results = { transitions = results, solvent_viscosity_model = etaModel, viscosity_source = etaSource,
                         time_unit_s = timeUnit,
-                        membrane_viscosity = not withViscosity and "none"
-                          or (centralViscosity and "central" or (options.viscosity and "chapter (the force)" or "chapter")) } }
+                        membrane_viscosity = membraneViscosityForm, membrane_viscosity_integration = exactViscosity and "exact"
+                          or (withViscosity and "force" or "none") } }

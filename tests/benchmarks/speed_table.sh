@@ -7,7 +7,8 @@
 #
 # repeats: alternating runs of each row (default 3; the figures are medians); csv: the file to
 # write (default speed_table.csv); the word parachute also times the parachute experiment's
-# quick sweep (about 4 minutes on 2 threads).
+# quick sweep, with the chapter's membrane viscosity (its default since 2026-12-24: about 18
+# minutes on 2 threads) and without (no_membrane_viscosity, the row of the tables before: about 4).
 # Needs build/ (./scripts/test builds it). LAMMPS is run where ../shared/tools/lammps-baseline
 # has built it (`lammps-baseline build`, about 25 minutes on 2 cores, once per machine); its
 # columns are empty otherwise.
@@ -139,6 +140,11 @@ if [ "$parachute" = parachute ]; then
   start=$(date +%s.%N)
   "$hemodpd" "$top/scripts/experiments/parachute.lua" "$tmp/parachute" quick > "$tmp/parachute.log" 2>&1
   seconds=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN{printf "%.0f", b-a}')
-  row "parachute quick sweep" "" 2 "" "" "$seconds s (target 180 s)"
+  row "parachute quick sweep" "" 2 "" "" "$seconds s (the chapter's membrane viscosity: three times the settling)"
+  start=$(date +%s.%N)
+  "$hemodpd" "$top/scripts/experiments/parachute.lua" "$tmp/parachute_none" quick no_membrane_viscosity \
+    > "$tmp/parachute_none.log" 2>&1
+  seconds=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN{printf "%.0f", b-a}')
+  row "parachute quick sweep, no_membrane_viscosity" "" 2 "" "" "$seconds s (target 180 s)"
 fi
 echo "written: $csv"

@@ -21,4 +21,29 @@ for _, path in ipairs{ "/shape.png", "/shape.svg", "/transition.csv", "/frames/c
                        "/vtu/cell_2.4e-19_130_000000.vtu", "/movie_frames/frame_0000.png" } do
   assert(io.open(out .. path), "missing " .. out .. path):close()
 end
+-- the membrane viscosity: the chapter's form by default (run.json says so); the departure
+-- without it (no_membrane_viscosity, the MPI smoke test's one-rank reference) gives another
+-- shape; two of the words at once are refused
+local function slurp(path)
+  local f = assert(io.open(path))
+  local text = f:read("a")
+  f:close()
+  return text
+end
+assert(slurp(out .. "/run.json"):find('"membrane_viscosity": "chapter"', 1, true), "run.json lacks the membrane viscosity's form")
+local noViscosity = "out_test_parachute_no_membrane_viscosity"
+arg = { noViscosity, "smoke", "no_membrane_viscosity" }
+dofile(here .. "/scripts/experiments/parachute.lua")
+assert(slurp(noViscosity .. "/run.json"):find('"membrane_viscosity": "none"', 1, true), "run.json of the departure")
+local other = assert(io.open(noViscosity .. "/shape.csv"))
+other:read("l")
+local otherRow = other:read("l")
+other:close()
+local otherExcess = tonumber(otherRow:match("^[^,]+,[^,]+,([^,]+)"))
+print(string.format("smoke: excess %.4f um^2 with the membrane viscosity, %.4f without", tonumber(excess), otherExcess))
+assert(math.abs(tonumber(excess) - otherExcess) > 1e-4, "the membrane viscosity changed nothing")
+arg = { out .. "_both", "smoke", "no_membrane_viscosity", "viscosity" }
+local okBoth, errBoth = pcall(dofile, here .. "/scripts/experiments/parachute.lua")
+assert(not okBoth and tostring(errBoth):find("give only one of viscosity and no_membrane_viscosity", 1, true),
+       tostring(errBoth))
 print("parachute outputs ok")

@@ -151,20 +151,8 @@ print(string.format("model time unit %.3g s, dt = %.3g ms", timeUnit, msPerStep)
 
 local cell = hd.mesh.biconcave{ vertices = par.vertices, diameter = 7.82 / lengthUnit }
 -- The membrane viscosity: the chapter's form (the default), its central form, or none
-local membraneViscosityForm = "chapter"
-do
-  local given = {}
-  for _, w in ipairs{ "membrane_viscosity", "no_membrane_viscosity", "central_membrane_viscosity" } do
-    if run.words[w] then given[#given + 1] = w end
-  end
-  if #given > 1 then error("give only one of " .. table.concat(given, " and "), 0) end
-  if run.words.no_membrane_viscosity then membraneViscosityForm = "none" end
-  if run.words.central_membrane_viscosity then membraneViscosityForm = "central" end
-end
-if membraneViscosityForm ~= "none" and hd.mpi.size() > 1 then
-  error("the membrane viscosity is integrated exactly edge by edge, which runs on one MPI rank only: " ..
-        "give no_membrane_viscosity to run over " .. hd.mpi.size() .. " ranks", 0)
-end
+local membraneViscosityForm = run:membrane_viscosity_form()
+if membraneViscosityForm ~= "none" then run:exact_sweep_on_one_rank() end
 local withMembraneViscosity = membraneViscosityForm ~= "none"
 local params = hd.rbc_parameters{ units = units, mesh = cell, shear_modulus = par.shear_modulus_N_m,
                                   bending_rigidity = par.bending_rigidity_J, membrane_viscosity = par.membrane_viscosity_Pa_s,

@@ -101,23 +101,11 @@ local check = mode == "check"  -- the validation test's short runs
 local smoke = mode == "smoke"  -- one short run: the test of the outputs, not of the physics
 local quick = mode == "quick" or smoke or check
 -- the membrane viscosity (the words; why the chapter's form settles longer: below)
-local membraneViscosityForm = "chapter"
-do
-  local given = {}
-  for _, w in ipairs{ "viscosity", "membrane_viscosity", "no_membrane_viscosity", "central_membrane_viscosity" } do
-    if run.words[w] then given[#given + 1] = w end
-  end
-  if #given > 1 then error("give only one of " .. table.concat(given, " and "), 0) end
-  if run.words.no_membrane_viscosity then membraneViscosityForm = "none" end
-  if run.words.central_membrane_viscosity then membraneViscosityForm = "central" end
-end
+local membraneViscosityForm = run:membrane_viscosity_form{ "viscosity" }
 local withViscosity = membraneViscosityForm ~= "none"
 local exactViscosity = withViscosity and not options.viscosity
 local centralViscosity = membraneViscosityForm == "central"
-if exactViscosity and hd.mpi.size() > 1 then
-  error("the membrane viscosity is integrated exactly edge by edge, which runs on one MPI rank only: " ..
-        "give no_membrane_viscosity to run over " .. hd.mpi.size() .. " ranks", 0)
-end
+if exactViscosity then run:exact_sweep_on_one_rank() end
 
 -- ---------------------------------------------------------------- units and parameters
 local kBT, rho = 0.0945, 3

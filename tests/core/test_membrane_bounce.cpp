@@ -169,21 +169,43 @@ TEST_CASE("splitting a filled box: the fluid inside the sphere becomes the inner
   CHECK_THROWS_AS(cells::splitInside(*s.sim, *s.pop, s.membrane, s.inner), Error);
 }
 
-TEST_CASE("one particle bounces off a moving cell: an elastic, no-slip collision") {
+namespace {
+
+// One cell of `shape` without membrane forces, centred in a 12^3 box (dt 0.01, one thread),
+// with a fluid species of mass 1 and the membrane's of `membraneMass`.
+struct BareCell {
+  std::unique_ptr<system::Simulation> sim;
+  int fluid = 0, membrane = 0;
+  std::shared_ptr<cells::MembranePopulation> pop;
+};
+
+BareCell bareCell(const mesh::TriangleMesh& shape, double membraneMass) {
   Params p;
   p.set("box", std::vector<double>{12, 12, 12});
   p.set("dt", 0.01);
   p.set("threads", 1.0);
-  system::Simulation sim(p);
-  const int fluid = sim.addSpecies("fluid", 1), membrane = sim.addSpecies("membrane", 2);
-  auto sphere = mesh::icosphere(2, 2.0);
+  BareCell b;
+  b.sim = std::make_unique<system::Simulation>(p);
+  b.fluid = b.sim->addSpecies("fluid", 1);
+  b.membrane = b.sim->addSpecies("membrane", membraneMass);
   cells::CellSetup cell;
   cell.name = "cell";
-  cell.mesh = sphere;
-  cell.species = membrane;
+  cell.mesh = shape;
+  cell.species = b.membrane;
   cell.terms = {};
-  cell.centers = {sphere.centroid() + Vec3(6, 6, 6)};
-  auto pop = cells::addCells(sim, cell);
+  cell.centers = {shape.centroid() + Vec3(6, 6, 6)};
+  b.pop = cells::addCells(*b.sim, cell);
+  return b;
+}
+
+}  // namespace
+
+TEST_CASE("one particle bounces off a moving cell: an elastic, no-slip collision") {
+  auto sphere = mesh::icosphere(2, 2.0);
+  BareCell bare = bareCell(sphere, 2);
+  system::Simulation& sim = *bare.sim;
+  const int fluid = bare.fluid, membrane = bare.membrane;
+  auto pop = bare.pop;
   std::vector<double> v;
   for (size_t k = 0; k < sphere.vertices().size(); ++k) v.insert(v.end(), {0.5, 0, 0});
   sim.setVelocities(membrane, v);  // the cell moves along +x at 0.5
@@ -355,23 +377,14 @@ TEST_CASE("a particle bounced next to a ridge ends outside the planes of both fa
   // the face, kept 1e-6 of the height inside it, off its surface: far enough off that it is also
   // over the plane of the face across the edge. Put 1e-7 off (until 2026-12-24) it was under that
   // plane, and a later step could meet that face from under it and bounce the particle inside.
-  Params p;
-  p.set("box", std::vector<double>{12, 12, 12});
-  p.set("dt", 0.01);
-  p.set("threads", 1.0);
-  system::Simulation sim(p);
-  const int fluid = sim.addSpecies("fluid", 1), membrane = sim.addSpecies("membrane", 1);
   const auto ico = mesh::icosphere(0, 2.0);
-  cells::CellSetup cell;
-  cell.name = "cell";
-  cell.mesh = ico;
-  cell.species = membrane;
-  cell.terms = {};
-  cell.centers = {Vec3(6, 6, 6)};
-  auto pop = cells::addCells(sim, cell);
+  BareCell bare = bareCell(ico, 1);
+  system::Simulation& sim = *bare.sim;
+  const int fluid = bare.fluid, membrane = bare.membrane;
+  auto pop = bare.pop;
   const auto xs = sim.positions(membrane);
   auto vertex = [&](int k) { return Vec3(xs[3 * k], xs[3 * k + 1], xs[3 * k + 2]); };
-  const Vec3 centre = Vec3::Zero() + Vec3(6, 6, 6);
+  const Vec3 centre = ico.centroid() + Vec3(6, 6, 6);
   auto outwardNormal = [&](const std::array<int, 3>& t) {
     Vec3 n = (vertex(t[1]) - vertex(t[0])).cross(vertex(t[2]) - vertex(t[0])).normalized();
     return (vertex(t[0]) - centre).dot(n) > 0 ? n : Vec3(-n);

@@ -337,6 +337,36 @@ end
 -- a simulation whose seed, threads and step go into run.json
 function M.Run:record(sim) self.sim = sim end
 
+-- The membrane viscosity of a cell experiment from its words: "chapter" (eq. 3-4 as the chapter
+-- writes it, the default), "central" (the word central_membrane_viscosity, a departure) or "none"
+-- (no_membrane_viscosity, a departure); membrane_viscosity names the default. `also` lists the
+-- experiment's other words that choose it (the parachute's viscosity, the force): at most one of
+-- them all, or an error that names those given.
+function M.Run:membrane_viscosity_form(also)
+  local words = {}
+  for _, w in ipairs(also or {}) do words[#words + 1] = w end
+  for _, w in ipairs{ "membrane_viscosity", "no_membrane_viscosity", "central_membrane_viscosity" } do
+    words[#words + 1] = w
+  end
+  local given = {}
+  for _, w in ipairs(words) do
+    if self.words[w] then given[#given + 1] = w end
+  end
+  if #given > 1 then error("give only one of " .. table.concat(given, " and "), 0) end
+  if self.words.no_membrane_viscosity then return "none" end
+  if self.words.central_membrane_viscosity then return "central" end
+  return "chapter"
+end
+
+-- The exact sweep of the membrane viscosity runs on one MPI rank: over several, an error before
+-- anything runs that names the word that runs without it.
+function M.Run:exact_sweep_on_one_rank()
+  if hd.mpi.size() > 1 then
+    error("the membrane viscosity is integrated exactly edge by edge, which runs on one MPI rank only: " ..
+          "give no_membrane_viscosity to run over " .. hd.mpi.size() .. " ranks", 0)
+  end
+end
+
 function M.Run:finish(extra)
   self:write_info("finished", extra)
 end

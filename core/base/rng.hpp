@@ -48,28 +48,34 @@ inline void pairNoise2(uint64_t key, uint32_t idA, uint32_t idB, double& first, 
   second = static_cast<double>(static_cast<int32_t>(static_cast<uint32_t>(h))) * scale;
 }
 
-// A Gaussian number of unit variance from the pair's two uniform numbers (Box-Muller).
-inline double gaussianPairNoise(uint64_t key, uint32_t idA, uint32_t idB) {
+// Box-Muller's radius and angle from the pair's two uniform numbers: radius cos(angle) and
+// radius sin(angle) are two independent Gaussian numbers of unit variance.
+inline void boxMullerOfPair(uint64_t key, uint32_t idA, uint32_t idB, double& radius,
+                            double& angle) {
   double first, second;
   pairNoise2(key, idA, idB, first, second);
   constexpr double kInverseRoot3 = 0.57735026918962576;
   const double u1 = 1 - 0.5 * (first * kInverseRoot3 + 1);  // (0, 1]
   const double u2 = 0.5 * (second * kInverseRoot3 + 1);     // [0, 1)
-  return std::sqrt(-2 * std::log(u1)) * std::cos(2 * M_PI * u2);
+  radius = std::sqrt(-2 * std::log(u1));
+  angle = 2 * M_PI * u2;
+}
+
+// A Gaussian number of unit variance from the pair's two uniform numbers (Box-Muller).
+inline double gaussianPairNoise(uint64_t key, uint32_t idA, uint32_t idB) {
+  double radius, angle;
+  boxMullerOfPair(key, idA, idB, radius, angle);
+  return radius * std::cos(angle);
 }
 
 // Two independent Gaussian numbers of unit variance from one hash of the pair (Box-Muller's
 // cosine and sine of the same two uniform numbers); the first is gaussianPairNoise's.
 inline void gaussianPairNoise2(uint64_t key, uint32_t idA, uint32_t idB, double& first,
                                double& second) {
-  double u, w;
-  pairNoise2(key, idA, idB, u, w);
-  constexpr double kInverseRoot3 = 0.57735026918962576;
-  const double u1 = 1 - 0.5 * (u * kInverseRoot3 + 1);  // (0, 1]
-  const double u2 = 0.5 * (w * kInverseRoot3 + 1);      // [0, 1)
-  const double radius = std::sqrt(-2 * std::log(u1));
-  first = radius * std::cos(2 * M_PI * u2);
-  second = radius * std::sin(2 * M_PI * u2);
+  double radius, angle;
+  boxMullerOfPair(key, idA, idB, radius, angle);
+  first = radius * std::cos(angle);
+  second = radius * std::sin(angle);
 }
 
 // A uniform number in [0, 1) from a key.

@@ -83,9 +83,8 @@ local kBT, rho = 0.0945, 3
 local solvent = fluids.dpd(fluids.blood_solvent, { kBT = kBT })
 local etaModel = fluids.blood_solvent.viscosity
 local lengthUnit = par.length_unit_um > 0 and par.length_unit_um or 1.5
-local probe = hd.Units{ length_um = lengthUnit, model_length = 1, temperature = 310, model_kBT = kBT, time = 1 }
-local timeUnit = par.plasma_viscosity_Pa_s * probe:to_model(1, "Pa s") / etaModel
-local units = hd.Units{ length_um = lengthUnit, model_length = 1, temperature = 310, model_kBT = kBT, time = timeUnit }
+local units, timeUnit = fluids.plasma_units{ viscosity = etaModel, kBT = kBT, length_um = lengthUnit,
+                                             plasma_Pa_s = par.plasma_viscosity_Pa_s }
 local dt = 0.002
 local function um(x) return x / lengthUnit end  -- um to model lengths
 

@@ -142,9 +142,8 @@ local kBT, rho = 0.0945, 3
 local solvent = fluids.dpd(fluids.blood_solvent, { kBT = kBT })
 local etaModel = fluids.blood_solvent.viscosity  -- for the time unit only (the viscosity ratio is measured)
 local lengthUnit = par.length_unit_um  -- um per model length; lengths below are in model units
-local probe = hd.Units{ length_um = lengthUnit, model_length = 1, temperature = 310, model_kBT = kBT, time = 1 }
-local timeUnit = par.plasma_viscosity_Pa_s * probe:to_model(1, "Pa s") / etaModel
-local units = hd.Units{ length_um = lengthUnit, model_length = 1, temperature = 310, model_kBT = kBT, time = timeUnit }
+local units, timeUnit = fluids.plasma_units{ viscosity = etaModel, kBT = kBT, length_um = lengthUnit,
+                                             plasma_Pa_s = par.plasma_viscosity_Pa_s }
 local dt = par.dt
 local msPerStep = units:to_physical(dt, "ms")
 print(string.format("model time unit %.3g s, dt = %.3g ms", timeUnit, msPerStep))
@@ -152,8 +151,8 @@ print(string.format("model time unit %.3g s, dt = %.3g ms", timeUnit, msPerStep)
 local cell = hd.mesh.biconcave{ vertices = par.vertices, diameter = 7.82 / lengthUnit }
 -- The membrane viscosity: the chapter's form (the default), its central form, or none
 local membraneViscosityForm = run:membrane_viscosity_form()
-if membraneViscosityForm ~= "none" then run:exact_sweep_on_one_rank() end
 local withMembraneViscosity = membraneViscosityForm ~= "none"
+if withMembraneViscosity then run:exact_sweep_on_one_rank() end
 local params = hd.rbc_parameters{ units = units, mesh = cell, shear_modulus = par.shear_modulus_N_m,
                                   bending_rigidity = par.bending_rigidity_J, membrane_viscosity = par.membrane_viscosity_Pa_s,
                                   viscosity_form = membraneViscosityForm == "central" and "central" or "chapter" }

@@ -111,21 +111,17 @@ if exactViscosity then run:exact_sweep_on_one_rank() end
 local kBT, rho = 0.0945, 3
 local solvent = fluids.dpd(fluids.blood_solvent, { kBT = kBT })
 local etaPlasma = par.plasma_viscosity_Pa_s  -- Pa s (1.2e-3)
-local probe = hd.Units{ length_um = 1, model_length = 1, temperature = 310, model_kBT = kBT, time = 1 }
 -- The solvent's viscosity in model units, measured at the wall shear rate of the flows near the
 -- transition (the solvent is shear-thinning): 4 v / R at 100 um/s in the 9 um tube, about 0.036
 -- (smoke: the recipe's figure, not to wait for a measurement in a test of the outputs)
 local etaModel, etaSource = fluids.blood_solvent.viscosity, "the recipe's figure (smoke run)"
 if not smoke then
-  local unitGuess = etaPlasma * probe:to_model(1, "Pa s") / fluids.blood_solvent.viscosity
+  local _, unitGuess = fluids.plasma_units{ viscosity = fluids.blood_solvent.viscosity, kBT = kBT, plasma_Pa_s = etaPlasma }
   local shearRate = 4 * (100e-6 * unitGuess / 1e-6) / (par.diameter_um / 2)
   etaModel, etaSource = fluids.viscosity(fluids.blood_solvent, { shear_rate = shearRate })
 end
 print(string.format("solvent viscosity %.2f (model units), %s", etaModel, etaSource))
--- a model viscosity of 1 Pa s with a time unit of 1 s is probe:to_model(1, "Pa s"); with a time
--- unit T it is that over T
-local timeUnit = etaPlasma * probe:to_model(1, "Pa s") / etaModel
-local units = hd.Units{ length_um = 1, model_length = 1, temperature = 310, model_kBT = kBT, time = timeUnit }
+local units, timeUnit = fluids.plasma_units{ viscosity = etaModel, kBT = kBT, plasma_Pa_s = etaPlasma }
 print(string.format("model time unit %.3g s; 65 um/s = %.4f model units", timeUnit, units:to_model(65e-6, "m/s")))
 
 local diameter = par.diameter_um  -- um: the tube (9)
@@ -143,7 +139,7 @@ local cell = hd.mesh.biconcave{ vertices = par.vertices, diameter = par.cell_dia
 -- after 100 ms, where without the term it is 0.101 at 33 ms): the runs settle for 100 ms (quick)
 -- and 150 ms (full) instead of 33 and 50. The steady shapes are the same with and without it
 -- within 0.01-0.02 um^2 (the membrane of a steady shape moves little in the cell's frame, where the
--- term does little work), at a flow 3-7% slower for the same body force: no_membrane_viscosity,
+-- term does little work), at a flow 2-7% slower for the same body force: no_membrane_viscosity,
 -- the default until 2026-12-24, is a departure that reaches them sooner.
 -- The fluid coupling thermostats the membrane as well.
 local membraneTerms = withViscosity and "springs,bending,area_volume,viscosity" or "springs,bending,area_volume"

@@ -19,9 +19,7 @@ local threads, steps, repeats = bench.arguments(2, 200, 3)
 local kBT, rho, dt, lengthUnit = 0.0945, 3, 0.002, 1.5
 local solvent = fluids.dpd(fluids.blood_solvent, { kBT = kBT })
 local eta = fluids.blood_solvent.viscosity
-local probe = hd.Units{ length_um = lengthUnit, model_length = 1, temperature = 310, model_kBT = kBT, time = 1 }
-local units = hd.Units{ length_um = lengthUnit, model_length = 1, temperature = 310, model_kBT = kBT,
-                        time = 1.2e-3 * probe:to_model(1, "Pa s") / eta }
+local units = fluids.plasma_units{ viscosity = eta, kBT = kBT, length_um = lengthUnit }
 local function um(x) return x / lengthUnit end
 local H, L, R, rc = um(16), um(24), um(4), solvent.rc
 local Vm = units:to_model(1.5e-3, "m/s")

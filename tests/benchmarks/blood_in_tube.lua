@@ -17,9 +17,7 @@ local units = hd.Units{ length_um = 1, model_length = 1, temperature = 310, mode
 local cell = hd.mesh.biconcave{ vertices = 500, diameter = 7.82 }
 local params = hd.rbc_parameters{ units = units, mesh = cell }
 -- the experiment's time unit (its solvent is plasma of 1.2 mPa s), for the membrane viscosity's gammas
-local probe = hd.Units{ length_um = 1, model_length = 1, temperature = 310, model_kBT = kBT, time = 1 }
-local flowUnits = hd.Units{ length_um = 1, model_length = 1, temperature = 310, model_kBT = kBT,
-                            time = 1.2e-3 * probe:to_model(1, "Pa s") / fluids.blood_solvent.viscosity }
+local flowUnits = fluids.plasma_units{ viscosity = fluids.blood_solvent.viscosity, kBT = kBT }
 local viscousParams = hd.rbc_parameters{ units = flowUnits, mesh = cell, membrane_viscosity = 0.022 }
 
 return function(D, Ht, threads, membraneViscosity)

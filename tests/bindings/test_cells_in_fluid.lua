@@ -147,4 +147,16 @@ assert(not shortReach("verlet"), "the velocity-Verlet coupling at a reach of 0.5
 local ok, membraneT, fluidT = shortReach("shardlow")
 assert(ok, "the Shardlow coupling at a reach of 0.5 broke")
 assert(math.abs(membraneT - 1) < 0.12 and math.abs(fluidT - 1) < 0.03, "kBT " .. membraneT .. ", " .. fluidT)
+-- fluids.plasma_units: the time unit T that makes a model viscosity eta a physical one, by hand:
+-- a viscosity unit is (kBT at 310 K / model kBT) T / L^3, so T = eta_phys L^3 kBT_model / (eta kBT)
+local kB = 1.380649e-23
+for _, c in ipairs{ { 64.9, 1, 1.2e-3 }, { 61.2, 1.5, 1.3e-3 } } do
+  local eta, L, pa = c[1], c[2], c[3]
+  local u, T = fluids.plasma_units{ viscosity = eta, kBT = 0.0945, length_um = L, plasma_Pa_s = pa }
+  local expected = pa * (L * 1e-6) ^ 3 * 0.0945 / (eta * kB * 310)
+  assert(math.abs(T / expected - 1) < 1e-9, "time unit " .. T .. " against " .. expected)
+  assert(math.abs(u:to_physical(eta, "Pa s") / pa - 1) < 1e-9, "the viscosity in Pa s")
+end
+assert(not pcall(fluids.plasma_units, { viscosity = 64.9, kBT = 0.0945, lenght_um = 1 }), "an unknown key ran")
+assert(not pcall(fluids.plasma_units, { viscosity = 0, kBT = 0.0945 }), "a viscosity of 0 ran")
 print("cells in fluid ok")

@@ -34,9 +34,7 @@ local sphere = hd.mesh.icosphere{ subdivisions = 3, radius = 3 }
 local params = hd.rbc_parameters{ units = units, mesh = sphere }
 -- the blood experiments' time unit (their solvent is plasma of 1.2 mPa s), for the membrane
 -- viscosity's gammas
-local probe = hd.Units{ length_um = 1, model_length = 1, temperature = 310, model_kBT = kBT, time = 1 }
-local flowUnits = hd.Units{ length_um = 1, model_length = 1, temperature = 310, model_kBT = kBT,
-                            time = 1.2e-3 * probe:to_model(1, "Pa s") / eta }
+local flowUnits = fluids.plasma_units{ viscosity = eta, kBT = kBT }
 local L, lo, hi, U = 14, 2, 16, 2
 
 -- returns the membrane's mean angular velocity over half the measured shear rate

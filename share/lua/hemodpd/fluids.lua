@@ -56,6 +56,28 @@ fluids.blood_solvent = {
 -- The dpd coefficients of `fluid` with some changed: fluids.dpd(fluids.blood_solvent, {kBT = 0.1}).
 function fluids.dpd(fluid, changes) return with(fluid.dpd, changes) end
 
+-- The units of the cell experiments: 1 model length = `length_um` um (default 1), the model's
+-- kBT at 310 K, and the model time unit that makes a solvent of model viscosity `viscosity` a
+-- fluid of `plasma_Pa_s` (default 1.2e-3, plasma): a model viscosity of 1 Pa s with a time unit of
+-- 1 s is probe:to_model(1, "Pa s"), with a time unit T that over T. Returns the hd.Units and T (s).
+--   local units, timeUnit = fluids.plasma_units{ viscosity = eta, kBT = 0.0945 }
+function fluids.plasma_units(t)
+  if type(t) ~= "table" then error("plasma_units: expected a table {viscosity, kBT, plasma_Pa_s, length_um}", 2) end
+  for k in pairs(t) do
+    if k ~= "viscosity" and k ~= "kBT" and k ~= "plasma_Pa_s" and k ~= "length_um" then
+      error("plasma_units: unknown key '" .. tostring(k) .. "'", 2)
+    end
+  end
+  for _, k in ipairs{ "viscosity", "kBT" } do
+    if type(t[k]) ~= "number" or not (t[k] > 0) then error("plasma_units: " .. k .. " must be a number > 0", 2) end
+  end
+  local lengthUm, pascalSeconds = t.length_um or 1, t.plasma_Pa_s or 1.2e-3
+  local probe = hd.Units{ length_um = lengthUm, model_length = 1, temperature = 310, model_kBT = t.kBT, time = 1 }
+  local timeUnit = pascalSeconds * probe:to_model(1, "Pa s") / t.viscosity
+  return hd.Units{ length_um = lengthUm, model_length = 1, temperature = 310, model_kBT = t.kBT, time = timeUnit },
+         timeUnit
+end
+
 -- The viscosity of `fluid` (model units) as measured. Without options: its row in the viscosity
 -- experiment's CSV (`file`, default out/viscosity/viscosity.csv, written by
 -- scripts/experiments/viscosity.lua), else a short reverse-Poiseuille run here in that

@@ -65,6 +65,9 @@ void MembraneBounce::listCandidates(system::Simulation& sim, double margin) {
   const int cells = population_->cellCount();
   candidates_.assign(cells, {});
   candidateDistance_.assign(cells, {});
+  pairStart_.assign(cells, {});
+  pairTriangle_.assign(cells, {});
+  pairDistance_.assign(cells, {});
   const auto& neighbours = sim.neighborList();
   const float* ref = neighbours.reference().data();
   listedFromReference_ = neighbours.built() && neighbours.reference().size() == p.pos.size();
@@ -107,16 +110,31 @@ void MembraneBounce::listCandidates(system::Simulation& sim, double margin) {
     }
     // within the margin of its triangles' boxes (the grid turns away a point beyond the margin
     // of the cell's box at once)
+    // (and each candidate's triangles within the margin: a step then tests those, read in
+    // order, where a look-up in the bins would read them from all over the cell's bins)
     const TriangleBoxGrid grid(population_->mesh().triangles(), x, meanEdge_);
+    auto& start = pairStart_[c];
+    auto& pairTriangle = pairTriangle_[c];
+    auto& pairDistance = pairDistance_[c];
+    start.push_back(0);
+    std::vector<std::pair<int, double>> near;
     for (size_t i = 0; i < p.size(); ++i) {
       if (!bounced[p.species[i]] || (cut && p.ghost[i])) continue;
       Vec3 q;
       for (int a = 0; a < 3; ++a) q[a] = centre[a] + box.minimumImage(a, seen(i, a) - centre[a]);
-      const double d = grid.lowerBound(q, margin);
-      if (d <= margin) {
-        list.push_back(static_cast<uint32_t>(i));
-        distance.push_back(d);
+      grid.within(q, margin, near);
+      if (near.empty()) continue;
+      double d = HUGE_VAL;
+      for (const auto& [t, dt] : near) {
+        d = std::min(d, dt);
+        float f = static_cast<float>(dt);
+        if (double(f) > dt) f = std::nextafter(f, 0.0f);  // a lower bound still
+        pairTriangle.push_back(t);
+        pairDistance.push_back(f);
       }
+      list.push_back(static_cast<uint32_t>(i));
+      distance.push_back(d);
+      start.push_back(static_cast<uint32_t>(pairTriangle.size()));
     }
   }
 }
@@ -152,52 +170,73 @@ struct Meeting {
 
 namespace {
 
+// Particle i's path during the step in the frame of the gathered cell: from po to pn (dp), in
+// the box from pl to ph.
+struct Path {
+  Vec3 po, pn, dp, pl, ph;
+};
+
+Path pathOf(uint32_t i, const system::Box& box, const system::Particles& p,
+            const double* positionBefore, const CellPath& cell) {
+  Path path;
+  for (int a = 0; a < 3; ++a) {
+    path.pn[a] = cell.origin[a] + box.minimumImage(a, p.pos[3 * size_t(i) + a] - cell.origin[a]);
+    path.dp[a] = p.pos[3 * size_t(i) + a] - positionBefore[3 * size_t(i) + a];
+  }
+  path.po = path.pn - path.dp;
+  path.pl = path.po.cwiseMin(path.pn);
+  path.ph = path.po.cwiseMax(path.pn);
+  return path;
+}
+
+// Whether the path meets triangle t of the cell, earlier than `best` (or as early, and t is the
+// lower-numbered triangle): then `best` becomes that meeting.
+inline void meetTriangle(int t, const Path& path, const CellPath& cell,
+                         const TriangleSweeps& sweeps,
+                         const std::vector<std::array<int, 3>>& triangles, Meeting& best) {
+  const Vec3 &pl = path.pl, &ph = path.ph, &po = path.po, &pn = path.pn;
+  const auto& tb = sweeps.boxes[t];
+  if (ph[0] < tb[0] || ph[1] < tb[1] || ph[2] < tb[2] || pl[0] > tb[3] || pl[1] > tb[4] ||
+      pl[2] > tb[5])
+    return;
+  const auto& slab = sweeps.slabs[t];
+  const double so = slab.n[0] * po[0] + slab.n[1] * po[1] + slab.n[2] * po[2],
+               sn = slab.n[0] * pn[0] + slab.n[1] * pn[1] + slab.n[2] * pn[2];
+  if (std::max(so, sn) < slab.low || std::min(so, sn) > slab.high) return;
+  const auto& xn = cell.now;
+  const auto& xo = cell.before;
+  const auto& tri = triangles[t];
+  const Vec3 da = xn[tri[0]] - xo[tri[0]], db = xn[tri[1]] - xo[tri[1]],
+             dc = xn[tri[2]] - xo[tri[2]];
+  SweptHit hit;
+  if (sweptTriangleHit(po.data(), path.dp.data(), xo[tri[0]].data(), da.data(), xo[tri[1]].data(),
+                       db.data(), xo[tri[2]].data(), dc.data(), hit) &&
+      (hit.t < best.hit.t || (hit.t == best.hit.t && t < best.triangle)))
+    best = {best.particle, best.cell, t, hit};
+}
+
 // The earliest meeting of particle i with a triangle of cell c during the step (triangle -1 if
-// none; of two meetings at the same time, the lower-numbered triangle's).
+// none; of two meetings at the same time, the lower-numbered triangle's), its triangles looked
+// up in the cell's bins.
 Meeting earliestMeeting(uint32_t i, int c, const system::Box& box, const system::Particles& p,
                         const double* positionBefore, const CellPath& cell,
                         const TriangleBins& bins, const TriangleSweeps& sweeps,
                         const std::vector<std::array<int, 3>>& triangles) {
-  const auto& xn = cell.now;
-  const auto& xo = cell.before;
-  const Vec3& origin = cell.origin;
-  // the particle's path in the frame of the gathered cell
-  Vec3 pn, dp;
-  for (int a = 0; a < 3; ++a) {
-    pn[a] = origin[a] + box.minimumImage(a, p.pos[3 * size_t(i) + a] - origin[a]);
-    dp[a] = p.pos[3 * size_t(i) + a] - positionBefore[3 * size_t(i) + a];
-  }
-  const Vec3 po = pn - dp;
-  const Vec3 pl = po.cwiseMin(pn), ph = po.cwiseMax(pn);
+  const Path path = pathOf(i, box, p, positionBefore, cell);
   Meeting best{i, c, -1, {2, 0, 0, 0, 0}};
-  if ((pl.array() > bins.hi.array()).any() || (ph.array() < bins.lo.array()).any()) return best;
+  if ((path.pl.array() > bins.hi.array()).any() || (path.ph.array() < bins.lo.array()).any())
+    return best;
   int b0[3], b1[3];
   for (int a = 0; a < 3; ++a) {
-    b0[a] = bins.bin(a, pl[a]);
-    b1[a] = bins.bin(a, ph[a]);
+    b0[a] = bins.bin(a, path.pl[a]);
+    b1[a] = bins.bin(a, path.ph[a]);
   }
   for (int bi = b0[0]; bi <= b1[0]; ++bi)
     for (int bj = b0[1]; bj <= b1[1]; ++bj)
       for (int bk = b0[2]; bk <= b1[2]; ++bk) {
         const size_t b = bins.flat(bi, bj, bk);
-        for (int m = bins.start[b]; m < bins.start[b + 1]; ++m) {
-          const int t = bins.members[m];
-          const auto& tb = sweeps.boxes[t];
-          if (ph[0] < tb[0] || ph[1] < tb[1] || ph[2] < tb[2] || pl[0] > tb[3] || pl[1] > tb[4] ||
-              pl[2] > tb[5])
-            continue;
-          const auto& slab = sweeps.slabs[t];
-          const double so = slab.n[0] * po[0] + slab.n[1] * po[1] + slab.n[2] * po[2],
-                       sn = slab.n[0] * pn[0] + slab.n[1] * pn[1] + slab.n[2] * pn[2];
-          if (std::max(so, sn) < slab.low || std::min(so, sn) > slab.high) continue;
-          const auto& tri = triangles[t];
-          const Vec3 da = xn[tri[0]] - xo[tri[0]], db = xn[tri[1]] - xo[tri[1]], dc = xn[tri[2]] - xo[tri[2]];
-          SweptHit hit;
-          if (sweptTriangleHit(po.data(), dp.data(), xo[tri[0]].data(), da.data(),
-                               xo[tri[1]].data(), db.data(), xo[tri[2]].data(), dc.data(), hit) &&
-              (hit.t < best.hit.t || (hit.t == best.hit.t && t < best.triangle)))
-            best = {i, c, t, hit};
-        }
+        for (int m = bins.start[b]; m < bins.start[b + 1]; ++m)
+          meetTriangle(bins.members[m], path, cell, sweeps, triangles, best);
       }
   return best;
 }
@@ -210,14 +249,21 @@ void MembraneBounce::afterDrift(system::Simulation& sim, Drift& drift) {
   // within twice that reach of the triangles are all there can be. A step that reaches further
   // than the listing's margin (a particle moved faster than the allowance) lists them again,
   // with the room it needs.
+  //
+  // Each candidate is then held to its own bound: its path is within r_i (its start or its end,
+  // the further) of where the list saw it, and a point of a triangle within r_c (the furthest
+  // vertex of its cell) of where the list saw the triangle, so a candidate that the list saw
+  // further than r_i + r_c from the cell's triangles meets none of them.
   const auto& neighbours = sim.neighborList();
   // a candidate further than this from the triangles, where the list saw both, meets none
   double within = HUGE_VAL;
-  if (!neighbours.built() || neighbours.reference().size() != sim.particles().pos.size()) {
+  // floats of the list's view: a hair for their rounding
+  const double hair = 1e-6 * (sim.box().length(0) + sim.box().length(1) + sim.box().length(2));
+  const bool viewed =
+      neighbours.built() && neighbours.reference().size() == sim.particles().pos.size();
+  if (!viewed) {
     listCandidates(sim, 0);  // no view of the particles: every one is a candidate
   } else {
-    // floats of the list's view: a hair for their rounding
-    const double hair = 1e-6 * (sim.box().length(0) + sim.box().length(1) + sim.box().length(2));
     const double reach = pathReach(sim, drift) + 2 * hair;
     // the meeting point on the triangle is within `reach` of where the list saw the triangle
     // (each vertex is), and the particle within `reach` of where it saw the particle
@@ -235,6 +281,18 @@ void MembraneBounce::afterDrift(system::Simulation& sim, Drift& drift) {
   // of its candidates, in the candidates' order; a cell's candidates are shared among the
   // threads when there are fewer cells than threads
   bins_.resize(cells);
+  const float* ref = viewed ? neighbours.reference().data() : nullptr;
+  // how far particle i's path (its start or its end) is from where the list saw it, as pathReach
+  auto ownReach = [&](size_t i) {
+    double before = 0, after = 0;
+    for (int a = 0; a < 3; ++a) {
+      const double r = ref[3 * i + a], b = drift.positionBefore[3 * i + a] - r,
+                   e = p.pos[3 * i + a] - r;
+      before += b * b;
+      after += e * e;
+    }
+    return std::sqrt(std::max(before, after));
+  };
   auto oneCell = [&](int c, TriangleSweeps& sweeps, int threads) {
     CellPath& cell = paths[c];
     population_->gather(c, box, p, cell.now, nullptr, cell.index);
@@ -247,18 +305,34 @@ void MembraneBounce::afterDrift(system::Simulation& sim, Drift& drift) {
       }
     sweeps.compute(triangles, cell);
     cell.origin = 0.5 * (sweeps.lo + sweeps.hi);
+    // with the candidates' own triangles listed the bins are not needed
+    const bool paired = ref && !pairStart_[c].empty();
     TriangleBins& bins = bins_[c];
-    if (!bins.holds(cell, sweeps.hair))
+    if (!paired && !bins.holds(cell, sweeps.hair))
       bins.build(cell, sweeps, kBinEdges * meanEdge_, kSlackEdges * meanEdge_);
     const auto& list = candidates_[c];
     const auto& distance = candidateDistance_[c];
+    // r_c: the furthest of the cell's vertices from where the list saw it
+    double cellReach = 0;
+    if (ref)
+      for (uint32_t i : cell.index) cellReach = std::max(cellReach, ownReach(i));
     std::vector<std::vector<Meeting>> parts(threads);
     ParallelFailure failure;  // (the parts grow)
 #pragma omp parallel for schedule(static) num_threads(list.size() > 2048 ? threads : 1)
     for (size_t q = 0; q < list.size(); ++q) {
       if (distance[q] > within) continue;
-      const Meeting best =
-          earliestMeeting(list[q], c, box, p, drift.positionBefore, cell, bins, sweeps, triangles);
+      Meeting best{list[q], c, -1, {2, 0, 0, 0, 0}};
+      if (paired) {
+        const double bound = (ownReach(list[q]) + cellReach + 4 * hair) * (1 + 1e-6);
+        if (distance[q] > bound) continue;
+        const Path path = pathOf(list[q], box, p, drift.positionBefore, cell);
+        for (uint32_t m = pairStart_[c][q]; m < pairStart_[c][q + 1]; ++m)
+          if (pairDistance_[c][m] <= bound)
+            meetTriangle(pairTriangle_[c][m], path, cell, sweeps, triangles, best);
+      } else {
+        best = earliestMeeting(list[q], c, box, p, drift.positionBefore, cell, bins, sweeps,
+                               triangles);
+      }
       if (best.triangle >= 0) {
 #ifdef _OPENMP
         failure.run([&] { parts[omp_get_thread_num()].push_back(best); });

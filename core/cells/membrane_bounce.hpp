@@ -64,7 +64,9 @@ class MembraneBounce : public system::Boundary {
   std::vector<int> species_;
   // Lists, per cell, the particles of the bounced species that the neighbour list saw within
   // `margin` of the cell's triangles as it saw them, each with a lower bound of
-  // that distance (every such particle, at distance 0, when the list has no view of them).
+  // that distance (every such particle, at distance 0, when the list has no view of them), and
+  // with the list's view, each candidate's triangles within the margin, with the same bound
+  // for each.
   void listCandidates(system::Simulation& sim, double margin);
   // The furthest any particle's path of this step (its start or its end) is from where the
   // neighbour list saw it.
@@ -76,10 +78,18 @@ class MembraneBounce : public system::Boundary {
   // per cell: a lower bound of each candidate's distance from the cell's triangles
   // where the list saw them
   std::vector<std::vector<double>> candidateDistance_;
+  // per cell, with the list's view: candidate k's triangles are pairTriangle_[c][m] for m from
+  // pairStart_[c][k] to pairStart_[c][k + 1], each with a lower bound of its distance (a float
+  // rounded down); empty without the view (a path then looks its triangles up in the bins)
+  std::vector<std::vector<uint32_t>> pairStart_;
+  std::vector<std::vector<int>> pairTriangle_;
+  std::vector<std::vector<float>> pairDistance_;
   double listedMargin_ = 0;
   bool listedFromReference_ = false;
-  // the triangles' bins of a step are half an edge wide (a path's bin holds a few triangles), and
-  // kept while no vertex moves further than 0.06 edge from where it was binned (tens of steps)
+  // the triangles' bins of a step (used by paths without the candidates' own triangles: when the
+  // list has no view of the particles) are half an edge wide (a path's bin holds a few
+  // triangles), and kept while no vertex moves further than 0.06 edge from where it was binned
+  // (tens of steps)
   static constexpr double kBinEdges = 0.5, kSlackEdges = 0.06;
   double meanEdge_;                 // of the mesh
   std::vector<TriangleBins> bins_;  // per cell

@@ -150,6 +150,33 @@ double TriangleBoxGrid::lowerBound(const Vec3& p, double limit) const {
   return found ? std::sqrt(best2) : HUGE_VAL;
 }
 
+void TriangleBoxGrid::within(const Vec3& p, double limit,
+                             std::vector<std::pair<int, double>>& out) const {
+  out.clear();
+  std::array<int, 6> range;
+  for (int a = 0; a < 3; ++a) {
+    if (p[a] + limit < bins_.lo[a] || p[a] - limit > bins_.hi[a]) return;
+    range[a] = bins_.bin(a, p[a] - limit);
+    range[3 + a] = bins_.bin(a, p[a] + limit);
+  }
+  const double limit2 = limit * limit;
+  bins_.forBins(range, [&](size_t b) {
+    for (int m = bins_.start[b]; m < bins_.start[b + 1]; ++m) {
+      const int t = bins_.members[m];
+      const auto& box = boxes_[t];
+      double d2 = 0;
+      for (int a = 0; a < 3; ++a) {
+        const double d = std::max({0.0, box[a] - p[a], p[a] - box[3 + a]});
+        d2 += d * d;
+      }
+      if (d2 <= limit2) out.push_back({t, std::sqrt(d2)});
+    }
+  });
+  // a box in several of the bins is met once per bin
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+}
+
 void TriangleSweeps::compute(const std::vector<std::array<int, 3>>& triangles,
                              const CellPath& cell) {
   const auto& xn = cell.now;

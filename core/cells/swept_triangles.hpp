@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "core/mesh/triangle_mesh.hpp"
@@ -55,6 +56,9 @@ class TriangleBoxGrid {
                   double binSize);
   // The distance from p to the nearest box when one lies within `limit`, else infinity.
   double lowerBound(const Vec3& p, double limit) const;
+  // Every box within `limit` of p: (triangle, distance from p to its box) in `out` (cleared), in
+  // the triangles' order, each once.
+  void within(const Vec3& p, double limit, std::vector<std::pair<int, double>>& out) const;
 
  private:
   std::vector<std::array<double, 6>> boxes_;

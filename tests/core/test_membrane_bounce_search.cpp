@@ -265,6 +265,7 @@ TEST_CASE(
 }
 
 TEST_CASE("the distance bound of the candidates: the nearest triangle box, by brute force") {
+  // and the candidate's own triangles: every box within the limit, once, at its distance
   const auto sphere = mesh::icosphere(2, 2.0);
   const auto& triangles = sphere.triangles();
   std::vector<Vec3> x(sphere.vertices().begin(), sphere.vertices().end());
@@ -272,11 +273,14 @@ TEST_CASE("the distance bound of the candidates: the nearest triangle box, by br
   std::mt19937_64 rng(13);
   std::uniform_real_distribution<double> symmetric(-3, 3);
   const double limit = 0.525;
-  long wrong = 0, near = 0;
+  long wrong = 0, near = 0, listedWrong = 0, listed = 0;
+  std::vector<std::pair<int, double>> within;
   for (int trial = 0; trial < 2000; ++trial) {
     const Vec3 p(symmetric(rng), symmetric(rng), symmetric(rng));
     double best = HUGE_VAL;
-    for (const auto& tri : triangles) {
+    std::vector<std::pair<int, double>> expected;
+    for (size_t t = 0; t < triangles.size(); ++t) {
+      const auto& tri = triangles[t];
       double d2 = 0;
       for (int a = 0; a < 3; ++a) {
         const double lo = std::min({x[tri[0]][a], x[tri[1]][a], x[tri[2]][a]});
@@ -285,6 +289,17 @@ TEST_CASE("the distance bound of the candidates: the nearest triangle box, by br
         d2 += d * d;
       }
       best = std::min(best, std::sqrt(d2));
+      if (std::sqrt(d2) <= limit) expected.push_back({int(t), std::sqrt(d2)});
+    }
+    grid.within(p, limit, within);
+    listed += long(within.size());
+    if (within.size() != expected.size()) {
+      ++listedWrong;
+    } else {
+      for (size_t k = 0; k < within.size(); ++k)
+        if (within[k].first != expected[k].first ||
+            std::abs(within[k].second - expected[k].second) > 1e-12)
+          ++listedWrong;
     }
     const double bound = grid.lowerBound(p, limit);
     if (best <= limit) {
@@ -296,6 +311,8 @@ TEST_CASE("the distance bound of the candidates: the nearest triangle box, by br
   }
   CHECK(near > 300);
   CHECK(wrong == 0);
+  CHECK(listed > 1000);
+  CHECK(listedWrong == 0);
 }
 
 TEST_CASE("a triangle's box and slab over the step never turn away a path that meets it") {

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <tuple>
 
 #include "core/base/error.hpp"
@@ -190,6 +191,56 @@ TEST_CASE("Gaussian pair noise: symmetric, a pure function of its key, two indep
     CHECK(tail[c] / n == within(0.0455, 0.025));  // s.e. 2.1e-4: 0.5% of it
   }
   CHECK(std::abs(cross / n) < 5e-3);
+}
+
+TEST_CASE("the vectorisable logarithm, sine and cosine against the library's, and three normals") {
+  // logOfUnit and sinCosOfTurn (the membrane viscosity sweep's noise, drawn for a cell's edges in
+  // a vector loop) over the uniform numbers Box-Muller takes, the ends included
+  std::mt19937_64 rng(21);
+  double worstLog = 0, worstSin = 0, worstCos = 0;
+  auto checkLog = [&](double u) {
+    const double exact = std::log(u), ours = hemo::logOfUnit(u);
+    // relative to the value, or absolute near u = 1 (where log u is small and equals u - 1)
+    worstLog = std::max(worstLog, std::abs(ours - exact) / std::max(std::abs(exact), 1e-300));
+  };
+  auto checkTurn = [&](double u) {
+    double s, c;
+    hemo::sinCosOfTurn(u, s, c);
+    worstSin = std::max(worstSin, std::abs(s - std::sin(2 * M_PI * u)));
+    worstCos = std::max(worstCos, std::abs(c - std::cos(2 * M_PI * u)));
+  };
+  for (double u : {1.0, 0.5, 0.25, std::nextafter(1.0, 0.0), 1.0 / 4294967296.0,
+                   0.70710678118654752, 0.70710678118654757, 1e-300})
+    checkLog(u);
+  for (double u : {0.0, 0.125, 0.25, 0.375, 0.5, 0.625, 0.75, 0.875, std::nextafter(1.0, 0.0)})
+    checkTurn(u);
+  std::uniform_real_distribution<double> unit(0, 1);
+  for (int k = 0; k < 200000; ++k) {
+    const double u = unit(rng);
+    if (u > 0) checkLog(u);
+    checkLog(std::ldexp(1 - u, -int(k % 40)));  // down to 2^-40
+    checkTurn(u);
+  }
+  CHECK(worstLog < 1e-15);
+  CHECK(worstSin < 1e-15);
+  CHECK(worstCos < 1e-15);
+  // gaussianPairNoise3: the numbers of gaussianPairNoise2 on the first key and gaussianPairNoise
+  // on the second, to those few ulps, symmetric in the pair
+  const uint64_t k1 = hemo::stepKey(5, 77), k2 = hemo::stepKey(5, 77, 3);
+  double worst = 0;
+  for (uint32_t a = 0; a < 2000; ++a) {
+    const uint32_t b = 7919 * a % 3001 + 1;
+    double x[3], y[3], e[3];
+    hemo::gaussianPairNoise3(k1, k2, a, b, x[0], x[1], x[2]);
+    hemo::gaussianPairNoise3(k1, k2, b, a, y[0], y[1], y[2]);
+    hemo::gaussianPairNoise2(k1, a, b, e[0], e[1]);
+    e[2] = hemo::gaussianPairNoise(k2, a, b);
+    for (int c = 0; c < 3; ++c) {
+      CHECK(x[c] == y[c]);
+      worst = std::max(worst, std::abs(x[c] - e[c]) / (1 + std::abs(e[c])));
+    }
+  }
+  CHECK(worst < 1e-14);
 }
 
 TEST_CASE(

@@ -73,11 +73,19 @@ void MembraneViscositySweep::act(system::Stage, system::Simulation& sim) {
   // each cell's vertices are gathered once into a thread's own arrays (the sweep visits each
   // vertex about six times, from edges in the mesh's order, and the particle arrays are in the
   // neighbour list's order, where a cell's vertices lie far apart), relaxed there edge by edge,
-  // and written back
+  // and written back; the cell's noise is drawn first, for all of its edges, in a loop that
+  // vectorises (it does not depend on the velocities)
+  const size_t ne = edges.size();
+  std::vector<uint32_t> edgeA(ne), edgeB(ne);
+  for (size_t k = 0; k < ne; ++k) {
+    edgeA[k] = static_cast<uint32_t>(edges[k].a);
+    edgeB[k] = static_cast<uint32_t>(edges[k].b);
+  }
 #pragma omp parallel num_threads(sim.threads())
   {
     std::vector<uint32_t> index(nv);
     std::vector<double> xl(3 * size_t(nv)), vl(3 * size_t(nv)), pl(predicted ? 3 * size_t(nv) : 0);
+    std::vector<double> noise0(ne), noise1(ne), noise2(ne);
 #pragma omp for schedule(dynamic, 1)
     for (int cell = 0; cell < cells; ++cell) {
       const uint32_t first = population_->firstId(cell);
@@ -89,8 +97,24 @@ void MembraneViscositySweep::act(system::Stage, system::Simulation& sim) {
           if (predicted) pl[3 * k + a] = predicted[3 * size_t(i) + a];
         }
       }
-      for (const auto& e : edges) {
-        const uint32_t idA = first + e.a, idB = first + e.b;
+      {
+        const uint32_t* ea = edgeA.data();
+        const uint32_t* eb = edgeB.data();
+        double* g0 = noise0.data();
+        double* g1 = noise1.data();
+        double* g2 = noise2.data();
+#pragma omp simd
+        for (size_t k = 0; k < ne; ++k) {
+          double first0, second0, third0;
+          gaussianPairNoise3(keys[0], keys[1], first + ea[k], first + eb[k], first0, second0,
+                             third0);
+          g0[k] = first0;
+          g1[k] = second0;
+          g2[k] = third0;
+        }
+      }
+      for (size_t edge = 0; edge < ne; ++edge) {
+        const auto& e = edges[edge];
         const size_t a = 3 * size_t(e.a), b = 3 * size_t(e.b);
         double n[3], w[3];
         for (int k = 0; k < 3; ++k) {
@@ -107,9 +131,7 @@ void MembraneViscositySweep::act(system::Stage, system::Simulation& sim) {
         // Gaussian vector g of the lab's axes split the same way: its part along the edge and
         // its part across it are independent, of unit variance per direction, as three
         // numbers on the edge's own axes would be.
-        double g[3];
-        gaussianPairNoise2(keys[0], idA, idB, g[0], g[1]);
-        g[2] = gaussianPairNoise(keys[1], idA, idB);
+        const double g[3] = {noise0[edge], noise1[edge], noise2[edge]};
         const double along = w[0] * n[0] + w[1] * n[1] + w[2] * n[2];
         const double gAlong = g[0] * n[0] + g[1] * n[1] + g[2] * n[2];
         const double changeAlong = along * (decayAlong - 1) + noiseAlong * gAlong;

@@ -78,17 +78,16 @@ void MembraneBounce::listCandidates(system::Simulation& sim, double margin) {
   if (cells == 0) return;
   // where the list saw particle i
   auto seen = [&](size_t i, int a) { return all ? p.pos[3 * i + a] : double(ref[3 * i + a]); };
-  std::vector<Vec3> x;
-  std::vector<uint32_t> index;
   std::vector<bool> bounced(sim.speciesCount(), false);
   for (int s : species_) bounced.at(s) = true;
   // over several ranks: this rank bounces its own particles, off the cells it holds (its own,
   // and the others' sent whole as ghosts)
   const bool cut = !p.ghost.empty();
-  for (int c = 0; c < cells; ++c) {
+  // one cell's candidates (the cells are listed in parallel: each writes its own lists)
+  auto listCell = [&](int c, std::vector<Vec3>& x, std::vector<uint32_t>& index) {
     if (cut) {
       const uint32_t first = population_->firstId(c);
-      if (first >= p.indexOfId.size() || p.indexOfId[first] == UINT32_MAX) continue;
+      if (first >= p.indexOfId.size() || p.indexOfId[first] == UINT32_MAX) return;
     }
     population_->gather(c, box, p, x, nullptr, index);
     // the gathered image of each vertex, where the list saw it
@@ -106,12 +105,11 @@ void MembraneBounce::listCandidates(system::Simulation& sim, double margin) {
       for (size_t i = 0; i < p.size(); ++i)
         if (bounced[p.species[i]] && !(cut && p.ghost[i])) list.push_back(static_cast<uint32_t>(i));
       distance.assign(list.size(), 0.0);
-      continue;
+      return;
     }
     // within the margin of its triangles' boxes (the grid turns away a point beyond the margin
-    // of the cell's box at once)
-    // (and each candidate's triangles within the margin: a step then tests those, read in
-    // order, where a look-up in the bins would read them from all over the cell's bins)
+    // of the cell's box at once), each with its triangles within the margin: a step tests
+    // those, read in order, where a look-up in the bins would read them from all over the bins
     const TriangleBoxGrid grid(population_->mesh().triangles(), x, meanEdge_);
     auto& start = pairStart_[c];
     auto& pairTriangle = pairTriangle_[c];
@@ -136,7 +134,17 @@ void MembraneBounce::listCandidates(system::Simulation& sim, double margin) {
       distance.push_back(d);
       start.push_back(static_cast<uint32_t>(pairTriangle.size()));
     }
+  };
+  // an error inside the threads (a missing vertex) is carried out of them and raised after
+  ParallelFailure failure;
+#pragma omp parallel num_threads(cells > 1 ? sim.threads() : 1)
+  {
+    std::vector<Vec3> x;
+    std::vector<uint32_t> index;
+#pragma omp for schedule(dynamic)
+    for (int c = 0; c < cells; ++c) failure.run([&] { listCell(c, x, index); });
   }
+  failure.rethrow();
 }
 
 double MembraneBounce::pathReach(const system::Simulation& sim, const Drift& drift) const {

@@ -147,22 +147,31 @@ void MembraneBounce::listCandidates(system::Simulation& sim, double margin) {
   failure.rethrow();
 }
 
+namespace {
+
+// The square of how far particle i's path of the step (its start or its end, the further) is
+// from where the neighbour list saw it.
+inline double squaredPathReach(const float* ref, const double* positionBefore, const double* pos,
+                               size_t i) {
+  double before = 0, after = 0;
+  for (int a = 0; a < 3; ++a) {
+    const double r = ref[3 * i + a], b = positionBefore[3 * i + a] - r, e = pos[3 * i + a] - r;
+    before += b * b;
+    after += e * e;
+  }
+  return std::max(before, after);
+}
+
+}  // namespace
+
 double MembraneBounce::pathReach(const system::Simulation& sim, const Drift& drift) const {
   const auto& p = sim.particles();
   const float* ref = sim.neighborList().reference().data();
   const size_t n = p.size();
   double reach2 = 0;
 #pragma omp parallel for reduction(max : reach2) schedule(static) num_threads(sim.threads())
-  for (size_t i = 0; i < n; ++i) {
-    double before = 0, after = 0;
-    for (int a = 0; a < 3; ++a) {
-      const double r = ref[3 * i + a], b = drift.positionBefore[3 * i + a] - r,
-                   e = p.pos[3 * i + a] - r;
-      before += b * b;
-      after += e * e;
-    }
-    reach2 = std::max(reach2, std::max(before, after));
-  }
+  for (size_t i = 0; i < n; ++i)
+    reach2 = std::max(reach2, squaredPathReach(ref, drift.positionBefore, p.pos.data(), i));
   return std::sqrt(reach2);
 }
 
@@ -290,16 +299,9 @@ void MembraneBounce::afterDrift(system::Simulation& sim, Drift& drift) {
   // threads when there are fewer cells than threads
   bins_.resize(cells);
   const float* ref = viewed ? neighbours.reference().data() : nullptr;
-  // how far particle i's path (its start or its end) is from where the list saw it, as pathReach
+  // how far particle i's path (its start or its end) is from where the list saw it
   auto ownReach = [&](size_t i) {
-    double before = 0, after = 0;
-    for (int a = 0; a < 3; ++a) {
-      const double r = ref[3 * i + a], b = drift.positionBefore[3 * i + a] - r,
-                   e = p.pos[3 * i + a] - r;
-      before += b * b;
-      after += e * e;
-    }
-    return std::sqrt(std::max(before, after));
+    return std::sqrt(squaredPathReach(ref, drift.positionBefore, p.pos.data(), i));
   };
   auto oneCell = [&](int c, TriangleSweeps& sweeps, int threads) {
     CellPath& cell = paths[c];

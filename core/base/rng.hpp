@@ -159,7 +159,8 @@ inline double gaussianPairNoise(uint64_t key, uint32_t idA, uint32_t idB) {
 }
 
 // Two independent Gaussian numbers of unit variance from one hash of the pair (Box-Muller's
-// cosine and sine of the same two uniform numbers); the first is gaussianPairNoise's.
+// cosine and sine of the same two uniform numbers); the first is gaussianPairNoise's. With
+// libm's logarithm, cosine and sine: the reference gaussianPairNoise3 is tested against.
 inline void gaussianPairNoise2(uint64_t key, uint32_t idA, uint32_t idB, double& first,
                                double& second) {
   double radius, angle;

@@ -324,7 +324,7 @@ void MembraneBounce::afterDrift(system::Simulation& sim, Drift& drift) {
     const auto& distance = candidateDistance_[c];
     // r_c: the furthest of the cell's vertices from where the list saw it
     double cellReach = 0;
-    if (ref)
+    if (paired)
       for (uint32_t i : cell.index) cellReach = std::max(cellReach, ownReach(i));
     std::vector<std::vector<Meeting>> parts(threads);
     ParallelFailure failure;  // (the parts grow)

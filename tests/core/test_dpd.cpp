@@ -158,8 +158,8 @@ TEST_CASE("pair noise: symmetric, a pure function of its key, zero mean and unit
 }
 
 TEST_CASE("Gaussian pair noise: symmetric, a pure function of its key, two independent normals") {
-  // gaussianPairNoise (the DPD sweep's and the membrane viscosity sweep's) and gaussianPairNoise2
-  // (Box-Muller's cosine and sine of one hash: the membrane sweep's two components across an edge)
+  // gaussianPairNoise (the DPD sweep's) and gaussianPairNoise2 (Box-Muller's cosine and sine of
+  // one hash; with gaussianPairNoise, the reference of the membrane sweep's gaussianPairNoise3)
   const uint64_t key = hemo::stepKey(5, 77);
   double a1, a2, b1, b2;
   hemo::gaussianPairNoise2(key, 4, 11, a1, a2);

@@ -20,6 +20,11 @@ MembraneViscositySweep::MembraneViscositySweep(
     : population_(std::move(population)), gammaT_(gammaT), gammaC_(gammaC), kBT_(kBT) {
   if (!(gammaT >= 0) || !(gammaC >= 0)) fail("membrane_viscosity: gammaT and gammaC must be >= 0");
   if (!(kBT >= 0)) fail("membrane_viscosity: kBT must be >= 0, got ", kBT);
+  if (population_)
+    for (const auto& e : population_->mesh().edges()) {
+      edgeA_.push_back(static_cast<uint32_t>(e.a));
+      edgeB_.push_back(static_cast<uint32_t>(e.b));
+    }
 }
 
 std::vector<MembraneViscositySweep::Slot> MembraneViscositySweep::slots() const {
@@ -76,11 +81,6 @@ void MembraneViscositySweep::act(system::Stage, system::Simulation& sim) {
   // and written back; the cell's noise is drawn first, for all of its edges, in a loop that
   // vectorises (it does not depend on the velocities)
   const size_t ne = edges.size();
-  std::vector<uint32_t> edgeA(ne), edgeB(ne);
-  for (size_t k = 0; k < ne; ++k) {
-    edgeA[k] = static_cast<uint32_t>(edges[k].a);
-    edgeB[k] = static_cast<uint32_t>(edges[k].b);
-  }
 #pragma omp parallel num_threads(sim.threads())
   {
     std::vector<uint32_t> index(nv);
@@ -98,8 +98,8 @@ void MembraneViscositySweep::act(system::Stage, system::Simulation& sim) {
         }
       }
       {
-        const uint32_t* ea = edgeA.data();
-        const uint32_t* eb = edgeB.data();
+        const uint32_t* ea = edgeA_.data();
+        const uint32_t* eb = edgeB_.data();
         double* g0 = noise0.data();
         double* g1 = noise1.data();
         double* g2 = noise2.data();

@@ -47,6 +47,9 @@ class MembraneViscositySweep : public system::Component {
  private:
   std::shared_ptr<const cells::MembranePopulation> population_;
   double gammaT_, gammaC_, kBT_;
+  // the mesh's edges' two vertices, in arrays of their own (the noise loop reads them in vector
+  // registers)
+  std::vector<uint32_t> edgeA_, edgeB_;
 };
 
 }  // namespace hemo::forces

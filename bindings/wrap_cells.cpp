@@ -369,8 +369,10 @@ int cellsInside(lua_State* L) {
   return 1;
 }
 
-// cells:wrong_side{ outer = plasma, inner = cytosol } -> the particles of outer inside any cell
-// and of inner inside none
+// cells:wrong_side{ outer = plasma, inner = cytosol [, list = true] } -> the particles of outer
+// inside any cell and of inner inside none; with list, also a table of them, one
+// { id =, species =, cell = } each in the order of their ids (cell: the one it is inside, from 1;
+// nil if none)
 int cellsWrongSide(lua_State* L) {
   auto& c = cellsSelf(L);
   if (!lua_istable(L, 2)) fail("expected a table {outer = species, inner = species}");
@@ -382,10 +384,26 @@ int cellsWrongSide(lua_State* L) {
   if (lua_isnil(L, -1)) fail("missing required key 'inner'");
   const int inner = speciesArgument(L, lua_gettop(L), *c.sim);
   lua_pop(L, 1);
-  toParams(L, 2, "wrong_side", {"outer", "inner"}).checkAllUsed();
-  lua_pushinteger(L,
-                  static_cast<lua_Integer>(cells::wrongSide(*c.sim, *c.population, outer, inner)));
-  return 1;
+  Params p = toParams(L, 2, "wrong_side", {"outer", "inner"});
+  const bool list = p.boolean("list", false);
+  p.checkAllUsed();
+  const auto wrong = cells::wrongSideParticles(*c.sim, *c.population, outer, inner);
+  lua_pushinteger(L, static_cast<lua_Integer>(wrong.size()));
+  if (!list) return 1;
+  lua_createtable(L, static_cast<int>(wrong.size()), 0);
+  for (size_t k = 0; k < wrong.size(); ++k) {
+    lua_createtable(L, 0, 3);
+    lua_pushinteger(L, wrong[k].id);
+    lua_setfield(L, -2, "id");
+    lua_pushstring(L, c.sim->species(wrong[k].species).name.c_str());
+    lua_setfield(L, -2, "species");
+    if (wrong[k].cell >= 0) {
+      lua_pushinteger(L, wrong[k].cell + 1);
+      lua_setfield(L, -2, "cell");
+    }
+    lua_rawseti(L, -2, static_cast<lua_Integer>(k + 1));
+  }
+  return 2;
 }
 
 // cells:crossings() -> the vertices of any cell inside another cell of the population

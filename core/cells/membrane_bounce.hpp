@@ -109,6 +109,16 @@ size_t splitInside(system::Simulation& sim, const MembranePopulation& population
 // population and particles of `inner` inside none (bounce-back keeps this at 0).
 size_t wrongSide(const system::Simulation& sim, const MembranePopulation& population, int outer,
                  int inner);
+// The same particles one by one, in the order of their ids: each with its species and the
+// cell it is inside (-1: none). Over several MPI ranks every rank gets the whole list.
+struct WrongSideParticle {
+  uint32_t id;
+  int species;
+  int cell;
+};
+std::vector<WrongSideParticle> wrongSideParticles(const system::Simulation& sim,
+                                                  const MembranePopulation& population, int outer,
+                                                  int inner);
 // The vertices of any cell of the population inside another of its cells: 0 while no two
 // membranes cross.
 size_t verticesInsideOtherCells(const system::Simulation& sim,

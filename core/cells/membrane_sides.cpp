@@ -3,6 +3,7 @@
 // vertices of a cell inside another (declared in membrane_bounce.hpp). Over several MPI ranks
 // the cells' shapes come from every rank (MembranePopulation::gatherWhole), each rank tests its
 // own particles and the counts are summed: every rank calls these together.
+#include <algorithm>
 #include <vector>
 
 #include "core/base/error.hpp"
@@ -63,13 +64,15 @@ size_t splitInside(system::Simulation& sim, const MembranePopulation& population
   return static_cast<size_t>(moved);
 }
 
-size_t wrongSide(const system::Simulation& sim, const MembranePopulation& population, int outer,
-                 int inner) {
+std::vector<WrongSideParticle> wrongSideParticles(const system::Simulation& sim,
+                                                  const MembranePopulation& population, int outer,
+                                                  int inner) {
   if (outer < 0 || outer >= sim.speciesCount() || inner < 0 || inner >= sim.speciesCount())
     fail("wrong_side: no such species");
   if (outer == inner) fail("wrong_side: 'outer' and 'inner' are the same species");
   const auto& p = sim.particles();
-  std::vector<char> inside(p.size(), 0);
+  // the cell each particle is inside (-1: none; the first found, if cells crossed)
+  std::vector<int> inside(p.size(), -1);
   const std::vector<std::vector<Vec3>> shapes =
       population.gatherWhole(sim.box(), p, sim.domain() != nullptr);
   for (int c = 0; c < population.cellCount(); ++c) {
@@ -78,19 +81,28 @@ size_t wrongSide(const system::Simulation& sim, const MembranePopulation& popula
     const Vec3 origin = 0.5 * (test.lower() + test.upper());
 #pragma omp parallel for schedule(dynamic, 256) num_threads(sim.threads())
     for (size_t i = 0; i < p.size(); ++i) {
-      if ((p.species[i] != outer && p.species[i] != inner) || inside[i]) continue;
+      if ((p.species[i] != outer && p.species[i] != inner) || inside[i] >= 0) continue;
       Vec3 q;
       for (int a = 0; a < 3; ++a)
         q[a] = origin[a] + sim.box().minimumImage(a, p.pos[3 * i + a] - origin[a]);
-      if (test.inside(q)) inside[i] = 1;
+      if (test.inside(q)) inside[i] = c;
     }
   }
-  long long wrong = 0;
-  for (size_t i = 0; i < p.size(); ++i)
-    if ((p.species[i] == outer && inside[i]) || (p.species[i] == inner && !inside[i]))
-      wrong += (p.ghost.empty() || !p.ghost[i]) ? 1 : 0;
-  if (sim.domain()) parallel::sum(&wrong, 1);
-  return static_cast<size_t>(wrong);
+  std::vector<WrongSideParticle> wrong;
+  for (size_t i = 0; i < p.size(); ++i) {
+    if (!p.ghost.empty() && p.ghost[i]) continue;
+    if ((p.species[i] == outer && inside[i] >= 0) || (p.species[i] == inner && inside[i] < 0))
+      wrong.push_back({p.id[i], p.species[i], inside[i]});
+  }
+  if (sim.domain()) wrong = parallel::gatherAll(wrong);  // every rank gets the whole list
+  std::sort(wrong.begin(), wrong.end(),
+            [](const WrongSideParticle& a, const WrongSideParticle& b) { return a.id < b.id; });
+  return wrong;
+}
+
+size_t wrongSide(const system::Simulation& sim, const MembranePopulation& population, int outer,
+                 int inner) {
+  return wrongSideParticles(sim, population, outer, inner).size();
 }
 
 size_t verticesInsideOtherCells(const system::Simulation& sim,

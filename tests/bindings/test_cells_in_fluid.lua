@@ -38,6 +38,23 @@ assert(wrong == 0, wrong .. " particles on the wrong side")
 -- the count in core agrees: none now, every fluid particle with the two species swapped
 assert(cells:wrong_side{ outer = plasma, inner = cytosol } == 0)
 assert(cells:wrong_side{ outer = cytosol, inner = plasma } == sim:count(plasma) + sim:count(cytosol))
+-- one by one: every fluid particle, in the order of the ids, each with its species and the cell
+-- the inside test puts it in
+local count, list = cells:wrong_side{ outer = cytosol, inner = plasma, list = true }
+assert(count == #list and count == sim:count(plasma) + sim:count(cytosol))
+local expected = {}
+for _, s in ipairs{ plasma, cytosol } do
+  local positions = sim:positions(s)
+  for k, id in ipairs(sim:ids(s)) do expected[id] = { species = s.name, inside = cells:inside(1, positions[k]) } end
+end
+for k, w in ipairs(list) do
+  assert(k == 1 or w.id > list[k - 1].id, "in the order of the ids")
+  local e = assert(expected[w.id], "particle " .. w.id)
+  assert(w.species == e.species and (w.cell == 1) == e.inside and (w.cell == nil) == not e.inside,
+         w.id .. " " .. w.species .. " " .. tostring(w.cell))
+end
+local none, empty = cells:wrong_side{ outer = plasma, inner = cytosol, list = true }
+assert(none == 0 and #empty == 0)
 assert(sim:count(cytosol) == moved)
 
 local function expect(pattern, f)
@@ -56,6 +73,7 @@ expect("no cell 2", function() cells:inside(2, { 1, 1, 1 }) end)
 expect("missing required key 'inner'", function() cells:wrong_side{ outer = plasma } end)
 expect("the same species", function() cells:wrong_side{ outer = plasma, inner = plasma } end)
 expect("unknown key 'iner'", function() cells:wrong_side{ outer = plasma, inner = cytosol, iner = 1 } end)
+expect("list", function() cells:wrong_side{ outer = plasma, inner = cytosol, list = 1 } end)
 -- the recipes of share/lua/hemodpd/fluids.lua
 assert(fluids.blood_solvent.viscosity == 64.9 and fluids.blood_solvent.dpd.k == 0.25)
 assert(fluids.dpd(fluids.blood_solvent, { kBT = 0.1 }).kBT == 0.1 and fluids.blood_solvent.dpd.kBT == 0.0945)

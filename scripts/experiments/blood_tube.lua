@@ -628,7 +628,7 @@ local function runCase(index, D, Ht)
   if not runTo(settleSteps) then return false end
   sampling = true
   if not runTo(settleSteps + sampleSteps) then return false end
-  local wrong = cells:wrong_side{ outer = plasma, inner = cytosol }
+  local wrong, wrongParticles = cells:wrong_side{ outer = plasma, inner = cytosol, list = true }
   local crossed = cells:crossings()  -- vertices inside another cell: 0 while membranes do not cross
   local blocks = math.min(5, #samples)
   local u, uError = flow.block_mean_and_error(samples, blocks)
@@ -672,6 +672,10 @@ local function runCase(index, D, Ht)
                       D, packed.hematocrit, HT, HD, packed.hematocrit / HD, fahraeus(D, HD), uniformCoreBound(lambda),
                       lambda, lambdaError,
                       pries(D, HD), pries(D, packed.hematocrit), cfl, spread, wrong, crossed, before + os.time() - started))
+  for _, w in ipairs(wrongParticles) do
+    print(string.format("  on the wrong side: %s particle %d, %s", w.species, w.id,
+                        w.cell and ("inside cell " .. w.cell) or "inside no cell"))
+  end
   local caseSeries, caseProfiles = {}, {}
   for k = seriesFirst, #seriesRows do caseSeries[#caseSeries + 1] = seriesRows[k] end
   for k = profilesFirst, #profileRows do caseProfiles[#caseProfiles + 1] = profileRows[k] end

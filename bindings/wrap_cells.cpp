@@ -353,10 +353,22 @@ int bounceCount(lua_State* L) {
   return 1;
 }
 
+// bounce:moved_off_creases() -> the bounces whose particle was moved into the triangle it met,
+// its first place lying across a sharp crease of the membrane
+int bounceMovedOffCreases(lua_State* L) {
+  auto& b = check<BounceRef>(L, 1);
+  long long n = b->bounce->movedOffCreases();  // over several ranks: each rank's own, summed
+  if (b->sim->domain()) parallel::sum(&n, 1);
+  lua_pushinteger(L, static_cast<lua_Integer>(n));
+  return 1;
+}
+
 int bounceToString(lua_State* L) {
   auto& b = check<BounceRef>(L, 1);
-  lua_pushstring(L, message("MembraneBounce on '", b->bounce->population().name(), "': ", b->bounce->bounces(),
-                            " bounces").c_str());
+  lua_pushstring(
+      L, message("MembraneBounce on '", b->bounce->population().name(), "': ", b->bounce->bounces(),
+                 " bounces, ", b->bounce->movedOffCreases(), " moved off creases")
+             .c_str());
   return 1;
 }
 
@@ -444,7 +456,9 @@ void openCells(lua_State* L) {
   defineType<CellsRef>(L, cellsMethods, wrap<cellsToString>, nullptr, "Cells:");
   static const Function forceMethods[] = {{"set", wrap<forceSet>}, {nullptr, nullptr}};
   defineType<ForceRef>(L, forceMethods, wrap<forceToString>, nullptr, "ConstantForce:");
-  static const Function bounceMethods[] = {{"bounces", wrap<bounceCount>}, {nullptr, nullptr}};
+  static const Function bounceMethods[] = {{"bounces", wrap<bounceCount>},
+                                           {"moved_off_creases", wrap<bounceMovedOffCreases>},
+                                           {nullptr, nullptr}};
   defineType<BounceRef>(L, bounceMethods, wrap<bounceToString>, nullptr, "MembraneBounce:");
 }
 

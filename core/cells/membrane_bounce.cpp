@@ -10,6 +10,7 @@
 #include "core/base/error.hpp"
 #include "core/base/parallel_failure.hpp"
 #include "core/cells/membrane_population.hpp"
+#include "core/cells/surface_side.hpp"
 #include "core/system/simulation.hpp"
 
 namespace hemo::cells {
@@ -25,8 +26,17 @@ namespace {
 // 27-degree ridge of a resting cell, put on the triangle's side but under its neighbour's plane,
 // met the neighbour from under it in the next step and was bounced into the cell. 100 times the
 // weight's share holds to 89 degrees (tests/core/test_membrane_bounce.cpp, "next to a ridge").
+// Beyond that (a crease of a crowded cell bent by 97 degrees put a plasma particle 3e-6 from it
+// inside the cell, in a 10 um tube at Ht 0.45) the place is checked, below.
 constexpr double kMinimumWeight = 1e-6;
 constexpr double kOffsetShare = 1e-4;
+// A place closer to an edge of its triangle than this many offsets is checked against the
+// triangles around (sideOfSurface); a place that lies on the other side is moved into the
+// triangle, towards its centroid by these shares of the way, until it lies on the particle's side.
+// Off a crease bent by beta the offset keeps the side at a distance of offset |cot beta| from it:
+// 100 offsets covers bends to 179.4 degrees.
+constexpr double kCheckedOffsets = 100;
+constexpr double kTowardsCentroid[] = {0.01, 0.05, 0.25, 1};
 
 }  // namespace
 
@@ -39,6 +49,7 @@ MembraneBounce::MembraneBounce(std::shared_ptr<const MembranePopulation> populat
       fail("membrane bounce-back: the membrane's own species cannot be bounced on it");
   // the bins are sized by the edges: a few triangles each, and most of a cell's box empty
   meanEdge_ = std::max(population_->mesh().edgeLengths().mean, 1e-6);
+  fans_ = VertexFans(population_->mesh().triangles(), population_->mesh().vertexCount());
 }
 
 std::string MembraneBounce::name() const { return "bounce_back " + population_->name(); }
@@ -420,7 +431,31 @@ void MembraneBounce::bounce(system::Simulation& sim, Drift& drift, uint32_t part
   const double longestEdge = std::sqrt(
       std::max({(xn[tri[1]] - xn[tri[0]]).squaredNorm(), (xn[tri[2]] - xn[tri[1]]).squaredNorm(),
                 (xn[tri[0]] - xn[tri[2]]).squaredNorm()}));
-  const Vec3 end = onTriangle + side * kOffsetShare * longestEdge * normalNew;
+  const double offset = kOffsetShare * longestEdge;
+  Vec3 end = onTriangle + side * offset * normalNew;
+  // next to an edge of the triangle, where a neighbour bent by more than 89 degrees may put that
+  // place on the other side of the surface: checked, and moved into the triangle until it is on
+  // the particle's side (kCheckedOffsets)
+  const double twiceArea = (xn[tri[1]] - xn[tri[0]]).cross(xn[tri[2]] - xn[tri[0]]).norm();
+  double nearestEdge = HUGE_VAL;  // the place's distance from the nearest edge of the triangle
+  for (int v = 0; v < 3; ++v)
+    nearestEdge = std::min(nearestEdge, wc[v] / total * twiceArea /
+                                            (xn[tri[(v + 2) % 3]] - xn[tri[(v + 1) % 3]]).norm());
+  if (nearestEdge < kCheckedOffsets * offset) {
+    patch_.clear();
+    for (int v = 0; v < 3; ++v) patch_.insert(patch_.end(), fans_.begin(tri[v]), fans_.end(tri[v]));
+    const auto& triangles = population_->mesh().triangles();
+    if (sideOfSurface(end, patch_, triangles, fans_, xn) != side) {
+      ++movedOffCreases_;
+      for (double share : kTowardsCentroid) {
+        Vec3 inside = Vec3::Zero();
+        for (int v = 0; v < 3; ++v)
+          inside += ((1 - share) * wc[v] / total + share / 3) * xn[tri[v]];
+        end = inside + side * offset * normalNew;
+        if (sideOfSurface(end, patch_, triangles, fans_, xn) == side) break;
+      }
+    }
+  }
   // an elastic collision of the particle with the point of the triangle it met, whose mass is
   // M = 1 / sum(w_v^2 / m_v) when an impulse J moves vertex v by w_v J / m_v: the relative
   // velocity reverses, J = 2 mu (v - U) with mu = m M / (m + M), and momentum and kinetic

@@ -30,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "core/cells/surface_side.hpp"
 #include "core/cells/swept_triangles.hpp"
 #include "core/mesh/triangle_mesh.hpp"
 #include "core/system/boundary.hpp"
@@ -49,8 +50,17 @@ class MembraneBounce : public system::Boundary {
   bool usesGhostsAfterDrift() const override { return true; }
 
   long long bounces() const { return bounces_; }
-  void beginStep() override { bouncesBeforeStep_ = bounces_; }
-  void undoStep(system::Simulation&, bool) override { bounces_ = bouncesBeforeStep_; }
+  // Bounces whose first place for the particle lay on the other side of a sharp crease of the
+  // membrane, moved into the triangle it met (MembraneBounce::bounce).
+  long long movedOffCreases() const { return movedOffCreases_; }
+  void beginStep() override {
+    bouncesBeforeStep_ = bounces_;
+    movedBeforeStep_ = movedOffCreases_;
+  }
+  void undoStep(system::Simulation&, bool) override {
+    bounces_ = bouncesBeforeStep_;
+    movedOffCreases_ = movedBeforeStep_;
+  }
   const std::vector<int>& species() const { return species_; }
   const MembranePopulation& population() const { return *population_; }
 
@@ -95,6 +105,10 @@ class MembraneBounce : public system::Boundary {
   std::vector<TriangleBins> bins_;  // per cell
   long long bounces_ = 0;
   long long bouncesBeforeStep_ = 0;
+  VertexFans fans_;         // of the mesh: the triangles around a place, to check its side
+  std::vector<int> patch_;  // (bounce's scratch: the triangles around the one met)
+  long long movedOffCreases_ = 0;
+  long long movedBeforeStep_ = 0;
 };
 
 // Bounce-back of the listed fluid species on the population's membranes, added to the simulation

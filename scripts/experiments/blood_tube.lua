@@ -488,11 +488,11 @@ local function runCase(index, D, Ht)
                                centers = restartCenters,
                                forces = "springs,bending,area_volume" .. (withMembraneViscosity and ",viscosity" or ""),
                                viscosity_integration = withMembraneViscosity and "exact" or "verlet" }
-  fluids.cells_in_fluid{ sim = sim, cells = cells, outer = plasma, inner = cytosol, membrane = membrane,
-                         kBT = kBT, density = rho, viscosity = etaModel, fill = state == nil,
-                         across = run.words.fluid_across_membranes and "fluid" or "membrane", walls = { wall },
-                         coupling_rc = par.coupling_rc_um > 0 and par.coupling_rc_um / lengthUnit or nil,
-                         coupling_dissipation = run.words.shardlow_coupling and "shardlow" or "verlet" }
+  local coupling = fluids.cells_in_fluid{ sim = sim, cells = cells, outer = plasma, inner = cytosol, membrane = membrane,
+                                          kBT = kBT, density = rho, viscosity = etaModel, fill = state == nil,
+                                          across = run.words.fluid_across_membranes and "fluid" or "membrane", walls = { wall },
+                                          coupling_rc = par.coupling_rc_um > 0 and par.coupling_rc_um / lengthUnit or nil,
+                                          coupling_dissipation = run.words.shardlow_coupling and "shardlow" or "verlet" }
   -- the contact force between the membranes of different cells, between the faces of one cell
   -- (vertices that share no edge) and between membranes and wall
   local contact = { epsilon = par.contact_epsilon_kBT * kBT, sigma = par.contact_sigma_um / lengthUnit }
@@ -672,6 +672,8 @@ local function runCase(index, D, Ht)
                       D, packed.hematocrit, HT, HD, packed.hematocrit / HD, fahraeus(D, HD), uniformCoreBound(lambda),
                       lambda, lambdaError,
                       pries(D, HD), pries(D, packed.hematocrit), cfl, spread, wrong, crossed, before + os.time() - started))
+  print(string.format("  bounce-back in this run: %d bounces, %d moved off sharp creases of the membranes", coupling.bounce:bounces(),
+                      coupling.bounce:moved_off_creases()))
   for _, w in ipairs(wrongParticles) do
     print(string.format("  on the wrong side: %s particle %d, %s", w.species, w.id,
                         w.cell and ("inside cell " .. w.cell) or "inside no cell"))

@@ -30,6 +30,8 @@ local bounce = cells:bounce_back{ species = { plasma, cytosol } }
 sim:set_body_force(plasma, { 0.01, 0, 0 })
 sim:run(500)
 assert(bounce:bounces() > 0, tostring(bounce))
+-- a resting cell has no crease sharp enough to move a bounce off
+assert(bounce:moved_off_creases() == 0 and tostring(bounce):find("0 moved off creases", 1, true), tostring(bounce))
 -- no particle changed side
 local wrong = 0
 for _, x in ipairs(sim:positions(cytosol)) do if not cells:inside(1, x) then wrong = wrong + 1 end end

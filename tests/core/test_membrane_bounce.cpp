@@ -20,6 +20,7 @@
 #include "core/mesh/inside.hpp"
 #include "core/system/simulation.hpp"
 #include "core/walls/wall.hpp"
+#include "tests/core/chevron_bar.hpp"
 #include "tests/relative_tolerance.hpp"
 
 using hemo::testing::within;
@@ -422,6 +423,61 @@ TEST_CASE("a particle bounced next to a ridge ends outside the planes of both fa
   CHECK(overA > 0);
   CHECK(overB > 0);
   CHECK_FALSE(cells::insideCell(sim, *pop, 0, xf.data()));
+}
+
+TEST_CASE("a particle bounced next to a sharp crease ends outside the cell") {
+  // A particle flies down the valley of the bar and meets one face 1e-7 of its height from the
+  // crease. Put back on the face 1e-4 of an edge off it (where every bounce puts it), it would
+  // lie under the other face's plane, inside the cell (found in a 10 um tube at Ht 0.45, at a
+  // crease bent by 97 degrees): the place is checked against the triangles around it and moved
+  // into the face.
+  const auto bar = test::chevronBar();
+  BareCell bare = bareCell(bar, 1e6);  // faces that the particle does not move
+  system::Simulation& sim = *bare.sim;
+  const int fluid = bare.fluid, membrane = bare.membrane;
+  auto pop = bare.pop;
+  const auto xs = sim.positions(membrane);
+  auto vertex = [&](int k) { return Vec3(xs[3 * k], xs[3 * k + 1], xs[3 * k + 2]); };
+  const auto& faces = bar.triangles();
+  int A = -1, B = -1;
+  for (size_t f = 0; f < faces.size(); ++f) {
+    auto has = [&](int v) { return faces[f][0] == v || faces[f][1] == v || faces[f][2] == v; };
+    if (has(3) && has(9) && has(2)) A = static_cast<int>(f);
+    if (has(3) && has(9) && has(10)) B = static_cast<int>(f);
+  }
+  REQUIRE((A >= 0 && B >= 0));
+  auto normal = [&](int f) {
+    const auto& t = faces[f];
+    return (vertex(t[1]) - vertex(t[0])).cross(vertex(t[2]) - vertex(t[0])).normalized();
+  };
+  const Vec3 nA = normal(A), nB = normal(B);
+  CHECK(std::acos(nA.dot(nB)) * 180 / M_PI == within(150.0, 1e-9));
+  CHECK(nA.dot(vertex(10) - vertex(3)) > 0);  // a valley from outside
+  const Vec3 mid = 0.5 * (vertex(3) + vertex(9));
+  const Vec3 meet = mid + 1e-7 * (vertex(2) - mid);
+  // in from the valley's opening, along its bisector
+  const Vec3 out = (nA + nB).normalized();
+  const Vec3 start = meet + 0.01 * out;
+  REQUIRE_FALSE(cells::insideCell(sim, *pop, 0, start.data()));
+  sim.addParticles(fluid, {start.x(), start.y(), start.z()},
+                   {-2 * out.x(), -2 * out.y(), -2 * out.z()});
+  auto bounce = std::make_shared<cells::MembraneBounce>(pop, std::vector<int>{fluid});
+  sim.addBoundary(bounce);
+  sim.run(1);
+  REQUIRE(bounce->bounces() == 1);
+  CHECK(bounce->movedOffCreases() == 1);
+  const auto xf = sim.positions(fluid);
+  const Vec3 end(xf[0], xf[1], xf[2]);
+  MESSAGE("over the face met ", (end - vertex(3)).dot(nA), ", over the face across the crease ",
+          (end - vertex(3)).dot(nB));
+  CHECK((end - vertex(3)).dot(nA) > 0);
+  CHECK((end - vertex(3)).dot(nB) > 0);
+  CHECK_FALSE(cells::insideCell(sim, *pop, 0, xf.data()));
+  // moved into the face by a small share of the way to its centroid
+  CHECK((end - meet).norm() < 0.05 * (vertex(2) - vertex(3)).norm());
+  // and it flies back up the valley: its velocity reversed against the still face
+  const auto vf = sim.velocities(fluid);
+  CHECK(Vec3(vf[0], vf[1], vf[2]).dot(out) == within(2.0, 1e-5));
 }
 
 TEST_CASE("split_inside and bounce_back check their arguments in core") {

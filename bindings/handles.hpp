@@ -18,6 +18,8 @@ struct CellsRef {
 
 template <>
 const char* typeName<CellsRef>();
+// Argument `index` as a cell number of the population (from 1): its index (from 0).
+int cellArg(lua_State* L, int index, const CellsRef& c);
 template <>
 const char* typeName<system::Simulation>();
 // Argument `index` as a species of sim (a Species handle or a name).

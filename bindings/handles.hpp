@@ -18,6 +18,8 @@ struct CellsRef {
 
 template <>
 const char* typeName<CellsRef>();
+// The Cells object that a method is called on (argument 1).
+CellsRef& cellsSelf(lua_State* L);
 // Argument `index` as a cell number of the population (from 1): its index (from 0).
 int cellArg(lua_State* L, int index, const CellsRef& c);
 template <>

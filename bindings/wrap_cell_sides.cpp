@@ -16,15 +16,9 @@ struct BounceRef {
   std::shared_ptr<cells::MembraneBounce> bounce;
 };
 template <>
-const char* typeName<BounceRef>() {
-  return "hemodpd.MembraneBounce";
-}
+const char* typeName<BounceRef>() { return "hemodpd.MembraneBounce"; }
 
 namespace {
-
-CellsRef& cellsSelf(lua_State* L) {
-  return *check<CellsRef>(L, 1);
-}
 
 // the species of keyword `key` of the table at `table`, required
 int requiredSpecies(lua_State* L, int table, const char* key, const system::Simulation& sim) {

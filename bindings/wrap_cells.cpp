@@ -29,9 +29,7 @@ struct ForceRef {
 template <>
 const char* typeName<CellsRef>() { return "hemodpd.Cells"; }
 template <>
-const char* typeName<ForceRef>() {
-  return "hemodpd.ConstantForce";
-}
+const char* typeName<ForceRef>() { return "hemodpd.ConstantForce"; }
 // defined in wrap_packing.cpp
 template <>
 const char* typeName<cells::PackingResult>();
@@ -44,6 +42,8 @@ cells::RbcParameters parametersTable(lua_State* L, int pt);
 // defined in wrap_cell_sides.cpp
 const Function* cellSideMethods();
 void openCellSides(lua_State* L);
+
+CellsRef& cellsSelf(lua_State* L) { return *check<CellsRef>(L, 1); }
 
 int cellArg(lua_State* L, int index, const CellsRef& c) {
   long long i = checkInteger(L, index, "the cell number");
@@ -129,8 +129,6 @@ int addCells(lua_State* L) {
   push(L, std::make_shared<CellsRef>(CellsRef{sim, population}));
   return 1;
 }
-
-CellsRef& cellsSelf(lua_State* L) { return *check<CellsRef>(L, 1); }
 
 // (over several ranks from the rank that owns the cell: every rank calls it)
 std::vector<mesh::Vec3> cellPositions(const CellsRef& c, int cell) {

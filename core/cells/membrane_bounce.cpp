@@ -427,20 +427,23 @@ void MembraneBounce::bounce(system::Simulation& sim, Drift& drift, uint32_t part
   for (int v = 0; v < 3; ++v) total += (wc[v] = std::max(w[v], kMinimumWeight));
   Vec3 onTriangle = Vec3::Zero();
   for (int v = 0; v < 3; ++v) onTriangle += (wc[v] / total) * xn[tri[v]];
-  const Vec3 normalNew = (xn[tri[1]] - xn[tri[0]]).cross(xn[tri[2]] - xn[tri[0]]).normalized();
-  const double longestEdge = std::sqrt(
-      std::max({(xn[tri[1]] - xn[tri[0]]).squaredNorm(), (xn[tri[2]] - xn[tri[1]]).squaredNorm(),
-                (xn[tri[0]] - xn[tri[2]]).squaredNorm()}));
+  const Vec3 crossNew = (xn[tri[1]] - xn[tri[0]]).cross(xn[tri[2]] - xn[tri[0]]);
+  const Vec3 normalNew = crossNew.normalized();
+  // the squares of the edges opposite vertices 2, 0 and 1
+  const double edge2[3] = {(xn[tri[1]] - xn[tri[0]]).squaredNorm(),
+                           (xn[tri[2]] - xn[tri[1]]).squaredNorm(),
+                           (xn[tri[0]] - xn[tri[2]]).squaredNorm()};
+  const double longestEdge = std::sqrt(std::max({edge2[0], edge2[1], edge2[2]}));
   const double offset = kOffsetShare * longestEdge;
   Vec3 end = onTriangle + side * offset * normalNew;
   // next to an edge of the triangle, where a neighbour bent by more than 89 degrees may put that
   // place on the other side of the surface: checked, and moved into the triangle until it is on
-  // the particle's side (kCheckedOffsets)
-  const double twiceArea = (xn[tri[1]] - xn[tri[0]]).cross(xn[tri[2]] - xn[tri[0]]).norm();
-  double nearestEdge = HUGE_VAL;  // the place's distance from the nearest edge of the triangle
+  // the particle's side (kCheckedOffsets). The place's distance from the edge opposite vertex v
+  // is its weight there times the triangle's height over that edge.
+  const double twiceArea = crossNew.norm();
+  double nearestEdge = HUGE_VAL;
   for (int v = 0; v < 3; ++v)
-    nearestEdge = std::min(nearestEdge, wc[v] / total * twiceArea /
-                                            (xn[tri[(v + 2) % 3]] - xn[tri[(v + 1) % 3]]).norm());
+    nearestEdge = std::min(nearestEdge, wc[v] / total * twiceArea / std::sqrt(edge2[(v + 1) % 3]));
   if (nearestEdge < kCheckedOffsets * offset) {
     patch_.clear();
     for (int v = 0; v < 3; ++v) patch_.insert(patch_.end(), fans_.begin(tri[v]), fans_.end(tri[v]));

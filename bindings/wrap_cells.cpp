@@ -4,6 +4,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <numeric>
 
@@ -58,6 +59,27 @@ namespace {
 
 // sim:add_cells{ name, mesh, species, centers, rotations (or packing = hd.pack_cells{...}),
 //                 parameters, stress_free, theta0, per_edge_angles, forces }
+// The exact sweep relaxes each edge's relative velocity exactly, but apart from the drift: where
+// the edges' rate times dt is not small it brakes a cell's smooth motions (a turn, a strain) less
+// than eq. (3) asks (tests/validation/test_membrane_viscosity_realised.lua). Said on stderr, once
+// a process, above 0.35 (where about 2% are missing).
+void warnOfSweepShortfall(const Simulation& sim, const cells::CellSetup& setup) {
+  static bool warned = false;
+  const double mass = sim.species(setup.species).mass;
+  const double rate = (setup.parameters.gammaT + setup.parameters.gammaC) * (2 / mass) * sim.dt();
+  if (warned || !(rate > 0.35)) return;
+  warned = true;
+  std::fprintf(
+      stderr,
+      "hemodpd: warning: add_cells '%s': viscosity_integration = \"exact\" at dt %g, where "
+      "the edges' rate (gamma^T + gamma^C) (2/m) dt is %.3g: the sweep then realises less "
+      "of eq. (3)'s membrane viscosity than asked (a red cell's rotational friction at "
+      "the chapter's eta_m with vertex mass 1: 0.57 of it at dt 0.002, 0.81 at 0.001, "
+      "0.93 at 0.0005; docs/cells.md). A smaller dt gives more of it.\n",
+      setup.name.c_str(), sim.dt(), rate);
+  std::fflush(stderr);
+}
+
 int addCells(lua_State* L) {
   auto& sim = check<Simulation>(L, 1);
   if (!lua_istable(L, 2)) fail("expected a table of keyword arguments");
@@ -126,6 +148,9 @@ int addCells(lua_State* L) {
   setup.terms = forces::parseMembraneTerms(p.string("forces", "springs,bending,area_volume,viscosity"));
   p.checkAllUsed();
   auto population = cells::addCells(*sim, setup);
+  if (setup.options.exactViscosity &&
+      std::find(setup.terms.begin(), setup.terms.end(), "viscosity") != setup.terms.end())
+    warnOfSweepShortfall(*sim, setup);
   push(L, std::make_shared<CellsRef>(CellsRef{sim, population}));
   return 1;
 }

@@ -34,6 +34,13 @@ foreach(script ${LUA_VALIDATION})
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endforeach()
 
+# add_cells warns of the exact sweep's shortfall at a large step (the cells at dt 0.002, not
+# those at 0.0001, which come first).
+add_test(NAME bindings.exact_sweep_warning
+         COMMAND hemodpd ${CMAKE_CURRENT_SOURCE_DIR}/bindings/exact_sweep_warning.lua)
+set_tests_properties(bindings.exact_sweep_warning PROPERTIES PASS_REGULAR_EXPRESSION
+  "hemodpd: warning: add_cells 'cells at dt 0.002': viscosity_integration = \"exact\" at dt 0.002, where the edges' rate \\(gamma\\^T \\+ gamma\\^C\\) \\(2/m\\) dt is 3.38: the sweep then realises less[^\n]*\nadded")
+
 # The REPL answers a piped session.
 add_test(NAME bindings.repl_piped
          COMMAND ${CMAKE_COMMAND} -DHEMODPD=$<TARGET_FILE:hemodpd>

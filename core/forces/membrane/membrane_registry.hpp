@@ -21,8 +21,9 @@ struct MembraneTermOptions {
   // A departure from the chapter, by name only: every edge takes its own angle in the mesh as
   // its reference (the mesh's shape becomes a bending minimum), and theta0 is not used.
   bool perEdgeAngles = false;
-  // The membrane viscosity of eq. (3)-(4) integrated exactly edge by edge after the forces
-  // (membrane_viscosity_sweep.hpp) instead of as a force: stable at any gammaT dt / m.
+  // The membrane viscosity of eq. (3)-(4) integrated exactly edge by edge after the drift and
+  // before the forces (membrane_viscosity_sweep.hpp) instead of as a force: stable at any
+  // gammaT dt / m, but short of the friction asked where that is not small (docs/cells.md).
   bool exactViscosity = false;
 };
 

@@ -20,7 +20,11 @@
 // one sub-step undone with interest by the other. Cells in parallel (they share no vertex), so the
 // result does not depend on the thread count; the noise is a pure function of (seed, step, the
 // edge's ids). The equilibrium distribution is the force's; a trajectory is not (other random
-// numbers, another splitting).
+// numbers, another splitting). What it falls short of: it relaxes the velocities apart from the
+// drift, so where (gammaT + gammaC) M dt is not small a cell's smooth motions (a turn, a strain)
+// are braked less than eq. (3) asks (a red cell's rotational friction at the chapter's eta_m, M
+// = 2: 0.57 of eq. (3)'s at dt 0.002, 0.93 at 0.0005; tests/validation/
+// test_membrane_viscosity_realised.lua, docs/cells.md).
 //
 // Refused: over several MPI ranks (an edge's two vertices may live on two ranks), a vertex
 // species that is not integrated, and vertices of a rigid body (moved by forces, they would not

@@ -139,16 +139,17 @@ int addCells(lua_State* L) {
   setup.options.theta0 = p.number("theta0", 0.0);
   setup.options.perEdgeAngles = p.boolean("per_edge_angles", false);
   const std::string integration = p.string("viscosity_integration", "verlet");
-  if (integration != "verlet" && integration != "exact")
+  if (integration != "verlet" && integration != "exact" && integration != "implicit")
     fail(
-        "add_cells: viscosity_integration must be \"verlet\" (the force) or \"exact\" (the sweep), "
-        "got \"",
+        "add_cells: viscosity_integration must be \"verlet\" (the force), \"exact\" (the sweep) "
+        "or \"implicit\" (each cell's network solved at once), got \"",
         integration, "\"");
-  setup.options.exactViscosity = integration == "exact";
+  setup.options.exactViscosity = integration == "exact" || integration == "implicit";
+  setup.options.implicitViscosity = integration == "implicit";
   setup.terms = forces::parseMembraneTerms(p.string("forces", "springs,bending,area_volume,viscosity"));
   p.checkAllUsed();
   auto population = cells::addCells(*sim, setup);
-  if (setup.options.exactViscosity &&
+  if (setup.options.exactViscosity && !setup.options.implicitViscosity &&
       std::find(setup.terms.begin(), setup.terms.end(), "viscosity") != setup.terms.end())
     warnOfSweepShortfall(*sim, setup);
   push(L, std::make_shared<CellsRef>(CellsRef{sim, population}));

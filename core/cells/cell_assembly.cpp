@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "core/base/error.hpp"
+#include "core/forces/membrane/membrane_viscosity_implicit.hpp"
 #include "core/forces/membrane/membrane_viscosity_sweep.hpp"
 #include "core/system/simulation.hpp"
 
@@ -61,7 +62,10 @@ std::shared_ptr<MembranePopulation> addCells(system::Simulation& sim, const Cell
     population->addCell(first + static_cast<uint32_t>(c * ref.size()));
   sim.addPopulation(population);
   if (force->size() > 0) sim.addForce(std::move(force));
-  if (viscositySweep)
+  if (viscositySweep && setup.options.implicitViscosity)
+    sim.addBoundary(std::make_shared<forces::MembraneViscosityImplicit>(
+        population, setup.parameters.gammaT, setup.parameters.gammaC, setup.parameters.kBT));
+  else if (viscositySweep)
     sim.addComponent(std::make_shared<forces::MembraneViscositySweep>(
         population, setup.parameters.gammaT, setup.parameters.gammaC, setup.parameters.kBT));
   return population;

@@ -102,8 +102,9 @@ local run = experiment.start{
             fluid_across_membranes = fluids.across_word,
             shardlow_coupling = fluids.shardlow_word,
             resume = "read the cases already finished in out/cases (made with the same settings) instead of running them again, and go on from the checkpoint of a case in progress in out/checkpoints; the rest are run",
-            membrane_viscosity = "the chapter's membrane-viscosity term of eq. (3)-(4) at membrane_viscosity_Pa_s, integrated exactly edge by edge (add_cells' viscosity_integration = \"exact\"): the default since 2026-12-24, the word kept so that older commands run",
+            membrane_viscosity = "the chapter's membrane-viscosity term of eq. (3)-(4) at membrane_viscosity_Pa_s, integrated exactly edge by edge (add_cells' viscosity_integration = \"exact\"; implicit_membrane_viscosity solves each cell's network at once instead): the default since 2026-12-24, the word kept so that older commands run",
             no_membrane_viscosity = "leave the membrane-viscosity term out, a departure (the default until 2026-12-24; the only choice over several MPI ranks, where the exact sweep does not run)",
+            implicit_membrane_viscosity = experiment.implicit_word,
             central_membrane_viscosity = "the membrane-viscosity term in its central form, a departure (hd.rbc_parameters' viscosity_form = \"central\": gamma^T = 0 and gamma^C = 4 eta_m / sqrt(3), the same shear viscosity from forces along the edges, which do not brake a cell's rigid rotation as eq. (3)'s gamma^T does), integrated as the chapter's is" },
   parameters = {
     { "diameter_um", 0.0, "um", "tube diameter of the one case to run (0: the mode's cases)", min = 0 },
@@ -153,12 +154,15 @@ local cell = hd.mesh.biconcave{ vertices = par.vertices, diameter = 7.82 / lengt
 local membraneViscosityForm = run:membrane_viscosity_form()
 local withMembraneViscosity = membraneViscosityForm ~= "none"
 if withMembraneViscosity then run:exact_sweep_on_one_rank() end
+local viscosityIntegration = run:membrane_viscosity_integration()
 local params = hd.rbc_parameters{ units = units, mesh = cell, shear_modulus = par.shear_modulus_N_m,
                                   bending_rigidity = par.bending_rigidity_J, membrane_viscosity = par.membrane_viscosity_Pa_s,
                                   viscosity_form = membraneViscosityForm == "central" and "central" or "chapter" }
 print(membraneViscosityForm == "none" and "membrane viscosity: left out (no_membrane_viscosity, a departure)" or
-      string.format("membrane viscosity: eta_m %g Pa s, %s (gamma^T %.4g, gamma^C %.4g), integrated exactly", par.membrane_viscosity_Pa_s,
-                    membraneViscosityForm == "central" and "the central form, a departure" or "the chapter's form", params.gamma_T, params.gamma_C))
+      string.format("membrane viscosity: eta_m %g Pa s, %s (gamma^T %.4g, gamma^C %.4g), %s", par.membrane_viscosity_Pa_s,
+                    membraneViscosityForm == "central" and "the central form, a departure" or "the chapter's form", params.gamma_T, params.gamma_C,
+                    viscosityIntegration == "implicit" and "each cell's network solved at once (implicit_membrane_viscosity)"
+                    or "integrated edge by edge (at this step it realises only part of eq. (3)'s friction: implicit_membrane_viscosity keeps the whole)"))
 local cellVolume = cell:volume()
 
 -- the cases: {diameter um, tube hematocrit}
@@ -341,7 +345,9 @@ local function caseSettings(index, D, Ht)
   table.sort(words)
   parts[#parts + 1] = "words=" .. table.concat(words, ",")
   -- the default changed on 2026-12-24 (none before): a record without this line is refused
-  parts[#parts + 1] = "membrane_viscosity=" .. membraneViscosityForm
+  -- and the integration, where it is not the edge-by-edge sweep (whose records keep the line as it was)
+  parts[#parts + 1] = "membrane_viscosity=" .. membraneViscosityForm ..
+                      ((withMembraneViscosity and viscosityIntegration == "implicit") and " implicit" or "")
   return parts
 end
 local function writeCase(index, D, Ht, record)
@@ -487,7 +493,7 @@ local function runCase(index, D, Ht)
   local cells = sim:add_cells{ name = "rbc", mesh = cell, species = membrane, parameters = params, packing = packing,
                                centers = restartCenters,
                                forces = "springs,bending,area_volume" .. (withMembraneViscosity and ",viscosity" or ""),
-                               viscosity_integration = withMembraneViscosity and "exact" or "verlet" }
+                               viscosity_integration = withMembraneViscosity and viscosityIntegration or "verlet" }
   local coupling = fluids.cells_in_fluid{ sim = sim, cells = cells, outer = plasma, inner = cytosol, membrane = membrane,
                                           kBT = kBT, density = rho, viscosity = etaModel, fill = state == nil,
                                           across = run.words.fluid_across_membranes and "fluid" or "membrane", walls = { wall },
@@ -808,5 +814,6 @@ if stoppedEarly then
   print(string.format("stopped after %d of %d cases: the figures hold those; go on with the word 'resume'", finished, #cases))
 else
   run:finish{ model_parameters = experiment.numbers(params),
-              results = { cases = results, time_unit_s = timeUnit, membrane_viscosity = membraneViscosityForm } }
+              results = { cases = results, time_unit_s = timeUnit, membrane_viscosity = membraneViscosityForm,
+                          membrane_viscosity_integration = withMembraneViscosity and viscosityIntegration or nil } }
 end

@@ -67,8 +67,9 @@ local run = experiment.start{
   positional = { { "out", "out/parachute", "output folder" },
                  { "mode", "full", "quick, smoke, check or full", choices = { "quick", "smoke", "check", "full" } } },
   words = { viscosity = "the chapter's membrane-viscosity term as a force (dt = 0.0001: 20 times the steps)",
-            membrane_viscosity = "the chapter's membrane-viscosity term of eq. (3)-(4), integrated exactly edge by edge at the usual dt (add_cells' viscosity_integration = \"exact\"): the default since 2026-12-24, the word kept so that older commands run",
+            membrane_viscosity = "the chapter's membrane-viscosity term of eq. (3)-(4), integrated exactly edge by edge at the usual dt (add_cells' viscosity_integration = \"exact\"; implicit_membrane_viscosity solves each cell's network at once instead): the default since 2026-12-24, the word kept so that older commands run",
             no_membrane_viscosity = "leave the membrane-viscosity term out, a departure (the default until 2026-12-24: the same steady shapes, reached in a third of the time; the only choice over several MPI ranks)",
+            implicit_membrane_viscosity = experiment.implicit_word,
             central_membrane_viscosity = "the membrane-viscosity term in its central form, a departure (hd.rbc_parameters' viscosity_form = \"central\": gamma^T = 0, gamma^C = 4 eta_m / sqrt(3), forces along the edges only), integrated exactly as the chapter's is",
             per_edge_angles = "bending with each edge's own angle as reference (a departure from the chapter)",
             fluid_across_membranes = fluids.across_word },
@@ -106,6 +107,7 @@ local withViscosity = membraneViscosityForm ~= "none"
 local exactViscosity = withViscosity and not options.viscosity
 local centralViscosity = membraneViscosityForm == "central"
 if exactViscosity then run:exact_sweep_on_one_rank() end
+local viscosityIntegration = exactViscosity and run:membrane_viscosity_integration() or "verlet"
 
 -- ---------------------------------------------------------------- units and parameters
 local kBT, rho = 0.0945, 3
@@ -147,7 +149,9 @@ if options.viscosity then dt = 0.0001 end
 print(not withViscosity and "membrane viscosity: left out (no_membrane_viscosity, a departure)" or
       string.format("membrane viscosity: eta_m %g Pa s, %s, %s", par.membrane_viscosity_Pa_s,
                     centralViscosity and "the central form, a departure" or "the chapter's form",
-                    exactViscosity and "integrated exactly" or "as a force at dt 0.0001"))
+                    viscosityIntegration == "implicit" and "each cell's network solved at once (implicit_membrane_viscosity)" or
+                    viscosityIntegration == "exact" and "integrated edge by edge (at this step it realises only part of eq. (3)'s friction: implicit_membrane_viscosity keeps the whole)" or
+                    "as a force at dt 0.0001"))
 
 local healthy = 2.4e-19
 local rigidities = quick and { healthy } or { healthy, 2 * healthy, 4 * healthy }
@@ -203,7 +207,7 @@ local function runOne(kc, velocityUm, movie)
   local cells = sim:add_cells{ name = "rbc", mesh = cell, species = membrane, parameters = params,
                                centers = { { length / 2, c, c } }, rotations = { { 0, 1, 0, math.pi / 2 } },
                                forces = membraneTerms, per_edge_angles = options.per_edge_angles,
-                               viscosity_integration = exactViscosity and "exact" or "verlet" }
+                               viscosity_integration = viscosityIntegration }
   fluids.cells_in_fluid{ sim = sim, cells = cells, outer = plasma, inner = cytosol, membrane = membrane,
                          kBT = kBT, density = rho, viscosity = etaModel,
                          across = run.words.fluid_across_membranes and "fluid" or "membrane", walls = { tube },
@@ -320,5 +324,5 @@ for _, t in ipairs(transitions) do
 end
 run:finish{ model_parameters = modelParameters, results = { transitions = results, solvent_viscosity_model = etaModel, viscosity_source = etaSource,
                         time_unit_s = timeUnit,
-                        membrane_viscosity = membraneViscosityForm, membrane_viscosity_integration = exactViscosity and "exact"
+                        membrane_viscosity = membraneViscosityForm, membrane_viscosity_integration = exactViscosity and viscosityIntegration
                           or (withViscosity and "force" or "none") } }

@@ -36,15 +36,37 @@ end
 print(string.format("exact membrane viscosity at dt 0.002: T = %.5f for kBT 0.0945", T))
 assert(math.abs(T / 0.0945 - 1) < 0.03, "membrane temperature " .. T)
 
-expect("viscosity_integration must be \"verlet\" (the force) or \"exact\" (the sweep), got \"implicit\"",
-       function() cell("implicit") end)
+expect("viscosity_integration must be \"verlet\" (the force), \"exact\" (the sweep) or \"implicit\" (each cell's network solved at once), got \"gjf\"",
+       function() cell("gjf") end)
+
+-- the implicit solve of each cell's network (the Gronbech-Jensen-Farago scheme) keeps kBT too, at
+-- this step and at twice it, and the cell's momentum (the solve's remainder removed)
+for _, dt in ipairs{ 0.002, 0.004 } do
+  local s = hd.Simulation{ box = { 20, 20, 20 }, dt = dt, seed = 8, threads = 2, blowup_checkpoint = "" }
+  local m = s:add_species{ name = "membrane", mass = 1 }
+  s:add_cells{ name = "rbc", mesh = mesh, species = m, centers = { { 10, 10, 10 } }, parameters = params,
+               viscosity_integration = "implicit" }
+  s:run(math.floor(1 / dt))
+  local Ti = 0
+  for _ = 1, 200 do
+    s:run(math.floor(0.01 / dt))
+    Ti = Ti + s:temperature(m) / 200
+  end
+  local px, py, pz = s:momentum(m)
+  print(string.format("implicit membrane viscosity at dt %g: T = %.5f for kBT 0.0945, momentum %.1e %.1e %.1e", dt, Ti,
+                      px, py, pz))
+  assert(math.abs(Ti / 0.0945 - 1) < 0.03, "membrane temperature (implicit) " .. Ti)
+  assert(math.abs(px) + math.abs(py) + math.abs(pz) < 1e-9, "the implicit solve changed the cell's momentum")
+end
 
 -- vertices glued to a rigid body are refused at the first step, and the step is undone
-local s2, _, cells2 = cell("exact")
-local top = cells2:select{ cell = 1, fraction = 0.04, axis = "z", side = "max" }
-s2:add_rigid_body{ name = "glue", attach = { cells = cells2, vertices = top } }
-expect("vertices of cell 1 belong to a rigid body", function() s2:run(1) end)
-assert(s2.step == 0, "the refused step was not undone")
+for _, integration in ipairs{ "exact", "implicit" } do
+  local s2, _, cells2 = cell(integration)
+  local top = cells2:select{ cell = 1, fraction = 0.04, axis = "z", side = "max" }
+  s2:add_rigid_body{ name = "glue", attach = { cells = cells2, vertices = top } }
+  expect("vertices of cell 1 belong to a rigid body", function() s2:run(1) end)
+  assert(s2.step == 0, "the refused step was not undone")
+end
 -- the central form (a departure): gamma^T = 0, the same eta_m = sqrt(3) (gamma^T + gamma^C / 4)
 local central = hd.rbc_parameters{ units = units, mesh = mesh, membrane_viscosity = 0.022, viscosity_form = "central" }
 assert(params.viscosity_form == "chapter" and central.viscosity_form == "central")
@@ -63,4 +85,23 @@ arg = { parachuteOut, "quick", "membrane_viscosity", "velocities=0", "settle_ms=
 dofile(here .. "/scripts/experiments/parachute.lua")
 local shape = assert(io.open(parachuteOut .. "/shape.csv"), "the parachute run with the exact sweep did not finish")
 shape:close()
+-- the implicit solve in the same tube, at 200 um/s for 2000 steps: it moves the vertices before
+-- the membrane's bounce-back, which then keeps every fluid particle on its side (a first version
+-- that moved them after it let about one particle through every 400 steps)
+local implicitOut = "out_test_membrane_viscosity_implicit"
+arg = { implicitOut, "quick", "implicit_membrane_viscosity", "velocities=200", "settle_ms=1.6", "sample_ms=0.04",
+        "vertices=300", "threads=2" }
+dofile(here .. "/scripts/experiments/parachute.lua")
+local csv = assert(io.open(implicitOut .. "/shape.csv"), "the parachute run with the implicit solve did not finish")
+local header = csv:read("l")
+local row = csv:read("l")
+csv:close()
+local column = {}
+for name in header:gmatch("[^,]+") do column[#column + 1] = name end
+local values = {}
+for v in row:gmatch("[^,]+") do values[#values + 1] = v end
+local wrong
+for k, name in ipairs(column) do if name == "wrong_side" then wrong = tonumber(values[k]) end end
+print(string.format("implicit solve in the parachute's tube: %s particles on the wrong side", tostring(wrong)))
+assert(wrong == 0, "the implicit solve let fluid through the membrane: " .. tostring(wrong))
 print("membrane viscosity sweep ok")

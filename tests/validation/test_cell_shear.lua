@@ -17,9 +17,11 @@
 -- The membrane-viscosity term is left out of that check: its gamma^T part (eq. 3) damps any
 -- relative velocity of the two ends of an edge, rigid rotation included, and slows the membrane
 -- by itself. With eta_m = 0.022 Pa s in the blood experiments' time unit (4.08e-4 s: gamma^T =
--- 634, integrated exactly), over 4000 steps (seed 8): 0.435 of half the shear rate with the
--- chapter's form, 0.984 with its central form (gamma^T = 0, the same eta_m; 1.007 without the
--- term over the same steps). A sphere turning rigidly deforms nothing, so a membrane viscosity
+-- 634, each cell's network solved at once, viscosity_integration = "implicit"), over 4000 steps
+-- (seed 8): 0.266 of half the shear rate with the chapter's form, 0.983 with its central form
+-- (gamma^T = 0, the same eta_m; 1.007 without the term over the same steps). The edge-by-edge
+-- sweep, which realises only part of the friction at this step
+-- (test_membrane_viscosity_realised.lua), gave 0.435 and 0.984. A sphere turning rigidly deforms nothing, so a membrane viscosity
 -- should not slow it: checked below 0.6 for the chapter's form and within 0.93-1.05 for the
 -- central one (3000-step runs scatter by 0.02).
 local hd = require "hemodpd"
@@ -53,7 +55,7 @@ local function rotation(gamma, steps, viscosityForm)
   local cells = sim:add_cells{ name = "cell", mesh = sphere, species = membrane, parameters = cellParams,
                                centers = { { L / 2, L / 2, (lo + hi) / 2 } },
                                forces = "springs,bending,area_volume" .. (viscosityForm and ",viscosity" or ""),
-                               viscosity_integration = viscosityForm and "exact" or "verlet" }
+                               viscosity_integration = viscosityForm and "implicit" or "verlet" }
   gamma = fluids.cells_in_fluid{ sim = sim, cells = cells, outer = plasma, inner = cytosol, membrane = membrane,
                                  gamma = gamma }.gamma
   local x, v = sim:positions(plasma), sim:velocities(plasma)

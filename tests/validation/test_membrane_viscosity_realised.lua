@@ -12,10 +12,12 @@
 -- (gamma^T (2/m) dt = 2.5) the sweep realises 0.57 of it: it relaxes each edge's relative
 -- velocity exactly, but apart from the drift, and a network's smooth motions (a turn, a strain)
 -- are braked less than eq. (3) asks (0.32 at dt 0.004, 0.81 at 0.001, 0.93 at 0.0005, 0.98 at
--- 0.00025). add_cells warns of this; docs/cells.md has the table. The test checks that the
--- sweep converges to the force at a small step (window 3%) and the shortfall the warning states
--- at dt 0.002 (0.50-0.65): an integration that removes it has to change that warning and this
--- window.
+-- 0.00025). add_cells warns of this; docs/cells.md has the table. The implicit solve of each
+-- cell's network (viscosity_integration = "implicit", the Gronbech-Jensen-Farago scheme for a
+-- network) moves the positions by the mean of the velocities before and after the friction and
+-- keeps the whole of it: 230,400 at dt 0.002 and 0.004. The test checks that the sweep converges
+-- to the force at a small step, the implicit solve at the experiments' step and at twice it
+-- (windows of 3%), and the sweep's shortfall the warning states at dt 0.002 (0.50-0.65).
 local hd = require "hemodpd"
 
 local units = hd.Units{ length_um = 1, model_length = 1, temperature = 310, model_kBT = 0.0945, time = 4.08e-4 }
@@ -76,7 +78,12 @@ end
 local force = friction("verlet", 0.00005)
 local exactSmall = friction("exact", 0.0001)
 local exactUsual = friction("exact", 0.002)
-print(string.format("exact at dt 0.0001: %.4f of the force's; at dt 0.002: %.4f", exactSmall / force, exactUsual / force))
+local implicitUsual = friction("implicit", 0.002)
+local implicitLarge = friction("implicit", 0.004)
+print(string.format("exact at dt 0.0001: %.4f of the force's; at dt 0.002: %.4f; implicit at dt 0.002: %.4f, at 0.004: %.4f",
+                    exactSmall / force, exactUsual / force, implicitUsual / force, implicitLarge / force))
 assert(math.abs(exactSmall / force - 1) < 0.03, "the exact sweep at dt 0.0001 against the force: " .. exactSmall / force)
+assert(math.abs(implicitUsual / force - 1) < 0.03, "the implicit solve at dt 0.002 against the force: " .. implicitUsual / force)
+assert(math.abs(implicitLarge / force - 1) < 0.03, "the implicit solve at dt 0.004 against the force: " .. implicitLarge / force)
 assert(exactUsual / force > 0.50 and exactUsual / force < 0.65,
        "the exact sweep's friction at dt 0.002 left the window the warning states: " .. exactUsual / force)

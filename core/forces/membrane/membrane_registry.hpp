@@ -25,6 +25,10 @@ struct MembraneTermOptions {
   // before the forces (membrane_viscosity_sweep.hpp) instead of as a force: stable at any
   // gammaT dt / m, but short of the friction asked where that is not small (docs/cells.md).
   bool exactViscosity = false;
+  // With exactViscosity: each cell's edge network solved implicitly instead of edge by edge (the
+  // Gronbech-Jensen-Farago scheme for a network, membrane_viscosity_sweep.hpp), which keeps the
+  // whole friction at any step.
+  bool implicitViscosity = false;
 };
 
 struct MembraneTermEntry {

@@ -358,11 +358,22 @@ function M.Run:membrane_viscosity_form(also)
   return "chapter"
 end
 
--- The exact sweep of the membrane viscosity runs on one MPI rank: over several, an error before
--- anything runs that names the word that runs without it.
+-- How a cell experiment integrates its membrane viscosity at the usual step, from its words
+-- (add_cells' viscosity_integration): "exact", edge by edge (the default), or "implicit", each
+-- cell's network solved at once (the word implicit_membrane_viscosity), which keeps the whole of
+-- eq. (3)'s friction where the edge sweep realises 0.57 of a cell's rotational friction at dt
+-- 0.002 (docs/cells.md). The experiments' results and checks were measured with the sweep; the
+-- implicit solve becomes their default once they are measured again with it.
+M.implicit_word = "solve each cell's edge network at once (add_cells' viscosity_integration = \"implicit\"), which keeps the whole of eq. (3)'s membrane viscosity at this step; the default integrates it edge by edge, which at dt 0.002 realises only 0.57 of a cell's rotational friction and about 0.6 of its strain viscosity (a third in the central form; docs/cells.md)"
+function M.Run:membrane_viscosity_integration()
+  return self.words.implicit_membrane_viscosity and "implicit" or "exact"
+end
+
+-- The integration of the membrane viscosity at the usual step runs on one MPI rank: over
+-- several, an error before anything runs that names the word that runs without it.
 function M.Run:exact_sweep_on_one_rank()
   if hd.mpi.size() > 1 then
-    error("the membrane viscosity is integrated exactly edge by edge, which runs on one MPI rank only: " ..
+    error("the membrane viscosity is integrated cell by cell at the usual step, which runs on one MPI rank only: " ..
           "give no_membrane_viscosity to run over " .. hd.mpi.size() .. " ranks", 0)
   end
 end

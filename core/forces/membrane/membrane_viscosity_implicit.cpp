@@ -1,0 +1,211 @@
+#include "core/forces/membrane/membrane_viscosity_implicit.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/base/error.hpp"
+#include "core/base/rng.hpp"
+#include "core/bodies/rigid_body.hpp"
+#include "core/forces/membrane/membrane_viscosity_sweep.hpp"
+#include "core/system/simulation.hpp"
+
+namespace hemo::forces {
+
+namespace {
+constexpr uint64_t kImplicitStream = 0x5a4d12;  // apart from the sweep's and the forces' noise
+
+// One cell's solve (the header): xl, vl (and pl, the predicted velocities, or null) are the
+// cell's positions and half-step velocities in the mesh's order, g0-g2 the edges' Gaussian
+// numbers. Solved for the change v' - v*; returns the iterations.
+int relaxCellImplicit(const std::vector<mesh::Edge>& edges, uint32_t nv, std::vector<double>& xl,
+                      std::vector<double>& vl, std::vector<double>* pl, const double* g0,
+                      const double* g1, const double* g2, double gammaT, double gammaC, double kBT,
+                      double mass, double dt, const double* L, const double* inverseL) {
+  const size_t n3 = 3 * size_t(nv), ne = edges.size();
+  std::vector<double> normal(3 * ne, 0.0);
+  for (size_t e = 0; e < ne; ++e) {
+    const size_t a = 3 * size_t(edges[e].a), b = 3 * size_t(edges[e].b);
+    double d[3];
+    for (int k = 0; k < 3; ++k) {
+      d[k] = xl[a + k] - xl[b + k];
+      d[k] -= L[k] * std::rint(d[k] * inverseL[k]);
+    }
+    const double length2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    if (!(length2 > 0)) continue;  // coincident vertices: the edge has no direction, no friction
+    const double inverse = 1 / std::sqrt(length2);
+    for (int k = 0; k < 3; ++k) normal[3 * e + k] = d[k] * inverse;
+  }
+  // Gamma u, added to out times `scale`
+  auto friction = [&](const std::vector<double>& u, double scale, std::vector<double>& out) {
+    for (size_t e = 0; e < ne; ++e) {
+      const double* n = &normal[3 * e];
+      const size_t a = 3 * size_t(edges[e].a), b = 3 * size_t(edges[e].b);
+      const double d[3] = {u[a] - u[b], u[a + 1] - u[b + 1], u[a + 2] - u[b + 2]};
+      const double along = gammaC * (d[0] * n[0] + d[1] * n[1] + d[2] * n[2]);
+      for (int k = 0; k < 3; ++k) {
+        const double t = scale * (gammaT * d[k] + along * n[k]);
+        out[a + k] += t;
+        out[b + k] -= t;
+      }
+    }
+  };
+  const double h = 0.5 * dt;
+  // the right-hand side for the change: -dt Gamma v* + beta
+  std::vector<double> rhs(n3, 0.0);
+  friction(vl, -dt, rhs);
+  const double noise = std::sqrt(2 * kBT * dt);
+  const double rootT = std::sqrt(gammaT), rootAlong = std::sqrt(gammaT + gammaC);
+  for (size_t e = 0; e < ne; ++e) {
+    const double* n = &normal[3 * e];
+    const double g[3] = {g0[e], g1[e], g2[e]};
+    const double gAlong = g[0] * n[0] + g[1] * n[1] + g[2] * n[2];
+    const size_t a = 3 * size_t(edges[e].a), b = 3 * size_t(edges[e].b);
+    for (int k = 0; k < 3; ++k) {
+      // (gammaT 1 + gammaC n n^T)^(1/2) g: sqrt(gammaT) across the edge, sqrt(gammaT + gammaC)
+      // along it (an edge without a direction gets the isotropic part only)
+      const double t = noise * (rootT * (g[k] - gAlong * n[k]) + rootAlong * gAlong * n[k]);
+      rhs[a + k] += t;
+      rhs[b + k] -= t;
+    }
+  }
+  // the diagonal of m + dt/2 Gamma
+  std::vector<double> diagonal(n3, mass);
+  for (size_t e = 0; e < ne; ++e) {
+    const double* n = &normal[3 * e];
+    for (int k = 0; k < 3; ++k) {
+      const double t = h * (gammaT + gammaC * n[k] * n[k]);
+      diagonal[3 * size_t(edges[e].a) + k] += t;
+      diagonal[3 * size_t(edges[e].b) + k] += t;
+    }
+  }
+  // preconditioned conjugate gradients for (m + dt/2 Gamma) change = rhs, from 0
+  std::vector<double> change(n3, 0.0), r = rhs, z(n3), p(n3), q(n3);
+  double rhsNorm2 = 0;
+  for (double v : rhs) rhsNorm2 += v * v;
+  const double stop2 = 1e-14 * rhsNorm2;  // a residual of 1e-7 of the right-hand side
+  double rz = 0;
+  for (size_t i = 0; i < n3; ++i) {
+    z[i] = r[i] / diagonal[i];
+    p[i] = z[i];
+    rz += r[i] * z[i];
+  }
+  int iterations = 0;
+  const int most = 10 * int(n3) + 100;
+  for (double r2 = rhsNorm2; r2 > stop2 && iterations < most; ++iterations) {
+    for (size_t i = 0; i < n3; ++i) q[i] = mass * p[i];
+    friction(p, h, q);
+    double pq = 0;
+    for (size_t i = 0; i < n3; ++i) pq += p[i] * q[i];
+    if (!(pq > 0)) break;
+    const double alpha = rz / pq;
+    r2 = 0;
+    double rzNext = 0;
+    for (size_t i = 0; i < n3; ++i) {
+      change[i] += alpha * p[i];
+      r[i] -= alpha * q[i];
+      r2 += r[i] * r[i];
+      z[i] = r[i] / diagonal[i];
+      rzNext += r[i] * z[i];
+    }
+    const double beta = rzNext / rz;
+    rz = rzNext;
+    for (size_t i = 0; i < n3; ++i) p[i] = z[i] + beta * p[i];
+  }
+  // the change conserves the cell's momentum exactly in the exact solution: the solve's
+  // remainder is removed
+  double mean[3] = {0, 0, 0};
+  for (uint32_t i = 0; i < nv; ++i)
+    for (int k = 0; k < 3; ++k) mean[k] += change[3 * size_t(i) + k] / nv;
+  for (uint32_t i = 0; i < nv; ++i)
+    for (int k = 0; k < 3; ++k) {
+      const double c = change[3 * size_t(i) + k] - mean[k];
+      vl[3 * size_t(i) + k] += c;
+      if (pl) (*pl)[3 * size_t(i) + k] += c;
+      xl[3 * size_t(i) + k] += h * c;
+    }
+  return iterations;
+}
+
+}  // namespace
+
+MembraneViscosityImplicit::MembraneViscosityImplicit(
+    std::shared_ptr<const cells::MembranePopulation> population, double gammaT, double gammaC,
+    double kBT)
+    : population_(std::move(population)), gammaT_(gammaT), gammaC_(gammaC), kBT_(kBT) {
+  if (!(gammaT >= 0) || !(gammaC >= 0)) fail("membrane_viscosity: gammaT and gammaC must be >= 0");
+  if (!(kBT >= 0)) fail("membrane_viscosity: kBT must be >= 0, got ", kBT);
+  for (const auto& e : population_->mesh().edges()) {
+    edgeA_.push_back(static_cast<uint32_t>(e.a));
+    edgeB_.push_back(static_cast<uint32_t>(e.b));
+  }
+}
+
+void MembraneViscosityImplicit::afterDrift(system::Simulation& sim, Drift& drift) {
+  MembraneViscositySweep::refuseOverRanks(sim);
+  const system::Species& species = sim.species(population_->species());
+  if (!species.integrated)
+    fail("add_cells: viscosity_integration = \"implicit\" needs the vertices' species '",
+         species.name, "' integrated (frozen vertices would not see the change)");
+  system::Particles& p = sim.particles();
+  const int cells = population_->cellCount();
+  const uint32_t nv = static_cast<uint32_t>(population_->verticesPerCell());
+  for (const auto& c : sim.components())
+    if (const auto* body = dynamic_cast<const bodies::RigidBody*>(c.get()))
+      for (uint32_t memberId : body->memberIds())
+        for (int cell = 0; cell < cells; ++cell)
+          if (memberId >= population_->firstId(cell) && memberId < population_->firstId(cell) + nv)
+            fail("add_cells: viscosity_integration = \"implicit\", but vertices of cell ", cell + 1,
+                 " belong to a rigid body, which moves by forces and would not see the solve's "
+                 "change: use the force (viscosity_integration = \"verlet\")");
+  double* v = drift.velocityHalf;
+  double* predicted = drift.velocityPredicted;
+  double* x = p.pos.data();
+  const auto& edges = population_->mesh().edges();
+  const double dt = sim.dt();
+  const uint64_t key = stepKey(sim.seed(), static_cast<uint64_t>(sim.step() + 1), kImplicitStream);
+  uint64_t keys[2];
+  for (int m = 0; m < 2; ++m) keys[m] = mix64(key + 0x9e3779b97f4a7c15ULL * (m + 1));
+  const system::Box& box = sim.box();
+  const double L[3] = {box.length(0), box.length(1), box.length(2)};
+  const double inverseL[3] = {box.inversePeriod(0), box.inversePeriod(1), box.inversePeriod(2)};
+  const size_t ne = edges.size();
+  int most = 0;
+#pragma omp parallel num_threads(sim.threads())
+  {
+    std::vector<uint32_t> index(nv);
+    std::vector<double> xl(3 * size_t(nv)), vl(3 * size_t(nv)), pl(predicted ? 3 * size_t(nv) : 0);
+    std::vector<double> noise0(ne), noise1(ne), noise2(ne);
+#pragma omp for schedule(dynamic, 1) reduction(max : most)
+    for (int cell = 0; cell < cells; ++cell) {
+      const uint32_t first = population_->firstId(cell);
+      for (uint32_t k = 0; k < nv; ++k) {
+        const uint32_t i = index[k] = p.indexOfId[first + k];
+        for (int a = 0; a < 3; ++a) {
+          xl[3 * k + a] = x[3 * size_t(i) + a];
+          vl[3 * k + a] = v[3 * size_t(i) + a];
+          if (predicted) pl[3 * k + a] = predicted[3 * size_t(i) + a];
+        }
+      }
+      for (size_t k = 0; k < ne; ++k)
+        gaussianPairNoise3(keys[0], keys[1], first + edgeA_[k], first + edgeB_[k], noise0[k],
+                           noise1[k], noise2[k]);
+      most = std::max(most, relaxCellImplicit(edges, nv, xl, vl, predicted ? &pl : nullptr,
+                                              noise0.data(), noise1.data(), noise2.data(), gammaT_,
+                                              gammaC_, kBT_, species.mass, dt, L, inverseL));
+      for (uint32_t k = 0; k < nv; ++k)
+        for (int a = 0; a < 3; ++a) {
+          x[3 * size_t(index[k]) + a] = xl[3 * k + a];
+          v[3 * size_t(index[k]) + a] = vl[3 * k + a];
+          if (predicted) predicted[3 * size_t(index[k]) + a] = pl[3 * k + a];
+        }
+    }
+  }
+  lastIterations_ = most;
+  // every vertex moved (the neighbour list's check after the boundaries looks at them)
+  for (int cell = 0; cell < cells; ++cell) {
+    const uint32_t first = population_->firstId(cell);
+    for (uint32_t k = 0; k < nv; ++k) drift.moved.push_back(p.indexOfId[first + k]);
+  }
+}
+
+}  // namespace hemo::forces

@@ -5,7 +5,6 @@
 
 #include "core/base/error.hpp"
 #include "core/base/rng.hpp"
-#include "core/bodies/rigid_body.hpp"
 #include "core/forces/membrane/membrane_viscosity_sweep.hpp"
 #include "core/system/simulation.hpp"
 
@@ -141,22 +140,11 @@ MembraneViscosityImplicit::MembraneViscosityImplicit(
 }
 
 void MembraneViscosityImplicit::afterDrift(system::Simulation& sim, Drift& drift) {
-  MembraneViscositySweep::refuseOverRanks(sim);
+  MembraneViscositySweep::checkVertices(sim, *population_, "implicit");
   const system::Species& species = sim.species(population_->species());
-  if (!species.integrated)
-    fail("add_cells: viscosity_integration = \"implicit\" needs the vertices' species '",
-         species.name, "' integrated (frozen vertices would not see the change)");
   system::Particles& p = sim.particles();
   const int cells = population_->cellCount();
   const uint32_t nv = static_cast<uint32_t>(population_->verticesPerCell());
-  for (const auto& c : sim.components())
-    if (const auto* body = dynamic_cast<const bodies::RigidBody*>(c.get()))
-      for (uint32_t memberId : body->memberIds())
-        for (int cell = 0; cell < cells; ++cell)
-          if (memberId >= population_->firstId(cell) && memberId < population_->firstId(cell) + nv)
-            fail("add_cells: viscosity_integration = \"implicit\", but vertices of cell ", cell + 1,
-                 " belong to a rigid body, which moves by forces and would not see the solve's "
-                 "change: use the force (viscosity_integration = \"verlet\")");
   double* v = drift.velocityHalf;
   double* predicted = drift.velocityPredicted;
   double* x = p.pos.data();

@@ -38,23 +38,33 @@ void MembraneViscositySweep::refuseOverRanks(const system::Simulation& sim) {
       "edge's two vertices may live on two ranks, and the edges are relaxed one after the other");
 }
 
-void MembraneViscositySweep::act(system::Stage, system::Simulation& sim) {
+void MembraneViscositySweep::checkVertices(const system::Simulation& sim,
+                                           const cells::MembranePopulation& population,
+                                           const char* integration) {
   refuseOverRanks(sim);
-  const system::Species& species = sim.species(population_->species());
+  const system::Species& species = sim.species(population.species());
   if (!species.integrated)
-    fail("add_cells: viscosity_integration = \"exact\" needs the vertices' species '", species.name,
-         "' integrated (frozen vertices would not see the impulses)");
-  system::Particles& p = sim.particles();
-  const int cells = population_->cellCount();
-  const uint32_t nv = static_cast<uint32_t>(population_->verticesPerCell());
+    fail("add_cells: viscosity_integration = \"", integration, "\" needs the vertices' species '",
+         species.name, "' integrated (frozen vertices would not see its velocity changes)");
+  const int cells = population.cellCount();
+  const uint32_t nv = static_cast<uint32_t>(population.verticesPerCell());
   for (const auto& c : sim.components())
     if (const auto* body = dynamic_cast<const bodies::RigidBody*>(c.get()))
       for (uint32_t memberId : body->memberIds())
         for (int cell = 0; cell < cells; ++cell)
-          if (memberId >= population_->firstId(cell) && memberId < population_->firstId(cell) + nv)
-            fail("add_cells: viscosity_integration = \"exact\", but vertices of cell ", cell + 1,
-                 " belong to a rigid body, which moves by forces and would not see the sweep's "
-                 "impulses: use the force (viscosity_integration = \"verlet\")");
+          if (memberId >= population.firstId(cell) && memberId < population.firstId(cell) + nv)
+            fail("add_cells: viscosity_integration = \"", integration, "\", but vertices of cell ",
+                 cell + 1,
+                 " belong to a rigid body, which moves by forces and would not see its velocity "
+                 "changes: use the force (viscosity_integration = \"verlet\")");
+}
+
+void MembraneViscositySweep::act(system::Stage, system::Simulation& sim) {
+  checkVertices(sim, *population_, "exact");
+  const system::Species& species = sim.species(population_->species());
+  system::Particles& p = sim.particles();
+  const int cells = population_->cellCount();
+  const uint32_t nv = static_cast<uint32_t>(population_->verticesPerCell());
   std::vector<double>& velocity = sim.halfStepVelocities();
   // with lambda != 1/2 the predicted velocities (vel) get the same changes
   double* predicted = &velocity == &p.vel ? nullptr : p.vel.data();

@@ -47,6 +47,10 @@ class MembraneViscositySweep : public system::Component {
   void act(system::Stage, system::Simulation& sim) override;
   // Throws, saying why, when `sim` runs over several MPI ranks.
   static void refuseOverRanks(const system::Simulation& sim);
+  // Throws, naming the integration, over several ranks, for vertices that are not integrated
+  // and for vertices of a rigid body (both would not see the velocity changes).
+  static void checkVertices(const system::Simulation& sim,
+                            const cells::MembranePopulation& population, const char* integration);
 
  private:
   std::shared_ptr<const cells::MembranePopulation> population_;

@@ -144,12 +144,14 @@ int addCells(lua_State* L) {
         "add_cells: viscosity_integration must be \"verlet\" (the force), \"exact\" (the sweep) "
         "or \"implicit\" (each cell's network solved at once), got \"",
         integration, "\"");
-  setup.options.exactViscosity = integration == "exact" || integration == "implicit";
-  setup.options.implicitViscosity = integration == "implicit";
+  using Integration = forces::MembraneTermOptions::ViscosityIntegration;
+  setup.options.viscosityIntegration = integration == "exact"      ? Integration::EdgeSweep
+                                       : integration == "implicit" ? Integration::Implicit
+                                                                   : Integration::Force;
   setup.terms = forces::parseMembraneTerms(p.string("forces", "springs,bending,area_volume,viscosity"));
   p.checkAllUsed();
   auto population = cells::addCells(*sim, setup);
-  if (setup.options.exactViscosity && !setup.options.implicitViscosity &&
+  if (setup.options.viscosityIntegration == Integration::EdgeSweep &&
       std::find(setup.terms.begin(), setup.terms.end(), "viscosity") != setup.terms.end())
     warnOfSweepShortfall(*sim, setup);
   push(L, std::make_shared<CellsRef>(CellsRef{sim, population}));

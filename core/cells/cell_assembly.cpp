@@ -30,8 +30,10 @@ std::shared_ptr<MembranePopulation> addCells(system::Simulation& sim, const Cell
   std::string list;
   for (const auto& term : setup.terms) list += term + ",";
   const std::vector<std::string> terms = forces::parseMembraneTerms(list);
+  using Integration = forces::MembraneTermOptions::ViscosityIntegration;
+  const Integration integration = setup.options.viscosityIntegration;
   const bool viscositySweep =
-      setup.options.exactViscosity &&
+      integration != Integration::Force &&
       std::find(terms.begin(), terms.end(), std::string("viscosity")) != terms.end();
   if (viscositySweep) forces::MembraneViscositySweep::refuseOverRanks(sim);
   auto population = std::make_shared<MembranePopulation>(setup.name, setup.mesh, setup.species);
@@ -62,7 +64,7 @@ std::shared_ptr<MembranePopulation> addCells(system::Simulation& sim, const Cell
     population->addCell(first + static_cast<uint32_t>(c * ref.size()));
   sim.addPopulation(population);
   if (force->size() > 0) sim.addForce(std::move(force));
-  if (viscositySweep && setup.options.implicitViscosity)
+  if (viscositySweep && integration == Integration::Implicit)
     sim.addBoundary(std::make_shared<forces::MembraneViscosityImplicit>(
         population, setup.parameters.gammaT, setup.parameters.gammaC, setup.parameters.kBT));
   else if (viscositySweep)

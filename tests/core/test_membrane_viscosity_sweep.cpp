@@ -43,7 +43,9 @@ Membranes membranes(double gammaT, double gammaC, double kBT, bool exact, bool s
   cell.species = m.species;
   cell.terms = shape ? std::vector<std::string>{"springs", "area_volume", "viscosity"}
                      : std::vector<std::string>{"viscosity"};
-  cell.options.exactViscosity = exact;
+  cell.options.viscosityIntegration =
+      exact ? forces::MembraneTermOptions::ViscosityIntegration::EdgeSweep
+            : forces::MembraneTermOptions::ViscosityIntegration::Force;
   cell.parameters.kBT = kBT;
   cell.parameters.mu0 = 2.0;
   cell.parameters.x0 = 1 / 2.2;

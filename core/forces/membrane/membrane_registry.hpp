@@ -21,14 +21,13 @@ struct MembraneTermOptions {
   // A departure from the chapter, by name only: every edge takes its own angle in the mesh as
   // its reference (the mesh's shape becomes a bending minimum), and theta0 is not used.
   bool perEdgeAngles = false;
-  // The membrane viscosity of eq. (3)-(4) integrated exactly edge by edge after the drift and
-  // before the forces (membrane_viscosity_sweep.hpp) instead of as a force: stable at any
-  // gammaT dt / m, but short of the friction asked where that is not small (docs/cells.md).
-  bool exactViscosity = false;
-  // With exactViscosity: each cell's edge network solved implicitly instead of edge by edge (the
-  // Gronbech-Jensen-Farago scheme for a network, membrane_viscosity_sweep.hpp), which keeps the
-  // whole friction at any step.
-  bool implicitViscosity = false;
+  // How the membrane viscosity of eq. (3)-(4) is integrated: as a force (Force, the default),
+  // exactly edge by edge after the drift and before the forces (EdgeSweep,
+  // membrane_viscosity_sweep.hpp: stable at any gammaT dt / m, but short of the friction asked
+  // where that is not small, docs/cells.md), or with each cell's edge network solved at once
+  // (Implicit, membrane_viscosity_implicit.hpp: the whole friction at any step).
+  enum class ViscosityIntegration { Force, EdgeSweep, Implicit };
+  ViscosityIntegration viscosityIntegration = ViscosityIntegration::Force;
 };
 
 struct MembraneTermEntry {

@@ -13,15 +13,40 @@ namespace hemo::forces {
 namespace {
 constexpr uint64_t kImplicitStream = 0x5a4d12;  // apart from the sweep's and the forces' noise
 
-// One cell's solve (the header): xl, vl (and pl, the predicted velocities, or null) are the
-// cell's positions and half-step velocities in the mesh's order, g0-g2 the edges' Gaussian
-// numbers. Solved for the change v' - v*; returns the iterations.
-int relaxCellImplicit(const std::vector<mesh::Edge>& edges, uint32_t nv, std::vector<double>& xl,
-                      std::vector<double>& vl, std::vector<double>* pl, const double* g0,
-                      const double* g1, const double* g2, double gammaT, double gammaC, double kBT,
-                      double mass, double dt, const double* L, const double* inverseL) {
+// A thread's arrays for one cell at a time, sized once: the cell's positions and half-step
+// velocities (and predicted ones) in the mesh's order, the edges' Gaussian numbers and unit
+// vectors, and the conjugate-gradient vectors.
+struct CellScratch {
+  std::vector<uint32_t> index;
+  std::vector<double> xl, vl, pl, g0, g1, g2, normal, rhs, diagonal, change, r, z, p, q;
+  CellScratch(uint32_t nv, size_t ne, bool predicted)
+      : index(nv),
+        xl(3 * size_t(nv)),
+        vl(3 * size_t(nv)),
+        pl(predicted ? 3 * size_t(nv) : 0),
+        g0(ne),
+        g1(ne),
+        g2(ne),
+        normal(3 * ne),
+        rhs(3 * size_t(nv)),
+        diagonal(3 * size_t(nv)),
+        change(3 * size_t(nv)),
+        r(3 * size_t(nv)),
+        z(3 * size_t(nv)),
+        p(3 * size_t(nv)),
+        q(3 * size_t(nv)) {}
+};
+
+// One cell's solve (the header) on the cell's copies in `s`: its velocities (and predicted ones,
+// with `predicted`) and positions change by the solve.
+void relaxCellImplicit(const std::vector<mesh::Edge>& edges, uint32_t nv, CellScratch& s,
+                       bool predicted, double gammaT, double gammaC, double kBT, double mass,
+                       double dt, const double* L, const double* inverseL) {
   const size_t n3 = 3 * size_t(nv), ne = edges.size();
-  std::vector<double> normal(3 * ne, 0.0);
+  std::vector<double>&xl = s.xl, &vl = s.vl, &normal = s.normal, &rhs = s.rhs,
+  &diagonal = s.diagonal, &change = s.change, &r = s.r, &z = s.z, &p = s.p, &q = s.q;
+  const double *g0 = s.g0.data(), *g1 = s.g1.data(), *g2 = s.g2.data();
+  std::fill(normal.begin(), normal.end(), 0.0);
   for (size_t e = 0; e < ne; ++e) {
     const size_t a = 3 * size_t(edges[e].a), b = 3 * size_t(edges[e].b);
     double d[3];
@@ -50,7 +75,7 @@ int relaxCellImplicit(const std::vector<mesh::Edge>& edges, uint32_t nv, std::ve
   };
   const double h = 0.5 * dt;
   // the right-hand side for the change: -dt Gamma v* + beta
-  std::vector<double> rhs(n3, 0.0);
+  std::fill(rhs.begin(), rhs.end(), 0.0);
   friction(vl, -dt, rhs);
   const double noise = std::sqrt(2 * kBT * dt);
   const double rootT = std::sqrt(gammaT), rootAlong = std::sqrt(gammaT + gammaC);
@@ -68,7 +93,7 @@ int relaxCellImplicit(const std::vector<mesh::Edge>& edges, uint32_t nv, std::ve
     }
   }
   // the diagonal of m + dt/2 Gamma
-  std::vector<double> diagonal(n3, mass);
+  std::fill(diagonal.begin(), diagonal.end(), mass);
   for (size_t e = 0; e < ne; ++e) {
     const double* n = &normal[3 * e];
     for (int k = 0; k < 3; ++k) {
@@ -78,7 +103,8 @@ int relaxCellImplicit(const std::vector<mesh::Edge>& edges, uint32_t nv, std::ve
     }
   }
   // preconditioned conjugate gradients for (m + dt/2 Gamma) change = rhs, from 0
-  std::vector<double> change(n3, 0.0), r = rhs, z(n3), p(n3), q(n3);
+  std::fill(change.begin(), change.end(), 0.0);
+  r = rhs;
   double rhsNorm2 = 0;
   for (double v : rhs) rhsNorm2 += v * v;
   const double stop2 = 1e-14 * rhsNorm2;  // a residual of 1e-7 of the right-hand side
@@ -119,10 +145,9 @@ int relaxCellImplicit(const std::vector<mesh::Edge>& edges, uint32_t nv, std::ve
     for (int k = 0; k < 3; ++k) {
       const double c = change[3 * size_t(i) + k] - mean[k];
       vl[3 * size_t(i) + k] += c;
-      if (pl) (*pl)[3 * size_t(i) + k] += c;
+      if (predicted) s.pl[3 * size_t(i) + k] += c;
       xl[3 * size_t(i) + k] += h * c;
     }
-  return iterations;
 }
 
 }  // namespace
@@ -133,10 +158,6 @@ MembraneViscosityImplicit::MembraneViscosityImplicit(
     : population_(std::move(population)), gammaT_(gammaT), gammaC_(gammaC), kBT_(kBT) {
   if (!(gammaT >= 0) || !(gammaC >= 0)) fail("membrane_viscosity: gammaT and gammaC must be >= 0");
   if (!(kBT >= 0)) fail("membrane_viscosity: kBT must be >= 0, got ", kBT);
-  for (const auto& e : population_->mesh().edges()) {
-    edgeA_.push_back(static_cast<uint32_t>(e.a));
-    edgeB_.push_back(static_cast<uint32_t>(e.b));
-  }
 }
 
 void MembraneViscosityImplicit::afterDrift(system::Simulation& sim, Drift& drift) {
@@ -157,38 +178,33 @@ void MembraneViscosityImplicit::afterDrift(system::Simulation& sim, Drift& drift
   const double L[3] = {box.length(0), box.length(1), box.length(2)};
   const double inverseL[3] = {box.inversePeriod(0), box.inversePeriod(1), box.inversePeriod(2)};
   const size_t ne = edges.size();
-  int most = 0;
 #pragma omp parallel num_threads(sim.threads())
   {
-    std::vector<uint32_t> index(nv);
-    std::vector<double> xl(3 * size_t(nv)), vl(3 * size_t(nv)), pl(predicted ? 3 * size_t(nv) : 0);
-    std::vector<double> noise0(ne), noise1(ne), noise2(ne);
-#pragma omp for schedule(dynamic, 1) reduction(max : most)
+    CellScratch s(nv, ne, predicted != nullptr);
+#pragma omp for schedule(dynamic, 1)
     for (int cell = 0; cell < cells; ++cell) {
       const uint32_t first = population_->firstId(cell);
       for (uint32_t k = 0; k < nv; ++k) {
-        const uint32_t i = index[k] = p.indexOfId[first + k];
+        const uint32_t i = s.index[k] = p.indexOfId[first + k];
         for (int a = 0; a < 3; ++a) {
-          xl[3 * k + a] = x[3 * size_t(i) + a];
-          vl[3 * k + a] = v[3 * size_t(i) + a];
-          if (predicted) pl[3 * k + a] = predicted[3 * size_t(i) + a];
+          s.xl[3 * k + a] = x[3 * size_t(i) + a];
+          s.vl[3 * k + a] = v[3 * size_t(i) + a];
+          if (predicted) s.pl[3 * k + a] = predicted[3 * size_t(i) + a];
         }
       }
       for (size_t k = 0; k < ne; ++k)
-        gaussianPairNoise3(keys[0], keys[1], first + edgeA_[k], first + edgeB_[k], noise0[k],
-                           noise1[k], noise2[k]);
-      most = std::max(most, relaxCellImplicit(edges, nv, xl, vl, predicted ? &pl : nullptr,
-                                              noise0.data(), noise1.data(), noise2.data(), gammaT_,
-                                              gammaC_, kBT_, species.mass, dt, L, inverseL));
+        gaussianPairNoise3(keys[0], keys[1], first + uint32_t(edges[k].a),
+                           first + uint32_t(edges[k].b), s.g0[k], s.g1[k], s.g2[k]);
+      relaxCellImplicit(edges, nv, s, predicted != nullptr, gammaT_, gammaC_, kBT_, species.mass,
+                        dt, L, inverseL);
       for (uint32_t k = 0; k < nv; ++k)
         for (int a = 0; a < 3; ++a) {
-          x[3 * size_t(index[k]) + a] = xl[3 * k + a];
-          v[3 * size_t(index[k]) + a] = vl[3 * k + a];
-          if (predicted) predicted[3 * size_t(index[k]) + a] = pl[3 * k + a];
+          x[3 * size_t(s.index[k]) + a] = s.xl[3 * k + a];
+          v[3 * size_t(s.index[k]) + a] = s.vl[3 * k + a];
+          if (predicted) predicted[3 * size_t(s.index[k]) + a] = s.pl[3 * k + a];
         }
     }
   }
-  lastIterations_ = most;
   // every vertex moved (the neighbour list's check after the boundaries looks at them)
   for (int cell = 0; cell < cells; ++cell) {
     const uint32_t first = population_->firstId(cell);

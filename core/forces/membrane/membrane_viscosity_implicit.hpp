@@ -39,14 +39,10 @@ class MembraneViscosityImplicit : public system::Boundary {
   void afterDrift(system::Simulation& sim, Drift& drift) override;
   void afterRebuild(system::Simulation&) override {}
   bool excludes(int, const double*) const override { return false; }
-  // the most conjugate-gradient iterations a cell took in the last step
-  int lastIterations() const { return lastIterations_; }
 
  private:
   std::shared_ptr<const cells::MembranePopulation> population_;
   double gammaT_, gammaC_, kBT_;
-  std::vector<uint32_t> edgeA_, edgeB_;
-  int lastIterations_ = 0;
 };
 
 }  // namespace hemo::forces

@@ -15,12 +15,13 @@
 // It acts right after the drift, as a boundary does, and before the boundaries added after it
 // (a population's bounce-back, added after its cells), so that bounce-back sees the vertices
 // where this step leaves them; the vertices it moves are listed for the neighbour list's check.
-// Each cell's system is solved by conjugate gradients (diagonal preconditioner, to 1e-7 of the
-// right-hand side: about 20 iterations at the chapter's eta_m and dt 0.002), the change's mean
-// removed, so that the cell's momentum is kept to round-off. Cells in parallel (they share no
-// vertex): the result does not depend on the thread count; the noise is a pure function of
-// (seed, step, the edge's ids). Refused: over several MPI ranks, a vertex species that is not
-// integrated, vertices of a rigid body. Not counted: the term's stress is not in the virial.
+// Each cell's system is solved by conjugate gradients (each vertex's 3x3 block as the
+// preconditioner, to 1e-5 of the right-hand side: 13 iterations at the chapter's eta_m and dt
+// 0.002, 19 in the central form), the change's mean removed, so that the cell's momentum is kept to
+// round-off. Cells in parallel (they share no vertex): the result does not depend on the thread
+// count; the noise is a pure function of (seed, step, the edge's ids). Refused: over several MPI
+// ranks, a vertex species that is not integrated, vertices of a rigid body. Not counted: the term's
+// stress is not in the virial.
 #include <memory>
 #include <string>
 #include <vector>
@@ -43,6 +44,7 @@ class MembraneViscosityImplicit : public system::Boundary {
  private:
   std::shared_ptr<const cells::MembranePopulation> population_;
   double gammaT_, gammaC_, kBT_;
+  std::vector<uint32_t> edgeA_, edgeB_;  // the mesh's edges' ends, for the noise loop
 };
 
 }  // namespace hemo::forces

@@ -18,13 +18,35 @@ MembraneViscositySweep::MembraneViscositySweep(
     std::shared_ptr<const cells::MembranePopulation> population, double gammaT, double gammaC,
     double kBT)
     : population_(std::move(population)), gammaT_(gammaT), gammaC_(gammaC), kBT_(kBT) {
-  if (!(gammaT >= 0) || !(gammaC >= 0)) fail("membrane_viscosity: gammaT and gammaC must be >= 0");
-  if (!(kBT >= 0)) fail("membrane_viscosity: kBT must be >= 0, got ", kBT);
+  checkParameters(gammaT, gammaC, kBT);
   if (population_)
     for (const auto& e : population_->mesh().edges()) {
       edgeA_.push_back(static_cast<uint32_t>(e.a));
       edgeB_.push_back(static_cast<uint32_t>(e.b));
     }
+}
+
+void MembraneViscositySweep::checkParameters(double gammaT, double gammaC, double kBT) {
+  if (!(gammaT >= 0) || !(gammaC >= 0)) fail("membrane_viscosity: gammaT and gammaC must be >= 0");
+  if (!(kBT >= 0)) fail("membrane_viscosity: kBT must be >= 0, got ", kBT);
+}
+
+void MembraneViscositySweep::edgeNoise(uint64_t key, uint32_t first, const std::vector<uint32_t>& a,
+                                       const std::vector<uint32_t>& b, double* g0, double* g1,
+                                       double* g2) {
+  uint64_t keys[2];
+  for (int m = 0; m < 2; ++m) keys[m] = mix64(key + 0x9e3779b97f4a7c15ULL * (m + 1));
+  const uint32_t* ea = a.data();
+  const uint32_t* eb = b.data();
+  const size_t ne = a.size();
+#pragma omp simd
+  for (size_t k = 0; k < ne; ++k) {
+    double first0, second0, third0;
+    gaussianPairNoise3(keys[0], keys[1], first + ea[k], first + eb[k], first0, second0, third0);
+    g0[k] = first0;
+    g1[k] = second0;
+    g2[k] = third0;
+  }
 }
 
 std::vector<MembraneViscositySweep::Slot> MembraneViscositySweep::slots() const {
@@ -80,8 +102,6 @@ void MembraneViscositySweep::act(system::Stage, system::Simulation& sim) {
   const double noiseAlong = std::sqrt(kBT_ * M * (1 - decayAlong * decayAlong));
   const double noiseAcross = std::sqrt(kBT_ * M * (1 - decayAcross * decayAcross));
   const uint64_t key = stepKey(sim.seed(), static_cast<uint64_t>(sim.step() + 1), kSweepStream);
-  uint64_t keys[2];
-  for (int m = 0; m < 2; ++m) keys[m] = mix64(key + 0x9e3779b97f4a7c15ULL * (m + 1));
   const system::Box& box = sim.box();
   const double L[3] = {box.length(0), box.length(1), box.length(2)};
   const double inverseL[3] = {box.inversePeriod(0), box.inversePeriod(1), box.inversePeriod(2)};
@@ -107,22 +127,7 @@ void MembraneViscositySweep::act(system::Stage, system::Simulation& sim) {
           if (predicted) pl[3 * k + a] = predicted[3 * size_t(i) + a];
         }
       }
-      {
-        const uint32_t* ea = edgeA_.data();
-        const uint32_t* eb = edgeB_.data();
-        double* g0 = noise0.data();
-        double* g1 = noise1.data();
-        double* g2 = noise2.data();
-#pragma omp simd
-        for (size_t k = 0; k < ne; ++k) {
-          double first0, second0, third0;
-          gaussianPairNoise3(keys[0], keys[1], first + ea[k], first + eb[k], first0, second0,
-                             third0);
-          g0[k] = first0;
-          g1[k] = second0;
-          g2[k] = third0;
-        }
-      }
+      edgeNoise(key, first, edgeA_, edgeB_, noise0.data(), noise1.data(), noise2.data());
       for (size_t edge = 0; edge < ne; ++edge) {
         const auto& e = edges[edge];
         const size_t a = 3 * size_t(e.a), b = 3 * size_t(e.b);

@@ -51,6 +51,13 @@ class MembraneViscositySweep : public system::Component {
   // and for vertices of a rigid body (both would not see the velocity changes).
   static void checkVertices(const system::Simulation& sim,
                             const cells::MembranePopulation& population, const char* integration);
+  // Throws unless gammaT, gammaC and kBT are >= 0 (shared with the implicit solve).
+  static void checkParameters(double gammaT, double gammaC, double kBT);
+  // Eq. (4)'s Gaussian numbers of one cell's edges, three an edge (g0, g1, g2: the lab's axes),
+  // a pure function of the step's key, the stream and the edge's two vertex ids (`first` plus
+  // the mesh's edge ends `a`, `b`), drawn in a loop that vectorises.
+  static void edgeNoise(uint64_t key, uint32_t first, const std::vector<uint32_t>& a,
+                        const std::vector<uint32_t>& b, double* g0, double* g1, double* g2);
 
  private:
   std::shared_ptr<const cells::MembranePopulation> population_;

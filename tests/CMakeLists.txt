@@ -108,7 +108,7 @@ if(HEMODPD_MPI)
   foreach(ranks 2 3)
     hemodpd_mpi_test(mpi.test_decomposed_adhesion_${ranks} ${ranks} test_decomposed_adhesion.lua)
   endforeach()
-  # the blood tube's and the parachute's default (the membrane viscosity's exact sweep) is
+  # the blood tube's and the parachute's default (the membrane viscosity, integrated cell by cell) is
   # refused over 2 ranks
   hemodpd_mpi_test(mpi.test_blood_tube_membrane_viscosity_2 2 test_membrane_viscosity_refused.lua
                    blood_tube viscosity.csv)
@@ -118,7 +118,7 @@ if(HEMODPD_MPI)
   foreach(experiment parachute blood_tube cytometry adhesion)
     if(experiment STREQUAL "parachute")
       set(csv shape.csv)
-      # the membrane viscosity's exact sweep runs on one rank: the departure without it, against
+      # the membrane viscosity's integration runs on one rank: the departure without it, against
       # the outputs test's one-rank run of the same
       set(files shape.png transition.csv frames/cell_2.4e-19_130.png
                 vtu/cell_2.4e-19_130_000000.vtu movie_frames/frame_0000.png word=no_membrane_viscosity)
@@ -134,7 +134,7 @@ if(HEMODPD_MPI)
       set(reference out_test_parachute_no_membrane_viscosity)
     endif()
     if(experiment STREQUAL "blood_tube")
-      # the membrane viscosity's exact sweep runs on one rank: the departure without it, against
+      # the membrane viscosity's integration runs on one rank: the departure without it, against
       # the outputs test's one-rank run of the same
       set(csv viscosity.csv)
       set(files profiles.csv series.csv viscosity.png word=no_membrane_viscosity)

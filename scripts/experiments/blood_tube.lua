@@ -102,9 +102,10 @@ local run = experiment.start{
             fluid_across_membranes = fluids.across_word,
             shardlow_coupling = fluids.shardlow_word,
             resume = "read the cases already finished in out/cases (made with the same settings) instead of running them again, and go on from the checkpoint of a case in progress in out/checkpoints; the rest are run",
-            membrane_viscosity = "the chapter's membrane-viscosity term of eq. (3)-(4) at membrane_viscosity_Pa_s, integrated exactly edge by edge (add_cells' viscosity_integration = \"exact\"; implicit_membrane_viscosity solves each cell's network at once instead): the default since 2026-12-24, the word kept so that older commands run",
+            membrane_viscosity = "the chapter's membrane-viscosity term of eq. (3)-(4) at membrane_viscosity_Pa_s, each cell's network solved at once (add_cells' viscosity_integration = \"implicit\"; edge_sweep_membrane_viscosity integrates it edge by edge instead): the default since 2026-12-24 (solved at once since 2026-12-25), the word kept so that older commands run",
             no_membrane_viscosity = "leave the membrane-viscosity term out, a departure (the default until 2026-12-24; the only choice over several MPI ranks, where the exact sweep does not run)",
             implicit_membrane_viscosity = experiment.implicit_word,
+            edge_sweep_membrane_viscosity = experiment.edge_sweep_word,
             central_membrane_viscosity = "the membrane-viscosity term in its central form, a departure (hd.rbc_parameters' viscosity_form = \"central\": gamma^T = 0 and gamma^C = 4 eta_m / sqrt(3), the same shear viscosity from forces along the edges, which do not brake a cell's rigid rotation as eq. (3)'s gamma^T does), integrated as the chapter's is" },
   parameters = {
     { "diameter_um", 0.0, "um", "tube diameter of the one case to run (0: the mode's cases)", min = 0 },
@@ -161,8 +162,8 @@ local params = hd.rbc_parameters{ units = units, mesh = cell, shear_modulus = pa
 print(membraneViscosityForm == "none" and "membrane viscosity: left out (no_membrane_viscosity, a departure)" or
       string.format("membrane viscosity: eta_m %g Pa s, %s (gamma^T %.4g, gamma^C %.4g), %s", par.membrane_viscosity_Pa_s,
                     membraneViscosityForm == "central" and "the central form, a departure" or "the chapter's form", params.gamma_T, params.gamma_C,
-                    viscosityIntegration == "implicit" and "each cell's network solved at once (implicit_membrane_viscosity)"
-                    or "integrated edge by edge (at this step it realises only part of eq. (3)'s friction: implicit_membrane_viscosity keeps the whole)"))
+                    viscosityIntegration == "implicit" and "each cell's network solved at once"
+                    or "integrated edge by edge (edge_sweep_membrane_viscosity: at this step it realises only part of eq. (3)'s friction)"))
 local cellVolume = cell:volume()
 
 -- the cases: {diameter um, tube hematocrit}

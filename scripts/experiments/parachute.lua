@@ -67,9 +67,10 @@ local run = experiment.start{
   positional = { { "out", "out/parachute", "output folder" },
                  { "mode", "full", "quick, smoke, check or full", choices = { "quick", "smoke", "check", "full" } } },
   words = { viscosity = "the chapter's membrane-viscosity term as a force (dt = 0.0001: 20 times the steps)",
-            membrane_viscosity = "the chapter's membrane-viscosity term of eq. (3)-(4), integrated exactly edge by edge at the usual dt (add_cells' viscosity_integration = \"exact\"; implicit_membrane_viscosity solves each cell's network at once instead): the default since 2026-12-24, the word kept so that older commands run",
+            membrane_viscosity = "the chapter's membrane-viscosity term of eq. (3)-(4) at the usual dt, each cell's network solved at once (add_cells' viscosity_integration = \"implicit\"; edge_sweep_membrane_viscosity integrates it edge by edge instead): the default since 2026-12-24 (solved at once since 2026-12-25), the word kept so that older commands run",
             no_membrane_viscosity = "leave the membrane-viscosity term out, a departure (the default until 2026-12-24: the same steady shapes, reached in a third of the time; the only choice over several MPI ranks)",
             implicit_membrane_viscosity = experiment.implicit_word,
+            edge_sweep_membrane_viscosity = experiment.edge_sweep_word,
             central_membrane_viscosity = "the membrane-viscosity term in its central form, a departure (hd.rbc_parameters' viscosity_form = \"central\": gamma^T = 0, gamma^C = 4 eta_m / sqrt(3), forces along the edges only), integrated exactly as the chapter's is",
             per_edge_angles = "bending with each edge's own angle as reference (a departure from the chapter)",
             fluid_across_membranes = fluids.across_word },
@@ -149,8 +150,8 @@ if options.viscosity then dt = 0.0001 end
 print(not withViscosity and "membrane viscosity: left out (no_membrane_viscosity, a departure)" or
       string.format("membrane viscosity: eta_m %g Pa s, %s, %s", par.membrane_viscosity_Pa_s,
                     centralViscosity and "the central form, a departure" or "the chapter's form",
-                    viscosityIntegration == "implicit" and "each cell's network solved at once (implicit_membrane_viscosity)" or
-                    viscosityIntegration == "exact" and "integrated edge by edge (at this step it realises only part of eq. (3)'s friction: implicit_membrane_viscosity keeps the whole)" or
+                    viscosityIntegration == "implicit" and "each cell's network solved at once" or
+                    viscosityIntegration == "exact" and "integrated edge by edge (edge_sweep_membrane_viscosity: at this step it realises only part of eq. (3)'s friction)" or
                     "as a force at dt 0.0001"))
 
 local healthy = 2.4e-19

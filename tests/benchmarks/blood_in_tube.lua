@@ -5,9 +5,10 @@
 -- the springs, bending and area/volume terms, the contact force between cells, within a cell
 -- beyond its edges and with the wall, and a body force. Loaded with dofile; returns
 -- function(D, Ht, threads, membraneViscosity) -> a table {sim, plasma, cytosol, membrane, cells,
--- placed}. With membraneViscosity the cells also have the experiment's default membrane
--- viscosity (eta_m = 0.022 Pa s in the experiment's time unit, the exact sweep); without it
--- (the fingerprint) they have not.
+-- placed}. With membraneViscosity, an add_cells viscosity_integration ("implicit", the
+-- experiment's default since 2026-12-25, or "exact", the edge sweep), the cells also have the
+-- experiment's membrane viscosity (eta_m = 0.022 Pa s in the experiment's time unit); without it
+-- they have not.
 local hd = require "hemodpd"
 local fluids = require "hemodpd.fluids"
 
@@ -40,7 +41,7 @@ return function(D, Ht, threads, membraneViscosity)
   local cells = sim:add_cells{ name = "rbc", mesh = cell, species = membrane, packing = packing,
                                parameters = membraneViscosity and viscousParams or params,
                                forces = "springs,bending,area_volume" .. (membraneViscosity and ",viscosity" or ""),
-                               viscosity_integration = membraneViscosity and "exact" or "verlet" }
+                               viscosity_integration = membraneViscosity or "verlet" }
   fluids.cells_in_fluid{ sim = sim, cells = cells, outer = plasma, inner = cytosol, membrane = membrane,
                          walls = { wall }, coupling_rc = 1.0 }  -- the experiment's (1 um)
   local contact = { epsilon = 10 * kBT, sigma = 0.45 }

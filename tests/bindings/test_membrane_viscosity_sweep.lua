@@ -80,7 +80,7 @@ expect("viscosity_form must be 'chapter' (gamma^C = gamma^T / 3) or 'central' (g
 -- coupling's dissipative forces see the velocities it left. Run after them (until 2026-12-24),
 -- this cell in the parachute's tube (300 vertices, seed 31, at rest) ran away at step 12.
 local parachuteOut = "out_test_membrane_viscosity_parachute"
-arg = { parachuteOut, "quick", "membrane_viscosity", "velocities=0", "settle_ms=0.2", "sample_ms=0.01", "vertices=300",
+arg = { parachuteOut, "quick", "edge_sweep_membrane_viscosity", "velocities=0", "settle_ms=0.2", "sample_ms=0.01", "vertices=300",
         "threads=1" }
 dofile(here .. "/scripts/experiments/parachute.lua")
 local shape = assert(io.open(parachuteOut .. "/shape.csv"), "the parachute run with the exact sweep did not finish")

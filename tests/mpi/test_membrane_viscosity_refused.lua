@@ -1,6 +1,6 @@
 -- An experiment over several ranks: its default, the chapter's membrane viscosity, is integrated
--- exactly edge by edge on one rank only, so the experiment stops before it runs anything and
--- names the word that runs it over several (no_membrane_viscosity).
+-- cell by cell (each cell's network solved at once) on one rank only, so the experiment stops
+-- before it runs anything and names the word that runs it over several (no_membrane_viscosity).
 --
 --   mpirun -np 2 hemodpd tests/mpi/test_membrane_viscosity_refused.lua EXPERIMENT CSV
 --

@@ -359,14 +359,18 @@ function M.Run:membrane_viscosity_form(also)
 end
 
 -- How a cell experiment integrates its membrane viscosity at the usual step, from its words
--- (add_cells' viscosity_integration): "exact", edge by edge (the default), or "implicit", each
--- cell's network solved at once (the word implicit_membrane_viscosity), which keeps the whole of
--- eq. (3)'s friction where the edge sweep realises 0.57 of a cell's rotational friction at dt
--- 0.002 (docs/cells.md). The experiments' results and checks were measured with the sweep; the
--- implicit solve becomes their default once they are measured again with it.
-M.implicit_word = "solve each cell's edge network at once (add_cells' viscosity_integration = \"implicit\"), which keeps the whole of eq. (3)'s membrane viscosity at this step; the default integrates it edge by edge, which at dt 0.002 realises only 0.57 of a cell's rotational friction and about 0.6 of its strain viscosity (a third in the central form; docs/cells.md)"
+-- (add_cells' viscosity_integration): "implicit", each cell's network solved at once, which
+-- keeps the whole of eq. (3)'s friction (the default since 2026-12-25; the word
+-- implicit_membrane_viscosity kept so that older commands run), or "exact", edge by edge (the
+-- word edge_sweep_membrane_viscosity, a departure: the default of 2026-12-24, which realises 0.57
+-- of a cell's rotational friction at dt 0.002; docs/cells.md).
+M.implicit_word = "solve each cell's edge network at once (add_cells' viscosity_integration = \"implicit\"), which keeps the whole of eq. (3)'s membrane viscosity at this step: the default since 2026-12-25, the word kept so that older commands run"
+M.edge_sweep_word = "integrate the membrane viscosity edge by edge instead (add_cells' viscosity_integration = \"exact\"), a departure: the default of 2026-12-24, which at dt 0.002 realises only 0.57 of a cell's rotational friction and about 0.6 of its strain viscosity (a third in the central form; docs/cells.md)"
 function M.Run:membrane_viscosity_integration()
-  return self.words.implicit_membrane_viscosity and "implicit" or "exact"
+  if self.words.edge_sweep_membrane_viscosity and self.words.implicit_membrane_viscosity then
+    error("give only one of edge_sweep_membrane_viscosity and implicit_membrane_viscosity", 0)
+  end
+  return self.words.edge_sweep_membrane_viscosity and "exact" or "implicit"
 end
 
 -- The integration of the membrane viscosity at the usual step runs on one MPI rank: over

@@ -189,6 +189,11 @@ if par.sample_ms > 0 then sampleMs = par.sample_ms end
 local settleSteps = math.max(1, math.floor(settleMs / msPerStep + 0.5))
 local sampleSteps = math.max(10, math.floor(sampleMs / msPerStep + 0.5))
 local sampleEvery = smoke and 10 or 200
+-- the block averages need samples: at least two in the sampling time
+if sampleSteps < 2 * sampleEvery then
+  error(string.format("sample_ms = %g gives %d steps to sample, fewer than two samples (one every %d steps, %.3g ms): give sample_ms >= %.3g",
+                      sampleMs, sampleSteps, sampleEvery, sampleEvery * msPerStep, 2 * sampleEvery * msPerStep), 0)
+end
 -- steps between two checkpoints of a case in progress: a whole number of sample intervals, so
 -- that a checkpoint follows a sample (0: none)
 -- One MPI rank only: the profiles' running sums are each rank's own there.

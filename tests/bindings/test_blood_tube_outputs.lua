@@ -178,6 +178,13 @@ assert(math.abs(withTerm - withoutTerm) > 1e-3, "the membrane viscosity changed 
 local okBoth, errBoth = pcall(runWith, out .. "_both", "no_membrane_viscosity", "central_membrane_viscosity")
 assert(not okBoth and tostring(errBoth):find("give only one of no_membrane_viscosity and central_membrane_viscosity", 1, true),
        tostring(errBoth))
+local okWords, errWords = pcall(runWith, out .. "_words", "edge_sweep_membrane_viscosity", "implicit_membrane_viscosity")
+assert(not okWords and tostring(errWords):find("give only one of edge_sweep_membrane_viscosity and implicit_membrane_viscosity", 1, true),
+       tostring(errWords))
+-- a sampling time that holds no sample is refused before anything runs, with the least it takes
+local okShort, errShort = pcall(runWith, out .. "_short", "sample_ms=0.001")
+assert(not okShort and tostring(errShort):find("sample_ms = 0.001 gives 10 steps to sample, fewer than two samples", 1, true),
+       tostring(errShort))
 local recordPath = out .. "/cases/10_0.3.lua"
 local record = assert(experiment.read_table(recordPath))
 local older = {}

@@ -103,7 +103,7 @@ local run = experiment.start{
             shardlow_coupling = fluids.shardlow_word,
             resume = "read the cases already finished in out/cases (made with the same settings) instead of running them again, and go on from the checkpoint of a case in progress in out/checkpoints; the rest are run",
             membrane_viscosity = "the chapter's membrane-viscosity term of eq. (3)-(4) at membrane_viscosity_Pa_s, each cell's network solved at once (add_cells' viscosity_integration = \"implicit\"; edge_sweep_membrane_viscosity integrates it edge by edge instead): the default since 2026-12-24 (solved at once since 2026-12-25), the word kept so that older commands run",
-            no_membrane_viscosity = "leave the membrane-viscosity term out, a departure (the default until 2026-12-24; the only choice over several MPI ranks, where the exact sweep does not run)",
+            no_membrane_viscosity = "leave the membrane-viscosity term out, a departure (the default until 2026-12-24; the only choice over several MPI ranks, where the membrane viscosity's integration cell by cell does not run)",
             implicit_membrane_viscosity = experiment.implicit_word,
             edge_sweep_membrane_viscosity = experiment.edge_sweep_word,
             central_membrane_viscosity = "the membrane-viscosity term in its central form, a departure (hd.rbc_parameters' viscosity_form = \"central\": gamma^T = 0 and gamma^C = 4 eta_m / sqrt(3), the same shear viscosity from forces along the edges, which do not brake a cell's rigid rotation as eq. (3)'s gamma^T does), integrated as the chapter's is" },
@@ -368,6 +368,11 @@ end
 local function checkSettings(path, saved, want, advice)
   for k = 1, math.max(#want, #saved) do
     if want[k] ~= saved[k] then
+      -- a record of the edge sweep, the default of 2026-12-24, goes on with the word of its departure
+      if tostring(saved[k]):match("^membrane_viscosity=%a+$") and want[k] == saved[k] .. " implicit" then
+        advice = "it integrated the membrane viscosity edge by edge (the default until 2026-12-25): give " ..
+                 "edge_sweep_membrane_viscosity to go on with it, or " .. advice
+      end
       error(string.format("%s was made with %s, this run has %s: %s", path, tostring(saved[k]), tostring(want[k]), advice), 0)
     end
   end

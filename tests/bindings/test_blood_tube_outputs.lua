@@ -187,6 +187,17 @@ assert(not okShort and tostring(errShort):find("sample_ms = 0.001 gives 10 steps
        tostring(errShort))
 local recordPath = out .. "/cases/10_0.3.lua"
 local record = assert(experiment.read_table(recordPath))
+-- a record of the edge sweep (the default until 2026-12-25: its settings line without
+-- " implicit") is refused by the default, naming the word that goes on with it
+local sweepRecord = assert(experiment.read_table(recordPath))
+for k, line in ipairs(sweepRecord.settings) do
+  if line == "membrane_viscosity=chapter implicit" then sweepRecord.settings[k] = "membrane_viscosity=chapter" end
+end
+experiment.write_table(recordPath, sweepRecord)
+arg = { out, "smoke", "resume" }
+local okSweep, errSweep = pcall(dofile, here .. "/scripts/experiments/blood_tube.lua")
+assert(not okSweep and tostring(errSweep):find("give edge_sweep_membrane_viscosity to go on with it", 1, true),
+       tostring(errSweep))
 local older = {}
 for _, line in ipairs(record.settings) do
   if not line:find("^membrane_viscosity=") then older[#older + 1] = line end

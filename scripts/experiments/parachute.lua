@@ -52,9 +52,10 @@
 -- check: the healthy cell at rest and at 200 um/s, short runs (about 4 minutes on 2 cores; 2
 -- without the membrane viscosity): the validation test of the physics
 -- (tests/validation/test_parachute.lua).
--- quick: the healthy cell at four velocities (about 18 minutes on 2 cores; 5 without the membrane
--- viscosity); the full sweep (seven velocities for k_c and twice and four times k_c: about 2.5
--- hours on 2 cores, 45 minutes without the membrane viscosity).
+-- quick: the healthy cell at four velocities (about 30 minutes on 2 cores; 18 with the edge
+-- sweep, 5 without the membrane viscosity); the full sweep (seven velocities for k_c and twice
+-- and four times k_c: about 5 hours on 2 cores, 2.5 with the edge sweep, 45 minutes without the
+-- membrane viscosity).
 local hd = require "hemodpd"
 local fluids = require "hemodpd.fluids"
 local flow = require "hemodpd.flow"
@@ -159,10 +160,13 @@ local rigidities = quick and { healthy } or { healthy, 2 * healthy, 4 * healthy 
 local velocities = quick and { 0, 65, 130, 250 } or { 0, 30, 60, 100, 150, 220, 320 }
 -- near the transition the shape settles slowly: without the membrane viscosity at 130 um/s the
 -- axial eigenvalue still grows between 12,000 and 40,000 steps (10 and 33 ms), at 65 um/s it is
--- flat from the start; with it three times as long (in model time: 80 or 120 units to settle
--- without it, 240 or 360 with it, 10 or 20 to sample; 1 unit = 0.41 ms)
+-- flat from the start; with it integrated edge by edge three times as long, and with its whole
+-- friction (each cell's network solved at once, the default) six times: at 50 um/s the excess was
+-- 0.062 um^2 after 100 ms and 0.114 after 200 ms (2026-12-25). In model time: 80 or 120 units to
+-- settle without it, 240 or 360 with the edge sweep, 480 or 720 with the whole friction, 10 or 20
+-- to sample; 1 unit = 0.41 ms.
 local settleUnits = quick and 80 or 120
-if withViscosity then settleUnits = 3 * settleUnits end
+if withViscosity then settleUnits = (viscosityIntegration == "exact" and 3 or 6) * settleUnits end
 local relaxSteps = math.floor(settleUnits / dt + 0.5)
 local sampleSteps = math.floor((quick and 10 or 20) / dt + 0.5)
 if smoke then velocities, relaxSteps, sampleSteps = { 130 }, 1000, 200 end

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/base/error.hpp"
 #include "core/base/rng.hpp"
 #include "core/forces/membrane/membrane_viscosity_sweep.hpp"
 #include "core/system/simulation.hpp"
@@ -226,24 +225,14 @@ void MembraneViscosityImplicit::afterDrift(system::Simulation& sim, Drift& drift
 #pragma omp for schedule(dynamic, 1)
     for (int cell = 0; cell < cells; ++cell) {
       const uint32_t first = population_->firstId(cell);
-      for (uint32_t k = 0; k < nv; ++k) {
-        const uint32_t i = s.index[k] = p.indexOfId[first + k];
-        for (int a = 0; a < 3; ++a) {
-          s.xl[3 * k + a] = x[3 * size_t(i) + a];
-          s.vl[3 * k + a] = v[3 * size_t(i) + a];
-          if (predicted) s.pl[3 * k + a] = predicted[3 * size_t(i) + a];
-        }
-      }
+      MembraneViscositySweep::gatherCell(p, first, nv, v, predicted, s.index.data(), s.xl.data(),
+                                         s.vl.data(), s.pl.data());
       MembraneViscositySweep::edgeNoise(key, first, edgeA_, edgeB_, s.g0.data(), s.g1.data(),
                                         s.g2.data());
       relaxCellImplicit(edges, nv, s, predicted != nullptr, gammaT_, gammaC_, kBT_, species.mass,
                         dt, L, inverseL);
-      for (uint32_t k = 0; k < nv; ++k)
-        for (int a = 0; a < 3; ++a) {
-          x[3 * size_t(s.index[k]) + a] = s.xl[3 * k + a];
-          v[3 * size_t(s.index[k]) + a] = s.vl[3 * k + a];
-          if (predicted) predicted[3 * size_t(s.index[k]) + a] = s.pl[3 * k + a];
-        }
+      MembraneViscositySweep::scatterCell(s.index.data(), nv, s.xl.data(), s.vl.data(), s.pl.data(),
+                                          x, v, predicted);
     }
   }
   // every vertex moved (the neighbour list's check after the boundaries looks at them)

@@ -49,6 +49,31 @@ void MembraneViscositySweep::edgeNoise(uint64_t key, uint32_t first, const std::
   }
 }
 
+void MembraneViscositySweep::gatherCell(const system::Particles& p, uint32_t first, uint32_t nv,
+                                        const double* v, const double* predicted, uint32_t* index,
+                                        double* xl, double* vl, double* pl) {
+  const double* x = p.pos.data();
+  for (uint32_t k = 0; k < nv; ++k) {
+    const uint32_t i = index[k] = p.indexOfId[first + k];
+    for (int a = 0; a < 3; ++a) {
+      xl[3 * k + a] = x[3 * size_t(i) + a];
+      vl[3 * k + a] = v[3 * size_t(i) + a];
+      if (predicted) pl[3 * k + a] = predicted[3 * size_t(i) + a];
+    }
+  }
+}
+
+void MembraneViscositySweep::scatterCell(const uint32_t* index, uint32_t nv, const double* xl,
+                                         const double* vl, const double* pl, double* x, double* v,
+                                         double* predicted) {
+  for (uint32_t k = 0; k < nv; ++k)
+    for (int a = 0; a < 3; ++a) {
+      if (x) x[3 * size_t(index[k]) + a] = xl[3 * k + a];
+      v[3 * size_t(index[k]) + a] = vl[3 * k + a];
+      if (predicted) predicted[3 * size_t(index[k]) + a] = pl[3 * k + a];
+    }
+}
+
 std::vector<MembraneViscositySweep::Slot> MembraneViscositySweep::slots() const {
   return {{system::Stage::BeforeForces, kSweepOrder}};
 }
@@ -91,7 +116,6 @@ void MembraneViscositySweep::act(system::Stage, system::Simulation& sim) {
   // with lambda != 1/2 the predicted velocities (vel) get the same changes
   double* predicted = &velocity == &p.vel ? nullptr : p.vel.data();
   double* v = velocity.data();
-  const double* x = p.pos.data();
   const auto& edges = population_->mesh().edges();
   const double inverseMass = 1 / species.mass, M = 2 * inverseMass;
   const double share = inverseMass / M;  // of the change of w, each vertex's (1/2 here)
@@ -119,14 +143,7 @@ void MembraneViscositySweep::act(system::Stage, system::Simulation& sim) {
 #pragma omp for schedule(dynamic, 1)
     for (int cell = 0; cell < cells; ++cell) {
       const uint32_t first = population_->firstId(cell);
-      for (uint32_t k = 0; k < nv; ++k) {
-        const uint32_t i = index[k] = p.indexOfId[first + k];
-        for (int a = 0; a < 3; ++a) {
-          xl[3 * k + a] = x[3 * size_t(i) + a];
-          vl[3 * k + a] = v[3 * size_t(i) + a];
-          if (predicted) pl[3 * k + a] = predicted[3 * size_t(i) + a];
-        }
-      }
+      gatherCell(p, first, nv, v, predicted, index.data(), xl.data(), vl.data(), pl.data());
       edgeNoise(key, first, edgeA_, edgeB_, noise0.data(), noise1.data(), noise2.data());
       for (size_t edge = 0; edge < ne; ++edge) {
         const auto& e = edges[edge];
@@ -163,11 +180,7 @@ void MembraneViscositySweep::act(system::Stage, system::Simulation& sim) {
           }
         }
       }
-      for (uint32_t k = 0; k < nv; ++k)
-        for (int a = 0; a < 3; ++a) {
-          v[3 * size_t(index[k]) + a] = vl[3 * k + a];
-          if (predicted) predicted[3 * size_t(index[k]) + a] = pl[3 * k + a];
-        }
+      scatterCell(index.data(), nv, xl.data(), vl.data(), pl.data(), nullptr, v, predicted);
     }
   }
 }

@@ -35,6 +35,7 @@
 
 #include "core/cells/membrane_population.hpp"
 #include "core/system/component.hpp"
+#include "core/system/particles.hpp"
 
 namespace hemo::forces {
 
@@ -58,6 +59,15 @@ class MembraneViscositySweep : public system::Component {
   // the mesh's edge ends `a`, `b`), drawn in a loop that vectorises.
   static void edgeNoise(uint64_t key, uint32_t first, const std::vector<uint32_t>& a,
                         const std::vector<uint32_t>& b, double* g0, double* g1, double* g2);
+  // One cell's vertices (ids first to first + nv - 1) copied into a thread's arrays in the
+  // mesh's order (xyz each): their places in the particle arrays into `index`, positions,
+  // half-step velocities and, with `predicted`, predicted velocities. scatterCell writes the
+  // velocities back, and the positions too where `x` is given.
+  static void gatherCell(const system::Particles& p, uint32_t first, uint32_t nv, const double* v,
+                         const double* predicted, uint32_t* index, double* xl, double* vl,
+                         double* pl);
+  static void scatterCell(const uint32_t* index, uint32_t nv, const double* xl, const double* vl,
+                          const double* pl, double* x, double* v, double* predicted);
 
  private:
   std::shared_ptr<const cells::MembranePopulation> population_;
